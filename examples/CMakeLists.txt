@@ -1,0 +1,27 @@
+# Support code shared by the tool, the tests and the benchmarks (image files, metrics,
+# scene folders, the run-time matcher choice, the OpenCV baseline).
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+
+add_library(tristereo_tool_support STATIC
+  tool/image_io.cpp tool/matcher.cpp tool/scene.cpp tool/opencv_baseline.cpp)
+target_include_directories(tristereo_tool_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/tool" SYSTEM PRIVATE "${STB_INCLUDE_DIR}")
+target_link_libraries(tristereo_tool_support PUBLIC tristereo::tristereo)
+target_compile_options(tristereo_tool_support PRIVATE ${TRISTEREO_WARNINGS} PUBLIC ${TRISTEREO_MACHINE_FLAGS})
+set_source_files_properties(tool/image_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-missing-field-initializers;-Wno-shadow;-Wno-unused-function")
+if(OpenCV_FOUND)
+  target_compile_definitions(tristereo_tool_support PUBLIC TRISTEREO_WITH_OPENCV=1)
+  target_link_libraries(tristereo_tool_support PRIVATE ${OpenCV_LIBS})
+  target_include_directories(tristereo_tool_support SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  message(STATUS "tristereo: comparing against OpenCV ${OpenCV_VERSION}")
+else()
+  message(STATUS "tristereo: OpenCV not found, comparisons against StereoSGBM are left out")
+endif()
+
+add_executable(tristereo_cli tool/main.cpp)
+set_target_properties(tristereo_cli PROPERTIES OUTPUT_NAME tristereo)
+target_link_libraries(tristereo_cli PRIVATE tristereo_tool_support)
+target_compile_options(tristereo_cli PRIVATE ${TRISTEREO_WARNINGS})
+target_compile_definitions(tristereo_cli PRIVATE TRISTEREO_DEMO_SCENE="${PROJECT_SOURCE_DIR}/tests/data/middlebury/cones")
+if(TRISTEREO_INSTALL)
+  install(TARGETS tristereo_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()

@@ -1,0 +1,169 @@
+#include "image_io.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <tristereo/io/file.hpp>
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_NO_HDR
+#define STBI_NO_LINEAR
+#define STBI_FAILURE_USERMSG
+#include <stb/stb_image.h>
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image_write.h>
+
+namespace tristereo {
+namespace tool {
+
+status load_image(const std::string& path, decoded& out) {
+  std::string bytes;
+  if (status s = io::read_file(path, bytes); !s) return s;
+  const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+  const int size = static_cast<int>(bytes.size());
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info_from_memory(data, size, &w, &h, &channels)) return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
+  if (w <= 0 || h <= 0) return {errc::empty_image, "image has no pixels"};
+  if (static_cast<long long>(w) * h > (1LL << 28)) return {errc::bad_format, "image too large"};
+  const bool sixteen = stbi_is_16_bit_from_memory(data, size) != 0;
+  int got = 0;
+  std::vector<std::uint16_t> samples;
+  if (sixteen) {
+    stbi_us* p = stbi_load_16_from_memory(data, size, &w, &h, &got, 0);
+    if (p == nullptr) return {errc::bad_format, "corrupt or truncated image"};
+    samples.assign(p, p + static_cast<std::size_t>(w) * h * got);
+    stbi_image_free(p);
+  } else {
+    stbi_uc* p = stbi_load_from_memory(data, size, &w, &h, &got, 0);
+    if (p == nullptr) return {errc::bad_format, "corrupt or truncated image"};
+    samples.assign(p, p + static_cast<std::size_t>(w) * h * got);
+    stbi_image_free(p);
+  }
+  if (status s = out.grey.resize(w, h); !s) return s;
+  out.bits = sixteen ? 16 : 8;
+  unsigned largest = 0;
+  const std::uint16_t* s = samples.data();
+  for (int y = 0; y < h; ++y) {
+    std::uint16_t* row = out.grey.row(y);
+    for (int x = 0; x < w; ++x, s += got) {
+      unsigned v;
+      if (got >= 3)  // ITU-R BT.601 luma
+        v = (77u * s[0] + 150u * s[1] + 29u * s[2] + 128u) >> 8;
+      else
+        v = s[0];  // grey, or grey + alpha
+      row[x] = static_cast<std::uint16_t>(v);
+      largest = v > largest ? v : largest;
+    }
+  }
+  int b = 0;
+  while ((largest >> b) != 0) ++b;
+  out.significant_bits = b;
+  return {};
+}
+
+status load_grey8(const std::string& path, image<std::uint8_t>& out) {
+  decoded d;
+  if (status s = load_image(path, d); !s) return s;
+  const int shift = d.bits == 8 || d.significant_bits <= 8 ? 0 : d.significant_bits - 8;
+  if (status s = out.resize(d.grey.width(), d.grey.height()); !s) return s;
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x) out(x, y) = static_cast<std::uint8_t>(d.grey(x, y) >> shift);
+  return {};
+}
+
+namespace {
+void append(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+}
+}  // namespace
+
+std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels) {
+  std::string bytes;
+  if (!stbi_write_png_to_func(append, &bytes, width, height, channels, pixels, width * channels)) bytes.clear();
+  return bytes;
+}
+
+status save_png(const std::string& path, const std::uint8_t* pixels, int width, int height, int channels) {
+  const std::string bytes = encode_png(pixels, width, height, channels);
+  if (bytes.empty()) return {errc::io_error, "cannot encode PNG"};
+  return io::write_file(path, bytes);
+}
+
+status save_png16(const std::string& path, image_view<const std::uint16_t> img) {
+  const std::string bytes = encode_png16(img);
+  if (bytes.empty()) return {errc::io_error, "cannot encode PNG"};
+  return io::write_file(path, bytes);
+}
+
+std::string encode_png16(image_view<const std::uint16_t> img) {
+  // stb writes 8-bit PNG only; 16-bit grey PNG is written here: stored (uncompressed) deflate.
+  std::string raw;
+  raw.reserve(static_cast<std::size_t>(img.height) * (1 + 2 * img.width));
+  for (int y = 0; y < img.height; ++y) {
+    raw.push_back('\0');  // filter: none
+    for (int x = 0; x < img.width; ++x) {
+      raw.push_back(static_cast<char>(img(x, y) >> 8));
+      raw.push_back(static_cast<char>(img(x, y) & 0xff));
+    }
+  }
+  int zlen = 0;
+  unsigned char* z = stbi_zlib_compress(reinterpret_cast<unsigned char*>(&raw[0]), static_cast<int>(raw.size()), &zlen, 6);
+  if (z == nullptr) return std::string();
+  auto be32 = [](std::string& s, std::uint32_t v) {
+    for (int i = 3; i >= 0; --i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  auto crc = [](const std::string& s, std::size_t from) {
+    std::uint32_t c = 0xffffffffu;
+    for (std::size_t i = from; i < s.size(); ++i) {
+      c ^= static_cast<unsigned char>(s[i]);
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xffffffffu;
+  };
+  auto chunk = [&](std::string& out, const char* type, const std::string& data) {
+    be32(out, static_cast<std::uint32_t>(data.size()));
+    const std::size_t start = out.size();
+    out.append(type, 4);
+    out += data;
+    be32(out, crc(out, start));
+  };
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  std::string ihdr;
+  be32(ihdr, static_cast<std::uint32_t>(img.width));
+  be32(ihdr, static_cast<std::uint32_t>(img.height));
+  ihdr += std::string("\x10\x00\x00\x00\x00", 5);  // 16 bit, grey, deflate, no filter set, no interlace
+  chunk(png, "IHDR", ihdr);
+  chunk(png, "IDAT", std::string(reinterpret_cast<char*>(z), static_cast<std::size_t>(zlen)));
+  STBIW_FREE(z);
+  chunk(png, "IEND", std::string());
+  return png;
+}
+
+void colourise(image_view<const float> disparity, float max_disparity, std::uint8_t* rgb) {
+  // Google's Turbo colour map, as a polynomial fit (A. Mikhailov, 2019).
+  auto turbo = [](double t, std::uint8_t* c) {
+    t = t < 0 ? 0 : (t > 1 ? 1 : t);
+    const double r = 0.13572138 + t * (4.61539260 + t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
+    const double g = 0.09140261 + t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
+    const double b = 0.10667330 + t * (12.64194608 + t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
+    auto q = [](double v) { return static_cast<std::uint8_t>(std::lround((v < 0 ? 0 : (v > 1 ? 1 : v)) * 255.0)); };
+    c[0] = q(r);
+    c[1] = q(g);
+    c[2] = q(b);
+  };
+  const float scale = max_disparity > 0 ? 1.0f / max_disparity : 1.0f;
+  for (int y = 0; y < disparity.height; ++y)
+    for (int x = 0; x < disparity.width; ++x) {
+      std::uint8_t* c = rgb + 3 * (static_cast<std::size_t>(y) * disparity.width + x);
+      const float d = disparity(x, y);
+      if (!std::isfinite(d)) {
+        c[0] = c[1] = c[2] = 0;
+      } else {
+        turbo(d * scale, c);
+      }
+    }
+}
+
+}  // namespace tool
+}  // namespace tristereo

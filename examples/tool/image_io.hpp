@@ -1,0 +1,39 @@
+// Image files for the tool, tests and benchmarks: PNG, PGM, PPM (and whatever else stb reads),
+// 8 or 16 bit, colour converted to grey. Output PNGs are written whole or not at all.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <tristereo/core/image.hpp>
+#include <tristereo/core/status.hpp>
+
+namespace tristereo {
+namespace tool {
+
+// A decoded image with its sample depth (8 or 16) and channel count.
+struct decoded {
+  image<std::uint16_t> grey;  // luma, in the file's own range
+  int bits = 8;               // 8 or 16
+  int significant_bits = 8;   // bit length of the largest sample
+};
+
+// Reads any supported file into grey samples. The status message is static; the caller adds the path.
+status load_image(const std::string& path, decoded& out);
+
+// Reads a file as 8-bit grey for matching. 16-bit samples are shifted down so that the largest
+// sample keeps its top 8 bits (census only needs the order of intensities).
+status load_grey8(const std::string& path, image<std::uint8_t>& out);
+
+// PNG files: 8-bit grey (channels = 1) or RGB (channels = 3), and 16-bit grey. The encoders
+// return the file's bytes (empty on failure); the save functions write them atomically.
+std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels);
+std::string encode_png16(image_view<const std::uint16_t> img);
+status save_png(const std::string& path, const std::uint8_t* pixels, int width, int height, int channels);
+status save_png16(const std::string& path, image_view<const std::uint16_t> img);
+
+// Disparity to colour (turbo colour map over [0, max_disparity]); invalid (+inf) is black.
+void colourise(image_view<const float> disparity, float max_disparity, std::uint8_t* rgb);
+
+}  // namespace tool
+}  // namespace tristereo

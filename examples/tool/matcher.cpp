@@ -1,0 +1,128 @@
+#include "matcher.hpp"
+
+#include <tristereo/core/thread_pool.hpp>
+
+namespace tristereo {
+namespace tool {
+
+matcher_parameters match_config::default_parameters(int disparities) {
+  matcher_parameters p;
+  p.disparities = disparities;
+  p.penalties.p1 = 10;
+  p.penalties.p2 = 120;
+  p.penalties.adaptive_scale = 0;
+  p.uniqueness = 0.0f;
+  p.lr_tolerance = -1;
+  p.subpixel = true;
+  return p;
+}
+
+const std::set<std::string>& match_valued_options() {
+  static const std::set<std::string> s = {"-d", "--census", "--scales", "--paths", "--p1", "--p2", "--adaptive-p2",
+                                          "--uniqueness", "--lr-check", "--threads"};
+  return s;
+}
+const std::set<std::string>& match_flag_options() {
+  static const std::set<std::string> s = {"--no-subpixel"};
+  return s;
+}
+
+bool read_match_config(const arguments& args, bool require_disparities, match_config& c, std::string& error) {
+  long n = 0;
+  if (require_disparities && !args.has("-d")) {
+    error = "missing -d N (number of disparities)";
+    return false;
+  }
+  if (args.has("-d")) {
+    if (!args.get_int("-d", 1, 4096, n, error)) return false;
+    const matcher_parameters defaults = match_config::default_parameters(static_cast<int>(n));
+    c.parameters = defaults;
+  }
+  matcher_parameters& p = c.parameters;
+  c.census = args.get("--census", c.census);
+  if (c.census != "5x5" && c.census != "7x7" && c.census != "9x7") {
+    error = "--census must be 5x5, 7x7 or 9x7, got '" + c.census + "'";
+    return false;
+  }
+  long v = c.paths;
+  if (!args.get_int("--paths", 4, 8, v, error)) return false;
+  if (v != 4 && v != 8) {
+    error = "--paths must be 4 or 8";
+    return false;
+  }
+  c.paths = static_cast<int>(v);
+  v = c.scales;
+  if (!args.get_int("--scales", 1, 3, v, error)) return false;
+  c.scales = static_cast<int>(v);
+  if (c.scales != 1) {
+    error = "--scales above 1 is not available in this build";
+    return false;
+  }
+  v = p.penalties.p1;
+  if (!args.get_int("--p1", 0, 8000, v, error)) return false;
+  p.penalties.p1 = static_cast<std::uint16_t>(v);
+  v = p.penalties.p2;
+  if (!args.get_int("--p2", 0, 8000, v, error)) return false;
+  p.penalties.p2 = static_cast<std::uint16_t>(v);
+  v = p.penalties.adaptive_scale;
+  if (!args.get_int("--adaptive-p2", 0, 255, v, error)) return false;
+  p.penalties.adaptive_scale = static_cast<std::uint16_t>(v);
+  double u = p.uniqueness;
+  if (!args.get_double("--uniqueness", 0.0, 0.99, u, error)) return false;
+  p.uniqueness = static_cast<float>(u);
+  v = p.lr_tolerance;
+  if (!args.get_int("--lr-check", -1, 4096, v, error)) return false;
+  p.lr_tolerance = static_cast<int>(v);
+  v = c.threads;
+  if (!args.get_int("--threads", 1, 256, v, error)) return false;
+  c.threads = static_cast<int>(v);
+  if (args.has("--no-subpixel")) p.subpixel = false;
+  return true;
+}
+
+namespace {
+
+template <class Census, int Paths>
+class binocular_matcher final : public any_matcher {
+ public:
+  binocular_matcher(int width, int height, const match_config& c)
+      : matcher_(width, height, c.parameters), pool_(c.threads), bytes_(decltype(matcher_)::required_bytes(width, height, c.parameters)) {}
+  status state() const { return matcher_.state(); }
+  status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                 image_view<float> disparity) override {
+    return matcher_.compute(base, right, disparity, pool_);
+  }
+  const matcher_timing& timing() const override { return matcher_.timing(); }
+  std::size_t memory_bytes() const override { return bytes_; }
+
+ private:
+  binocular<Census, sgm<Paths>> matcher_;
+  thread_pool pool_;
+  std::size_t bytes_;
+};
+
+template <class Census, int Paths>
+std::unique_ptr<any_matcher> build(const match_config& c, int width, int height, status& error) {
+  auto m = std::make_unique<binocular_matcher<Census, Paths>>(width, height, c);
+  if (!m->state()) {
+    error = m->state();
+    return nullptr;
+  }
+  return m;
+}
+
+template <class Census>
+std::unique_ptr<any_matcher> build_paths(const match_config& c, int width, int height, status& error) {
+  return c.paths == 4 ? build<Census, 4>(c, width, height, error) : build<Census, 8>(c, width, height, error);
+}
+
+}  // namespace
+
+std::unique_ptr<any_matcher> make_matcher(const match_config& c, int width, int height, status& error) {
+  if (c.census == "5x5") return build_paths<census_5x5>(c, width, height, error);
+  if (c.census == "7x7") return build_paths<census_7x7>(c, width, height, error);
+  return build_paths<census_9x7>(c, width, height, error);
+}
+
+}  // namespace tool
+}  // namespace tristereo

@@ -1,0 +1,47 @@
+// The tool's run-time choice among the compile-time pipelines, and the match options that
+// `match`, `eval` and `demo` share.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <tristereo/core/image.hpp>
+#include <tristereo/pipelines/binocular.hpp>
+
+#include "options.hpp"
+
+namespace tristereo {
+namespace tool {
+
+struct match_config {
+  std::string census = "9x7";  // 5x5, 7x7 or 9x7
+  int paths = 8;               // 4 or 8
+  int scales = 1;
+  int threads = 1;
+  matcher_parameters parameters = default_parameters(64);
+
+  // The defaults of the tool; see README ("Choosing parameters") for how they were measured.
+  static matcher_parameters default_parameters(int disparities);
+};
+
+// Options every matching command accepts (besides its own).
+const std::set<std::string>& match_valued_options();
+const std::set<std::string>& match_flag_options();
+// Reads them from parsed arguments; -d is required when require_disparities.
+bool read_match_config(const arguments& args, bool require_disparities, match_config& config, std::string& error);
+
+// A pipeline chosen at run time.
+class any_matcher {
+ public:
+  virtual ~any_matcher() = default;
+  virtual status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                         image_view<float> disparity) = 0;
+  virtual const matcher_timing& timing() const = 0;
+  virtual std::size_t memory_bytes() const = 0;
+};
+
+// Builds the pipeline for this size; on failure returns null and sets error.
+std::unique_ptr<any_matcher> make_matcher(const match_config& config, int width, int height, status& error);
+
+}  // namespace tool
+}  // namespace tristereo

@@ -1,0 +1,26 @@
+// OpenCV's StereoSGBM with the comparison settings of the project (issue 2): MODE_SGBM,
+// blockSize 7, P1 = 8*49, P2 = 32*49, uniquenessRatio 0, speckleWindowSize 0,
+// disp12MaxDiff -1. Only built when OpenCV is found (TRISTEREO_WITH_OPENCV).
+#pragma once
+
+#include <string>
+
+#include <tristereo/core/image.hpp>
+
+namespace tristereo {
+namespace tool {
+
+enum class sgbm_mode { sgbm, sgbm_3way, hh, hh4 };
+
+struct opencv_result {
+  double milliseconds = 0;
+};
+
+// Disparity of left into out (+inf where OpenCV marks invalid); out must be allocated.
+bool opencv_sgbm(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right, int disparities,
+                 image_view<float> out, opencv_result& result, sgbm_mode mode = sgbm_mode::sgbm, int threads = 1);
+bool opencv_available();
+std::string opencv_version();
+
+}  // namespace tool
+}  // namespace tristereo

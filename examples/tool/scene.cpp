@@ -1,0 +1,127 @@
+#include "scene.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <dirent.h>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+
+#include <tristereo/io/pfm.hpp>
+
+#include "image_io.hpp"
+
+namespace tristereo {
+namespace tool {
+
+namespace {
+bool exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+std::string basename_of(const std::string& folder) {
+  std::string f = folder;
+  while (f.size() > 1 && f.back() == '/') f.pop_back();
+  const auto slash = f.find_last_of('/');
+  return slash == std::string::npos ? f : f.substr(slash + 1);
+}
+// "num_disparities": 64 in scene.json
+int json_int(const std::string& text, const std::string& key) {
+  const auto k = text.find("\"" + key + "\"");
+  if (k == std::string::npos) return 0;
+  const auto colon = text.find(':', k);
+  if (colon == std::string::npos) return 0;
+  return std::atoi(text.c_str() + colon + 1);
+}
+int tsv_disparities(const std::string& dataset, const std::string& name) {
+  std::ifstream in(dataset + "/scenes.tsv");
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string col;
+    while (std::getline(ss, col, '\t')) header.push_back(col);
+  }
+  const auto it = std::find(header.begin(), header.end(), "suggested_num_disparities");
+  if (it == header.end()) return 0;
+  const std::size_t column = static_cast<std::size_t>(it - header.begin());
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> cells;
+    std::string cell;
+    while (std::getline(ss, cell, '\t')) cells.push_back(cell);
+    if (!cells.empty() && cells[0] == name && column < cells.size()) return std::atoi(cells[column].c_str());
+  }
+  return 0;
+}
+}  // namespace
+
+bool load_scene(const std::string& folder, scene& s, std::string& error) {
+  s.folder = folder;
+  s.name = basename_of(folder);
+  auto fail = [&](const std::string& file, const status& st) {
+    error = "cannot read '" + folder + "/" + file + "': " + st.message();
+    return false;
+  };
+  if (status st = load_grey8(folder + "/left.png", s.left); !st) return fail("left.png", st);
+  if (status st = load_grey8(folder + "/right.png", s.right); !st) return fail("right.png", st);
+  if (exists(folder + "/gt.pfm")) {
+    if (status st = io::read_pfm(folder + "/gt.pfm", s.truth); !st) return fail("gt.pfm", st);
+    if (s.truth.width() != s.left.width() || s.truth.height() != s.left.height()) {
+      error = "'" + folder + "/gt.pfm' differs in size from left.png";
+      return false;
+    }
+  }
+  std::vector<std::string> mask_files;
+  if (DIR* d = ::opendir(folder.c_str())) {
+    while (dirent* e = ::readdir(d)) {
+      const std::string n = e->d_name;
+      if (n == "nonocc.png" || (n.rfind("mask_", 0) == 0 && n.size() > 9 && n.substr(n.size() - 4) == ".png"))
+        mask_files.push_back(n);
+    }
+    ::closedir(d);
+  }
+  std::sort(mask_files.begin(), mask_files.end(), [](const std::string& a, const std::string& b) {
+    return (a == "nonocc.png") != (b == "nonocc.png") ? a == "nonocc.png" : a < b;
+  });
+  for (const auto& f : mask_files) {
+    image<std::uint8_t> m;
+    if (status st = load_grey8(folder + "/" + f, m); !st) return fail(f, st);
+    if (m.width() != s.left.width() || m.height() != s.left.height()) {
+      error = "'" + folder + "/" + f + "' differs in size from left.png";
+      return false;
+    }
+    std::string label = f.substr(0, f.size() - 4);
+    if (label.rfind("mask_", 0) == 0) label = label.substr(5);
+    s.masks.emplace_back(label, std::move(m));
+  }
+  std::ifstream json(folder + "/scene.json");
+  if (json) {
+    std::stringstream ss;
+    ss << json.rdbuf();
+    s.disparities = json_int(ss.str(), "num_disparities");
+  }
+  if (s.disparities == 0) {
+    const auto slash = folder.find_last_of('/');
+    s.disparities = tsv_disparities(slash == std::string::npos ? "." : folder.substr(0, slash), s.name);
+  }
+  return true;
+}
+
+std::vector<std::string> list_scenes(const std::string& dir) {
+  std::vector<std::string> out;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (dirent* e = ::readdir(d)) {
+      const std::string n = e->d_name;
+      if (n == "." || n == "..") continue;
+      if (exists(dir + "/" + n + "/left.png")) out.push_back(dir + "/" + n);
+    }
+    ::closedir(d);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace tool
+}  // namespace tristereo

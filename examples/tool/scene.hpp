@@ -1,0 +1,29 @@
+// Scene folders (DESIGN.md): left.png, right.png, optional top.png and polar_raw.png, gt.pfm,
+// optional masks (nonocc.png, mask_*.png; 255 = inside) and scene.json.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tristereo/core/image.hpp>
+
+namespace tristereo {
+namespace tool {
+
+struct scene {
+  std::string name;
+  std::string folder;
+  image<std::uint8_t> left, right;
+  image<float> truth;  // empty when the folder has no gt.pfm
+  std::vector<std::pair<std::string, image<std::uint8_t>>> masks;  // "nonocc", "wire", ...
+  int disparities = 0;  // from scene.json ("num_disparities") or the dataset's scenes.tsv; 0 if unknown
+};
+
+// Loads one scene folder; error names the file that failed.
+bool load_scene(const std::string& folder, scene& s, std::string& error);
+// Scene folders directly under dir (those holding a left.png), sorted by name.
+std::vector<std::string> list_scenes(const std::string& dir);
+
+}  // namespace tool
+}  // namespace tristereo

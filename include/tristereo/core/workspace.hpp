@@ -1,0 +1,41 @@
+// One allocation at construction, carved into named, aligned spans.
+//
+// A pipeline describes its buffers twice with the same code: first against a workspace with no
+// memory (which only adds up the sizes), then against the real block. So the size can never
+// drift from the layout, and compute() never allocates.
+#pragma once
+
+#include <cstddef>
+
+#include "memory.hpp"
+#include "status.hpp"
+
+namespace tristereo {
+
+class workspace {
+ public:
+  // A sizing workspace: take() returns nullptr and only counts bytes.
+  workspace() noexcept = default;
+  // A workspace over caller memory (firmware: a static block); it must be cache-line aligned.
+  workspace(std::byte* memory, std::size_t bytes) noexcept : base_(memory), capacity_(bytes) {}
+
+  template <class T>
+  T* take(std::size_t count) noexcept {
+    const std::size_t offset = round_up(used_, cache_line);
+    const std::size_t bytes = round_up(count * sizeof(T), cache_line);
+    used_ = offset + bytes;
+    if (base_ == nullptr || used_ > capacity_) return nullptr;
+    return reinterpret_cast<T*>(base_ + offset);
+  }
+
+  std::size_t used() const noexcept { return used_; }
+  bool sizing() const noexcept { return base_ == nullptr; }
+  bool overflowed() const noexcept { return base_ != nullptr && used_ > capacity_; }
+
+ private:
+  std::byte* base_ = nullptr;
+  std::size_t capacity_ = 0;
+  std::size_t used_ = 0;
+};
+
+}  // namespace tristereo

@@ -1,0 +1,56 @@
+// The one place that knows which xsimd version is underneath (Debian 12 ships 8.1.0).
+//
+// Stage code uses only what is declared here and in ops.hpp. Kept away from on purpose
+// (they differ between xsimd versions or do not compile in 8.1): the free load_unaligned<A>,
+// zip_lo/zip_hi, hadd/reduce_*, batch_bool::mask(), slide_*, variadic batch constructors and
+// xsimd::aligned_allocator.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <xsimd/xsimd.hpp>
+
+namespace tristereo {
+namespace simd {
+
+template <class T, class A>
+using batch = xsimd::batch<T, A>;
+template <class T, class A>
+using batch_bool = xsimd::batch_bool<T, A>;
+
+// The widest arch this translation unit was compiled for.
+using default_arch = xsimd::default_arch;
+
+template <class T, class A>
+inline batch<T, A> load(const T* p) noexcept {
+  return batch<T, A>::load_unaligned(p);
+}
+template <class T, class A>
+inline batch<T, A> load_aligned(const T* p) noexcept {
+  return batch<T, A>::load_aligned(p);
+}
+template <class T, class A>
+inline void store(T* p, const batch<T, A>& v) noexcept {
+  v.store_unaligned(p);
+}
+template <class T, class A>
+inline void store_aligned(T* p, const batch<T, A>& v) noexcept {
+  v.store_aligned(p);
+}
+
+// Lanes of T per vector of A.
+template <class T, class A>
+constexpr std::size_t lanes() noexcept {
+  return batch<T, A>::size;
+}
+
+// Whether the CPU running this code can execute A (A::available() is always true in 8.1,
+// it only says the arch was compiled in).
+template <class A>
+inline bool cpu_supports() noexcept {
+  return A::version() <= xsimd::available_architectures().best;
+}
+
+}  // namespace simd
+}  // namespace tristereo

@@ -1,0 +1,283 @@
+// Operations xsimd 8.1 lacks, added the xsimd way: a public function forwarding to kernels
+// overloaded on xsimd::kernel::requires_arch<X>, with a generic fallback that works for any
+// arch. Overload resolution picks the most derived tag the arch inherits from. Note that
+// avx/avx2 do not inherit from the SSE tags, so each family has its own overloads.
+#pragma once
+
+#include <cstdint>
+
+#include "compat.hpp"
+
+#if XSIMD_WITH_SSE4_1 || XSIMD_WITH_AVX2 || XSIMD_WITH_AVX512BW
+#include <immintrin.h>
+#endif
+#if XSIMD_WITH_NEON
+#include <arm_neon.h>
+#endif
+
+namespace tristereo {
+namespace simd {
+
+namespace kernel {
+using xsimd::kernel::requires_arch;
+using xsimd::generic;
+
+// lane i holds i (at most 64 lanes: uint8 on AVX-512)
+alignas(64) inline constexpr std::uint8_t iota_u8[64] = {
+    0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
+    22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43,
+    44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63};
+alignas(64) inline constexpr std::uint16_t iota_u16[32] = {
+    0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15,
+    16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
+
+// ---------------------------------------------------------------- generic fallbacks
+template <class A>
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+  alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
+  x.store_aligned(v);
+  for (auto& b : v) b = static_cast<std::uint8_t>(__builtin_popcount(b));
+  return batch<std::uint8_t, A>::load_aligned(v);
+}
+template <class A>
+inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x, requires_arch<generic>) noexcept {
+  alignas(64) std::uint16_t v[lanes<std::uint16_t, A>()];
+  x.store_aligned(v);
+  std::uint16_t m = v[0];
+  for (auto e : v) m = e < m ? e : m;
+  return m;
+}
+template <class A>
+inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value, requires_arch<generic>) noexcept {
+  alignas(64) std::uint16_t v[lanes<std::uint16_t, A>()];
+  x.store_aligned(v);
+  for (int i = 0; i < static_cast<int>(lanes<std::uint16_t, A>()); ++i)
+    if (v[i] == value) return i;
+  return -1;
+}
+template <class A>
+inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p, requires_arch<generic>) noexcept {
+  alignas(64) std::uint16_t v[lanes<std::uint16_t, A>()];
+  for (std::size_t i = 0; i < lanes<std::uint16_t, A>(); ++i) v[i] = p[i];
+  return batch<std::uint16_t, A>::load_aligned(v);
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur,
+                                              requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint16_t, A>();
+  alignas(64) std::uint16_t v[2 * n];
+  prev.store_aligned(v);
+  cur.store_aligned(v + n);
+  return batch<std::uint16_t, A>::load_unaligned(v + n - 1);
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
+                                             requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint16_t, A>();
+  alignas(64) std::uint16_t v[2 * n];
+  cur.store_aligned(v);
+  next.store_aligned(v + n);
+  return batch<std::uint16_t, A>::load_unaligned(v + 1);
+}
+
+// ---------------------------------------------------------------- SSE4.1 / SSE4.2
+#if XSIMD_WITH_SSE4_1
+inline __m128i popcount8_128(__m128i x) noexcept {
+  const __m128i lut = _mm_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
+  const __m128i low = _mm_set1_epi8(0x0f);
+  const __m128i lo = _mm_shuffle_epi8(lut, _mm_and_si128(x, low));
+  const __m128i hi = _mm_shuffle_epi8(lut, _mm_and_si128(_mm_srli_epi16(x, 4), low));
+  return _mm_add_epi8(lo, hi);
+}
+template <class A>
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  return popcount8_128(x);
+}
+template <class A>
+inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  return static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(x)));
+}
+template <class A>
+inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value, requires_arch<xsimd::sse4_1>) noexcept {
+  const int m = _mm_movemask_epi8(_mm_cmpeq_epi16(x, _mm_set1_epi16(static_cast<short>(value))));
+  return m == 0 ? -1 : __builtin_ctz(static_cast<unsigned>(m)) / 2;
+}
+template <class A>
+inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p, requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_cvtepu8_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur,
+                                              requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_alignr_epi8(cur, prev, 14);
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
+                                             requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_alignr_epi8(next, cur, 2);
+}
+#endif
+
+// ---------------------------------------------------------------- AVX2
+#if XSIMD_WITH_AVX2
+inline __m256i popcount8_256(__m256i x) noexcept {
+  const __m256i lut = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4,  //
+                                       0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
+  const __m256i low = _mm256_set1_epi8(0x0f);
+  const __m256i lo = _mm256_shuffle_epi8(lut, _mm256_and_si256(x, low));
+  const __m256i hi = _mm256_shuffle_epi8(lut, _mm256_and_si256(_mm256_srli_epi16(x, 4), low));
+  return _mm256_add_epi8(lo, hi);
+}
+inline std::uint16_t reduce_min_256(__m256i x) noexcept {
+  const __m128i m = _mm_min_epu16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+  return static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m)));
+}
+template <class A>
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  return popcount8_256(x);
+}
+template <class A>
+inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  return reduce_min_256(x);
+}
+template <class A>
+inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value, requires_arch<xsimd::avx2>) noexcept {
+  const unsigned m = static_cast<unsigned>(
+      _mm256_movemask_epi8(_mm256_cmpeq_epi16(x, _mm256_set1_epi16(static_cast<short>(value)))));
+  return m == 0 ? -1 : __builtin_ctz(m) / 2;
+}
+template <class A>
+inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p, requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur,
+                                              requires_arch<xsimd::avx2>) noexcept {
+  // [prev.hi, cur.lo] then a per-128-bit-lane byte align gives [prev[15], cur[0..14]]
+  return _mm256_alignr_epi8(cur, _mm256_permute2x128_si256(prev, cur, 0x21), 14);
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
+                                             requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_alignr_epi8(_mm256_permute2x128_si256(cur, next, 0x21), cur, 2);
+}
+#endif
+
+// ---------------------------------------------------------------- AVX-512BW
+#if XSIMD_WITH_AVX512BW
+template <class A>
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+#if defined(__AVX512BITALG__)
+  return _mm512_popcnt_epi8(x);
+#else
+  const __m512i lut = _mm512_broadcast_i32x4(_mm_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4));
+  const __m512i low = _mm512_set1_epi8(0x0f);
+  const __m512i lo = _mm512_shuffle_epi8(lut, _mm512_and_si512(x, low));
+  const __m512i hi = _mm512_shuffle_epi8(lut, _mm512_and_si512(_mm512_srli_epi16(x, 4), low));
+  return _mm512_add_epi8(lo, hi);
+#endif
+}
+template <class A>
+inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+  // (the maskz forms: the plain cast and extract make GCC 12 warn about _mm256_undefined_si256)
+  const __m256i m = _mm256_min_epu16(_mm512_maskz_extracti64x4_epi64(0xff, x, 0), _mm512_maskz_extracti64x4_epi64(0xff, x, 1));
+  const __m128i n = _mm_min_epu16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  return static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(n)));
+}
+template <class A>
+inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value, requires_arch<xsimd::avx512bw>) noexcept {
+  const __mmask32 m = _mm512_cmpeq_epi16_mask(x, _mm512_set1_epi16(static_cast<short>(value)));
+  return m == 0 ? -1 : __builtin_ctz(static_cast<unsigned>(m));
+}
+template <class A>
+inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p, requires_arch<xsimd::avx512bw>) noexcept {
+  return _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur,
+                                              requires_arch<xsimd::avx512bw>) noexcept {
+  // index 31 picks prev[31]; 32 + i picks cur[i]
+  const __m512i idx = _mm512_set_epi16(62, 61, 60, 59, 58, 57, 56, 55, 54, 53, 52, 51, 50, 49, 48, 47,  //
+                                       46, 45, 44, 43, 42, 41, 40, 39, 38, 37, 36, 35, 34, 33, 32, 31);
+  return _mm512_permutex2var_epi16(prev, idx, cur);
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
+                                             requires_arch<xsimd::avx512bw>) noexcept {
+  const __m512i idx = _mm512_set_epi16(32, 31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17,  //
+                                       16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1);
+  return _mm512_permutex2var_epi16(cur, idx, next);
+}
+#endif
+
+// ---------------------------------------------------------------- NEON (AArch64)
+#if XSIMD_WITH_NEON64
+template <class A>
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<xsimd::neon64>) noexcept {
+  return vcntq_u8(x);
+}
+template <class A>
+inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x, requires_arch<xsimd::neon64>) noexcept {
+  return vminvq_u16(x);
+}
+template <class A>
+inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p, requires_arch<xsimd::neon64>) noexcept {
+  return vmovl_u8(vld1_u8(p));
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur,
+                                              requires_arch<xsimd::neon64>) noexcept {
+  return vextq_u16(prev, cur, 7);
+}
+template <class A>
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
+                                             requires_arch<xsimd::neon64>) noexcept {
+  return vextq_u16(cur, next, 1);
+}
+#endif
+}  // namespace kernel
+
+// ---------------------------------------------------------------- public API
+
+// Per-byte population count.
+template <class A>
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x) noexcept {
+  return kernel::popcount8<A>(x, A{});
+}
+// Smallest lane.
+template <class A>
+inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x) noexcept {
+  return kernel::reduce_min<A>(x, A{});
+}
+// Index of the first lane equal to value, or -1.
+template <class A>
+inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value) noexcept {
+  return kernel::find_first<A>(x, value, A{});
+}
+// Loads lanes<uint16_t, A>() bytes and zero-extends them to 16 bits.
+template <class A>
+inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p) noexcept {
+  return kernel::load_widen<A>(p, A{});
+}
+// [prev[last], cur[0], ..., cur[n-2]]: lane i holds the element one position before it.
+template <class A>
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur) noexcept {
+  return kernel::shift_in_first<A>(prev, cur, A{});
+}
+// [cur[1], ..., cur[n-1], next[0]]: lane i holds the element one position after it.
+template <class A>
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next) noexcept {
+  return kernel::shift_in_last<A>(cur, next, A{});
+}
+// Lane i holds i.
+template <class T, class A>
+inline batch<T, A> iota() noexcept {
+  static_assert(sizeof(T) <= 2, "iota is provided for 8- and 16-bit lanes");
+  if constexpr (sizeof(T) == 1)
+    return batch<T, A>::load_aligned(reinterpret_cast<const T*>(kernel::iota_u8));
+  else
+    return batch<T, A>::load_aligned(reinterpret_cast<const T*>(kernel::iota_u16));
+}
+
+}  // namespace simd
+}  // namespace tristereo

@@ -1,0 +1,90 @@
+// Matching cost: the Hamming distance between census codes, one value per (pixel, disparity),
+// disparity innermost. For the horizontal pair, base(x, y) matches partner(x - d, y); where
+// x - d < 0 there is no partner pixel and the cost is the largest possible (every bit differs).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "../core/image.hpp"
+#include "../simd/ops.hpp"
+#include "census_transform.hpp"
+
+namespace tristereo {
+
+// A cost volume: the costs of pixel (x, y) start at data + y * row_stride + x * pixel_stride;
+// disparities [0, disparities) hold costs, the rest of each pixel's run is padding.
+template <class T>
+struct cost_volume_view {
+  T* data = nullptr;
+  int width = 0;
+  int height = 0;
+  int disparities = 0;
+  std::ptrdiff_t pixel_stride = 0;
+  std::ptrdiff_t row_stride = 0;
+
+  T* at(int x, int y) const noexcept { return data + y * row_stride + x * pixel_stride; }
+  T* row(int y) const noexcept { return data + y * row_stride; }
+};
+
+// Disparities padded to whole vectors of T on arch A.
+template <class T, class A>
+constexpr int padded_disparities(int disparities) noexcept {
+  return static_cast<int>(round_up(static_cast<std::size_t>(disparities), simd::lanes<T, A>()));
+}
+
+// Costs of row y of `base` against a mirrored census of the partner, for d in [0, disparities).
+// Writes whole vectors: pixel_stride must be a multiple of lanes<uint8_t, A>(), and the partner's
+// rows must be readable round_up(disparities, lanes) bytes past their end (census_stride).
+template <class Window, class A>
+inline void horizontal_cost_row(const census_view& base, const census_view& partner, int y, int disparities,
+                                std::uint8_t* out, std::ptrdiff_t pixel_stride) noexcept {
+  using b8 = simd::batch<std::uint8_t, A>;
+  constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
+  const int w = base.width;
+  const std::uint8_t* brow[Window::planes];
+  const std::uint8_t* prow[Window::planes];
+  for (int j = 0; j < Window::planes; ++j) {
+    brow[j] = base.row(j, y);
+    prow[j] = partner.row(j, y) + (w - 1);  // prow[j][d - x] is partner(x - d)
+  }
+  const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
+  const b8 iota = simd::iota<std::uint8_t, A>();
+  for (int x = 0; x < w; ++x) {
+    std::uint8_t* o = out + x * pixel_stride;
+    for (int d0 = 0; d0 < disparities; d0 += n) {
+      b8 acc(std::uint8_t{0});
+      for (int j = 0; j < Window::planes; ++j) {
+        const b8 code(brow[j][x]);
+        acc = acc + simd::popcount8<A>(code ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
+      }
+      if (d0 + n - 1 > x) {  // some lanes have d > x: no partner pixel
+        const int t = x - d0;
+        acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+      }
+      simd::store(o + d0, acc);
+    }
+  }
+}
+
+// The whole volume, row by row.
+template <class Window, class A = simd::default_arch>
+inline status horizontal_cost(const census_view& base, const census_view& partner,
+                              const cost_volume_view<std::uint8_t>& out) noexcept {
+  if (base.width != partner.width || base.height != partner.height || out.width != base.width ||
+      out.height != base.height)
+    return {errc::size_mismatch, "cost volume: census images and volume differ in size"};
+  if (!partner.mirrored || base.mirrored) return {errc::bad_parameter, "cost volume: partner census must be mirrored"};
+  if (out.disparities < 1 || out.disparities > base.width)
+    return {errc::bad_disparity_range, "cost volume: disparities must be in [1, width]"};
+  if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
+      out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
+    return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
+  if (partner.stride < census_stride(base.width, padded_disparities<std::uint8_t, A>(out.disparities)) - cache_line)
+    return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
+  for (int y = 0; y < base.height; ++y)
+    horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride);
+  return {};
+}
+
+}  // namespace tristereo

@@ -1,0 +1,21 @@
+// tristereo: header-only SIMD stereo kernels composed into stereo pipelines.
+#pragma once
+
+#define TRISTEREO_VERSION_MAJOR 0
+#define TRISTEREO_VERSION_MINOR 1
+#define TRISTEREO_VERSION_PATCH 0
+
+#include "core/executor.hpp"
+#include "core/image.hpp"
+#include "core/memory.hpp"
+#include "core/status.hpp"
+#include "core/workspace.hpp"
+#include "simd/compat.hpp"
+#include "simd/ops.hpp"
+#include "stages/census_transform.hpp"
+#include "stages/consistency_check.hpp"
+#include "stages/cost_volume.hpp"
+#include "stages/path_aggregation.hpp"
+#include "stages/subpixel.hpp"
+#include "stages/winner_takes_all.hpp"
+#include "pipelines/binocular.hpp"
