@@ -17,6 +17,11 @@ else()
   message(STATUS "tristereo: OpenCV not found, comparisons against StereoSGBM are left out")
 endif()
 
+# The synthetic scene renderer (`tristereo scene`).
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render.cmake" AND TRISTEREO_WITH_RENDER)
+  include("${CMAKE_CURRENT_SOURCE_DIR}/render.cmake")
+endif()
+
 add_executable(tristereo_cli tool/main.cpp)
 set_target_properties(tristereo_cli PROPERTIES OUTPUT_NAME tristereo)
 target_link_libraries(tristereo_cli PRIVATE tristereo_tool_support)
