@@ -170,7 +170,7 @@ inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, require
 #if defined(__AVX512BITALG__)
   return _mm512_popcnt_epi8(x);
 #else
-  const __m512i lut = _mm512_broadcast_i32x4(_mm_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4));
+  const __m512i lut = _mm512_maskz_broadcast_i32x4(0xffff, _mm_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4));
   const __m512i low = _mm512_set1_epi8(0x0f);
   const __m512i lo = _mm512_shuffle_epi8(lut, _mm512_and_si512(x, low));
   const __m512i hi = _mm512_shuffle_epi8(lut, _mm512_and_si512(_mm512_srli_epi16(x, 4), low));

@@ -79,6 +79,34 @@ inline std::ptrdiff_t census_scratch_stride(int width) noexcept {
   return static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width + 2 * Window::radius_x), cache_line) + cache_line);
 }
 
+// An owning census buffer, for stage-level use (pipelines carve theirs from a workspace).
+class census_image {
+ public:
+  // overread: bytes past a row's end that readers may touch (the disparity run of a mirrored
+  // matching partner, see horizontal_cost).
+  template <class Window>
+  status resize(int width, int height, int overread = 0, bool mirrored = false) noexcept {
+    if (width <= 0 || height <= 0) return {errc::empty_image, "census: image size must be positive"};
+    view_ = census_view{};
+    view_.width = width;
+    view_.height = height;
+    view_.planes = Window::planes;
+    view_.stride = census_stride(width, overread);
+    view_.plane_stride = view_.stride * height;
+    view_.mirrored = mirrored;
+    if (!memory_.reset(static_cast<std::size_t>(view_.plane_stride) * Window::planes))
+      return {errc::out_of_memory, "census: cannot allocate"};
+    std::memset(memory_.data(), 0, memory_.size());
+    view_.data = reinterpret_cast<std::uint8_t*>(memory_.data());
+    return {};
+  }
+  const census_view& view() const noexcept { return view_; }
+
+ private:
+  aligned_buffer memory_;
+  census_view view_;
+};
+
 namespace detail {
 
 // Copies row y of src, mirrored or not, with radius_x replicated pixels on either side.

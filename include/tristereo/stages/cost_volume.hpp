@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "../core/image.hpp"
 #include "../simd/ops.hpp"
@@ -32,6 +33,29 @@ template <class T, class A>
 constexpr int padded_disparities(int disparities) noexcept {
   return static_cast<int>(round_up(static_cast<std::size_t>(disparities), simd::lanes<T, A>()));
 }
+
+// An owning cost volume with pixel runs of `pixel_stride` elements (at least the disparities).
+template <class T>
+class cost_volume {
+ public:
+  status resize(int width, int height, int disparities, std::ptrdiff_t pixel_stride) noexcept {
+    if (width <= 0 || height <= 0) return {errc::empty_image, "cost volume: size must be positive"};
+    if (disparities < 1 || pixel_stride < disparities) return {errc::bad_disparity_range, "cost volume: bad disparity run"};
+    const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width * pixel_stride) * sizeof(T), cache_line) / sizeof(T));
+    if (!memory_.reset(static_cast<std::size_t>(row) * height * sizeof(T))) return {errc::out_of_memory, "cost volume: cannot allocate"};
+    std::memset(memory_.data(), 0, memory_.size());
+    view_ = {reinterpret_cast<T*>(memory_.data()), width, height, disparities, pixel_stride, row};
+    return {};
+  }
+  const cost_volume_view<T>& view() const noexcept { return view_; }
+  operator cost_volume_view<const T>() const noexcept {
+    return {view_.data, view_.width, view_.height, view_.disparities, view_.pixel_stride, view_.row_stride};
+  }
+
+ private:
+  aligned_buffer memory_;
+  cost_volume_view<T> view_;
+};
 
 // Costs of row y of `base` against a mirrored census of the partner, for d in [0, disparities).
 // Writes whole vectors: pixel_stride must be a multiple of lanes<uint8_t, A>(), and the partner's
@@ -80,7 +104,8 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
   if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
       out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
     return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
-  if (partner.stride < census_stride(base.width, padded_disparities<std::uint8_t, A>(out.disparities)) - cache_line)
+  if (partner.stride < census_stride(base.width, padded_disparities<std::uint8_t, A>(out.disparities)) -
+                           static_cast<std::ptrdiff_t>(cache_line))
     return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
   for (int y = 0; y < base.height; ++y)
     horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride);

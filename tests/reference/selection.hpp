@@ -1,0 +1,66 @@
+// Scalar selection: winner-takes-all (lowest d on ties), the best cost at least two disparities
+// away, uniqueness ((second - best) >= ratio * second), parabola sub-pixel fit, left-right check
+// against the right disparity argmin_d S(xr + d, d).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace reference {
+
+struct selected {
+  int disparity;
+  long best, second;  // second = -1 when there is none
+  float refined;
+};
+
+inline selected select_pixel(const long* s, int n) {
+  selected r{0, s[0], -1, 0.0f};
+  for (int d = 1; d < n; ++d)
+    if (s[d] < r.best) {
+      r.best = s[d];
+      r.disparity = d;
+    }
+  for (int d = 0; d < n; ++d)
+    if ((d < r.disparity - 1 || d > r.disparity + 1) && (r.second < 0 || s[d] < r.second)) r.second = s[d];
+  const int d = r.disparity;
+  r.refined = static_cast<float>(d);
+  if (d > 0 && d + 1 < n) {
+    const long cm = s[d - 1], c0 = s[d], cp = s[d + 1];
+    r.refined = static_cast<float>(d) + static_cast<float>(cm - cp) / static_cast<float>(2 * (cm - 2 * c0 + cp));
+  }
+  return r;
+}
+
+// The whole disparity image (+inf where invalid) from S[(y*w+x)*n+d].
+inline std::vector<float> select(const std::vector<long>& sum, int w, int h, int n, float uniqueness, int lr_tolerance,
+                                 bool subpixel) {
+  std::vector<float> out(static_cast<std::size_t>(w) * h);
+  std::vector<int> right(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    const long* row = sum.data() + static_cast<std::size_t>(y) * w * n;
+    for (int xr = 0; xr < w; ++xr) {
+      long best = std::numeric_limits<long>::max();
+      int bd = 0;
+      for (int d = 0; d < n && xr + d < w; ++d)
+        if (row[(xr + d) * n + d] < best) {
+          best = row[(xr + d) * n + d];
+          bd = d;
+        }
+      right[xr] = bd;
+    }
+    for (int x = 0; x < w; ++x) {
+      const selected s = select_pixel(row + static_cast<std::size_t>(x) * n, n);
+      bool valid = s.second < 0 ||
+                   static_cast<double>(s.second - s.best) >= static_cast<double>(uniqueness) * static_cast<double>(s.second);
+      if (lr_tolerance >= 0) valid = valid && x - s.disparity >= 0 && std::abs(s.disparity - right[x - s.disparity]) <= lr_tolerance;
+      out[static_cast<std::size_t>(y) * w + x] =
+          valid ? (subpixel ? s.refined : static_cast<float>(s.disparity)) : std::numeric_limits<float>::infinity();
+    }
+  }
+  return out;
+}
+
+}  // namespace reference

@@ -1,0 +1,62 @@
+// Scalar SGM (Hirschmüller 2008) in 32-bit arithmetic, one path direction at a time over the
+// whole image: L_r(p,d) = C(p,d) + min(L_r(p-r,d), L_r(p-r,d±1) + P1, min_k L_r(p-r,k) + P2)
+// - min_k L_r(p-r,k), L_r = C where p - r lies outside the image. Adaptive P2 (when scale > 0):
+// max(P1, P2 * scale / (scale + |I(p) - I(p-r)|)) in integer arithmetic.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+#include <tristereo/core/image.hpp>
+
+namespace reference {
+
+struct direction {
+  int dx, dy;  // the predecessor of p is p - (dx, dy)
+};
+
+inline std::vector<direction> sgm_directions(int paths) {
+  if (paths == 4) return {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  return {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
+}
+
+// cost[(y*w+x)*n+d]; returns S in the same layout.
+inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, int paths, int p1, int p2,
+                             int adaptive_scale = 0, tristereo::image_view<const std::uint8_t> guide = {}) {
+  std::vector<long> sum(cost.size(), 0);
+  std::vector<long> l(cost.size(), 0);
+  for (const direction r : sgm_directions(paths)) {
+    const int y0 = r.dy >= 0 ? 0 : h - 1, y1 = r.dy >= 0 ? h : -1, sy = r.dy >= 0 ? 1 : -1;
+    const int x0 = r.dx >= 0 ? 0 : w - 1, x1 = r.dx >= 0 ? w : -1, sx = r.dx >= 0 ? 1 : -1;
+    for (int y = y0; y != y1; y += sy)
+      for (int x = x0; x != x1; x += sx) {
+        const std::size_t p = (static_cast<std::size_t>(y) * w + x) * n;
+        const int px = x - r.dx, py = y - r.dy;
+        if (px < 0 || px >= w || py < 0 || py >= h) {
+          for (int d = 0; d < n; ++d) l[p + d] = cost[p + d];
+          continue;
+        }
+        const std::size_t q = (static_cast<std::size_t>(py) * w + px) * n;
+        long pmin = l[q];
+        for (int d = 1; d < n; ++d) pmin = std::min(pmin, l[q + d]);
+        int penalty2 = p2;
+        if (adaptive_scale > 0) {
+          const int di = std::abs(int(guide(x, y)) - int(guide(px, py)));
+          penalty2 = std::max(p1, p2 * adaptive_scale / (adaptive_scale + di));
+        }
+        for (int d = 0; d < n; ++d) {
+          long best = l[q + d];
+          if (d > 0) best = std::min(best, l[q + d - 1] + p1);
+          if (d + 1 < n) best = std::min(best, l[q + d + 1] + p1);
+          best = std::min(best, pmin + penalty2);
+          l[p + d] = cost[p + d] + best - pmin;
+        }
+      }
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += l[i];
+  }
+  return sum;
+}
+
+}  // namespace reference

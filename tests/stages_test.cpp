@@ -1,0 +1,378 @@
+// Every SIMD stage against its scalar reference, bit for bit, on the arch this program is
+// compiled for (one program per arch: stages_sse4_2, stages_avx2, ...), at awkward sizes.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <vector>
+
+#include <tristereo/tristereo.hpp>
+
+#include "arch.hpp"
+#include "reference/census.hpp"
+#include "reference/random.hpp"
+#include "reference/selection.hpp"
+#include "reference/sgm.hpp"
+
+using namespace tristereo;
+using A = test_arch;
+
+namespace {
+
+struct size_case {
+  int w, h;
+  std::ptrdiff_t stride;
+};
+// 1x1, 7x3, widths no multiple of any lane count, and libSGM's 631x479 with a pitch of 640.
+const size_case sizes[] = {{1, 1, 1}, {7, 3, 7}, {33, 17, 40}, {97, 5, 101}, {631, 479, 640}};
+
+template <class Window>
+census_image census_of(image_view<const std::uint8_t> img, bool mirrored, int overread = 0) {
+  census_image c;
+  REQUIRE(c.resize<Window>(img.width, img.height, overread, mirrored).ok());
+  image<std::uint8_t> scratch(img.width + 2 * Window::radius_x, img.height);
+  REQUIRE(census_transform<Window, A>(img, c.view(), scratch.view()).ok());
+  return c;
+}
+
+template <class Window>
+void check_census(const size_case& s, std::uint64_t seed) {
+  std::vector<std::uint8_t> storage;
+  const auto img = reference::random_image(storage, s.w, s.h, s.stride, seed);
+  const auto expected = reference::census(img, Window::width, Window::height);
+  for (bool mirrored : {false, true}) {
+    const census_image c = census_of<Window>(img, mirrored);
+    long mismatches = 0;
+    for (int y = 0; y < s.h; ++y)
+      for (int x = 0; x < s.w; ++x) mismatches += c.view().code(x, y) != expected[static_cast<std::size_t>(y) * s.w + x];
+    INFO(Window::width << "x" << Window::height << " on " << s.w << "x" << s.h << (mirrored ? " mirrored" : ""));
+    CHECK(mismatches == 0);
+  }
+}
+
+template <class Window>
+void check_cost(const size_case& s, int n, std::uint64_t seed) {
+  std::vector<std::uint8_t> ls, rs;
+  const auto left = reference::random_image(ls, s.w, s.h, s.stride, seed);
+  const auto right = reference::random_image(rs, s.w, s.h, s.stride, seed + 1);
+  const int n8 = padded_disparities<std::uint8_t, A>(n);
+  const census_image base = census_of<Window>(left, false);
+  const census_image partner = census_of<Window>(right, true, n8);
+  cost_volume<std::uint8_t> volume;
+  REQUIRE(volume.resize(s.w, s.h, n, n8).ok());
+  REQUIRE(horizontal_cost<Window, A>(base.view(), partner.view(), volume.view()).ok());
+  const auto expected = reference::horizontal_cost(reference::census(left, Window::width, Window::height),
+                                                   reference::census(right, Window::width, Window::height), s.w, s.h, n,
+                                                   Window::bits);
+  long mismatches = 0;
+  for (int y = 0; y < s.h; ++y)
+    for (int x = 0; x < s.w; ++x)
+      for (int d = 0; d < n; ++d)
+        mismatches += volume.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * s.w + x) * n + d];
+  INFO(Window::width << "x" << Window::height << " on " << s.w << "x" << s.h << ", N = " << n);
+  CHECK(mismatches == 0);
+}
+
+}  // namespace
+
+TEST_CASE("simd operations equal their scalar definitions and the generic fallback", "[simd]") {
+  TRISTEREO_REQUIRE_CPU();
+  using b8 = simd::batch<std::uint8_t, A>;
+  using b16 = simd::batch<std::uint16_t, A>;
+  constexpr int n8 = static_cast<int>(simd::lanes<std::uint8_t, A>());
+  constexpr int n16 = static_cast<int>(simd::lanes<std::uint16_t, A>());
+  reference::rng r(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    alignas(64) std::uint8_t bytes[128];
+    alignas(64) std::uint16_t a[64], b[64], out[64], gen[64];
+    for (auto& v : bytes) v = static_cast<std::uint8_t>(r.next());
+    // small ranges make ties and repeated minima common
+    const int range = trial % 2 ? 0xFFFF : 8;
+    for (int i = 0; i < 64; ++i) {
+      a[i] = static_cast<std::uint16_t>(r.uniform(0, range));
+      b[i] = static_cast<std::uint16_t>(r.uniform(0, range));
+    }
+    // popcount8
+    const b8 x = b8::load_aligned(bytes);
+    simd::popcount8<A>(x).store_aligned(bytes + 64);
+    for (int i = 0; i < n8; ++i) REQUIRE(bytes[64 + i] == __builtin_popcount(bytes[i]));
+    simd::kernel::popcount8<A>(x, xsimd::generic{}).store_aligned(bytes + 64);
+    for (int i = 0; i < n8; ++i) REQUIRE(bytes[64 + i] == __builtin_popcount(bytes[i]));
+    // reduce_min and find_first
+    const b16 va = b16::load_aligned(a), vb = b16::load_aligned(b);
+    std::uint16_t m = a[0];
+    for (int i = 0; i < n16; ++i) m = a[i] < m ? a[i] : m;
+    REQUIRE(simd::reduce_min<A>(va) == m);
+    REQUIRE(simd::kernel::reduce_min<A>(va, xsimd::generic{}) == m);
+    int first = -1;
+    for (int i = 0; i < n16 && first < 0; ++i)
+      if (a[i] == b[0]) first = i;
+    REQUIRE(simd::find_first<A>(va, b[0]) == first);
+    REQUIRE(simd::kernel::find_first<A>(va, b[0], xsimd::generic{}) == first);
+    // load_widen
+    simd::load_widen<A>(bytes).store_aligned(out);
+    simd::kernel::load_widen<A>(bytes, xsimd::generic{}).store_aligned(gen);
+    for (int i = 0; i < n16; ++i) {
+      REQUIRE(out[i] == bytes[i]);
+      REQUIRE(gen[i] == bytes[i]);
+    }
+    // shifts across two vectors
+    simd::shift_in_first<A>(va, vb).store_aligned(out);
+    simd::kernel::shift_in_first<A>(va, vb, xsimd::generic{}).store_aligned(gen);
+    for (int i = 0; i < n16; ++i) {
+      const std::uint16_t want = i == 0 ? a[n16 - 1] : b[i - 1];
+      REQUIRE(out[i] == want);
+      REQUIRE(gen[i] == want);
+    }
+    simd::shift_in_last<A>(va, vb).store_aligned(out);
+    simd::kernel::shift_in_last<A>(va, vb, xsimd::generic{}).store_aligned(gen);
+    for (int i = 0; i < n16; ++i) {
+      const std::uint16_t want = i + 1 < n16 ? a[i + 1] : b[0];
+      REQUIRE(out[i] == want);
+      REQUIRE(gen[i] == want);
+    }
+  }
+}
+
+TEST_CASE("census transform equals the scalar reference", "[census]") {
+  TRISTEREO_REQUIRE_CPU();
+  std::uint64_t seed = 11;
+  for (const auto& s : sizes) {
+    check_census<census_5x5>(s, seed++);
+    check_census<census_7x7>(s, seed++);
+    check_census<census_9x7>(s, seed++);
+  }
+  // constant and two-level images: comparisons of equal values must give 0 bits
+  std::vector<std::uint8_t> storage;
+  const auto flat = reference::random_image(storage, 45, 13, 45, 3, 2);
+  const auto expected = reference::census(flat, 9, 7);
+  const census_image c = census_of<census_9x7>(flat, false);
+  for (int y = 0; y < 13; ++y)
+    for (int x = 0; x < 45; ++x) REQUIRE(c.view().code(x, y) == expected[static_cast<std::size_t>(y) * 45 + x]);
+}
+
+TEST_CASE("Hamming cost volume equals the scalar reference", "[cost]") {
+  TRISTEREO_REQUIRE_CPU();
+  std::uint64_t seed = 101;
+  for (const auto& s : sizes) {
+    for (int n : {1, 15, 16, 17, 64, 128, 256}) {
+      if (n > s.w) continue;
+      if (s.w * s.h > 100000 && n != 64 && n != 17) continue;  // the big image: two ranges suffice
+      check_cost<census_9x7>(s, n, seed++);
+    }
+    check_cost<census_5x5>(s, 1, seed++);
+    if (s.w >= 17) check_cost<census_7x7>(s, 17, seed++);
+  }
+  check_cost<census_9x7>({300, 6, 300}, 256, seed++);
+  check_cost<census_5x5>({300, 6, 305}, 256, seed++);
+}
+
+namespace {
+
+// Random costs in [0, max_cost] (sparse runs of low values so that paths have something to follow).
+cost_volume<std::uint8_t> random_costs(int w, int h, int n, int max_cost, std::uint64_t seed, std::vector<int>& flat) {
+  cost_volume<std::uint8_t> v;
+  REQUIRE(v.resize(w, h, n, padded_disparities<std::uint8_t, A>(n)).ok());
+  reference::rng r(seed);
+  flat.assign(static_cast<std::size_t>(w) * h * n, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // padding lanes get garbage: the kernels must ignore them
+      for (int d = 0; d < v.view().pixel_stride; ++d) v.view().at(x, y)[d] = static_cast<std::uint8_t>(r.next());
+      for (int d = 0; d < n; ++d) {
+        const int c = r.uniform(0, 3) == 0 ? r.uniform(0, max_cost / 4) : r.uniform(0, max_cost);
+        v.view().at(x, y)[d] = static_cast<std::uint8_t>(c);
+        flat[(static_cast<std::size_t>(y) * w + x) * n + d] = c;
+      }
+    }
+  return v;
+}
+
+template <int Paths>
+void check_sgm(int w, int h, int n, int max_cost, const sgm_penalties& pen, std::uint64_t seed) {
+  std::vector<int> flat;
+  const auto costs = random_costs(w, h, n, max_cost, seed, flat);
+  std::vector<std::uint8_t> gs;
+  const auto guide = reference::random_image(gs, w, h, w, seed + 5);
+  cost_volume<std::uint16_t> sum;
+  path_aggregation<Paths, A> probe;
+  REQUIRE(probe.configure(w, n, pen, max_cost).ok());
+  REQUIRE(sum.resize(w, h, n, probe.sum_stride()).ok());
+  aligned_buffer memory(aggregation_workspace_bytes<Paths, A>(w, n));
+  workspace ws(memory.data(), memory.size());
+  REQUIRE(aggregate_paths<Paths, A>(costs, guide, pen, max_cost, sum.view(), ws).ok());
+  const auto expected = reference::sgm(flat, w, h, n, Paths, pen.p1, pen.p2, pen.adaptive_scale, guide);
+  long mismatches = 0, padding = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      for (int d = 0; d < n; ++d)
+        mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+      for (int d = n; d < sum.view().pixel_stride; ++d) padding += sum.view().at(x, y)[d] != no_cost;
+    }
+  INFO(Paths << " paths, " << w << "x" << h << ", N = " << n << ", P1 " << pen.p1 << ", P2 " << pen.p2 << ", adaptive "
+             << pen.adaptive_scale);
+  CHECK(mismatches == 0);
+  CHECK(padding == 0);
+}
+
+}  // namespace
+
+TEST_CASE("SGM path aggregation equals the scalar reference", "[sgm]") {
+  TRISTEREO_REQUIRE_CPU();
+  std::uint64_t seed = 1000;
+  const sgm_penalties plain{10, 120, 0}, adaptive{8, 200, 20}, equal{30, 30, 0};
+  for (int n : {1, 2, 3, 15, 16, 17, 33, 64}) {
+    for (const auto& s : {size_case{1, 1, 1}, size_case{7, 3, 7}, size_case{70, 9, 70}}) {
+      if (n > s.w && !(s.w == 1 && n == 1)) continue;
+      check_sgm<8>(s.w, s.h, n, 62, plain, seed++);
+      check_sgm<4>(s.w, s.h, n, 62, plain, seed++);
+      check_sgm<8>(s.w, s.h, n, 62, adaptive, seed++);
+    }
+  }
+  check_sgm<8>(41, 23, 17, 62, equal, seed++);
+  check_sgm<8>(300, 4, 256, 62, plain, seed++);
+  check_sgm<4>(257, 5, 128, 186, {20, 300, 0}, seed++);
+  check_sgm<8>(631, 47, 64, 62, plain, seed++);
+}
+
+TEST_CASE("SGM at the worst case does not overflow 16 bits", "[sgm]") {
+  TRISTEREO_REQUIRE_CPU();
+  // Every cost is the largest a uint8 holds except one disparity that is free everywhere: after
+  // P2 / max_cost steps each path sits at max_cost + P2 away from it, the bound of the recurrence,
+  // and S reaches 8 (max_cost + P2) with the largest P2 that configure() accepts.
+  const int w = 100, h = 90, n = 256, max_cost = 255, cheap = 77;
+  const int p2 = 65534 / 8 - max_cost - 1;
+  path_aggregation<8, A> probe;
+  REQUIRE(probe.configure(w, n, {1, static_cast<std::uint16_t>(p2), 0}, max_cost).ok());
+  REQUIRE_FALSE(probe.configure(w, n, {1, static_cast<std::uint16_t>(p2 + 2), 0}, max_cost).ok());
+  std::vector<int> flat(static_cast<std::size_t>(w) * h * n, max_cost);
+  cost_volume<std::uint8_t> costs;
+  REQUIRE(costs.resize(w, h, n, padded_disparities<std::uint8_t, A>(n)).ok());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int d = 0; d < n; ++d) {
+        const int c = d == cheap ? 0 : max_cost;
+        costs.view().at(x, y)[d] = static_cast<std::uint8_t>(c);
+        flat[(static_cast<std::size_t>(y) * w + x) * n + d] = c;
+      }
+  cost_volume<std::uint16_t> sum;
+  REQUIRE(sum.resize(w, h, n, probe.sum_stride()).ok());
+  aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n));
+  workspace ws(memory.data(), memory.size());
+  const sgm_penalties pen{1, static_cast<std::uint16_t>(p2), 0};
+  REQUIRE(aggregate_paths<8, A>(costs, {}, pen, max_cost, sum.view(), ws).ok());
+  const auto expected = reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2);
+  long largest = 0, mismatches = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int d = 0; d < n; ++d) {
+        const long e = expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+        largest = e > largest ? e : largest;
+        mismatches += sum.view().at(x, y)[d] != e;
+      }
+  CHECK(largest == 8 * (max_cost + p2));  // the bound is reached, and it is below 0xFFFF
+  CHECK(largest < 0xFFFF);
+  CHECK(mismatches == 0);
+}
+
+TEST_CASE("winner-takes-all, uniqueness, sub-pixel and left-right check equal the reference", "[selection]") {
+  TRISTEREO_REQUIRE_CPU();
+  reference::rng r(77);
+  for (int n : {1, 2, 3, 4, 15, 16, 17, 31, 64, 100, 256}) {
+    const int w = n + 13, h = 3;
+    const int stride = padded_disparities<std::uint16_t, A>(n);
+    std::vector<std::uint16_t, std::allocator<std::uint16_t>> raw(static_cast<std::size_t>(w) * stride * h + 64);
+    auto* base = reinterpret_cast<std::uint16_t*>((reinterpret_cast<std::uintptr_t>(raw.data()) + 63) & ~std::uintptr_t{63});
+    std::vector<long> flat(static_cast<std::size_t>(w) * h * n);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int d = 0; d < stride; ++d) {
+          // small values: ties are frequent, and the lowest disparity must win them
+          const std::uint16_t v = d < n ? static_cast<std::uint16_t>(r.uniform(0, y == 0 ? 5 : 4000)) : no_cost;
+          base[(static_cast<std::size_t>(y) * w + x) * stride + d] = v;
+          if (d < n) flat[(static_cast<std::size_t>(y) * w + x) * n + d] = v;
+        }
+    for (float uniqueness : {0.0f, 0.05f, 0.3f})
+      for (int lr : {-1, 0, 1})
+        for (bool sub : {true, false}) {
+          const auto expected = reference::select(flat, w, h, n, uniqueness, lr, sub);
+          std::vector<disparity_candidate> cand(static_cast<std::size_t>(w));
+          std::vector<std::uint16_t> right(static_cast<std::size_t>(w));
+          for (int y = 0; y < h; ++y) {
+            const std::uint16_t* row = base + static_cast<std::size_t>(y) * w * stride;
+            winner_takes_all_row<A>(row, w, n, stride, cand.data());
+            right_disparity_row(row, w, n, stride, right.data());
+            for (int x = 0; x < w; ++x) {
+              const auto& c = cand[static_cast<std::size_t>(x)];
+              const bool valid = is_unique(c, uniqueness) && (lr < 0 || is_consistent(x, c.disparity, right.data(), lr));
+              const float got = valid ? (sub ? subpixel_disparity(c) : float(c.disparity)) : invalid_disparity;
+              const float want = expected[static_cast<std::size_t>(y) * w + x];
+              INFO("N = " << n << " x = " << x << " y = " << y << " uniqueness " << uniqueness << " lr " << lr);
+              REQUIRE(std::memcmp(&got, &want, sizeof got) == 0);
+            }
+          }
+        }
+  }
+}
+
+namespace {
+
+template <class Window, int Paths>
+void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p, std::uint64_t seed) {
+  // a textured random image and a shifted, re-noised copy, so that matching has a real answer
+  std::vector<std::uint8_t> ls, rs;
+  const auto left = reference::random_image(ls, w, h, stride, seed, 200);
+  const auto right = reference::random_image(rs, w, h, stride, seed + 1, 200);
+  reference::rng r(seed + 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int shift = x < w / 2 ? 3 : 7;
+      if (x + shift < w && r.uniform(0, 9) != 0) right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
+    }
+  binocular<Window, sgm<Paths>, A> m(w, h, p);
+  REQUIRE(m.state().ok());
+  image<float> out(w, h);
+  REQUIRE(m.compute(left, right, out.view()).ok());
+  image<std::int16_t> fixed(w, h);
+  REQUIRE(m.compute(left, right, fixed.view()).ok());
+
+  const auto cl = reference::census(left, Window::width, Window::height);
+  const auto cr = reference::census(right, Window::width, Window::height);
+  const auto cost = reference::horizontal_cost(cl, cr, w, h, p.disparities, Window::bits);
+  const auto sum = reference::sgm(cost, w, h, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
+                                  p.penalties.adaptive_scale, left);
+  const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+  long mismatches = 0, fixed_mismatches = 0, valid = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float e = expected[static_cast<std::size_t>(y) * w + x];
+      const float g = out(x, y);
+      mismatches += std::memcmp(&e, &g, sizeof e) != 0;
+      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16)) : invalid_fixed_disparity;
+      fixed_mismatches += fixed(x, y) != fe;
+      valid += std::isfinite(e);
+    }
+  INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << w << "x" << h << " N = " << p.disparities);
+  CHECK(mismatches == 0);
+  CHECK(fixed_mismatches == 0);
+  CHECK(valid > 0);
+}
+
+}  // namespace
+
+TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline]") {
+  TRISTEREO_REQUIRE_CPU();
+  matcher_parameters p;
+  p.disparities = 16;
+  check_pipeline<census_9x7, 8>(61, 29, 64, p, 1);
+  p.disparities = 1;
+  check_pipeline<census_5x5, 4>(7, 3, 7, p, 2);
+  p.disparities = 17;
+  p.penalties = {7, 90, 16};
+  p.uniqueness = 0.1f;
+  p.lr_tolerance = 1;
+  check_pipeline<census_7x7, 8>(83, 21, 90, p, 3);
+  p.disparities = 33;
+  p.subpixel = false;
+  p.lr_tolerance = 0;
+  check_pipeline<census_9x7, 4>(120, 17, 128, p, 4);
+}
