@@ -43,3 +43,8 @@ foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
     message(STATUS "tristereo: this CPU cannot run ${arch}; its stage tests are built but not run")
   endif()
 endforeach()
+
+# The pipeline on analytic scenes, bad input, caller memory, threads; file helpers.
+tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+tristereo_add_test(io_test SOURCES io_test.cpp)
+target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -1,0 +1,193 @@
+// The binocular pipeline on analytic scenes, and its handling of bad input.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <tristereo/core/thread_pool.hpp>
+#include <tristereo/tristereo.hpp>
+
+#include "reference/scenes.hpp"
+
+using namespace tristereo;
+
+namespace {
+matcher_parameters params(int n) {
+  matcher_parameters p;
+  p.disparities = n;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("a fronto-parallel textured plane gives its disparity away from the borders", "[sgm][analytic]") {
+  for (double d : {0.0, 5.0, 11.0, 23.0}) {
+    image<std::uint8_t> left, right;
+    reference::plane_pair(left, right, 160, 90, d, 42);
+    for (int paths : {4, 8}) {
+      image<float> out(160, 90);
+      if (paths == 8) {
+        binocular<census_9x7, sgm<8>> m(160, 90, params(32));
+        REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
+      } else {
+        binocular<census_5x5, sgm<4>> m(160, 90, params(32));
+        REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
+      }
+      long wrong = 0, total = 0;
+      double worst = 0;
+      for (int y = 4; y < 86; ++y)
+        for (int x = static_cast<int>(d) + 5; x < 155; ++x) {
+          ++total;
+          const double e = std::fabs(out(x, y) - d);
+          worst = std::max(worst, std::isfinite(out(x, y)) ? e : 1e9);
+          wrong += !(e < 0.5);
+        }
+      INFO("d = " << d << ", " << paths << " paths, worst error " << worst);
+      CHECK(wrong == 0);
+      CHECK(total > 10000);
+    }
+  }
+}
+
+TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
+  // Foreground over columns [begin, end). Its right edge has no half-occlusion: every pixel more
+  // than a pixel away from it must be right. Its left edge hides a strip of background from the
+  // right camera; there the edge row by row lands within a pixel at the median, and the
+  // edge of any row stays within the census window's radius of the truth.
+  const int w = 240, h = 80, begin = 80, end = 170, fg = 14, bg = 4;
+  for (std::uint64_t seed : {7, 8, 9}) {
+    image<std::uint8_t> left, right;
+    reference::step_pair(left, right, w, h, begin, end, fg, bg, seed);
+    matcher_parameters p = params(32);
+    p.lr_tolerance = 1;  // invalidates most of the half-occluded strip
+    binocular<> m(w, h, p);
+    image<float> out(w, h);
+    REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
+    long misplaced = 0, checked = 0;
+    std::vector<int> edges;
+    for (int y = 5; y < h - 5; ++y) {
+      for (int x = end - 20; x < end + 20; ++x) {
+        if (std::abs(x - end) <= 1) continue;
+        ++checked;
+        misplaced += !(std::fabs(out(x, y) - (x < end ? fg : bg)) <= 1.0f);
+      }
+      int edge = begin + 10;  // the leftmost column from which every valid pixel is foreground
+      for (int x = begin + 10; x >= begin - 25; --x) {
+        const float d = out(x, y);
+        if (!std::isfinite(d)) continue;
+        if (std::fabs(d - fg) > 1.0f) break;
+        edge = x;
+      }
+      edges.push_back(edge);
+      for (int x = begin - 25; x < begin - (fg - bg) - 1; ++x)  // visible background left of the strip
+        misplaced += std::isfinite(out(x, y)) && !(std::fabs(out(x, y) - bg) <= 1.0f);
+    }
+    std::sort(edges.begin(), edges.end());
+    INFO("seed " << seed << ": occluding edge from " << edges.front() << " to " << edges.back() << ", true " << begin);
+    CHECK(misplaced == 0);
+    CHECK(checked > 2500);
+    CHECK(std::abs(edges[edges.size() / 2] - begin) <= 1);
+    CHECK(edges.front() >= begin - census_9x7::radius_x);
+    CHECK(edges.back() <= begin + census_9x7::radius_x);
+  }
+}
+
+TEST_CASE("invalid parameters are rejected at construction", "[errors]") {
+  CHECK(binocular<>(0, 10, params(4)).state().code() == errc::empty_image);
+  CHECK(binocular<>(10, -1, params(4)).state().code() == errc::empty_image);
+  CHECK(binocular<>(10, 10, params(0)).state().code() == errc::bad_disparity_range);
+  CHECK(binocular<>(10, 10, params(11)).state().code() == errc::bad_disparity_range);
+  CHECK(binocular<>(10, 10, params(10)).state().ok());
+  matcher_parameters p = params(8);
+  p.uniqueness = 1.0f;
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.uniqueness = -0.1f;
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.uniqueness = NAN;
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p = params(8);
+  p.penalties = {50, 20, 0};
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.penalties = {10, 8200, 0};  // 8 paths x (62 + 8200) > 65535
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  CHECK(binocular<census_9x7, sgm<4>>(10, 10, p).state().ok());  // 4 x (62 + 8200) fits
+  // every message is a readable sentence
+  CHECK(std::string(binocular<>(10, 10, params(11)).state().message()).find("width") != std::string::npos);
+}
+
+TEST_CASE("compute rejects images that do not fit", "[errors]") {
+  binocular<> m(40, 30, params(16));
+  REQUIRE(m.state().ok());
+  image<std::uint8_t> a(40, 30), b(40, 30), small(39, 30);
+  image<float> out(40, 30);
+  image<float> out_small(40, 29);
+  CHECK(m.compute(a.view(), b.view(), out.view()).ok());
+  CHECK(m.compute(a.view(), small.view(), out.view()).code() == errc::size_mismatch);
+  CHECK(m.compute(small.view(), a.view(), out.view()).code() == errc::size_mismatch);
+  CHECK(m.compute(a.view(), b.view(), out_small.view()).code() == errc::size_mismatch);
+  CHECK(m.compute(image_view<const std::uint8_t>{}, b.view(), out.view()).code() == errc::empty_image);
+  image_view<const std::uint8_t> narrow(a.data(), 40, 30, 39);
+  CHECK(m.compute(narrow, b.view(), out.view()).code() == errc::bad_stride);
+  // a failed construction makes compute fail cleanly, not crash
+  binocular<> broken(40, 30, params(0));
+  CHECK(broken.compute(a.view(), b.view(), out.view()).code() == errc::not_initialized);
+}
+
+TEST_CASE("any stride at least the width works, and gives the same answer", "[stride]") {
+  image<std::uint8_t> left, right;
+  reference::plane_pair(left, right, 97, 41, 6.0, 3);
+  binocular<> m(97, 41, params(16));
+  image<float> ref(97, 41);
+  REQUIRE(m.compute(left.view(), right.view(), ref.view()).ok());
+  for (std::ptrdiff_t stride : {97, 98, 101, 128}) {
+    std::vector<std::uint8_t> l(static_cast<std::size_t>(stride) * 41), r(l.size());
+    std::vector<float> o(static_cast<std::size_t>(stride) * 41);
+    for (int y = 0; y < 41; ++y)
+      for (int x = 0; x < 97; ++x) {
+        l[y * stride + x] = left(x, y);
+        r[y * stride + x] = right(x, y);
+      }
+    REQUIRE(m.compute(image_view<const std::uint8_t>(l.data(), 97, 41, stride),
+                      image_view<const std::uint8_t>(r.data(), 97, 41, stride), image_view<float>(o.data(), 97, 41, stride))
+                .ok());
+    long diff = 0;
+    for (int y = 0; y < 41; ++y)
+      for (int x = 0; x < 97; ++x) diff += std::memcmp(&o[y * stride + x], &ref(x, y), sizeof(float)) != 0;
+    INFO("stride " << stride);
+    CHECK(diff == 0);
+  }
+}
+
+TEST_CASE("the matcher runs in caller memory", "[memory]") {
+  const matcher_parameters p = params(32);
+  const std::size_t bytes = binocular<>::required_bytes(120, 50, p);
+  REQUIRE(bytes > 0);
+  CHECK(binocular<>::required_bytes(120, 50, params(121)) == 0);
+  aligned_buffer block(bytes + 64);
+  image<std::uint8_t> left, right;
+  reference::plane_pair(left, right, 120, 50, 9.0, 5);
+  image<float> own(120, 50), theirs(120, 50);
+  binocular<> a(120, 50, p);
+  binocular<> b(120, 50, p, block.data(), bytes);
+  REQUIRE(b.state().ok());
+  REQUIRE(a.compute(left.view(), right.view(), own.view()).ok());
+  REQUIRE(b.compute(left.view(), right.view(), theirs.view()).ok());
+  CHECK(std::memcmp(own.row(0), theirs.row(0), static_cast<std::size_t>(own.stride()) * 50 * sizeof(float)) == 0);
+  CHECK(binocular<>(120, 50, p, block.data(), bytes - 1).state().code() == errc::out_of_memory);
+  CHECK(binocular<>(120, 50, p, block.data() + 8, bytes).state().code() == errc::bad_parameter);
+  // at VGA size the workspace is about two bytes per (pixel, disparity) cell: the forward sum
+  CHECK(static_cast<double>(binocular<>::required_bytes(640, 480, params(128))) / (640.0 * 480 * 128) < 2.25);
+}
+
+TEST_CASE("thread counts give bit-identical results", "[threads]") {
+  image<std::uint8_t> left, right;
+  reference::step_pair(left, right, 150, 70, 60, 120, 12, 3, 9);
+  binocular<> m(150, 70, params(32));
+  image<float> one(150, 70), many(150, 70);
+  REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
+  for (int threads : {2, 3, 8}) {
+    thread_pool pool(threads);
+    REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
+    CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+  }
+}

@@ -1,0 +1,67 @@
+// Small analytic stereo pairs with exact answers.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include <tristereo/core/image.hpp>
+
+#include "random.hpp"
+
+namespace reference {
+
+// A smooth random texture: value noise on a 3 px lattice, bilinearly interpolated, plus a little
+// per-pixel noise. texture(u, v) is defined for any real u (the world coordinate along x).
+class texture {
+ public:
+  explicit texture(std::uint64_t seed) : seed_(seed) {}
+  double operator()(double u, double v) const {
+    const double fu = u / 3.0, fv = v / 3.0;
+    const long iu = static_cast<long>(std::floor(fu)), iv = static_cast<long>(std::floor(fv));
+    const double tu = fu - iu, tv = fv - iv;
+    const double a = lattice(iu, iv), b = lattice(iu + 1, iv), c = lattice(iu, iv + 1), d = lattice(iu + 1, iv + 1);
+    return (a * (1 - tu) + b * tu) * (1 - tv) + (c * (1 - tu) + d * tu) * tv;
+  }
+
+ private:
+  double lattice(long i, long j) const {
+    rng r(seed_ ^ (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^ (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full));
+    return 30.0 + static_cast<double>(r.next() % 196);
+  }
+  std::uint64_t seed_;
+};
+
+inline std::uint8_t to_pixel(double v) {
+  return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : std::lround(v)));
+}
+
+// Fronto-parallel plane at disparity d: left(x) = T(x), right(x) = T(x + d).
+inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right, int w, int h,
+                       double d, std::uint64_t seed) {
+  texture t(seed);
+  left.resize(w, h);
+  right.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      left(x, y) = to_pixel(t(x, y));
+      right(x, y) = to_pixel(t(x + d, y));
+    }
+}
+
+// A foreground plane (disparity fg) over left-image columns [begin, end), in front of a
+// background plane (disparity bg). The foreground hides background pixels
+// [begin - (fg - bg), begin) of the left image from the right camera; its right edge at `end`
+// has no half-occlusion in the left image.
+inline void step_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right, int w, int h,
+                      int begin, int end, int fg, int bg, std::uint64_t seed) {
+  texture back(seed), front(seed + 99);
+  left.resize(w, h);
+  right.resize(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) left(x, y) = to_pixel(x >= begin && x < end ? front(x, y) : back(x, y));
+    for (int xr = 0; xr < w; ++xr)
+      right(xr, y) = to_pixel(xr + fg >= begin && xr + fg < end ? front(xr + fg, y) : back(xr + bg, y));
+  }
+}
+
+}  // namespace reference
