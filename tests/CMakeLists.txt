@@ -48,3 +48,6 @@ endforeach()
 tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
 tristereo_add_test(io_test SOURCES io_test.cpp)
 target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# Accuracy on the Middlebury scenes of tests/data.
+tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support)

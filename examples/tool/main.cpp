@@ -184,6 +184,7 @@ void print_table(const std::vector<scene_row>& rows, const std::vector<std::stri
     }
     cell(sum.size() - 2, r.density);
     cell(sum.size() - 1, r.ms, 1);
+    std::printf("\n");
   }
   std::printf("| **mean** | |");
   for (std::size_t i = 0; i < sum.size(); ++i)

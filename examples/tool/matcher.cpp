@@ -8,9 +8,7 @@ namespace tool {
 matcher_parameters match_config::default_parameters(int disparities) {
   matcher_parameters p;
   p.disparities = disparities;
-  p.penalties.p1 = 10;
-  p.penalties.p2 = 120;
-  p.penalties.adaptive_scale = 0;
+  p.penalties = sgm_penalties{};  // P1 24, P2 160, adaptive scale 32
   p.uniqueness = 0.0f;
   p.lr_tolerance = -1;
   p.subpixel = true;

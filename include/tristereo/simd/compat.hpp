@@ -11,6 +11,16 @@
 
 #include <xsimd/xsimd.hpp>
 
+// Kernels whose state must stay in registers: GCC does not always inline a large kernel into
+// its sweep loop, and then spills the per-path vectors through memory.
+#if defined(__GNUC__) || defined(__clang__)
+#define TRISTEREO_ALWAYS_INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define TRISTEREO_ALWAYS_INLINE __forceinline
+#else
+#define TRISTEREO_ALWAYS_INLINE inline
+#endif
+
 namespace tristereo {
 namespace simd {
 

@@ -26,13 +26,15 @@
 
 namespace tristereo {
 
+// Defaults measured on the four Middlebury scenes with the 9x7 census (README, "Choosing
+// parameters"); penalties are in units of census bits.
 struct sgm_penalties {
-  std::uint16_t p1 = 10;
-  std::uint16_t p2 = 120;
+  std::uint16_t p1 = 24;
+  std::uint16_t p2 = 160;
   // Intensity-adaptive P2: across an intensity step |dI| the penalty for a jump shrinks to
   // max(P1, P2 * s / (s + |dI|)), s = adaptive_scale, because depth edges tend to lie on
   // intensity edges. 0 keeps P2 constant.
-  std::uint16_t adaptive_scale = 0;
+  std::uint16_t adaptive_scale = 32;
 };
 
 // Whether S fits uint16 with these penalties, paths and largest per-pixel cost.
@@ -72,30 +74,40 @@ class path_aggregation {
   }
 
   // Takes the row state from ws (a sizing workspace only counts). Call after configure().
+  // A row of path state holds width + 2 blocks (a zero block either side stands for "the path
+  // starts here"); each block is followed by a vector of 0xFFFF guard lanes, and a guard vector
+  // precedes the first, so that d-1 and d+1 of any block can be loaded directly.
   bool bind(workspace& ws) noexcept {
-    const std::size_t block = static_cast<std::size_t>(stride_);
-    const std::size_t blocks = static_cast<std::size_t>(width_) + 2;  // a zero guard block each side
+    const std::size_t blocks = static_cast<std::size_t>(width_) + 2;
+    const std::size_t row = static_cast<std::size_t>(lanes) + blocks * static_cast<std::size_t>(block_stride());
     bool ok = true;
     for (int r = 0; r < row_paths; ++r)
       for (int i = 0; i < 2; ++i) {
-        rows_[r][i] = ws.take<std::uint16_t>(blocks * block);
+        row_memory_[r][i] = ws.take<std::uint16_t>(row);
         mins_[r][i] = ws.take<std::uint16_t>(blocks);
-        ok = ok && rows_[r][i] != nullptr && mins_[r][i] != nullptr;
+        ok = ok && row_memory_[r][i] != nullptr && mins_[r][i] != nullptr;
+        rows_[r][i] = row_memory_[r][i] + lanes;
       }
-    horizontal_ = ws.take<std::uint16_t>(3 * block);
+    horizontal_ = ws.take<std::uint16_t>(3 * static_cast<std::size_t>(stride_));
     return ok && horizontal_ != nullptr;
   }
 
   // Elements between pixels of a sum row (S_f or S).
   std::ptrdiff_t sum_stride() const noexcept { return stride_; }
 
-  // Resets the path state; call before the first row of each sweep.
+  // Resets the path state (zero blocks, 0xFFFF guards); call before the first row of each sweep.
   void start_sweep() noexcept {
-    const std::size_t blocks = static_cast<std::size_t>(width_) + 2;
+    const int blocks = width_ + 2;
     for (int r = 0; r < row_paths; ++r)
       for (int i = 0; i < 2; ++i) {
-        std::memset(rows_[r][i], 0, blocks * static_cast<std::size_t>(stride_) * sizeof(std::uint16_t));
-        std::memset(mins_[r][i], 0, blocks * sizeof(std::uint16_t));
+        std::uint16_t* row = row_memory_[r][i];
+        for (int e = 0; e < lanes; ++e) row[e] = 0xFFFF;
+        for (int b = 0; b < blocks; ++b) {
+          std::uint16_t* block = rows_[r][i] + b * block_stride();
+          std::memset(block, 0, static_cast<std::size_t>(stride_) * sizeof(std::uint16_t));
+          for (int e = 0; e < lanes; ++e) block[stride_ + e] = 0xFFFF;
+        }
+        std::memset(mins_[r][i], 0, static_cast<std::size_t>(blocks) * sizeof(std::uint16_t));
       }
     std::memset(horizontal_, 0, 3 * static_cast<std::size_t>(stride_) * sizeof(std::uint16_t));
   }
@@ -118,38 +130,48 @@ class path_aggregation {
   using b16 = simd::batch<std::uint16_t, A>;
 
   // One pixel of one sweep: every path of the sweep, and their sum (plus sum_in when given).
+  // Path 0 is the horizontal one: its predecessor was stored a moment ago, so its d-1 / d+1
+  // neighbours come from register shifts (an overlapping load would miss store forwarding).
+  // The row paths read a row written long before; their blocks carry guard lanes, so the
+  // neighbours are plain unaligned loads, which keeps the shuffle port free.
   template <int NP>
-  static void pixel(const std::uint8_t* cost, int vectors, const simd::batch_bool<std::uint16_t, A>* last_valid,
-                    const std::uint16_t* const (&prev)[NP], const std::uint16_t (&prev_min)[NP],
-                    const std::uint16_t (&p2)[NP], std::uint16_t p1, std::uint16_t* const (&out)[NP],
-                    std::uint16_t (&out_min)[NP], const std::uint16_t* sum_in, std::uint16_t* sum_out) noexcept {
+  TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors,
+                                            const simd::batch_bool<std::uint16_t, A>* last_valid,
+                                            const std::uint16_t* const (&prev)[NP], const std::uint16_t (&prev_min)[NP],
+                                            const std::uint16_t (&p2)[NP], std::uint16_t p1,
+                                            std::uint16_t* const (&out)[NP], std::uint16_t (&out_min)[NP],
+                                            const std::uint16_t* sum_in, std::uint16_t* sum_out) noexcept {
     const b16 guard(std::uint16_t{0xFFFF});
     const b16 vp1(p1);
-    b16 before[NP], here[NP], after[NP], base[NP], limit[NP], low[NP];
+    b16 base[NP], limit[NP], low[NP];
     for (int p = 0; p < NP; ++p) {
-      before[p] = guard;
-      here[p] = simd::load_aligned<std::uint16_t, A>(prev[p]);
       base[p] = b16(prev_min[p]);
       limit[p] = b16(static_cast<std::uint16_t>(prev_min[p] + p2[p]));
       low[p] = guard;
     }
     for (int k = 0; k < vectors; ++k) {
-      const b16 c = simd::load_widen<A>(cost + k * lanes);
-      b16 s = sum_in != nullptr ? simd::load_aligned<std::uint16_t, A>(sum_in + k * lanes) : b16(std::uint16_t{0});
+      const int e = k * lanes;
+      const b16 c = simd::load_widen<A>(cost + e);
+      b16 s = sum_in != nullptr ? simd::load_aligned<std::uint16_t, A>(sum_in + e) : b16(std::uint16_t{0});
       for (int p = 0; p < NP; ++p) {
-        after[p] = k + 1 < vectors ? simd::load_aligned<std::uint16_t, A>(prev[p] + (k + 1) * lanes) : guard;
-        const b16 neighbours = xsimd::min(simd::shift_in_first<A>(before[p], here[p]),
-                                          simd::shift_in_last<A>(here[p], after[p]));
-        const b16 t = xsimd::min(xsimd::min(here[p], xsimd::sadd(neighbours, vp1)), limit[p]);
+        const std::uint16_t* q = prev[p] + e;
+        const b16 here = simd::load_aligned<std::uint16_t, A>(q);
+        b16 neighbours;
+        if (p == 0) {
+          const b16 before = k > 0 ? simd::load_aligned<std::uint16_t, A>(q - lanes) : guard;
+          const b16 after = k + 1 < vectors ? simd::load_aligned<std::uint16_t, A>(q + lanes) : guard;
+          neighbours = xsimd::min(simd::shift_in_first<A>(before, here), simd::shift_in_last<A>(here, after));
+        } else {
+          neighbours = xsimd::min(simd::load<std::uint16_t, A>(q - 1), simd::load<std::uint16_t, A>(q + 1));
+        }
+        const b16 t = xsimd::min(xsimd::min(here, xsimd::sadd(neighbours, vp1)), limit[p]);
         b16 l = c + (t - base[p]);
         if (last_valid != nullptr && k + 1 == vectors) l = xsimd::select(*last_valid, l, guard);
-        simd::store_aligned(out[p] + k * lanes, l);
+        simd::store_aligned(out[p] + e, l);
         low[p] = xsimd::min(low[p], l);
         s = xsimd::sadd(s, l);
-        before[p] = here[p];
-        here[p] = after[p];
       }
-      simd::store_aligned(sum_out + k * lanes, s);
+      simd::store_aligned(sum_out + e, s);
     }
     for (int p = 0; p < NP; ++p) out_min[p] = simd::reduce_min<A>(low[p]);
   }
@@ -184,9 +206,9 @@ class path_aggregation {
         // predecessor column in the previous row (-1 and w are the zero guards): the forward
         // sweep reads x-1, x, x+1 (8 paths) or x (4 paths), the backward sweep the mirror image
         const int xp = x + (row_paths == 3 ? (r - 1) * Dir : 0);
-        prev[r + 1] = rows_[r][0] + (xp + 1) * block;
+        prev[r + 1] = rows_[r][0] + (xp + 1) * block_stride();
         prev_min[r + 1] = mins_[r][0][xp + 1];
-        out[r + 1] = rows_[r][1] + (x + 1) * block;
+        out[r + 1] = rows_[r][1] + (x + 1) * block_stride();
         const bool inside = guide_previous != nullptr && xp >= 0 && xp < w;
         p2[r + 1] = adaptive && inside ? p2_[absdiff(guide[x], guide_previous[xp])] : penalties_.p2;
       }
@@ -197,18 +219,21 @@ class path_aggregation {
     }
     for (int r = 0; r < row_paths; ++r) {
       std::swap(rows_[r][0], rows_[r][1]);
+      std::swap(row_memory_[r][0], row_memory_[r][1]);
       std::swap(mins_[r][0], mins_[r][1]);
     }
   }
 
   static int absdiff(std::uint8_t a, std::uint8_t b) noexcept { return a > b ? a - b : b - a; }
+  std::ptrdiff_t block_stride() const noexcept { return stride_ + lanes; }
 
   int width_ = 0;
   int disparities_ = 0;
   std::ptrdiff_t stride_ = 0;
   sgm_penalties penalties_{};
   std::uint16_t p2_[256] = {};
-  std::uint16_t* rows_[3][2] = {};  // [row path][previous, current]
+  std::uint16_t* row_memory_[3][2] = {};  // [row path][previous, current], with the leading guard
+  std::uint16_t* rows_[3][2] = {};        // the first block of each
   std::uint16_t* mins_[3][2] = {};
   std::uint16_t* horizontal_ = nullptr;  // two alternating blocks and a zero block
 };

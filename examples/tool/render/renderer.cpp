@@ -1,0 +1,321 @@
+#include "renderer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "random.hpp"
+#include "shading.hpp"
+
+namespace tristereo {
+namespace render {
+
+camera make_camera(const rig& r, view v) {
+  camera c;
+  c.forward = {std::sin(r.yaw) * std::cos(r.pitch), std::sin(r.pitch), std::cos(r.yaw) * std::cos(r.pitch)};
+  c.right = normalize(cross(world_up, c.forward));
+  const vec3 up = cross(c.forward, c.right);
+  c.down = -up;
+  c.focal = r.focal;
+  c.cx = 0.5 * (r.width - 1);
+  c.cy = 0.5 * (r.height - 1);
+  c.width = r.width;
+  c.height = r.height;
+  c.center = r.position;
+  if (v == view::right) c.center = r.position + c.right * r.baseline;
+  if (v == view::top) c.center = r.position + up * (r.baseline * r.ratio);
+  return c;
+}
+
+namespace {
+
+constexpr int grid = 4;  // 4 x 4 stratified sub-samples per pixel
+// The first pass traces one sub-sample per 2 x 2 quadrant (a rotated grid, good on edges of any
+// direction); the other twelve are traced only where the pixel is not uniform.
+constexpr int first_pass[4] = {1, 7, 8, 14};
+constexpr int second_pass[12] = {0, 2, 3, 4, 5, 6, 9, 10, 11, 12, 13, 15};
+
+// Per-pixel accumulation over sub-samples.
+struct pixel_sum {
+  double s0 = 0, s1 = 0, s2 = 0;
+  int samples = 0;
+  int wire_samples = 0;
+  double wire_disparity = 0;
+  vec3 wire_point;
+  int wire_object = 0;
+  double wire_radius = 0;
+};
+
+// Pixels within reach of a thin capsule (wires): always fully supersampled, because four
+// sub-samples can miss a 0.5-pixel wire altogether.
+std::vector<std::uint8_t> thin_map(const world& w, const camera& c) {
+  std::vector<std::uint8_t> map(static_cast<std::size_t>(c.width) * c.height, 0);
+  for (const primitive& p : w.primitives) {
+    if (p.type != primitive::shape::capsule) continue;
+    vec3 a = p.a, b = p.b;
+    double za = c.depth(a), zb = c.depth(b);
+    const double near = 0.05;
+    if (za < near && zb < near) continue;
+    if (za < near) a = a + (b - a) * ((near - za) / (zb - za)), za = near;
+    if (zb < near) b = b + (a - b) * ((near - zb) / (za - zb)), zb = near;
+    const double reach = c.focal * p.radius / std::fmin(za, zb) + 1.5;
+    if (reach > 6.0) continue;  // wide poles are handled by the edge test
+    double ax, ay, bx, by;
+    c.project(a, ax, ay);
+    c.project(b, bx, by);
+    const int x0 = std::max(0, static_cast<int>(std::floor(std::fmin(ax, bx) - reach)));
+    const int x1 = std::min(c.width - 1, static_cast<int>(std::ceil(std::fmax(ax, bx) + reach)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(std::fmin(ay, by) - reach)));
+    const int y1 = std::min(c.height - 1, static_cast<int>(std::ceil(std::fmax(ay, by) + reach)));
+    const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double t = len2 > 0 ? clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+        const double ex = ax + t * dx - x, ey = ay + t * dy - y;
+        if (ex * ex + ey * ey <= reach * reach) map[static_cast<std::size_t>(y) * c.width + x] = 1;
+      }
+  }
+  return map;
+}
+
+// Runs body(y) for every row, rows interleaved over the threads; results never depend on the
+// thread count because every pixel's randomness is a hash of its coordinates.
+template <class Body>
+void for_rows(int height, int threads, Body body) {
+  if (threads <= 1) {
+    for (int y = 0; y < height; ++y) body(y);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (int y = next++; y < height; y = next++) body(y);
+    });
+  for (auto& th : pool) th.join();
+}
+
+struct view_result {
+  std::vector<pixel_sum> pixels;
+  long rays = 0;
+};
+
+void render_view(const scene_setup& setup, const camera& cam, view which, int threads, view_result& out) {
+  const world& w = setup.scene;
+  const std::vector<std::uint8_t> thin = thin_map(w, cam);
+  out.pixels.assign(static_cast<std::size_t>(cam.width) * cam.height, pixel_sum{});
+  std::atomic<long> rays{0};
+  const std::uint64_t view_seed = hash(setup.seed, 0x7669657700ull + static_cast<std::uint64_t>(which));
+  const double disparity_scale = cam.focal * setup.cameras.baseline;
+  for_rows(cam.height, threads, [&](int y) {
+    long row_rays = 0;
+    for (int x = 0; x < cam.width; ++x) {
+      pixel_sum& px = out.pixels[static_cast<std::size_t>(y) * cam.width + x];
+      auto trace = [&](int s) {
+        const std::uint64_t h = hash(view_seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y),
+                                     static_cast<std::uint64_t>(s));
+        const double sx = x - 0.5 + ((s % grid) + to_unit(h)) / grid;
+        const double sy = y - 0.5 + ((s / grid) + to_unit(mix64(h))) / grid;
+        ray r;
+        r.origin = cam.center;
+        r.dir = cam.direction(sx, sy);
+        r.tmin = 1e-3;
+        r.spread = 1.0 / cam.focal;
+        const vec3 axis = normalize(cam.right - r.dir * dot(cam.right, r.dir));
+        const trace_result t = trace_camera_ray(w, r, axis);
+        ++row_rays;
+        px.s0 += t.light.s0;
+        px.s1 += t.light.s1;
+        px.s2 += t.light.s2;
+        ++px.samples;
+        if (t.wire) {
+          ++px.wire_samples;
+          px.wire_disparity += disparity_scale / cam.depth(t.point);
+          px.wire_point += t.point;
+          px.wire_object = w.primitives[t.prim].object;
+          px.wire_radius = w.primitives[t.prim].radius;
+        }
+        return t;
+      };
+      trace_result first[4];
+      for (int k = 0; k < 4; ++k) first[k] = trace(first_pass[k]);
+      bool full = thin[static_cast<std::size_t>(y) * cam.width + x] != 0;
+      double lo = first[0].light.s0, hi = lo, mean = 0;
+      for (int k = 0; k < 4; ++k) {
+        full = full || first[k].touched_fine || first[k].signature != first[0].signature;
+        lo = std::fmin(lo, first[k].light.s0);
+        hi = std::fmax(hi, first[k].light.s0);
+        mean += 0.25 * first[k].light.s0;
+      }
+      // texture edges (mortar, stripes, reflections) get the full grid too
+      full = full || (hi - lo) > 0.15 * mean + 0.02;
+      if (full)
+        for (int s : second_pass) trace(s);
+    }
+    rays += row_rays;
+  });
+  out.rays = rays;
+}
+
+// Whether the surface point p (of `object`) is visible from camera centre c: the first hit on
+// the way from c towards p is p's own surface (or lies beyond it).
+bool visible_from(const world& w, const camera& c, vec3 p, int object, double object_tolerance) {
+  double px, py;
+  if (!c.project(p, px, py)) return false;
+  if (px < -0.5 || px > c.width - 0.5 || py < -0.5 || py > c.height - 0.5) return false;  // outside the frame
+  const vec3 d = p - c.center;
+  const double dist = length(d);
+  ray r;
+  r.origin = c.center;
+  r.dir = d / dist;
+  r.tmin = 1e-3;
+  r.spread = 1.0 / c.focal;
+  const double tolerance = 1e-4 * dist + 1e-3;
+  r.tmax = dist + tolerance;
+  hit h;
+  if (!w.intersect(r, h)) return true;
+  if (h.t >= dist - tolerance) return true;
+  return object != 0 && w.primitives[h.prim].object == object && h.t >= dist - object_tolerance;
+}
+
+std::uint8_t to_u8(double v) { return static_cast<std::uint8_t>(clamp(std::nearbyint(v), 0.0, 255.0)); }
+
+// Ideal 8-bit grey level of linear radiance: exposure, then gamma encoding.
+double encode(double radiance, double exposure, double gamma) {
+  return 255.0 * std::pow(clamp(radiance * exposure, 0.0, 1.0), 1.0 / gamma);
+}
+
+void develop(const std::vector<pixel_sum>& pixels, const scene_setup& s, const radiometry& r, std::uint64_t seed,
+             image<std::uint8_t>& out) {
+  const int w = s.cameras.width, h = s.cameras.height;
+  out.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const pixel_sum& p = pixels[static_cast<std::size_t>(y) * w + x];
+      const double v = encode(p.s0 / p.samples, s.exposure, s.gamma);
+      const double n = r.noise * to_gaussian(hash(seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y)));
+      out(x, y) = to_u8(r.gain * v + r.offset + n);
+    }
+}
+
+}  // namespace
+
+void render_scene(const scene_setup& setup, const render_options& options, render_output& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const rig& rg = setup.cameras;
+  const int w = rg.width, h = rg.height;
+  out.width = w;
+  out.height = h;
+  const camera base = make_camera(rg, view::base), right = make_camera(rg, view::right), top = make_camera(rg, view::top);
+  view_result vb, vr, vt;
+  render_view(setup, base, view::base, options.threads, vb);
+  render_view(setup, right, view::right, options.threads, vr);
+  render_view(setup, top, view::top, options.threads, vt);
+  out.rays = vb.rays + vr.rays + vt.rays;
+
+  develop(vb.pixels, setup, setup.base, hash(setup.seed, 0x4c), out.left);
+  develop(vr.pixels, setup, setup.right, hash(setup.seed, 0x52), out.right);
+  develop(vt.pixels, setup, setup.top, hash(setup.seed, 0x54), out.top);
+
+  // Stokes images of the base camera and the micropolariser mosaic.
+  out.s0.resize(w, h);
+  out.s1.resize(w, h);
+  out.s2.resize(w, h);
+  out.dolp.resize(w, h);
+  out.aop.resize(w, h);
+  out.polar_raw.resize(w, h);
+  const polar_sensor& ps = setup.polar;
+  const double max_dn = std::ldexp(1.0, ps.bits) - 1.0;
+  const std::uint64_t polar_seed = hash(setup.seed, 0x50);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const pixel_sum& p = vb.pixels[static_cast<std::size_t>(y) * w + x];
+      const double s0 = p.s0 / p.samples * setup.exposure, s1 = p.s1 / p.samples * setup.exposure,
+                   s2 = p.s2 / p.samples * setup.exposure;
+      out.s0(x, y) = static_cast<float>(s0);
+      out.s1(x, y) = static_cast<float>(s1);
+      out.s2(x, y) = static_cast<float>(s2);
+      out.dolp(x, y) = s0 > 0 ? static_cast<float>(std::sqrt(s1 * s1 + s2 * s2) / s0) : 0.0f;
+      out.aop(x, y) = static_cast<float>(0.5 * std::atan2(s2, s1));
+      const double phi = ps.angles[(y % 2) * 2 + x % 2] * pi / 180.0;
+      const double intensity = 0.5 * (s0 + s1 * std::cos(2 * phi) + s2 * std::sin(2 * phi));
+      const double signal = ps.gain * ps.full_scale * std::fmax(0.0, intensity);
+      const double sigma = std::sqrt(signal / ps.electrons_per_dn + ps.read_noise * ps.read_noise);
+      const double dn = signal + sigma * to_gaussian(hash(polar_seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y)));
+      out.polar_raw(x, y) = static_cast<std::uint16_t>(clamp(std::nearbyint(dn), 0.0, max_dn));
+    }
+
+  // Ground truth from the pixel centre (first surface, wires left out), except where a wire
+  // covers a quarter of the pixel or more: there the wire's own disparity.
+  out.truth.resize(w, h);
+  out.nonocc.resize(w, h);
+  out.wire.resize(w, h);
+  out.specular.resize(w, h);
+  out.occluded.resize(w, h);
+  out.occluded_top.resize(w, h);
+  const double disparity_scale = rg.focal * rg.baseline;
+  std::vector<double> max_per_row(static_cast<std::size_t>(h), 0.0);
+  std::atomic<long> extra_rays{0};
+  for_rows(h, options.threads, [&](int y) {
+    long row_rays = 0;
+    for (int x = 0; x < w; ++x) {
+      const pixel_sum& p = vb.pixels[static_cast<std::size_t>(y) * w + x];
+      float d = std::numeric_limits<float>::infinity();
+      vec3 point;
+      int object = 0;
+      double object_tolerance = 0;
+      bool glass = false;
+      const bool wire = 4 * p.wire_samples >= p.samples;
+      if (wire) {
+        d = static_cast<float>(p.wire_disparity / p.wire_samples);
+        point = p.wire_point / p.wire_samples;
+        object = p.wire_object;
+        // the other cameras see the same wire a little further round its circumference
+        object_tolerance = 4.0 * p.wire_radius + 1e-3;
+      } else {
+        ray r;
+        r.origin = base.center;
+        r.dir = base.direction(x, y);
+        r.tmin = 1e-3;
+        r.spread = 1.0 / base.focal;
+        r.skip_wires = true;
+        hit hh;
+        ++row_rays;
+        if (setup.scene.intersect(r, hh)) {
+          const primitive& q = setup.scene.primitives[hh.prim];
+          d = static_cast<float>(disparity_scale / base.depth(hh.point));
+          point = hh.point;
+          object = q.object;
+          object_tolerance = 1e-3;
+          glass = setup.scene.materials[q.material].type == surface::glass;
+        }
+      }
+      out.truth(x, y) = d;
+      out.wire(x, y) = wire ? 255 : 0;
+      out.specular(x, y) = glass ? 255 : 0;
+      bool seen_right = false, seen_top = false;
+      if (std::isfinite(d)) {
+        max_per_row[static_cast<std::size_t>(y)] = std::fmax(max_per_row[static_cast<std::size_t>(y)], d);
+        seen_right = visible_from(setup.scene, right, point, object, object_tolerance);
+        seen_top = visible_from(setup.scene, top, point, object, object_tolerance);
+        row_rays += 2;
+      }
+      out.occluded(x, y) = std::isfinite(d) && !seen_right ? 255 : 0;
+      out.occluded_top(x, y) = std::isfinite(d) && !seen_top ? 255 : 0;
+      out.nonocc(x, y) = std::isfinite(d) && seen_right ? 255 : 0;
+    }
+    extra_rays += row_rays;
+  });
+  out.rays += extra_rays;
+  out.max_disparity = *std::max_element(max_per_row.begin(), max_per_row.end());
+  // A search range [0, N) with N a multiple of 16 and room for the sub-pixel fit above the largest.
+  out.num_disparities = std::max(16, static_cast<int>(std::ceil((std::floor(out.max_disparity) + 2.0) / 16.0)) * 16);
+  out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace render
+}  // namespace tristereo
