@@ -6,11 +6,14 @@
 #       compiles every source once per arch (with -DTRISTEREO_ARCH=xsimd::<arch>) into <target>,
 #       an OBJECT library to link into a program that picks the arch at run time (xsimd::dispatch).
 #
-# Arches: sse4_2, avx2, avx512bw, avx512_icelake (avx512bw plus VPOPCNTDQ and BITALG), neon64.
+# Arches: sse2 (the x86-64 baseline: every tristereo operation through its generic fallback),
+# sse4_2, avx2, avx512bw, avx512_icelake (avx512bw plus VPOPCNTDQ and BITALG), neon64.
 include_guard(GLOBAL)
 
 function(tristereo_arch_flags arch out)
-  if(arch STREQUAL "sse4_2")
+  if(arch STREQUAL "sse2")
+    set(f -msse2)
+  elseif(arch STREQUAL "sse4_2")
     set(f -msse4.2 -mpopcnt)
   elseif(arch STREQUAL "avx2")
     set(f -mavx2 -mfma -mbmi -mbmi2 -mpopcnt)
@@ -47,7 +50,9 @@ function(tristereo_cpu_supports arch out)
       set(result ON)
     endif()
   else()
-    if(arch STREQUAL "sse4_2")
+    if(arch STREQUAL "sse2")
+      set(features "\"sse2\"")
+    elseif(arch STREQUAL "sse4_2")
       set(features "\"sse4.2\"")
     elseif(arch STREQUAL "avx2")
       set(features "\"avx2\",\"fma\",\"bmi2\"")

@@ -24,7 +24,7 @@ endif()
 # Stage kernels against their scalar references, one program per arch. Each is built on any
 # x86-64 host; ctest runs those this CPU can execute (the others are reported at configure time).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set(TRISTEREO_TEST_ARCHS sse4_2 avx2 avx512bw avx512_icelake)
+  set(TRISTEREO_TEST_ARCHS sse2 sse4_2 avx2 avx512bw avx512_icelake)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   set(TRISTEREO_TEST_ARCHS neon64)
 endif()
@@ -51,3 +51,16 @@ target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CU
 
 # Accuracy on the Middlebury scenes of tests/data.
 tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support)
+
+# The tool on good and bad command lines and files.
+add_test(NAME cli_test COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh" $<TARGET_FILE:tristereo_cli>
+         "${CMAKE_CURRENT_SOURCE_DIR}/data" "${CMAKE_CURRENT_BINARY_DIR}/cli_work")
+
+# Consumers: against the installed package (find_package) and through add_subdirectory, both
+# built with -fno-exceptions -fno-rtti and running in caller memory.
+if(TRISTEREO_INSTALL)
+  add_test(NAME consumer_find_package COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh" install
+           "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/consumer_install")
+endif()
+add_test(NAME consumer_add_subdirectory COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh" subdirectory
+         "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory")

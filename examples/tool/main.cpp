@@ -46,19 +46,23 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 class outputs {
  public:
   void add(const std::string& path, std::string bytes) { files_.push_back({path, std::move(bytes)}); }
-  status commit() {
+  // On failure, error names the file: "cannot write 'x.png': cannot create output file".
+  bool commit(std::string& error) {
     std::vector<std::unique_ptr<io::atomic_file>> open;
     for (const auto& f : files_) {
-      if (f.bytes.empty()) return {errc::io_error, "cannot encode output"};
       open.push_back(std::make_unique<io::atomic_file>(f.path));
-      if (!open.back()->is_open() || !open.back()->write(f.bytes.data(), f.bytes.size()))
-        return {errc::io_error, "cannot create output file"};
+      if (f.bytes.empty() || !open.back()->is_open() || !open.back()->write(f.bytes.data(), f.bytes.size())) {
+        error = "cannot write '" + f.path + "': " + (f.bytes.empty() ? "cannot encode it" : "cannot create the file");
+        return false;
+      }
     }
-    for (auto& f : open)
-      if (status s = f->commit(); !s) return s;
-    return {};
+    for (std::size_t i = 0; i < open.size(); ++i)
+      if (status s = open[i]->commit(); !s) {
+        error = "cannot write '" + files_[i].path + "': " + s.message();
+        return false;
+      }
+    return true;
   }
-  const std::string& failed_path() const { return files_.empty() ? empty_ : files_.front().path; }
 
  private:
   struct file {
@@ -66,7 +70,6 @@ class outputs {
     std::string bytes;
   };
   std::vector<file> files_;
-  std::string empty_;
 };
 
 std::string colour_png(const image<float>& disparity, int disparities) {
@@ -144,7 +147,7 @@ int cmd_match(const std::vector<std::string>& args) {
   outputs out;
   out.add(output, io::encode_pfm(disparity.view()));
   if (a.has("--color")) out.add(colour, colour_png(disparity, c.parameters.disparities));
-  if (status s = out.commit(); !s) return fail(std::string("cannot write outputs (") + output + "): " + s.message());
+  if (!out.commit(error)) return fail(error);
   return 0;
 }
 
@@ -315,7 +318,7 @@ int cmd_demo(const std::vector<std::string>& args) {
   outputs out;
   out.add(pfm, io::encode_pfm(disparity.view()));
   out.add(png, colour_png(disparity, s.disparities));
-  if (status w = out.commit(); !w) return fail("cannot write the demo outputs next to '" + folder + "': " + w.message());
+  if (!out.commit(error)) return fail(error);
   std::printf("tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths\n", s.name.c_str(), s.left.width(),
               s.left.height(), s.disparities, c.census.c_str(), c.paths);
   if (!s.truth.empty()) {

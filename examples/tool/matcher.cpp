@@ -57,10 +57,10 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
     return false;
   }
   v = p.penalties.p1;
-  if (!args.get_int("--p1", 0, 8000, v, error)) return false;
+  if (!args.get_int("--p1", 0, 65535, v, error)) return false;
   p.penalties.p1 = static_cast<std::uint16_t>(v);
   v = p.penalties.p2;
-  if (!args.get_int("--p2", 0, 8000, v, error)) return false;
+  if (!args.get_int("--p2", 0, 65535, v, error)) return false;
   p.penalties.p2 = static_cast<std::uint16_t>(v);
   v = p.penalties.adaptive_scale;
   if (!args.get_int("--adaptive-p2", 0, 255, v, error)) return false;

@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <climits>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -73,8 +74,9 @@ class arguments {
     errno = 0;
     const double v = std::strtod(s, &end);
     if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {
-      error = "option " + name + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
-              it->second + "'";
+      char range[96];
+      std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+      error = "option " + name + " must be a number in " + range + ", got '" + it->second + "'";
       return false;
     }
     value = v;

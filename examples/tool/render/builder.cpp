@@ -70,12 +70,12 @@ int builder::wall(vec3 o, vec3 along, double width, double height, int mat, cons
   for (const opening& win : windows) {
     const vec3 c = o + along * win.u + world_up * win.v;
     const double r = style.recess, ww = win.width, hh = win.height;
-    rect(c + inward * r, along, world_up, ww, hh, style.glass, 0, flag_no_shadow);
+    rect(c + inward * r, along, world_up, ww, hh, win.glass >= 0 ? win.glass : style.glass, 0, flag_no_shadow);
     // reveals: the sides of the recess
     rect(c, inward, world_up, r, hh, style.reveal);
     rect(c + along * ww, inward, world_up, r, hh, style.reveal);
     rect(c + world_up * hh, along, inward, ww, r, style.reveal);
-    if (style.sill) {
+    if (style.sill && !win.plain) {
       const vec3 s = c - along * 0.05 + outward * 0.06;
       rect(s, along, inward, ww + 0.1, r + 0.06, style.sill_material);
       rect(s - world_up * 0.05, along, world_up, ww + 0.1, 0.05, style.sill_material);
@@ -91,10 +91,10 @@ int builder::wall(vec3 o, vec3 along, double width, double height, int mat, cons
       rect(fo + world_up * (hh - f), along, world_up, ww, f, style.frame_material, obj);
       rect(fo + world_up * f, along, world_up, f, hh - 2 * f, style.frame_material, obj);
       rect(fo + along * (ww - f) + world_up * f, along, world_up, f, hh - 2 * f, style.frame_material, obj);
-      if (style.mullion)
+      if (style.mullion && !win.plain)
         rect(fo + along * (0.5 * (ww - 0.8 * f)) + world_up * f, along, world_up, 0.8 * f, hh - 2 * f, style.frame_material,
              obj);
-      if (style.transom)
+      if (style.transom && !win.plain)
         rect(fo + along * f + world_up * (0.7 * hh), along, world_up, ww - 2 * f, 0.8 * f, style.frame_material, obj);
     }
   }

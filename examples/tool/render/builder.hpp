@@ -14,6 +14,8 @@ namespace render {
 // A window opening in a wall, in the wall's (u, v) metres (v up from the wall's foot).
 struct opening {
   double u = 0, v = 0, width = 1.2, height = 1.5;
+  bool plain = false;  // a shop window or door: no mullion, transom or sill
+  int glass = -1;      // overrides the style's glass material
 };
 
 struct window_style {

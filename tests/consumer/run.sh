@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Builds and runs tests/consumer against tristereo. Usage:
+#   run.sh install   SOURCE_DIR BUILD_DIR WORK_DIR   (cmake --install BUILD_DIR, then find_package)
+#   run.sh subdirectory SOURCE_DIR BUILD_DIR WORK_DIR (add_subdirectory SOURCE_DIR)
+set -eu
+mode=$1 src=$2 build=$3 work=$4
+rm -rf "$work" && mkdir -p "$work"
+if [ "$mode" = install ]; then
+  cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
+  test -f "$work/prefix/share/cmake/tristereo/tristereoConfig.cmake"
+  test -f "$work/prefix/include/tristereo/tristereo.hpp"
+  cmake -S "$src/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >"$work/configure.log"
+else
+  cmake -S "$src/tests/consumer" -B "$work/build" -DTRISTEREO_SOURCE="$src" -DCMAKE_BUILD_TYPE=Release >"$work/configure.log"
+fi
+cmake --build "$work/build" -j 2 >"$work/build.log" || { cat "$work/build.log"; exit 1; }
+"$work/build/consumer"
