@@ -6,14 +6,14 @@ namespace tristereo {
 namespace render {
 
 int builder::material(const texture& t, double translucency) {
-  material m;
+  render::material m;
   m.tex = t;
   m.translucency = translucency;
   return w_.add_material(m);
 }
 
 int builder::glass(const glass_parameters& g) {
-  material m;
+  render::material m;
   m.type = surface::glass;
   m.glass = g;
   return w_.add_material(m);

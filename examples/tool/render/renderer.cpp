@@ -64,7 +64,7 @@ std::vector<std::uint8_t> thin_map(const world& w, const camera& c) {
     if (zb < near) b = b + (a - b) * ((near - zb) / (za - zb)), zb = near;
     const double reach = c.focal * p.radius / std::fmin(za, zb) + 1.5;
     if (reach > 6.0) continue;  // wide poles are handled by the edge test
-    double ax, ay, bx, by;
+    double ax = 0, ay = 0, bx = 0, by = 0;
     c.project(a, ax, ay);
     c.project(b, bx, by);
     const int x0 = std::max(0, static_cast<int>(std::floor(std::fmin(ax, bx) - reach)));

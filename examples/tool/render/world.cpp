@@ -29,13 +29,18 @@ void bounds_of(const primitive& p, vec3& lo, vec3& hi) {
 }
 
 // Slab test; returns the entry distance or infinity when the box is missed within [tmin, tmax].
+// Written out per axis with plain comparisons: std::fmin/fmax are library calls here and a
+// branchy operator[] dominated the traversal.
 inline double box_entry(const vec3& lo, const vec3& hi, const vec3& origin, const vec3& inv, double tmin, double tmax) {
-  for (int axis = 0; axis < 3; ++axis) {
-    double t0 = (lo[axis] - origin[axis]) * inv[axis], t1 = (hi[axis] - origin[axis]) * inv[axis];
+  auto slab = [&](double l, double h, double o, double i) {
+    double t0 = (l - o) * i, t1 = (h - o) * i;
     if (t0 > t1) std::swap(t0, t1);
-    tmin = std::fmax(tmin, t0);
-    tmax = std::fmin(tmax, t1);
-  }
+    tmin = t0 > tmin ? t0 : tmin;
+    tmax = t1 < tmax ? t1 : tmax;
+  };
+  slab(lo.x, hi.x, origin.x, inv.x);
+  slab(lo.y, hi.y, origin.y, inv.y);
+  slab(lo.z, hi.z, origin.z, inv.z);
   return tmin <= tmax ? tmin : infinity;
 }
 
@@ -75,8 +80,15 @@ void world::build() {
   if (n > 0) build_node(0, 0, n, lo, hi, centre);
 }
 
-// Median split on the longest axis of the centroids: simple, and good enough for a few thousand
-// primitives of very different sizes.
+namespace {
+double half_area(vec3 lo, vec3 hi) {
+  const vec3 e = hi - lo;
+  return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+}  // namespace
+
+// Binned surface-area heuristic: streets mix 300 m ground planes with 2 cm wires, where a
+// median split makes deep, overlapping trees.
 void world::build_node(int index, int begin, int end, const std::vector<vec3>& lo, const std::vector<vec3>& hi,
                        const std::vector<vec3>& centre) {
   node nd;
@@ -89,17 +101,58 @@ void world::build_node(int index, int begin, int end, const std::vector<vec3>& l
     clo = min(clo, centre[order_[i]]);
     chi = max(chi, centre[order_[i]]);
   }
-  if (end - begin <= 4) {
+  const int count = end - begin;
+  auto make_leaf = [&] {
     nd.first = begin;
-    nd.count = end - begin;
+    nd.count = count;
     nodes_[index] = nd;
-    return;
+  };
+  if (count <= 2) return make_leaf();
+  constexpr int bins = 16;
+  double best_cost = infinity;
+  int best_axis = -1, best_split = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double extent = chi[axis] - clo[axis];
+    if (extent <= 1e-9) continue;
+    struct bin {
+      vec3 lo{infinity, infinity, infinity}, hi{-infinity, -infinity, -infinity};
+      int n = 0;
+    } b[bins];
+    for (int i = begin; i < end; ++i) {
+      const int k = std::min(bins - 1, static_cast<int>((centre[order_[i]][axis] - clo[axis]) / extent * bins));
+      b[k].lo = min(b[k].lo, lo[order_[i]]);
+      b[k].hi = max(b[k].hi, hi[order_[i]]);
+      ++b[k].n;
+    }
+    double right_area[bins];
+    int right_n[bins];
+    vec3 rlo{infinity, infinity, infinity}, rhi{-infinity, -infinity, -infinity};
+    int rn = 0;
+    for (int k = bins - 1; k > 0; --k) {
+      if (b[k].n) rlo = min(rlo, b[k].lo), rhi = max(rhi, b[k].hi);
+      rn += b[k].n;
+      right_area[k] = rn ? half_area(rlo, rhi) : 0.0;
+      right_n[k] = rn;
+    }
+    vec3 llo{infinity, infinity, infinity}, lhi{-infinity, -infinity, -infinity};
+    int ln = 0;
+    for (int k = 1; k < bins; ++k) {
+      if (b[k - 1].n) llo = min(llo, b[k - 1].lo), lhi = max(lhi, b[k - 1].hi);
+      ln += b[k - 1].n;
+      if (ln == 0 || right_n[k] == 0) continue;
+      const double cost = ln * half_area(llo, lhi) + right_n[k] * right_area[k];
+      if (cost < best_cost) best_cost = cost, best_axis = axis, best_split = k;
+    }
   }
-  const vec3 extent = chi - clo;
-  const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
-  const int mid = (begin + end) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int p, int q) { return centre[p][axis] < centre[q][axis]; });
+  // a leaf when no split beats testing everything here (traversal step ~ one primitive test)
+  if (best_axis < 0 || (count <= 4 && best_cost >= count * half_area(nd.lo, nd.hi) - half_area(nd.lo, nd.hi)))
+    return make_leaf();
+  const double extent = chi[best_axis] - clo[best_axis];
+  const auto mid_it = std::partition(order_.begin() + begin, order_.begin() + end, [&](int p) {
+    return std::min(bins - 1, static_cast<int>((centre[p][best_axis] - clo[best_axis]) / extent * bins)) < best_split;
+  });
+  int mid = static_cast<int>(mid_it - order_.begin());
+  if (mid == begin || mid == end) mid = (begin + end) / 2;
   nd.first = static_cast<int>(nodes_.size());
   nd.count = 0;
   nodes_.push_back({});

@@ -1,0 +1,136 @@
+// End-to-end benchmarks, with OpenCV's StereoSGBM measured in the same run, and the per-stage
+// benchmarks of every arch this CPU runs. After the runs, a table of time ratios against
+// OpenCV (MODE_SGBM, same image, same N, same thread count) is printed.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tristereo/core/thread_pool.hpp>
+#include <tristereo/tristereo.hpp>
+
+#include "bench_archs.hpp"
+#include "bench_data.hpp"
+#include "matcher.hpp"
+#include "opencv_baseline.hpp"
+
+#define TRISTEREO_BENCH_DECLARE(arch) void register_stage_benchmarks_##arch();
+TRISTEREO_BENCH_ARCH_LIST(TRISTEREO_BENCH_DECLARE)
+
+namespace {
+
+using namespace tristereo;
+
+struct size2 {
+  int w, h;
+};
+const size2 sizes[] = {{640, 480}, {1280, 720}};
+const int ranges[] = {64, 128, 256};
+
+std::string key(const char* method, size2 s, int n, int threads) {
+  return std::string(method) + "/" + std::to_string(s.w) + "x" + std::to_string(s.h) + "/N:" + std::to_string(n) +
+         "/threads:" + std::to_string(threads);
+}
+
+void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads) {
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  tool::match_config c;
+  c.parameters = tool::match_config::default_parameters(n);
+  c.paths = paths;
+  c.threads = threads;
+  status error;
+  auto m = tool::make_matcher(c, s.w, s.h, error);
+  if (!m) {
+    state.SkipWithError(error.message());
+    return;
+  }
+  image<float> out(s.w, s.h);
+  m->compute(p.left.view(), p.right.view(), out.view());  // first touch of the workspace
+  for (auto _ : state) m->compute(p.left.view(), p.right.view(), out.view());
+  state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bytes/cell"] = double(m->memory_bytes()) / (double(s.w) * s.h * n);
+}
+
+void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, int threads) {
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  image<float> out(s.w, s.h);
+  tool::opencv_result r;
+  for (auto _ : state) tool::opencv_sgbm(p.left.view(), p.right.view(), n, out.view(), r, mode, threads);
+  state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Keeps the median real time of every benchmark for the ratio table.
+class table_reporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      const bool single = r.run_type == Run::RT_Iteration && r.repetitions <= 1;
+      if (median || single) {
+        std::string name = r.run_name.str();
+        const std::string suffix = "/real_time";
+        if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+          name.erase(name.size() - suffix.size());
+        ms_[name] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : 1e-6);
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  double get(const std::string& name) const {
+    auto it = ms_.find(name);
+    return it == ms_.end() ? NAN : it->second;
+  }
+  void print_ratios() const {
+    std::printf("\n| size | N | threads | OpenCV SGBM ms | tristereo 8 paths ms | ratio | tristereo 4 paths ms | ratio | "
+                "SGBM_3WAY ms | HH ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (const auto& s : sizes)
+      for (int n : ranges)
+        for (int t : {1, 2}) {
+          const double cv = get(key("e2e/opencv_sgbm", s, n, t));
+          const double t8 = get(key("e2e/tristereo_8_paths", s, n, t));
+          const double t4 = get(key("e2e/tristereo_4_paths", s, n, t));
+          if (std::isnan(t8)) continue;
+          std::printf("| %dx%d | %d | %d | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f | %.1f |\n", s.w, s.h, n, t, cv, t8,
+                      t8 / cv, t4, t4 / cv, get(key("e2e/opencv_sgbm_3way", s, n, t)), get(key("e2e/opencv_hh", s, n, t)));
+        }
+  }
+
+ private:
+  std::map<std::string, double> ms_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (const auto& s : sizes)
+    for (int n : ranges)
+      for (int t : {1, 2}) {
+        benchmark::RegisterBenchmark(key("e2e/tristereo_8_paths", s, n, t).c_str(), tristereo_e2e, s, n, 8, t)
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
+        benchmark::RegisterBenchmark(key("e2e/tristereo_4_paths", s, n, t).c_str(), tristereo_e2e, s, n, 4, t)
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
+        if (tool::opencv_available()) {
+          benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::sgbm, t)
+              ->Unit(benchmark::kMillisecond)->UseRealTime();
+          benchmark::RegisterBenchmark(key("e2e/opencv_sgbm_3way", s, n, t).c_str(), opencv_e2e, s, n,
+                                       tool::sgbm_mode::sgbm_3way, t)
+              ->Unit(benchmark::kMillisecond)->UseRealTime();
+          benchmark::RegisterBenchmark(key("e2e/opencv_hh", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::hh, t)
+              ->Unit(benchmark::kMillisecond)->UseRealTime();
+        }
+      }
+#define TRISTEREO_BENCH_REGISTER(arch)                                         \
+  if (tristereo::simd::cpu_supports<TRISTEREO_BENCH_ARCH_TYPE_##arch>()) register_stage_benchmarks_##arch();
+  TRISTEREO_BENCH_ARCH_LIST(TRISTEREO_BENCH_REGISTER)
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  table_reporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  reporter.print_ratios();
+  benchmark::Shutdown();
+  return 0;
+}

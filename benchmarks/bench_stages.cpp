@@ -1,0 +1,112 @@
+// Per-stage benchmarks, compiled once per arch (tristereo_add_arch_objects): census, the
+// Hamming cost row, one SGM sweep (4 of the 8 paths) and winner-takes-all, at 640x480, N = 128.
+// Rates are in million disparity evaluations (cells) per second, or pixels for the census.
+#include <benchmark/benchmark.h>
+
+#include <tristereo/tristereo.hpp>
+
+#include "bench_data.hpp"
+
+#ifndef TRISTEREO_ARCH
+#define TRISTEREO_ARCH tristereo::simd::default_arch
+#define TRISTEREO_ARCH_NAME native
+#endif
+#define TRISTEREO_PASTE2(a, b) a##b
+#define TRISTEREO_PASTE(a, b) TRISTEREO_PASTE2(a, b)
+
+namespace {
+
+using namespace tristereo;
+using A = TRISTEREO_ARCH;
+using W = census_9x7;
+constexpr int width = 640, height = 480, disparities = 128;
+
+struct fixture {
+  census_image base, partner;
+  image<std::uint8_t> scratch{width + 2 * W::radius_x, height};
+  aligned_buffer cost_row{static_cast<std::size_t>(width) * padded_disparities<std::uint8_t, A>(disparities)};
+  int n8 = padded_disparities<std::uint8_t, A>(disparities);
+  fixture() {
+    base.resize<W>(width, height, 0, false);
+    partner.resize<W>(width, height, n8, true);
+    const auto& p = bench::pair_of_size(width, height);
+    census_transform<W, A>(p.left.view(), base.view(), scratch.view());
+    census_transform<W, A>(p.right.view(), partner.view(), scratch.view());
+  }
+};
+
+void rate(benchmark::State& state, double items) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * items));
+  state.counters["MDE/s"] = benchmark::Counter(items * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(A::name());
+}
+
+void census_bench(benchmark::State& state) {
+  fixture f;
+  const auto& p = bench::pair_of_size(width, height);
+  for (auto _ : state) {
+    census_transform<W, A>(p.left.view(), f.base.view(), f.scratch.view());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * width * height);
+  state.counters["Mpixel/s"] = benchmark::Counter(width * height * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(A::name());
+}
+
+void cost_bench(benchmark::State& state) {
+  fixture f;
+  auto* row = reinterpret_cast<std::uint8_t*>(f.cost_row.data());
+  for (auto _ : state) {
+    for (int y = 0; y < height; ++y) horizontal_cost_row<W, A>(f.base.view(), f.partner.view(), y, disparities, row, f.n8);
+    benchmark::ClobberMemory();
+  }
+  rate(state, double(width) * height * disparities);
+}
+
+void sgm_sweep_bench(benchmark::State& state) {
+  fixture f;
+  auto* row = reinterpret_cast<std::uint8_t*>(f.cost_row.data());
+  horizontal_cost_row<W, A>(f.base.view(), f.partner.view(), height / 2, disparities, row, f.n8);
+  path_aggregation<8, A> sgm;
+  sgm.configure(width, disparities, sgm_penalties{}, W::max_cost);
+  workspace sizing;
+  sgm.bind(sizing);
+  aligned_buffer memory(sizing.used());
+  workspace ws(memory.data(), memory.size());
+  sgm.bind(ws);
+  aligned_buffer sums(static_cast<std::size_t>(width) * height * sgm.sum_stride() * 2);
+  auto* s = reinterpret_cast<std::uint16_t*>(sums.data());
+  const auto& p = bench::pair_of_size(width, height);
+  for (auto _ : state) {
+    sgm.start_sweep();
+    for (int y = 0; y < height; ++y)
+      sgm.forward_row(row, f.n8, p.left.row(y), y > 0 ? p.left.row(y - 1) : nullptr, s + y * width * sgm.sum_stride());
+    benchmark::ClobberMemory();
+  }
+  rate(state, double(width) * height * disparities);
+}
+
+void wta_bench(benchmark::State& state) {
+  const std::ptrdiff_t stride = padded_disparities<std::uint16_t, A>(disparities);
+  aligned_buffer sums(static_cast<std::size_t>(width) * stride * 2);
+  auto* s = reinterpret_cast<std::uint16_t*>(sums.data());
+  std::uint32_t v = 1;
+  for (std::ptrdiff_t i = 0; i < width * stride; ++i) s[i] = static_cast<std::uint16_t>((v = v * 1664525u + 1013904223u) >> 20);
+  std::vector<disparity_candidate> c(width);
+  for (auto _ : state) {
+    for (int y = 0; y < height; ++y) winner_takes_all_row<A>(s, width, disparities, stride, c.data());
+    benchmark::ClobberMemory();
+  }
+  rate(state, double(width) * height * disparities);
+}
+
+}  // namespace
+
+// Called from main only when the CPU can run this arch.
+void TRISTEREO_PASTE(register_stage_benchmarks_, TRISTEREO_ARCH_NAME)() {
+  const std::string a = A::name();
+  benchmark::RegisterBenchmark(("stage/census_9x7/" + a).c_str(), census_bench)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/cost_row/" + a).c_str(), cost_bench)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths/" + a).c_str(), sgm_sweep_bench)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/winner_takes_all/" + a).c_str(), wta_bench)->Unit(benchmark::kMillisecond);
+}

@@ -1,0 +1,17 @@
+// `tristereo scene`: synthetic trinocular + polarisation scenes with exact ground truth.
+//   tristereo scene --preset NAME [--seed S] --out DIR [--width W --height H] [--threads N]
+//   tristereo scene --all --out DIR [--width W --height H] [--threads N]   # the standard set
+//   tristereo scene --list
+// Errors: one line `tristereo: <message>` on stderr, exit status 2, nothing written.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tristereo {
+namespace tool {
+
+int cmd_scene(const std::vector<std::string>& args);
+
+}  // namespace tool
+}  // namespace tristereo
