@@ -21,18 +21,24 @@ matcher_parameters params(int n) {
 }  // namespace
 
 TEST_CASE("a fronto-parallel textured plane gives its disparity away from the borders", "[sgm][analytic]") {
+  // One level: every pixel within half a pixel (the sub-pixel fit never crosses to a neighbour).
+  // Three levels: within a pixel; the coarse terms flatten the cost curve around the minimum.
   for (double d : {0.0, 5.0, 11.0, 23.0}) {
     image<std::uint8_t> left, right;
     reference::plane_pair(left, right, 160, 90, d, 42);
-    for (int paths : {4, 8}) {
+    for (int variant : {0, 1, 2}) {
       image<float> out(160, 90);
-      if (paths == 8) {
-        binocular<census_9x7, sgm<8>> m(160, 90, params(32));
+      if (variant == 0) {
+        binocular<census_9x7, sgm<8>, levels<1>> m(160, 90, params(32));
+        REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
+      } else if (variant == 1) {
+        binocular<census_5x5, sgm<4>, levels<1>> m(160, 90, params(32));
         REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
       } else {
-        binocular<census_5x5, sgm<4>> m(160, 90, params(32));
+        binocular<census_9x7, sgm<8>, levels<3>> m(160, 90, params(32));
         REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
       }
+      const double tolerance = variant == 2 ? 1.0 : 0.5;
       long wrong = 0, total = 0;
       double worst = 0;
       for (int y = 4; y < 86; ++y)
@@ -40,9 +46,9 @@ TEST_CASE("a fronto-parallel textured plane gives its disparity away from the bo
           ++total;
           const double e = std::fabs(out(x, y) - d);
           worst = std::max(worst, std::isfinite(out(x, y)) ? e : 1e9);
-          wrong += !(e < 0.5);
+          wrong += !(e < tolerance);
         }
-      INFO("d = " << d << ", " << paths << " paths, worst error " << worst);
+      INFO("d = " << d << ", variant " << variant << ", worst error " << worst);
       CHECK(wrong == 0);
       CHECK(total > 10000);
     }
@@ -60,7 +66,7 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
     reference::step_pair(left, right, w, h, begin, end, fg, bg, seed);
     matcher_parameters p = params(32);
     p.lr_tolerance = 1;  // invalidates most of the half-occluded strip
-    binocular<> m(w, h, p);
+    binocular<census_9x7, sgm<8>, levels<1>> m(w, h, p);
     image<float> out(w, h);
     REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
     long misplaced = 0, checked = 0, off_by_two = 0;
@@ -97,6 +103,33 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
   }
 }
 
+namespace {
+template <int Levels>
+double periodic_bad1(const image<std::uint8_t>& left, const image<std::uint8_t>& right, double d, int n) {
+  binocular<census_9x7, sgm<8>, levels<Levels>> m(left.width(), left.height(), params(n));
+  image<float> out(left.width(), left.height());
+  REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
+  long bad = 0, total = 0;
+  for (int y = 8; y < left.height() - 8; ++y)
+    for (int x = n; x < left.width() - 8; ++x, ++total) bad += !(std::fabs(out(x, y) - d) <= 1.0f);
+  return 100.0 * bad / total;
+}
+}  // namespace
+
+TEST_CASE("the hierarchy resolves a repeating pattern that one level cannot", "[hierarchy][analytic]") {
+  // stripes of period 4 and 8 px (search range 48): at full resolution every period is a match
+  for (int period : {4, 8})
+    for (std::uint64_t seed : {1, 2, 3}) {
+      image<std::uint8_t> left, right;
+      reference::periodic_pair(left, right, 200, 120, 13.0, period, seed);
+      const double one = periodic_bad1<1>(left, right, 13.0, 48), three = periodic_bad1<3>(left, right, 13.0, 48);
+      INFO("period " << period << ", seed " << seed << ": bad-1 " << one << " % with 1 level, " << three << " % with 3");
+      CHECK(one > 35.0);
+      CHECK(three < 10.0);
+      CHECK(three < one / 4);
+    }
+}
+
 TEST_CASE("invalid parameters are rejected at construction", "[errors]") {
   CHECK(binocular<>(0, 10, params(4)).state().code() == errc::empty_image);
   CHECK(binocular<>(10, -1, params(4)).state().code() == errc::empty_image);
@@ -116,6 +149,12 @@ TEST_CASE("invalid parameters are rejected at construction", "[errors]") {
   p.penalties = {10, 8200, 0};  // 8 paths x (62 + 8200) > 65535
   CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
   CHECK(binocular<census_9x7, sgm<4>>(10, 10, p).state().ok());  // 4 x (62 + 8200) fits
+  p = params(8);
+  p.level_weights[0] = 0;
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.level_weights[0] = 3;  // 62 x (3 + 1 + 1) > 255
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  CHECK(binocular<census_9x7, sgm<8>, levels<1>>(10, 10, p).state().ok());  // only level 0 counts
   // every message is a readable sentence
   CHECK(std::string(binocular<>(10, 10, params(11)).state().message()).find("width") != std::string::npos);
 }
@@ -180,8 +219,11 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
   CHECK(std::memcmp(own.row(0), theirs.row(0), static_cast<std::size_t>(own.stride()) * 50 * sizeof(float)) == 0);
   CHECK(binocular<>(120, 50, p, block.data(), bytes - 1).state().code() == errc::out_of_memory);
   CHECK(binocular<>(120, 50, p, block.data() + 8, bytes).state().code() == errc::bad_parameter);
-  // at VGA size the workspace is about two bytes per (pixel, disparity) cell: the forward sum
-  CHECK(static_cast<double>(binocular<>::required_bytes(640, 480, params(128))) / (640.0 * 480 * 128) < 2.25);
+  // at VGA size the workspace is about two bytes per (pixel, disparity) cell, the forward sum,
+  // and the coarse levels add a third (their runs are padded to whole vectors: N/2 + 2 -> N)
+  const double cells = 640.0 * 480 * 128;
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) / cells < 2.25);
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, params(128))) / cells < 2.6);
 }
 
 TEST_CASE("thread counts give bit-identical results", "[threads]") {

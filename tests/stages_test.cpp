@@ -9,6 +9,7 @@
 
 #include "arch.hpp"
 #include "reference/census.hpp"
+#include "reference/hierarchy.hpp"
 #include "reference/random.hpp"
 #include "reference/selection.hpp"
 #include "reference/sgm.hpp"
@@ -114,6 +115,35 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
     for (int i = 0; i < n16; ++i) {
       REQUIRE(out[i] == bytes[i]);
       REQUIRE(gen[i] == bytes[i]);
+    }
+    // average, interleave_low and narrow
+    const b8 x2 = b8::load_aligned(bytes + 64);
+    alignas(64) std::uint8_t got[64], gen8[64];
+    simd::average<A>(x, x2).store_aligned(got);
+    simd::kernel::average<A>(x, x2, xsimd::generic{}).store_aligned(gen8);
+    for (int i = 0; i < n8; ++i) {
+      const int want = (bytes[i] + bytes[64 + i] + 1) >> 1;
+      REQUIRE(got[i] == want);
+      REQUIRE(gen8[i] == want);
+    }
+    simd::interleave_low<A>(x, x2).store_aligned(got);
+    simd::kernel::interleave_low<A>(x, x2, xsimd::generic{}).store_aligned(gen8);
+    for (int i = 0; i < n8; ++i) {
+      const int want = i % 2 == 0 ? bytes[i / 2] : bytes[64 + i / 2];
+      REQUIRE(got[i] == want);
+      REQUIRE(gen8[i] == want);
+    }
+    {
+      alignas(64) std::uint16_t wide[64];
+      for (int i = 0; i < 64; ++i) wide[i] = static_cast<std::uint16_t>(r.uniform(0, trial % 3 == 0 ? 300 : 255));
+      const b16 lo = b16::load_aligned(wide), hi = b16::load_aligned(wide + n16);
+      simd::narrow<A>(lo, hi).store_aligned(got);
+      simd::kernel::narrow<A>(lo, hi, xsimd::generic{}).store_aligned(gen8);
+      for (int i = 0; i < 2 * n16; ++i) {
+        const int want = wide[i] > 255 ? 255 : wide[i];
+        REQUIRE(got[i] == want);
+        REQUIRE(gen8[i] == want);
+      }
     }
     // shifts across two vectors
     simd::shift_in_first<A>(va, vb).store_aligned(out);
@@ -316,7 +346,32 @@ TEST_CASE("winner-takes-all, uniqueness, sub-pixel and left-right check equal th
 
 namespace {
 
-template <class Window, int Paths>
+// The whole cost of the pipeline, by the references: each level's census costs, weighted, added
+// coarse to fine.
+reference::volume hierarchical_cost(const reference::grey& left, const reference::grey& right, int window_w,
+                                    int window_h, int bits, int n, int levels, const matcher_parameters& p) {
+  std::vector<reference::volume> v;
+  reference::grey l = left, r = right;
+  for (int level = 0; level < levels; ++level) {
+    if (level > 0) {
+      l = reference::downsample(l);
+      r = reference::downsample(r);
+      n = coarser_disparities(n);
+    }
+    reference::volume c{l.w, l.h, n, reference::horizontal_cost(reference::census(l.view(), window_w, window_h),
+                                                                 reference::census(r.view(), window_w, window_h), l.w,
+                                                                 l.h, n, bits)};
+    for (int& e : c.c) e *= p.level_weights[level];
+    v.push_back(std::move(c));
+  }
+  for (int level = levels - 2; level >= 0; --level)
+    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1], v[static_cast<std::size_t>(level)],
+                             p.upsample.disparity == disparity_interpolation::paper,
+                             p.upsample.spatial == spatial_interpolation::bilinear);
+  return v[0];
+}
+
+template <class Window, int Paths, int Levels>
 void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p, std::uint64_t seed) {
   // a textured random image and a shifted, re-noised copy, so that matching has a real answer
   std::vector<std::uint8_t> ls, rs;
@@ -328,17 +383,16 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
       const int shift = x < w / 2 ? 3 : 7;
       if (x + shift < w && r.uniform(0, 9) != 0) right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
     }
-  binocular<Window, sgm<Paths>, A> m(w, h, p);
+  binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);
   REQUIRE(m.state().ok());
   image<float> out(w, h);
   REQUIRE(m.compute(left, right, out.view()).ok());
   image<std::int16_t> fixed(w, h);
   REQUIRE(m.compute(left, right, fixed.view()).ok());
 
-  const auto cl = reference::census(left, Window::width, Window::height);
-  const auto cr = reference::census(right, Window::width, Window::height);
-  const auto cost = reference::horizontal_cost(cl, cr, w, h, p.disparities, Window::bits);
-  const auto sum = reference::sgm(cost, w, h, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
+  const auto cost = hierarchical_cost(reference::to_grey(left), reference::to_grey(right), Window::width,
+                                      Window::height, Window::bits, p.disparities, Levels, p);
+  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
                                   p.penalties.adaptive_scale, left);
   const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
   long mismatches = 0, fixed_mismatches = 0, valid = 0;
@@ -351,7 +405,8 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
       fixed_mismatches += fixed(x, y) != fe;
       valid += std::isfinite(e);
     }
-  INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << w << "x" << h << " N = " << p.disparities);
+  INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels << " levels, " << w << "x" << h
+                     << " N = " << p.disparities);
   CHECK(mismatches == 0);
   CHECK(fixed_mismatches == 0);
   CHECK(valid > 0);
@@ -359,20 +414,83 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
 
 }  // namespace
 
+TEST_CASE("coarse-to-fine cost upsampling equals the scalar reference", "[hierarchy]") {
+  TRISTEREO_REQUIRE_CPU();
+  reference::rng r(31);
+  for (const auto& s : {size_case{1, 1, 1}, size_case{7, 3, 7}, size_case{33, 17, 33}, size_case{64, 9, 64}})
+    for (int n : {1, 2, 15, 16, 17, 64, 129})
+      for (bool paper : {false, true})
+        for (bool bilinear : {false, true}) {
+          const int cn = coarser_disparities(n), cw = coarser_size(s.w), ch = coarser_size(s.h);
+          cost_volume<std::uint8_t> coarse, fine;
+          REQUIRE(coarse.resize(cw, ch, cn, padded_disparities<std::uint8_t, A>(cn)).ok());
+          REQUIRE(fine.resize(s.w, s.h, n, padded_disparities<std::uint8_t, A>(n)).ok());
+          reference::volume rc{cw, ch, cn, std::vector<int>(static_cast<std::size_t>(cw) * ch * cn)};
+          reference::volume rf{s.w, s.h, n, std::vector<int>(static_cast<std::size_t>(s.w) * s.h * n)};
+          for (int y = 0; y < ch; ++y)
+            for (int x = 0; x < cw; ++x)
+              for (int d = 0; d < coarse.view().pixel_stride; ++d) {
+                const int v = r.uniform(0, 124);
+                coarse.view().at(x, y)[d] = static_cast<std::uint8_t>(v);
+                if (d < cn) rc.at(x, y, d) = v;
+              }
+          for (int y = 0; y < s.h; ++y)
+            for (int x = 0; x < s.w; ++x)
+              for (int d = 0; d < n; ++d) {
+                const int v = r.uniform(0, 62);
+                fine.view().at(x, y)[d] = static_cast<std::uint8_t>(v);
+                rf.at(x, y, d) = v;
+              }
+          std::vector<std::uint8_t> scratch(upsampling_scratch_bytes(coarse.view().pixel_stride) + 64);
+          const upsampling mode{paper ? disparity_interpolation::paper : disparity_interpolation::unbiased,
+                                bilinear ? spatial_interpolation::bilinear : spatial_interpolation::nearest};
+          REQUIRE(add_upsampled<A>(coarse, fine.view(), mode, scratch.data()).ok());
+          reference::add_upsampled(rc, rf, paper, bilinear);
+          long mismatches = 0;
+          for (int y = 0; y < s.h; ++y)
+            for (int x = 0; x < s.w; ++x)
+              for (int d = 0; d < n; ++d) mismatches += fine.view().at(x, y)[d] != rf.at(x, y, d);
+          INFO(s.w << "x" << s.h << " N = " << n << (paper ? " paper" : " unbiased") << (bilinear ? " bilinear" : " nearest"));
+          CHECK(mismatches == 0);
+        }
+}
+
+TEST_CASE("box pyramid equals the scalar reference", "[hierarchy]") {
+  for (const auto& s : sizes) {
+    std::vector<std::uint8_t> storage;
+    const auto img = reference::random_image(storage, s.w, s.h, s.stride, 5);
+    image<std::uint8_t> coarse(coarser_size(s.w), coarser_size(s.h));
+    REQUIRE(downsample_box(img, coarse.view()).ok());
+    const auto expected = reference::downsample(reference::to_grey(img));
+    long mismatches = 0;
+    for (int y = 0; y < coarse.height(); ++y)
+      for (int x = 0; x < coarse.width(); ++x) mismatches += coarse(x, y) != expected.at(x, y);
+    CHECK(mismatches == 0);
+  }
+}
+
 TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline]") {
   TRISTEREO_REQUIRE_CPU();
   matcher_parameters p;
   p.disparities = 16;
-  check_pipeline<census_9x7, 8>(61, 29, 64, p, 1);
+  check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 1);
+  check_pipeline<census_9x7, 8, 3>(61, 29, 64, p, 11);
   p.disparities = 1;
-  check_pipeline<census_5x5, 4>(7, 3, 7, p, 2);
+  check_pipeline<census_5x5, 4, 1>(7, 3, 7, p, 2);
+  check_pipeline<census_5x5, 4, 3>(7, 3, 7, p, 12);
   p.disparities = 17;
   p.penalties = {7, 90, 16};
   p.uniqueness = 0.1f;
   p.lr_tolerance = 1;
-  check_pipeline<census_7x7, 8>(83, 21, 90, p, 3);
+  check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 3);
+  p.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
+  p.level_weights[1] = 2;
+  check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 13);
   p.disparities = 33;
   p.subpixel = false;
   p.lr_tolerance = 0;
-  check_pipeline<census_9x7, 4>(120, 17, 128, p, 4);
+  p.upsample = {disparity_interpolation::unbiased, spatial_interpolation::bilinear};
+  p.level_weights[0] = 2;
+  p.level_weights[1] = 1;
+  check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
 }

@@ -89,17 +89,18 @@ void print_timing(int run, int width, int height, const match_config& c, const m
   const double mde = static_cast<double>(width) * height * c.parameters.disparities / (t.total * 1e3);
   std::printf(
       "{\"run\": %d, \"width\": %d, \"height\": %d, \"disparities\": %d, \"census\": \"%s\", \"paths\": %d, "
-      "\"threads\": %d, \"census_ms\": %.3f, \"forward_ms\": %.3f, \"backward_ms\": %.3f, \"total_ms\": %.3f, "
-      "\"mde_per_s\": %.1f}\n",
-      run, width, height, c.parameters.disparities, c.census.c_str(), c.paths, c.threads, t.census, t.forward,
-      t.backward, t.total, mde);
+      "\"scales\": %d, \"threads\": %d, \"census_ms\": %.3f, \"hierarchy_ms\": %.3f, \"forward_ms\": %.3f, "
+      "\"backward_ms\": %.3f, \"total_ms\": %.3f, \"mde_per_s\": %.1f}\n",
+      run, width, height, c.parameters.disparities, c.census.c_str(), c.paths, c.scales, c.threads, t.census,
+      t.hierarchy, t.forward, t.backward, t.total, mde);
 }
 
 int usage() {
   std::printf(
                "usage:\n"
                "  tristereo match --left B.png --right R.png -d N --output disp.pfm [--color disp.png]\n"
-               "                  [--census 5x5|7x7|9x7] [--scales 1] [--paths 4|8] [--p1 N] [--p2 N]\n"
+               "                  [--census 5x5|7x7|9x7] [--scales 1|2|3] [--paths 4|8] [--p1 N] [--p2 N]\n"
+               "                  [--upsample unbiased|paper] [--spatial nearest|bilinear] [--level-weights W0,W1,W2]\n"
                "                  [--adaptive-p2 S] [--uniqueness R] [--lr-check N] [--no-subpixel]\n"
                "                  [--threads N] [--repeat N] [--timing]\n"
                "  tristereo eval  --dataset DIR [-d N] [match options] [--json FILE] [--baseline opencv]\n"
@@ -319,8 +320,8 @@ int cmd_demo(const std::vector<std::string>& args) {
   out.add(pfm, io::encode_pfm(disparity.view()));
   out.add(png, colour_png(disparity, s.disparities));
   if (!out.commit(error)) return fail(error);
-  std::printf("tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths\n", s.name.c_str(), s.left.width(),
-              s.left.height(), s.disparities, c.census.c_str(), c.paths);
+  std::printf("tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths, %d pyramid levels\n", s.name.c_str(),
+              s.left.width(), s.left.height(), s.disparities, c.census.c_str(), c.paths, c.scales);
   if (!s.truth.empty()) {
     const accuracy all = evaluate(disparity.view(), s.truth.view());
     std::printf("  bad-2 (all known pixels): %.2f %%\n", all.bad2());

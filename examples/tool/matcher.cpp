@@ -1,5 +1,7 @@
 #include "matcher.hpp"
 
+#include <cstdio>
+
 #include <tristereo/core/thread_pool.hpp>
 
 namespace tristereo {
@@ -17,7 +19,8 @@ matcher_parameters match_config::default_parameters(int disparities) {
 
 const std::set<std::string>& match_valued_options() {
   static const std::set<std::string> s = {"-d", "--census", "--scales", "--paths", "--p1", "--p2", "--adaptive-p2",
-                                          "--uniqueness", "--lr-check", "--threads"};
+                                          "--uniqueness", "--lr-check", "--threads", "--upsample", "--spatial",
+                                          "--level-weights"};
   return s;
 }
 const std::set<std::string>& match_flag_options() {
@@ -52,9 +55,30 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
   v = c.scales;
   if (!args.get_int("--scales", 1, 3, v, error)) return false;
   c.scales = static_cast<int>(v);
-  if (c.scales != 1) {
-    error = "--scales above 1 is not available in this build";
+  const std::string up = args.get("--upsample", "unbiased");
+  if (up != "unbiased" && up != "paper") {
+    error = "--upsample must be 'unbiased' or 'paper', got '" + up + "'";
     return false;
+  }
+  p.upsample.disparity = up == "paper" ? disparity_interpolation::paper : disparity_interpolation::unbiased;
+  const std::string spatial = args.get("--spatial", "nearest");
+  if (spatial != "nearest" && spatial != "bilinear") {
+    error = "--spatial must be 'nearest' or 'bilinear', got '" + spatial + "'";
+    return false;
+  }
+  p.upsample.spatial = spatial == "bilinear" ? spatial_interpolation::bilinear : spatial_interpolation::nearest;
+  if (args.has("--level-weights")) {
+    const std::string w = args.get("--level-weights");
+    int a = -1, b = -1, d = -1;
+    char extra = 0;
+    if (std::sscanf(w.c_str(), "%d,%d,%d%c", &a, &b, &d, &extra) != 3 || a < 1 || b < 0 || d < 0 || a > 4 || b > 4 ||
+        d > 4) {
+      error = "--level-weights must be three integers W0,W1,W2 (W0 in [1, 4], the others in [0, 4]), got '" + w + "'";
+      return false;
+    }
+    p.level_weights[0] = static_cast<std::uint8_t>(a);
+    p.level_weights[1] = static_cast<std::uint8_t>(b);
+    p.level_weights[2] = static_cast<std::uint8_t>(d);
   }
   v = p.penalties.p1;
   if (!args.get_int("--p1", 0, 65535, v, error)) return false;
@@ -80,7 +104,7 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
 
 namespace {
 
-template <class Census, int Paths>
+template <class Census, int Paths, int Levels>
 class binocular_matcher final : public any_matcher {
  public:
   binocular_matcher(int width, int height, const match_config& c)
@@ -94,14 +118,14 @@ class binocular_matcher final : public any_matcher {
   std::size_t memory_bytes() const override { return bytes_; }
 
  private:
-  binocular<Census, sgm<Paths>> matcher_;
+  binocular<Census, sgm<Paths>, levels<Levels>> matcher_;
   thread_pool pool_;
   std::size_t bytes_;
 };
 
-template <class Census, int Paths>
+template <class Census, int Paths, int Levels>
 std::unique_ptr<any_matcher> build(const match_config& c, int width, int height, status& error) {
-  auto m = std::make_unique<binocular_matcher<Census, Paths>>(width, height, c);
+  auto m = std::make_unique<binocular_matcher<Census, Paths, Levels>>(width, height, c);
   if (!m->state()) {
     error = m->state();
     return nullptr;
@@ -109,9 +133,16 @@ std::unique_ptr<any_matcher> build(const match_config& c, int width, int height,
   return m;
 }
 
+template <class Census, int Paths>
+std::unique_ptr<any_matcher> build_levels(const match_config& c, int width, int height, status& error) {
+  if (c.scales == 1) return build<Census, Paths, 1>(c, width, height, error);
+  if (c.scales == 2) return build<Census, Paths, 2>(c, width, height, error);
+  return build<Census, Paths, 3>(c, width, height, error);
+}
+
 template <class Census>
 std::unique_ptr<any_matcher> build_paths(const match_config& c, int width, int height, status& error) {
-  return c.paths == 4 ? build<Census, 4>(c, width, height, error) : build<Census, 8>(c, width, height, error);
+  return c.paths == 4 ? build_levels<Census, 4>(c, width, height, error) : build_levels<Census, 8>(c, width, height, error);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ namespace tool {
 struct match_config {
   std::string census = "9x7";  // 5x5, 7x7 or 9x7
   int paths = 8;               // 4 or 8
-  int scales = 1;
+  int scales = 3;              // pyramid levels (the paper's hierarchy), 1 to 3
   int threads = 1;
   matcher_parameters parameters = default_parameters(64);
 

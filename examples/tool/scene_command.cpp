@@ -60,8 +60,9 @@ int cmd_scene(const std::vector<std::string>& args) {
     render::render_output out;
     render::render_scene(setup, options, out);
     const std::string name = scene_name(jobs[i].first, jobs[i].second);
-    std::fprintf(stderr, "tristereo scene: %s  %dx%d  N=%d  max disparity %.1f  %.0f ms\n", name.c_str(), out.width,
-                 out.height, out.num_disparities, out.max_disparity, out.milliseconds);
+    std::fprintf(stderr, "tristereo scene: %s  %dx%d  N=%d  max disparity %.1f  %d primitives  %.1f rays/pixel  %.0f ms\n",
+                 name.c_str(), out.width, out.height, out.num_disparities, out.max_disparity, out.primitives,
+                 static_cast<double>(out.rays) / (3.0 * out.width * out.height), out.milliseconds);
     folders.push_back({all ? name : std::string(), render::encode_scene(setup, out)});
     index += std::string(i ? ", " : "") + "\"" + name + "\"";
   }

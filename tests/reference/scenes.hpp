@@ -64,4 +64,26 @@ inline void step_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std
   }
 }
 
+// A repeating pattern: sharp vertical stripes with a period of `period` pixels, shorter than
+// the search range, plus a slow texture (24 px lattice) that varies too little across a census
+// window to tell one period from the next, and independent sensor noise in each image. At full
+// resolution the costs have a minimum every period; 2x2 box averaging washes the stripes and
+// the noise out and keeps the slow texture, which is unambiguous. Plane at disparity d.
+inline void periodic_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right, int w, int h,
+                          double d, int period, std::uint64_t seed) {
+  texture slow(seed);
+  rng noise(seed * 7 + 1);
+  auto value = [&](double u, double v) {
+    const double phase = u / period - std::floor(u / period);
+    return 128.0 + (phase < 0.5 ? 60.0 : -60.0) + 0.25 * (slow(u / 8.0, v / 8.0) - 128.0) + noise.uniform(-4, 4);
+  };
+  left.resize(w, h);
+  right.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      left(x, y) = to_pixel(value(x, y));
+      right(x, y) = to_pixel(value(x + d, y));
+    }
+}
+
 }  // namespace reference

@@ -25,14 +25,20 @@ inline double value_noise(double x, double y, std::uint64_t seed) {
   return lerp(lerp(a, b, tx), lerp(c, d, tx), ty);
 }
 
-// Gradient noise, roughly in [-1, 1].
+// Gradient noise, roughly in [-1, 1]. Gradients come from a table of 16 directions (as in
+// improved Perlin noise) rather than from sin/cos of a hashed angle, which cost a third of
+// the render time.
 inline double gradient_noise(double x, double y, std::uint64_t seed) {
+  static constexpr double gx[16] = {1.0, 0.92388, 0.70711, 0.38268, 0.0, -0.38268, -0.70711, -0.92388,
+                                    -1.0, -0.92388, -0.70711, -0.38268, 0.0, 0.38268, 0.70711, 0.92388};
+  static constexpr double gy[16] = {0.0, 0.38268, 0.70711, 0.92388, 1.0, 0.92388, 0.70711, 0.38268,
+                                    0.0, -0.38268, -0.70711, -0.92388, -1.0, -0.92388, -0.70711, -0.38268};
   const double fx = std::floor(x), fy = std::floor(y);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
   const double rx = x - fx, ry = y - fy;
   auto corner = [&](std::int64_t i, std::int64_t j, double dx, double dy) {
-    const double angle = to_unit(hash_lattice(seed, ix + i, iy + j)) * 6.283185307179586;
-    return std::cos(angle) * dx + std::sin(angle) * dy;
+    const unsigned k = static_cast<unsigned>(hash_lattice(seed, ix + i, iy + j) >> 60);
+    return gx[k] * dx + gy[k] * dy;
   };
   const double tx = quintic(rx), ty = quintic(ry);
   const double a = corner(0, 0, rx, ry), b = corner(1, 0, rx - 1, ry);

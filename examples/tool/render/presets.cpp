@@ -48,10 +48,12 @@ kit make_kit(builder& b) {
   return k;
 }
 
-// Sun somewhere in the upper sky, clouds and a far tree line.
-void random_sky(world& w, rng& r) {
+// Sun in the upper sky (azimuth from +z towards +x, or anywhere when negative), clouds, a far
+// tree line.
+void set_sky(world& w, rng& r, double azimuth_lo = -1, double azimuth_hi = -1) {
   sky& s = w.environment;
-  const double elevation = r.uniform(0.45, 1.0), azimuth = r.uniform(0, 2 * pi);
+  const double elevation = r.uniform(0.45, 1.0);
+  const double azimuth = azimuth_lo < 0 ? r.uniform(0, 2 * pi) : r.uniform(azimuth_lo, azimuth_hi);
   s.sun = {std::cos(elevation) * std::sin(azimuth), std::sin(elevation), std::cos(elevation) * std::cos(azimuth)};
   s.clouds = r.uniform(0.15, 0.55);
   s.treeline = r.uniform(0.015, 0.04);
@@ -78,13 +80,13 @@ texture brick_texture(builder& b) {
 
 texture stucco_texture(builder& b) {
   rng& r = b.random();
-  texture t = b.make(pattern::stucco, r.uniform(0.42, 0.68), 0.14, 1.2);
-  t.grain = 0.12;
+  texture t = b.make(pattern::stucco, r.uniform(0.42, 0.68), 0.2, 1.2);
+  t.grain = 0.2;
   t.grain_scale = 0.05;
   return t;
 }
 
-[[maybe_unused]] texture panel_texture(builder& b) {
+texture panel_texture(builder& b) {
   rng& r = b.random();
   texture t = b.make(pattern::panels, r.uniform(0.3, 0.5), 0.12, r.uniform(1.2, 2.0));
   t.aspect = r.uniform(0.8, 1.5);
@@ -135,7 +137,7 @@ void curtain_wall(builder& b, const kit& k, vec3 o, vec3 along, double width, do
 // A row of buildings whose fronts face the street (which runs along +z).
 // side +1: fronts at x = +x_front facing -x; side -1: at x = -x_front facing +x.
 void street_side(builder& b, const kit& k, int side, double x_front, double z0, double z1, block style,
-                 const glass_parameters& glass_base) {
+                 const glass_parameters& glass_base, bool gaps = true) {
   rng& r = b.random();
   const vec3 along = side > 0 ? vec3{0, 0, -1} : vec3{0, 0, 1};
   double z = z0;
@@ -188,7 +190,8 @@ void street_side(builder& b, const kit& k, int side, double x_front, double z0, 
       if (style == block::shop) {
         // ground floor: display windows and a glazed door, shop interiors are deeper and dimmer
         glass_parameters shop = g;
-        shop.interior_light = r.uniform(0.02, 0.04);
+        shop.interfaces = 2;  // one thick pane
+        shop.interior_light = r.uniform(0.015, 0.03);
         shop.room_depth = r.uniform(6, 10);
         shop.blinds = 0.0;
         shop.curtains = 0.0;
@@ -216,7 +219,7 @@ void street_side(builder& b, const kit& k, int side, double x_front, double z0, 
       b.rect(o + world_up * (height - 0.5) + outward * 0.25, along, world_up, width, 0.5, cornice);
       b.rect(o + world_up * (height - 0.5), along, outward, width, 0.25, cornice);
     }
-    z = zb + (r.chance(0.25) ? r.uniform(1.5, 4.0) : 0.0);
+    z = zb + (gaps && r.chance(0.25) ? r.uniform(1.5, 4.0) : 0.0);
   }
 }
 
@@ -253,9 +256,11 @@ void facade_brick(scene_setup& s, builder& b) {
   street_side(b, k, +1, xa, -30, 180, block::brick, house_glass(r));
   street_side(b, k, -1, xb, -30, 200, r.chance(0.5) ? block::brick : block::stucco, house_glass(r));
   street_furniture(b, k, -xb + 1.3, -20, 160, true);
-  s.cameras.position = {r.uniform(-2.0, 1.0), r.uniform(1.6, 4.0), 0};
-  s.cameras.yaw = r.uniform(0.62, 0.85);
-  s.cameras.pitch = r.uniform(0.06, 0.16);
+  // mostly the classic case: the facade in shade, the houses it reflects in the sun
+  if (r.chance(0.75)) set_sky(b.scene(), r, 0.35 * pi, 0.75 * pi);
+  s.cameras.position = {r.uniform(-xb + 3.5, -1.0), r.uniform(1.6, 4.0), 0};
+  s.cameras.yaw = r.uniform(0.4, 0.6);
+  s.cameras.pitch = r.uniform(0.1, 0.2);
   s.cameras.baseline = 0.25;
   const int far = b.material([&] {
     texture t = b.make(pattern::treeline, 0.12, 0.3, 0.8);
@@ -275,6 +280,7 @@ void facade_office(scene_setup& s, builder& b) {
   street_side(b, k, +1, xa, -40, 220, block::office, house_glass(r));
   street_side(b, k, -1, xb, -40, 240, r.chance(0.5) ? block::brick : block::stucco, house_glass(r));
   street_furniture(b, k, -xb + 1.3, -20, 200, false);
+  if (r.chance(0.6)) set_sky(b.scene(), r, 0.35 * pi, 0.75 * pi);
   s.cameras.position = {r.uniform(-3.0, 0.0), r.uniform(1.6, 6.0), 0};
   s.cameras.yaw = r.uniform(0.6, 0.85);
   s.cameras.pitch = r.uniform(0.18, 0.32);
@@ -288,13 +294,407 @@ void facade_shop(scene_setup& s, builder& b) {
   const kit k = make_kit(b);
   const double xa = r.uniform(5.5, 7.5), xb = r.uniform(6, 8);
   sidewalks_and_road(b, k, xa, xb, -60, 200);
-  street_side(b, k, +1, xa, -40, 120, block::shop, house_glass(r));
+  street_side(b, k, +1, xa, -40, 120, block::shop, house_glass(r), false);
   street_side(b, k, -1, xb, -40, 120, block::brick, house_glass(r));
   street_furniture(b, k, -xb + 1.5, -25, 60, true);
+  if (r.chance(0.75)) set_sky(b.scene(), r, 0.35 * pi, 0.75 * pi);
   s.cameras.position = {r.uniform(-2.0, -0.5), r.uniform(1.4, 2.2), 0};
   s.cameras.yaw = r.uniform(1.15, 1.35);
   s.cameras.pitch = r.uniform(0.0, 0.08);
   s.cameras.baseline = 0.2;
+}
+
+// --- wire scenes ----------------------------------------------------------------------------
+
+// A scattering of trees over an area (x0..x1, z0..z1).
+void forest(builder& b, const kit& k, double x0, double x1, double z0, double z1, int count, double h_lo, double h_hi) {
+  rng& r = b.random();
+  for (int i = 0; i < count; ++i) {
+    const double hgt = r.uniform(h_lo, h_hi);
+    b.tree({r.uniform(x0, x1), 0, r.uniform(z0, z1)}, hgt, hgt * r.uniform(0.22, 0.32), k.bark, k.leaves);
+  }
+}
+
+// A far tree line (or hills) behind everything, with known (small) disparity.
+void far_trees(builder& b, const scene_setup& s, double distance, double height) {
+  texture t = b.make(pattern::treeline, b.random().uniform(0.1, 0.16), 0.3, 0.9);
+  t.size_v = height;
+  t.cutout = true;
+  const vec3 f = heading(s.cameras.yaw);
+  b.far_background(s.cameras.position, f, distance, 6.0 * distance, 1.5 * height, b.material(t));
+}
+
+// A run of poles along `dir` through `start`, spaced `span`, each span strung with the
+// conductors of the crossarm and a lower telephone cable. Returns nothing; wires are objects.
+void pole_line(builder& b, const kit& k, vec3 start, vec3 dir, double span, int poles, double height, int conductors,
+               double sag, double conductor_radius, bool telephone, double telephone_radius) {
+  rng& r = b.random();
+  const vec3 across = normalize(cross(dir, world_up));
+  std::vector<vec3> prev;
+  vec3 prev_phone;
+  for (int i = 0; i < poles; ++i) {
+    const vec3 foot = start + dir * (i * span + r.uniform(-0.1, 0.1) * span);
+    const auto attach = b.utility_pole(foot, height + r.uniform(-0.4, 0.4), across, conductors, 2.4, k.wood, k.insulator);
+    const vec3 phone = foot + world_up * (height - 3.2) + across * 0.16;
+    if (i > 0) {
+      for (std::size_t c = 0; c < attach.size(); ++c)
+        b.wire(prev[c], attach[c], sag * r.uniform(0.85, 1.15), conductor_radius, k.grey_conductor);
+      if (telephone) b.wire(prev_phone, phone, sag * r.uniform(1.1, 1.5), telephone_radius, k.black_cable);
+    }
+    prev = attach;
+    prev_phone = phone;
+  }
+}
+
+// Power distribution line across a meadow in front of trees: three conductors on crossarms
+// and a telephone cable, sagging between wooden poles.
+void wires_power(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-400, -50, 400, 700, 0.0, k.grass);
+  s.cameras.position = {0, r.uniform(1.6, 3.5), 0};
+  s.cameras.yaw = r.uniform(-0.15, 0.15);
+  s.cameras.pitch = r.uniform(0.1, 0.2);
+  s.cameras.baseline = 0.3;
+  const double distance = r.uniform(12, 18), angle = r.uniform(-0.35, 0.35);
+  const vec3 dir = heading(pi / 2 + angle);
+  const vec3 start = vec3{0, 0, distance} - dir * 70.0;
+  pole_line(b, k, start, dir, r.uniform(38, 48), 5, r.uniform(9, 11), 3, r.uniform(0.6, 1.4), 0.011, true, 0.014);
+  forest(b, k, -45, 45, distance + 15, distance + 55, 22, 8, 16);
+  far_trees(b, s, 300, 25);
+}
+
+// Telephone and power cables along a village street, in front of houses and trees; service
+// drops run from the poles to the houses.
+void wires_telephone(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  const double xa = r.uniform(9, 12);
+  b.ground(-200, -50, 200, 400, 0.0, k.asphalt);
+  street_side(b, k, +1, xa, -20, 200, block::stucco, house_glass(r));
+  forest(b, k, -60, -8, 10, 120, 16, 7, 13);
+  // poles on the near side of the houses; cables run along the street (receding)
+  const double px = xa - r.uniform(2.0, 3.5);
+  std::vector<vec3> prev;
+  const vec3 across{1, 0, 0};
+  for (int i = 0; i < 6; ++i) {
+    const vec3 foot{px, 0, r.uniform(-2, 2) + i * r.uniform(28, 34) + 6.0};
+    b.utility_pole(foot, r.uniform(7.5, 8.5), across, 0, 0, k.wood, k.insulator);
+    std::vector<vec3> attach;
+    for (int c = 0; c < 3; ++c) attach.push_back(foot + world_up * (7.0 - 0.45 * c) - across * 0.16);
+    if (i > 0) {
+      for (int c = 0; c < 3; ++c)
+        b.wire(prev[c], attach[c], r.uniform(0.4, 0.9), c == 0 ? 0.018 : r.uniform(0.006, 0.012), k.black_cable);
+    }
+    // service drop to the house behind
+    if (r.chance(0.7))
+      b.wire(attach[2], vec3{xa, r.uniform(5.0, 6.5), foot.z + r.uniform(-4, 4)}, 0.25, 0.006, k.black_cable);
+    prev = attach;
+  }
+  s.cameras.position = {r.uniform(-1.5, 1.5), r.uniform(1.5, 2.5), 0};
+  s.cameras.yaw = r.uniform(0.15, 0.35);
+  s.cameras.pitch = r.uniform(0.1, 0.18);
+  s.cameras.baseline = 0.3;
+}
+
+// High-voltage line on tall H-frame poles against the sky and far hills: thin conductors
+// (half a pixel to a pixel) and two shield wires, one span across the view and one receding.
+void wires_sky(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-600, -50, 600, 1200, 0.0, k.grass);
+  s.cameras.position = {0, r.uniform(2.0, 6.0), 0};
+  s.cameras.yaw = r.uniform(-0.2, 0.2);
+  s.cameras.pitch = r.uniform(0.18, 0.3);
+  s.cameras.baseline = 0.35;
+  auto h_frame = [&](vec3 foot, vec3 across, double height) {
+    std::vector<vec3> attach;
+    const vec3 l = foot - across * 3.5, rr = foot + across * 3.5;
+    b.capsule(l, l + world_up * height, 0.2, k.wood);
+    b.capsule(rr, rr + world_up * height, 0.2, k.wood);
+    const vec3 beam = foot + world_up * (height - 1.0);
+    b.capsule(beam - across * 6.0, beam + across * 6.0, 0.16, k.wood);
+    for (int c = -1; c <= 1; ++c) {
+      const vec3 top = beam + across * (4.5 * c);
+      b.capsule(top, top - world_up * 1.6, 0.08, k.insulator);
+      attach.push_back(top - world_up * 1.7);
+    }
+    attach.push_back(l + world_up * (height + 0.1));  // shield wires on the pole tops
+    attach.push_back(rr + world_up * (height + 0.1));
+    return attach;
+  };
+  auto line = [&](vec3 start, vec3 dir, int poles, double span) {
+    const vec3 across = normalize(cross(dir, world_up));
+    std::vector<vec3> prev;
+    for (int i = 0; i < poles; ++i) {
+      const auto attach = h_frame(start + dir * (i * span), across, r.uniform(17, 21));
+      if (i > 0)
+        for (std::size_t c = 0; c < attach.size(); ++c)
+          b.wire(prev[c], attach[c], c < 3 ? r.uniform(2.5, 4.0) : r.uniform(2.0, 3.0), c < 3 ? 0.014 : 0.006,
+                 c < 3 ? k.grey_conductor : k.steel, 1.0);
+      prev = attach;
+    }
+  };
+  const double distance = r.uniform(30, 45);
+  const vec3 across_dir = heading(pi / 2 + r.uniform(-0.25, 0.25));
+  line(vec3{0, 0, distance} - across_dir * 250.0, across_dir, 4, r.uniform(150, 190));
+  const double side = r.chance(0.5) ? 1.0 : -1.0;
+  line(vec3{side * r.uniform(18, 28), 0, -20}, heading(side * r.uniform(0.05, 0.2)), 4, 120);
+  far_trees(b, s, 700, 70);
+}
+
+// A road through a forest with a pole line along it: wires recede into the trees at low contrast.
+void wires_forest(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-300, -50, -3, 600, 0.0, k.grass);
+  b.ground(-3, -50, 3, 600, 0.0, k.asphalt);
+  b.ground(3, -50, 300, 600, 0.0, k.grass);
+  forest(b, k, -70, -7, -10, 200, 70, 10, 20);
+  forest(b, k, 10, 70, -10, 200, 60, 10, 20);
+  const double side = r.uniform(4.5, 6.5);
+  pole_line(b, k, {side, 0, r.uniform(5, 10)}, normalize(vec3{r.uniform(-0.02, 0.02), 0, 1}), r.uniform(30, 38), 7,
+            r.uniform(9, 10.5), 3, r.uniform(0.5, 1.0), 0.011, true, 0.016);
+  // a cable crossing the road to a pole on the far side
+  const double z = r.uniform(18, 30);
+  b.utility_pole({-side, 0, z}, 8.0, {0, 0, 1}, 0, 0, k.wood, k.insulator);
+  b.wire({-side + 0.16, 7.0, z}, {side - 0.16, 6.8, z + r.uniform(-2, 2)}, 0.3, 0.01, k.black_cable);
+  s.cameras.position = {r.uniform(-1.5, 1.5), r.uniform(1.6, 3.0), 0};
+  s.cameras.yaw = r.uniform(-0.12, 0.12);
+  s.cameras.pitch = r.uniform(0.06, 0.14);
+  s.cameras.baseline = 0.3;
+  far_trees(b, s, 400, 30);
+}
+
+// A back yard: a house, a pole with its guy wire, a service drop, a clothesline and a
+// telephone cable at very different depths and slopes, a fence and trees.
+void wires_yard(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-200, -50, 200, 300, 0.0, k.grass);
+  s.cameras.position = {0, r.uniform(1.5, 2.2), 0};
+  s.cameras.yaw = r.uniform(-0.1, 0.1);
+  s.cameras.pitch = r.uniform(0.08, 0.16);
+  s.cameras.baseline = 0.25;
+  // the house
+  const double hz = r.uniform(13, 17);
+  texture siding = b.make(pattern::siding, r.uniform(0.45, 0.65), 0.08, 0.2);
+  siding.line = 0.025;
+  siding.accent = 0.2;
+  const int wall = b.material(siding);
+  const int roof = b.material([&] {
+    texture t = b.make(pattern::roof_tiles, 0.25, 0.2, 0.3);
+    t.aspect = 0.25;
+    t.line = 0.01;
+    t.accent = 0.1;
+    return t;
+  }());
+  const double hx = r.uniform(-8, -3), width = r.uniform(10, 13), eave = 5.6;
+  window_style ws;
+  ws.glass = b.glass(house_glass(r));
+  ws.frame_material = k.frame;
+  ws.reveal = k.reveal;
+  ws.sill_material = k.stone;
+  ws.recess = 0.1;
+  const int walls[4] = {wall, wall, wall, wall};
+  b.building({hx, 0, hz}, {1, 0, 0}, width, 9, eave, walls, roof,
+             {{1.2, 0.9, 1.2, 1.4}, {width - 2.4, 0.9, 1.2, 1.4}, {1.2, 3.4, 1.0, 1.2}, {width - 2.2, 3.4, 1.0, 1.2}},
+             ws);
+  // a pitched roof: two slopes meeting at the ridge
+  const double ridge = 2.6;
+  const vec3 ro{hx - 0.4, eave, hz - 0.5};
+  const vec3 up_slope = normalize(vec3{0, ridge, 5.0});
+  b.rect(ro, {1, 0, 0}, up_slope, width + 0.8, length(vec3{0, ridge, 5.0}), roof);
+  const vec3 ro2{hx - 0.4, eave, hz + 9.5};
+  const vec3 up_slope2 = normalize(vec3{0, ridge, -5.0});
+  b.rect(ro2, {1, 0, 0}, up_slope2, width + 0.8, length(vec3{0, ridge, -5.0}), roof);
+  // pole with a guy wire
+  const vec3 pole{r.uniform(3, 6), 0, r.uniform(7, 10)};
+  b.utility_pole(pole, 8.5, {1, 0, 0}, 0, 0, k.wood, k.insulator);
+  const vec3 top = pole + world_up * 8.2;
+  b.wire(top, pole + vec3{r.uniform(2.5, 3.5), 0.05, r.uniform(1.5, 2.5)}, 0.0, 0.006, k.steel);
+  // service drop from the pole to the eave
+  b.wire(top - world_up * 0.6, {hx + width - 0.5, eave - 0.3, hz}, 0.35, 0.008, k.black_cable);
+  // a telephone cable across the yard
+  b.wire({-40, 6.5, r.uniform(20, 26)}, pole + world_up * 6.8, 0.8, 0.012, k.black_cable);
+  b.wire(pole + world_up * 6.8, {40, 6.3, r.uniform(4, 8)}, 0.8, 0.012, k.black_cable);
+  // a clothesline between two posts, close to the camera
+  const double cz = r.uniform(4.5, 6.5), cx = r.uniform(-3, -1);
+  b.capsule({cx - 2.5, 0, cz}, {cx - 2.5, 1.9, cz}, 0.04, k.metal);
+  b.capsule({cx + 2.5, 0, cz + 1.0}, {cx + 2.5, 1.9, cz + 1.0}, 0.04, k.metal);
+  b.wire({cx - 2.5, 1.85, cz}, {cx + 2.5, 1.85, cz + 1.0}, 0.08, 0.0035, k.white_line);
+  b.wire({cx - 2.5, 1.65, cz}, {cx + 2.5, 1.65, cz + 1.0}, 0.08, 0.0035, k.white_line);
+  // a picket fence and trees behind the house
+  texture pk = b.make(pattern::pickets, 0.6, 0.08, 0.14);
+  pk.aspect = 0.6;
+  pk.size_v = 1.1;
+  pk.cutout = true;
+  pk.accent = 0.0;
+  b.rect({-20, 0, 10}, {1, 0, 0}, world_up, 40, 1.3, b.material(pk), 0, flag_fine);
+  forest(b, k, -40, 40, 30, 60, 16, 9, 16);
+  far_trees(b, s, 300, 25);
+}
+
+// --- ambiguous textures -----------------------------------------------------------------------
+
+// Repeating structures with periods well inside the search range: a chain-link fence, a picket
+// fence, a tiled wall with little variation, a car park with identical openings.
+void repeating(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-200, -50, 200, 300, 0.0, k.asphalt);
+  s.cameras.position = {0, r.uniform(1.5, 2.0), 0};
+  s.cameras.yaw = r.uniform(-0.15, 0.15);
+  s.cameras.pitch = r.uniform(0.02, 0.1);
+  s.cameras.baseline = 0.3;
+  // the car park: concrete floors with a grid of identical openings onto dark decks
+  const double gz = r.uniform(16, 22);
+  texture concrete = panel_texture(b);
+  concrete.contrast = 0.04;
+  concrete.grain = 0.06;
+  const int cm = b.material(concrete);
+  std::vector<opening> holes = builder::window_grid(1.0, 0.8, 3.0, 3.0, 13, 5, 2.2, 1.6);
+  window_style plain;
+  plain.recess = 2.5;  // the depth of a parking deck
+  plain.frame = 0;
+  plain.sill = false;
+  plain.reveal = cm;
+  const int deck = b.material(b.make(pattern::noise, 0.06, 0.3, 1.0));
+  plain.glass = deck;  // the "pane" of each opening is the dark back of the deck
+  b.wall({-20, 0, gz}, {1, 0, 0}, 40, 16, cm, holes, plain);
+  // a tiled wall at mid distance with very regular tiles
+  texture tiles = b.make(pattern::tiles, r.uniform(0.45, 0.6), 0.03, r.uniform(0.2, 0.3));
+  tiles.line = 0.012;
+  tiles.accent = 0.25;
+  tiles.grain = 0.04;
+  const double tz = r.uniform(8, 11), tx = r.uniform(1.5, 4);
+  b.rect({tx, 0, tz}, {1, 0, 0}, world_up, 14, 3.2, b.material(tiles));
+  // a picket fence and a chain-link fence close by
+  texture pk = b.make(pattern::pickets, 0.55, 0.06, 0.12);
+  pk.aspect = 0.55;
+  pk.size_v = 1.0;
+  pk.cutout = true;
+  b.rect({-12, 0, r.uniform(6, 7.5)}, {1, 0, 0}, world_up, 12.5, 1.2, b.material(pk), 0, flag_fine);
+  texture mesh = b.make(pattern::chain_link, 0.5, 0.1, 0.06);
+  mesh.line = 0.0045;
+  mesh.cutout = true;
+  mesh.grain = 0;
+  const double fz = r.uniform(3.5, 4.5);
+  const int mm = b.material(mesh);
+  b.rect({-1.0, 0, fz}, normalize(vec3{1, 0, 0.15}), world_up, 9, 2.0, mm, 0, flag_fine);
+  for (int i = 0; i < 4; ++i) {
+    const vec3 post = vec3{-1.0, 0, fz} + normalize(vec3{1, 0, 0.15}) * (3.0 * i);
+    b.capsule(post, post + world_up * 2.05, 0.03, k.metal);
+  }
+  b.capsule({-1.0, 2.0, fz}, vec3{-1.0, 2.0, fz} + normalize(vec3{1, 0, 0.15}) * 9.0, 0.02, k.metal);
+  s.description = "chain-link and picket fences, a plain tiled wall and a car park of identical openings";
+  far_trees(b, s, 300, 20);
+}
+
+// Slats and edges parallel to the baseline: louvres over windows, clapboard siding, a
+// horizontal board fence, a ribbed roller door, balcony rails, roof edges.
+void slats(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-200, -50, 200, 300, 0.0, k.asphalt);
+  s.cameras.position = {0, r.uniform(1.6, 2.4), 0};
+  s.cameras.yaw = r.uniform(-0.08, 0.08);
+  s.cameras.pitch = r.uniform(0.04, 0.12);
+  s.cameras.baseline = 0.3;
+  // an office block behind: louvres (horizontal aluminium slats) in front of every window band
+  const double bz = r.uniform(16, 22);
+  const int walls[4] = {b.material(stucco_texture(b)), k.metal, k.metal, k.metal};
+  const int roof = b.material(b.make(pattern::noise, 0.3, 0.2, 2.0));
+  std::vector<opening> bands;
+  for (int f = 0; f < 4; ++f) bands.push_back({1.0, 1.0 + 3.4 * f, 22.0, 1.8});
+  window_style ws;
+  ws.glass = b.glass(house_glass(r));
+  ws.frame_material = k.frame;
+  ws.reveal = k.reveal;
+  ws.sill_material = k.stone;
+  ws.mullion = false;
+  ws.transom = false;
+  b.building({-12, 0, bz}, {1, 0, 0}, 24, 12, 14.5, walls, roof, bands, ws);
+  texture louvre = b.make(pattern::slats, 0.55, 0.05, 0.12);
+  louvre.aspect = 0.6;
+  louvre.cutout = true;
+  louvre.grain = 0.03;
+  const int lm = b.material(louvre);
+  for (int f = 0; f < 4; ++f) b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm, 0, flag_fine);
+  // a clapboard house on the left with balcony rails
+  texture siding = b.make(pattern::siding, r.uniform(0.5, 0.65), 0.06, 0.18);
+  siding.line = 0.02;
+  siding.accent = 0.2;
+  const int sw = b.material(siding);
+  const int house[4] = {sw, sw, sw, sw};
+  const double hz = r.uniform(9, 12);
+  b.building({-16, 0, hz}, {1, 0, 0}, 9, 8, 6.5, house, roof, {{1.5, 1.0, 1.3, 1.4}, {5.5, 3.8, 1.3, 1.4}}, ws);
+  for (int i = 0; i < 3; ++i) b.capsule({-11, 3.3 + 0.35 * i, hz - 1.2}, {-7.5, 3.3 + 0.35 * i, hz - 1.2}, 0.025, k.metal);
+  // a garage with a ribbed roller door
+  texture door = b.make(pattern::stripes, 0.5, 0.05, 0.1);
+  door.aspect = 0.5;
+  door.accent = 0.36;
+  door.grain = 0.03;
+  const double gx = r.uniform(3, 5), gz = r.uniform(7, 9);
+  const int gw = b.material(stucco_texture(b));
+  const int garage[4] = {gw, gw, gw, gw};
+  b.building({gx, 0, gz}, {1, 0, 0}, 6, 6, 3.0, garage, roof, {}, ws);
+  b.rect({gx + 0.8, 0, gz - 0.02}, {1, 0, 0}, world_up, 4.4, 2.4, b.material(door));
+  // a fence of horizontal boards with gaps, close to the camera
+  texture boards = b.make(pattern::slats, 0.4, 0.15, 0.15);
+  boards.aspect = 0.75;
+  boards.cutout = true;
+  const double fz = r.uniform(4.5, 6.0);
+  b.rect({-7, 0.05, fz}, {1, 0, 0}, world_up, 7.5, 1.6, b.material(boards), 0, flag_fine);
+  s.description = "louvres, clapboards, a horizontal board fence, a ribbed door and rails parallel to the baseline";
+  far_trees(b, s, 300, 20);
+}
+
+// --- everything at once -----------------------------------------------------------------------
+
+// A suburban corner: houses with windows, a tree, a pole with power and telephone wires in
+// front, a picket fence, clapboards and a far tree line.
+void mixed(scene_setup& s, builder& b) {
+  rng& r = b.random();
+  const kit k = make_kit(b);
+  b.ground(-200, -50, 200, 300, 0.0, k.grass);
+  b.ground(-200, 2.0, 200, 8.0, 0.001, k.asphalt);
+  s.cameras.position = {0, r.uniform(1.6, 3.0), 0};
+  s.cameras.yaw = r.uniform(0.2, 0.4);
+  s.cameras.pitch = r.uniform(0.08, 0.15);
+  s.cameras.baseline = 0.3;
+  if (r.chance(0.7)) set_sky(b.scene(), r, 1.1 * pi, 1.5 * pi);  // houses in shade, reflecting the lit side
+  window_style ws;
+  ws.glass = b.glass(house_glass(r));
+  ws.frame_material = k.frame;
+  ws.reveal = k.reveal;
+  ws.sill_material = k.stone;
+  const int roof = b.material(b.make(pattern::noise, 0.28, 0.2, 2.0));
+  for (int i = 0; i < 3; ++i) {
+    texture t = r.chance(0.5) ? brick_texture(b) : b.make(pattern::siding, r.uniform(0.45, 0.65), 0.07, 0.2);
+    t.line = t.kind == pattern::siding ? 0.02 : t.line;
+    const int m = b.material(t);
+    const int walls[4] = {m, m, m, m};
+    const double w = r.uniform(9, 12);
+    const vec3 o{-6.0 + i * 14.0 + r.uniform(-1, 1), 0, r.uniform(14, 18) + 2.0 * i};
+    const vec3 along = normalize(vec3{1, 0, r.uniform(-0.15, 0.15)});
+    b.building(o, along, w, 9, 6.2, walls, roof, builder::window_grid(1.2, 0.9, 2.7, 3.0, static_cast<int>((w - 1.5) / 2.7), 2, 1.3, 1.5), ws);
+  }
+  forest(b, k, -12, 40, 8, 14, 3, 7, 11);
+  forest(b, k, -20, 60, 35, 60, 12, 9, 15);
+  // reflected by the windows: trees and a house behind the camera
+  forest(b, k, -20, 20, -25, -8, 8, 7, 12);
+  const int bw = b.material(brick_texture(b));
+  const int back[4] = {bw, bw, bw, bw};
+  b.building({20, 0, -20}, {-1, 0, 0}, 30, 10, 9, back, roof, builder::window_grid(1.5, 1.0, 3.0, 3.2, 9, 2, 1.3, 1.5), ws);
+  pole_line(b, k, {-60, 0, r.uniform(8, 11)}, normalize(vec3{1, 0, r.uniform(-0.12, 0.12)}), 35, 5, 9.5, 3,
+            r.uniform(0.6, 1.1), 0.011, true, 0.014);
+  texture pk = b.make(pattern::pickets, 0.6, 0.08, 0.14);
+  pk.aspect = 0.6;
+  pk.size_v = 1.0;
+  pk.cutout = true;
+  b.rect({-15, 0, r.uniform(9.5, 11)}, {1, 0, 0}, world_up, 45, 1.2, b.material(pk), 0, flag_fine);
+  far_trees(b, s, 350, 25);
 }
 
 using builder_fn = void (*)(scene_setup&, builder&);
@@ -310,6 +710,17 @@ const std::vector<preset_entry>& registry() {
       {{"facade_office", "office towers with coated curtain walls, looking up; storey-high mirrors of the street"},
        facade_office},
       {{"facade_shop", "shop fronts nearly face-on; display windows reflect the street behind the camera"}, facade_shop},
+      {{"wires_power", "power line (three conductors, a telephone cable) across a meadow in front of trees"},
+       wires_power},
+      {{"wires_telephone", "telephone cables and service drops along a village street, before houses and trees"},
+       wires_telephone},
+      {{"wires_sky", "high-voltage line on H-frame poles against the sky: half-pixel conductors, shield wires"},
+       wires_sky},
+      {{"wires_forest", "pole line along a forest road: wires receding into foliage at low contrast"}, wires_forest},
+      {{"wires_yard", "back yard: guy wire, service drop, clothesline, telephone cable at many depths"}, wires_yard},
+      {{"repeating", "chain-link and picket fences, a plain tiled wall, a car park of identical openings"}, repeating},
+      {{"slats", "louvres, clapboards, a board fence, a ribbed door and rails parallel to the baseline"}, slats},
+      {{"mixed", "suburban corner: windows, a tree, power and telephone wires, fences, clapboards"}, mixed},
   };
   return r;
 }
@@ -342,7 +753,7 @@ bool make_preset(const std::string& name, std::uint64_t seed, int width, int hei
   std::uint64_t name_hash = 0xcbf29ce484222325ull;
   for (unsigned char c : name) name_hash = (name_hash ^ c) * 0x100000001b3ull;
   builder b(out.scene, hash(seed, name_hash));
-  random_sky(out.scene, b.random());
+  set_sky(out.scene, b.random());
   random_radiometry(out, b.random());
   entry->build(out, b);
   const int w = width > 0 ? width : 640, h = height > 0 ? height : 480;

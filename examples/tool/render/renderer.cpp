@@ -33,11 +33,9 @@ camera make_camera(const rig& r, view v) {
 
 namespace {
 
-constexpr int grid = 4;  // 4 x 4 stratified sub-samples per pixel
-// The first pass traces one sub-sample per 2 x 2 quadrant (a rotated grid, good on edges of any
-// direction); the other twelve are traced only where the pixel is not uniform.
-constexpr int first_pass[4] = {1, 7, 8, 14};
-constexpr int second_pass[12] = {0, 2, 3, 4, 5, 6, 9, 10, 11, 12, 13, 15};
+// Stratified sub-samples where a pixel is not uniform: 4 x 4 near wires and sub-pixel meshes
+// (partial coverage of a 0.5-pixel wire needs them), 3 x 3 on other edges.
+constexpr int fine_grid = 4, edge_grid = 3;
 
 // Per-pixel accumulation over sub-samples.
 struct pixel_sum {
@@ -101,60 +99,77 @@ void for_rows(int height, int threads, Body body) {
 
 struct view_result {
   std::vector<pixel_sum> pixels;
+  std::vector<trace_result> centre;  // the ray through each pixel centre
   long rays = 0;
 };
 
+// Two passes: one ray through every pixel centre, then a full 4 x 4 stratified grid (jittered,
+// hashed per pixel) wherever the pixel is not uniform: its centre sees another primitive (or
+// another reflected primitive) than a 4-neighbour, differs from one in brightness, passed a
+// sub-pixel mesh, or lies near a thin wire. Elsewhere textures are band-limited to the pixel,
+// so the centre sample is the pixel's value.
 void render_view(const scene_setup& setup, const camera& cam, view which, int threads, view_result& out) {
   const world& w = setup.scene;
+  const int width = cam.width, height = cam.height;
   const std::vector<std::uint8_t> thin = thin_map(w, cam);
-  out.pixels.assign(static_cast<std::size_t>(cam.width) * cam.height, pixel_sum{});
+  out.pixels.assign(static_cast<std::size_t>(width) * height, pixel_sum{});
+  std::vector<trace_result>& centre = out.centre;
+  centre.assign(static_cast<std::size_t>(width) * height, trace_result{});
   std::atomic<long> rays{0};
   const std::uint64_t view_seed = hash(setup.seed, 0x7669657700ull + static_cast<std::uint64_t>(which));
   const double disparity_scale = cam.focal * setup.cameras.baseline;
-  for_rows(cam.height, threads, [&](int y) {
+  auto trace_at = [&](double sx, double sy) {
+    ray r;
+    r.origin = cam.center;
+    r.dir = cam.direction(sx, sy);
+    r.tmin = 1e-3;
+    r.spread = 1.0 / cam.focal;
+    const vec3 axis = normalize(cam.right - r.dir * dot(cam.right, r.dir));
+    return trace_camera_ray(w, r, axis);
+  };
+  auto add = [&](pixel_sum& px, const trace_result& t) {
+    px.s0 += t.light.s0;
+    px.s1 += t.light.s1;
+    px.s2 += t.light.s2;
+    ++px.samples;
+    if (t.wire) {
+      ++px.wire_samples;
+      px.wire_disparity += disparity_scale / cam.depth(t.point);
+      px.wire_point += t.point;
+      px.wire_object = w.primitives[t.prim].object;
+      px.wire_radius = w.primitives[t.prim].radius;
+    }
+  };
+  for_rows(height, threads, [&](int y) {
+    for (int x = 0; x < width; ++x) centre[static_cast<std::size_t>(y) * width + x] = trace_at(x, y);
+    rays += width;
+  });
+  for_rows(height, threads, [&](int y) {
     long row_rays = 0;
-    for (int x = 0; x < cam.width; ++x) {
-      pixel_sum& px = out.pixels[static_cast<std::size_t>(y) * cam.width + x];
-      auto trace = [&](int s) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width + x;
+      const trace_result& c = centre[i];
+      const bool thin_detail = thin[i] != 0 || c.touched_fine;
+      bool full = thin_detail;
+      auto differs = [&](int nx, int ny) {
+        if (nx < 0 || ny < 0 || nx >= width || ny >= height) return false;
+        const trace_result& n = centre[static_cast<std::size_t>(ny) * width + nx];
+        const double mean = 0.5 * (c.light.s0 + n.light.s0);
+        return n.signature != c.signature || n.touched_fine || std::fabs(n.light.s0 - c.light.s0) > 0.4 * mean + 0.03;
+      };
+      full = full || differs(x - 1, y) || differs(x + 1, y) || differs(x, y - 1) || differs(x, y + 1);
+      pixel_sum& px = out.pixels[i];
+      if (!full) {
+        add(px, c);
+        continue;
+      }
+      const int grid = thin_detail ? fine_grid : edge_grid;
+      for (int s = 0; s < grid * grid; ++s) {
         const std::uint64_t h = hash(view_seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y),
                                      static_cast<std::uint64_t>(s));
-        const double sx = x - 0.5 + ((s % grid) + to_unit(h)) / grid;
-        const double sy = y - 0.5 + ((s / grid) + to_unit(mix64(h))) / grid;
-        ray r;
-        r.origin = cam.center;
-        r.dir = cam.direction(sx, sy);
-        r.tmin = 1e-3;
-        r.spread = 1.0 / cam.focal;
-        const vec3 axis = normalize(cam.right - r.dir * dot(cam.right, r.dir));
-        const trace_result t = trace_camera_ray(w, r, axis);
-        ++row_rays;
-        px.s0 += t.light.s0;
-        px.s1 += t.light.s1;
-        px.s2 += t.light.s2;
-        ++px.samples;
-        if (t.wire) {
-          ++px.wire_samples;
-          px.wire_disparity += disparity_scale / cam.depth(t.point);
-          px.wire_point += t.point;
-          px.wire_object = w.primitives[t.prim].object;
-          px.wire_radius = w.primitives[t.prim].radius;
-        }
-        return t;
-      };
-      trace_result first[4];
-      for (int k = 0; k < 4; ++k) first[k] = trace(first_pass[k]);
-      bool full = thin[static_cast<std::size_t>(y) * cam.width + x] != 0;
-      double lo = first[0].light.s0, hi = lo, mean = 0;
-      for (int k = 0; k < 4; ++k) {
-        full = full || first[k].touched_fine || first[k].signature != first[0].signature;
-        lo = std::fmin(lo, first[k].light.s0);
-        hi = std::fmax(hi, first[k].light.s0);
-        mean += 0.25 * first[k].light.s0;
+        add(px, trace_at(x - 0.5 + ((s % grid) + to_unit(h)) / grid, y - 0.5 + ((s / grid) + to_unit(mix64(h))) / grid));
       }
-      // texture edges (mortar, stripes, reflections) get the full grid too
-      full = full || (hi - lo) > 0.15 * mean + 0.02;
-      if (full)
-        for (int s : second_pass) trace(s);
+      row_rays += grid * grid;
     }
     rays += row_rays;
   });
@@ -216,6 +231,10 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   render_view(setup, right, view::right, options.threads, vr);
   render_view(setup, top, view::top, options.threads, vt);
   out.rays = vb.rays + vr.rays + vt.rays;
+  out.samples.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.samples(x, y) = static_cast<std::uint8_t>(vb.pixels[static_cast<std::size_t>(y) * w + x].samples);
+  out.primitives = static_cast<int>(setup.scene.primitives.size());
 
   develop(vb.pixels, setup, setup.base, hash(setup.seed, 0x4c), out.left);
   develop(vr.pixels, setup, setup.right, hash(setup.seed, 0x52), out.right);
@@ -277,18 +296,25 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
         // the other cameras see the same wire a little further round its circumference
         object_tolerance = 4.0 * p.wire_radius + 1e-3;
       } else {
-        ray r;
-        r.origin = base.center;
-        r.dir = base.direction(x, y);
-        r.tmin = 1e-3;
-        r.spread = 1.0 / base.focal;
-        r.skip_wires = true;
-        hit hh;
-        ++row_rays;
-        if (setup.scene.intersect(r, hh)) {
-          const primitive& q = setup.scene.primitives[hh.prim];
-          d = static_cast<float>(disparity_scale / base.depth(hh.point));
+        // the centre ray of the render, unless it hit a wire: then again without wires
+        const trace_result& c = vb.centre[static_cast<std::size_t>(y) * w + x];
+        int prim = c.prim;
+        point = c.point;
+        if (c.wire) {
+          ray r;
+          r.origin = base.center;
+          r.dir = base.direction(x, y);
+          r.tmin = 1e-3;
+          r.spread = 1.0 / base.focal;
+          r.skip_wires = true;
+          hit hh;
+          ++row_rays;
+          prim = setup.scene.intersect(r, hh) ? hh.prim : -1;
           point = hh.point;
+        }
+        if (prim >= 0) {
+          const primitive& q = setup.scene.primitives[prim];
+          d = static_cast<float>(disparity_scale / base.depth(point));
           object = q.object;
           object_tolerance = 1e-3;
           glass = setup.scene.materials[q.material].type == surface::glass;

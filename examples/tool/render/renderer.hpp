@@ -95,9 +95,11 @@ struct render_output {
   image<float> s0, s1, s2;  // base camera Stokes vectors, noise-free, linear, times exposure
   image<float> dolp, aop;   // from them (aop in radians, image x towards image y)
   image<std::uint8_t> nonocc, wire, specular, occluded, occluded_top;  // 255 = inside
+  image<std::uint8_t> samples;  // sub-samples traced per base-camera pixel (1 or 16), for inspection
   int num_disparities = 0;
   double max_disparity = 0;
   long rays = 0;
+  int primitives = 0;
   double milliseconds = 0;
 };
 

@@ -14,7 +14,7 @@ namespace {
 vec3 perpendicular(vec3 d) { return normalize(cross(d, std::fabs(d.y) < 0.9 ? world_up : vec3{1, 0, 0})); }
 
 // Irradiance (in units of the sun's) at p with normal n: sun if unshadowed, sky above, ground below.
-double irradiance(const world& w, vec3 p, vec3 n, double translucency) {
+double irradiance(const world& w, vec3 p, vec3 n, double translucency, bool* lit = nullptr) {
   const sky& s = w.environment;
   double e = s.sky_ambient * (0.5 + 0.5 * n.y) + s.ground_ambient * (0.5 - 0.5 * n.y);
   double c = dot(n, s.sun);
@@ -28,18 +28,21 @@ double irradiance(const world& w, vec3 p, vec3 n, double translucency) {
     shadow.origin = p + (dot(n, s.sun) > 0 ? n : -n) * 2e-3;
     shadow.dir = s.sun;
     shadow.tmin = 1e-4;
-    if (!w.occluded(shadow)) e += share * s.sun_irradiance * c;
+    if (!w.occluded(shadow)) {
+      e += share * s.sun_irradiance * c;
+      if (lit) *lit = true;
+    }
   }
   return e;
 }
 
 // Lambertian reflection with the weak polarisation of diffuse light (parallel to the plane of
 // emission, i.e. along the surface normal projected into the image).
-stokes shade_diffuse(const world& w, const ray& r, const hit& h) {
+stokes shade_diffuse(const world& w, const ray& r, const hit& h, bool* lit = nullptr) {
   const primitive& p = w.primitives[h.prim];
   const material& m = w.materials[p.material];
   const texel tx = sample_texture(m.tex, h.u, h.v, r.spread * (r.path + h.t));
-  const double radiance = tx.albedo * irradiance(w, h.point, h.normal, m.translucency);
+  const double radiance = tx.albedo * irradiance(w, h.point, h.normal, m.translucency, lit);
   stokes s;
   s.s0 = radiance;
   const double cos_e = clamp(-dot(r.dir, h.normal), 0.0, 1.0);
@@ -70,12 +73,16 @@ double interior_radiance(const world& w, const primitive& p, const glass_paramet
   }
   const double pick = to_unit(id);
   // Blinds: horizontal slats 6 cm behind the glass, lowered from the top; lit by the window.
+  // Their 5 cm pitch aliases beyond ~30 m, so there they fade to their mean.
   if (pick < g.blinds) {
     const double drop = 0.3 + 0.7 * to_unit(mix64(id));
     const double u = h.u + du / dw * 0.06, v = h.v + dv / dw * 0.06;
     if (v > p.sv * (1.0 - drop) && u > 0 && u < p.su) {
       const double phase = positive_fraction(v / 0.05);
-      if (phase > 0.15) return (0.35 + 0.35 * phase) * light * 5.0;
+      const double detail = smoothstep(2.0, 4.0, 0.05 / (r.spread * (r.path + h.t)));
+      const double slat = phase > 0.15 ? 0.35 + 0.35 * phase : 0.0;
+      const double mean = 0.85 * (0.35 + 0.35 * 0.575);
+      if (detail < 1.0 || phase > 0.15) return lerp(mean, slat, detail) * light * 5.0;
     }
   } else if (pick < g.blinds + g.curtains) {
     // Curtains 10 cm behind the glass, drawn in from both sides: vertical folds.
@@ -142,14 +149,17 @@ stokes trace_secondary(const world& w, const ray& r, int& prim) {
 }  // namespace
 
 stokes rotate_reference(const stokes& s, vec3 dir, vec3 new_axis) {
+  // new_axis at angle psi from the old axis: (c, s) = (cos psi, sin psi); no trigonometry needed
   const vec3 y = cross(dir, s.axis);
-  const double psi = std::atan2(dot(new_axis, y), dot(new_axis, s.axis));
-  const double c = std::cos(2.0 * psi), sn = std::sin(2.0 * psi);
+  double c = dot(new_axis, s.axis), sn = dot(new_axis, y);
+  const double norm = c * c + sn * sn;
   stokes out;
   out.s0 = s.s0;
-  out.s1 = s.s1 * c + s.s2 * sn;
-  out.s2 = -s.s1 * sn + s.s2 * c;
   out.axis = new_axis;
+  if (norm <= 0) return out;
+  const double cos2 = (c * c - sn * sn) / norm, sin2 = 2.0 * c * sn / norm;
+  out.s1 = s.s1 * cos2 + s.s2 * sin2;
+  out.s2 = -s.s1 * sin2 + s.s2 * cos2;
   return out;
 }
 
@@ -164,8 +174,9 @@ fresnel_terms fresnel(double cos_i, double ior) {
 
 fresnel_terms pane_reflectance(double cos_i, const glass_parameters& g) {
   fresnel_terms f = fresnel(cos_i, g.ior);
-  f.rs = 2.0 * f.rs / (1.0 + f.rs);
-  f.rp = 2.0 * f.rp / (1.0 + f.rp);
+  const double k = g.interfaces;
+  f.rs = k * f.rs / (1.0 + (k - 1.0) * f.rs);
+  f.rp = k * f.rp / (1.0 + (k - 1.0) * f.rp);
   f.rs = g.coating + (1.0 - g.coating) * f.rs;
   f.rp = g.coating + (1.0 - g.coating) * f.rp;
   return f;
@@ -195,9 +206,11 @@ trace_result trace_camera_ray(const world& w, const ray& r, vec3 camera_axis) {
   out.t = h.t;
   out.wire = (p.flags & flag_wire) != 0;
   out.touched_fine = h.fine_t <= h.t + 1e-9;
-  out.signature = mix64(static_cast<std::uint64_t>(h.prim) + 1);
+  out.signature = mix64(static_cast<std::uint64_t>(p.object) + 1);
   if (m.type == surface::diffuse) {
-    light = shade_diffuse(w, r, h);
+    bool lit = false;
+    light = shade_diffuse(w, r, h, &lit);
+    if (lit) out.signature = ~out.signature;  // shadow edges are edges too
   } else {
     out.glass = true;
     const glass_parameters& g = m.glass;
@@ -214,7 +227,8 @@ trace_result trace_camera_ray(const world& w, const ray& r, vec3 camera_axis) {
     mirrored.path = r.path + h.t;
     int reflected = -1;
     const stokes incoming = rotate_reference(trace_secondary(w, mirrored, reflected), mirrored.dir, s_axis);
-    out.signature = hash(out.signature, static_cast<std::uint64_t>(reflected + 1));
+    out.signature =
+        hash(out.signature, reflected < 0 ? 0 : static_cast<std::uint64_t>(w.primitives[reflected].object) + 1);
     light.axis = s_axis;
     light.s0 = 0.5 * ((f.rs + f.rp) * incoming.s0 + (f.rs - f.rp) * incoming.s1);
     light.s1 = 0.5 * ((f.rs - f.rp) * incoming.s0 + (f.rs + f.rp) * incoming.s1);

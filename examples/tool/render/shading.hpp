@@ -28,8 +28,8 @@ struct fresnel_terms {
   double sign = -1;
 };
 fresnel_terms fresnel(double cos_incidence, double ior);
-// A pane: two interfaces summed incoherently (R' = 2R / (1 + R) per polarisation), plus an
-// unpolarised coating reflectance; what the renderer uses for windows.
+// A window of k interfaces summed incoherently without absorption (R' = k R / (1 + (k - 1) R)
+// per polarisation: 2R / (1 + R) for a single pane), plus an unpolarised coating reflectance.
 fresnel_terms pane_reflectance(double cos_incidence, const glass_parameters& g);
 // Degree of polarisation of diffuse light leaving a dielectric at emission angle theta
 // (Atkinson & Hancock 2006), polarised in the plane of emission.

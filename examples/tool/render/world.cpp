@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "noise.hpp"
 
@@ -28,20 +29,26 @@ void bounds_of(const primitive& p, vec3& lo, vec3& hi) {
   hi = hi + pad;
 }
 
-// Slab test; returns the entry distance or infinity when the box is missed within [tmin, tmax].
-// Written out per axis with plain comparisons: std::fmin/fmax are library calls here and a
-// branchy operator[] dominated the traversal.
-inline double box_entry(const vec3& lo, const vec3& hi, const vec3& origin, const vec3& inv, double tmin, double tmax) {
-  auto slab = [&](double l, double h, double o, double i) {
-    double t0 = (l - o) * i, t1 = (h - o) * i;
-    if (t0 > t1) std::swap(t0, t1);
-    tmin = t0 > tmin ? t0 : tmin;
-    tmax = t1 < tmax ? t1 : tmax;
-  };
-  slab(lo.x, hi.x, origin.x, inv.x);
-  slab(lo.y, hi.y, origin.y, inv.y);
-  slab(lo.z, hi.z, origin.z, inv.z);
-  return tmin <= tmax ? tmin : infinity;
+// Four floats in one SSE/NEON register (GCC/Clang vector extension, no intrinsics).
+typedef float float4 __attribute__((vector_size(16)));
+
+inline float4 load4(const float* p) {
+  float4 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline float4 splat(float f) { return float4{f, f, f, f}; }
+inline float4 min4(float4 a, float4 b) { return a < b ? a : b; }
+inline float4 max4(float4 a, float4 b) { return a > b ? a : b; }
+
+// Rounds a box outwards to float with a margin for the float ray arithmetic.
+void to_float_box(vec3 lo, vec3 hi, float* l, float* h) {
+  const double v[6] = {lo.x, lo.y, lo.z, hi.x, hi.y, hi.z};
+  for (int k = 0; k < 3; ++k) {
+    const double margin = 1e-5 * (std::fabs(v[k]) + std::fabs(v[k + 3])) + 1e-4;
+    l[k] = std::nextafter(static_cast<float>(v[k] - margin), -std::numeric_limits<float>::infinity());
+    h[k] = std::nextafter(static_cast<float>(v[k + 3] + margin), std::numeric_limits<float>::infinity());
+  }
 }
 
 // Ray (unit direction) against a capsule (segment pa-pb, radius ra): nearest entry distance, or
@@ -76,8 +83,19 @@ void world::build() {
     centre[i] = (lo[i] + hi[i]) * 0.5;
     order_[i] = i;
   }
-  nodes_.assign(1, node{});
-  if (n > 0) build_node(0, 0, n, lo, hi, centre);
+  nodes_.clear();
+  root_ = ~0;
+  root_count_ = 0;
+  if (n == 0) return;
+  std::vector<binary_node> tree;
+  tree.reserve(2 * static_cast<std::size_t>(n));
+  const int top = build_binary(0, n, lo, hi, centre, tree);
+  if (tree[top].left < 0) {
+    root_ = ~tree[top].first;
+    root_count_ = tree[top].count;
+    return;
+  }
+  root_ = collapse(top, tree);
 }
 
 namespace {
@@ -89,9 +107,9 @@ double half_area(vec3 lo, vec3 hi) {
 
 // Binned surface-area heuristic: streets mix 300 m ground planes with 2 cm wires, where a
 // median split makes deep, overlapping trees.
-void world::build_node(int index, int begin, int end, const std::vector<vec3>& lo, const std::vector<vec3>& hi,
-                       const std::vector<vec3>& centre) {
-  node nd;
+int world::build_binary(int begin, int end, const std::vector<vec3>& lo, const std::vector<vec3>& hi,
+                        const std::vector<vec3>& centre, std::vector<binary_node>& out) {
+  binary_node nd;
   nd.lo = lo[order_[begin]];
   nd.hi = hi[order_[begin]];
   vec3 clo = centre[order_[begin]], chi = clo;
@@ -102,12 +120,11 @@ void world::build_node(int index, int begin, int end, const std::vector<vec3>& l
     chi = max(chi, centre[order_[i]]);
   }
   const int count = end - begin;
-  auto make_leaf = [&] {
-    nd.first = begin;
-    nd.count = count;
-    nodes_[index] = nd;
-  };
-  if (count <= 2) return make_leaf();
+  nd.first = begin;
+  nd.count = count;
+  const int index = static_cast<int>(out.size());
+  out.push_back(nd);
+  if (count <= 2) return index;
   constexpr int bins = 16;
   double best_cost = infinity;
   int best_axis = -1, best_split = 0;
@@ -144,22 +161,59 @@ void world::build_node(int index, int begin, int end, const std::vector<vec3>& l
       if (cost < best_cost) best_cost = cost, best_axis = axis, best_split = k;
     }
   }
-  // a leaf when no split beats testing everything here (traversal step ~ one primitive test)
-  if (best_axis < 0 || (count <= 4 && best_cost >= count * half_area(nd.lo, nd.hi) - half_area(nd.lo, nd.hi)))
-    return make_leaf();
+  // a leaf when no split beats testing everything here (a traversal step ~ one primitive test)
+  if (best_axis < 0 || (count <= 4 && best_cost >= (count - 1) * half_area(nd.lo, nd.hi))) return index;
   const double extent = chi[best_axis] - clo[best_axis];
   const auto mid_it = std::partition(order_.begin() + begin, order_.begin() + end, [&](int p) {
     return std::min(bins - 1, static_cast<int>((centre[p][best_axis] - clo[best_axis]) / extent * bins)) < best_split;
   });
   int mid = static_cast<int>(mid_it - order_.begin());
   if (mid == begin || mid == end) mid = (begin + end) / 2;
-  nd.first = static_cast<int>(nodes_.size());
-  nd.count = 0;
+  const int left = build_binary(begin, mid, lo, hi, centre, out);
+  const int right = build_binary(mid, end, lo, hi, centre, out);
+  out[index].left = left;
+  out[index].right = right;
+  return index;
+}
+
+// Gathers up to four descendants of an inner binary node (opening the largest inner child
+// first) into one wide node.
+int world::collapse(int index, const std::vector<binary_node>& tree) {
+  int kids[4] = {tree[index].left, tree[index].right, -1, -1};
+  int n = 2;
+  while (n < 4) {
+    int open = -1;
+    double area = -1;
+    for (int k = 0; k < n; ++k) {
+      const binary_node& c = tree[kids[k]];
+      if (c.left >= 0 && half_area(c.lo, c.hi) > area) area = half_area(c.lo, c.hi), open = k;
+    }
+    if (open < 0) break;
+    const int opened = kids[open];
+    kids[open] = tree[opened].left;
+    kids[n++] = tree[opened].right;
+  }
+  const int me = static_cast<int>(nodes_.size());
   nodes_.push_back({});
-  nodes_.push_back({});
-  nodes_[index] = nd;
-  build_node(nd.first, begin, mid, lo, hi, centre);
-  build_node(nd.first + 1, mid, end, lo, hi, centre);
+  node nd;
+  for (int k = 0; k < 4; ++k) {
+    if (k >= n) {  // an empty slot: a box no ray enters
+      nd.lo_x[k] = nd.lo_y[k] = nd.lo_z[k] = std::numeric_limits<float>::infinity();
+      nd.hi_x[k] = nd.hi_y[k] = nd.hi_z[k] = -std::numeric_limits<float>::infinity();
+      nd.child[k] = ~0;
+      nd.count[k] = 0;
+      continue;
+    }
+    const binary_node& c = tree[kids[k]];
+    float fl[3], fh[3];
+    to_float_box(c.lo, c.hi, fl, fh);
+    nd.lo_x[k] = fl[0], nd.lo_y[k] = fl[1], nd.lo_z[k] = fl[2];
+    nd.hi_x[k] = fh[0], nd.hi_y[k] = fh[1], nd.hi_z[k] = fh[2];
+    nd.child[k] = c.left < 0 ? ~c.first : collapse(kids[k], tree);
+    nd.count[k] = c.left < 0 ? c.count : 0;
+  }
+  nodes_[me] = nd;
+  return me;
 }
 
 bool world::hit_primitive(const primitive& p, const ray& r, double tmax, hit& h) const {
@@ -213,39 +267,64 @@ bool world::hit_primitive(const primitive& p, const ray& r, double tmax, hit& h)
 template <bool AnyHit>
 bool world::traverse(const ray& r, hit& h) const {
   if (order_.empty()) return false;
-  const vec3 inv{1.0 / r.dir.x, 1.0 / r.dir.y, 1.0 / r.dir.z};
-  int stack[128];
-  int sp = 0;
-  stack[sp++] = 0;
   double best = r.tmax;
   bool found = false;
+  auto leaf = [&](int first, int count) {
+    for (int i = first; i < first + count; ++i) {
+      const primitive& p = primitives[order_[i]];
+      if (AnyHit && (p.flags & flag_no_shadow)) continue;
+      if (hit_primitive(p, r, best, h)) {
+        h.prim = order_[i];
+        best = h.t;
+        found = true;
+        if (AnyHit) return true;
+      }
+    }
+    return false;
+  };
+  if (root_ < 0) {  // the whole scene is one leaf
+    leaf(~root_, root_count_);
+    return found;
+  }
+  const float4 ox = splat(static_cast<float>(r.origin.x)), oy = splat(static_cast<float>(r.origin.y)),
+               oz = splat(static_cast<float>(r.origin.z));
+  const float4 ix = splat(static_cast<float>(1.0 / r.dir.x)), iy = splat(static_cast<float>(1.0 / r.dir.y)),
+               iz = splat(static_cast<float>(1.0 / r.dir.z));
+  const float4 tmin = splat(static_cast<float>(r.tmin));
+  int stack[256];
+  int sp = 0;
+  stack[sp++] = root_;
   while (sp > 0) {
     const node& nd = nodes_[stack[--sp]];
-    if (box_entry(nd.lo, nd.hi, r.origin, inv, r.tmin, best) == infinity) continue;
-    if (nd.count > 0) {
-      for (int i = nd.first; i < nd.first + nd.count; ++i) {
-        const primitive& p = primitives[order_[i]];
-        if (AnyHit && (p.flags & flag_no_shadow)) continue;
-        if (hit_primitive(p, r, best, h)) {
-          h.prim = order_[i];
-          best = h.t;
-          found = true;
-          if (AnyHit) return true;
-        }
+    // slab test of the four children
+    const float4 ax = (load4(nd.lo_x) - ox) * ix, bx = (load4(nd.hi_x) - ox) * ix;
+    const float4 ay = (load4(nd.lo_y) - oy) * iy, by = (load4(nd.hi_y) - oy) * iy;
+    const float4 az = (load4(nd.lo_z) - oz) * iz, bz = (load4(nd.hi_z) - oz) * iz;
+    const float4 enter = max4(max4(min4(ax, bx), min4(ay, by)), max4(min4(az, bz), tmin));
+    const float4 leave = min4(min4(max4(ax, bx), max4(ay, by)), min4(max4(az, bz), splat(static_cast<float>(best))));
+    // children hit, sorted near to far (at most four: insertion sort)
+    int order[4];
+    float dist[4];
+    int n = 0;
+    for (int k = 0; k < 4; ++k) {
+      if (!(enter[k] <= leave[k])) continue;
+      int j = n++;
+      while (j > 0 && dist[j - 1] > enter[k]) {
+        dist[j] = dist[j - 1];
+        order[j] = order[j - 1];
+        --j;
       }
-    } else {
-      // nearer child last, so it is popped first and shrinks `best` for the other
-      const node& a = nodes_[nd.first];
-      const node& b = nodes_[nd.first + 1];
-      const double ta = box_entry(a.lo, a.hi, r.origin, inv, r.tmin, best);
-      const double tb = box_entry(b.lo, b.hi, r.origin, inv, r.tmin, best);
-      if (ta <= tb) {
-        if (tb != infinity) stack[sp++] = nd.first + 1;
-        if (ta != infinity) stack[sp++] = nd.first;
-      } else {
-        if (ta != infinity) stack[sp++] = nd.first;
-        if (tb != infinity) stack[sp++] = nd.first + 1;
-      }
+      dist[j] = enter[k];
+      order[j] = k;
+    }
+    // leaves now, near to far; inner nodes pushed far to near so the nearest pops first
+    for (int j = 0; j < n; ++j) {
+      const int k = order[j];
+      if (nd.child[k] < 0 && leaf(~nd.child[k], nd.count[k]) && AnyHit) return true;
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      const int k = order[j];
+      if (nd.child[k] >= 0) stack[sp++] = nd.child[k];
     }
   }
   return found;
@@ -264,14 +343,14 @@ bool world::occluded(const ray& r) const {
 double world::sky_radiance(vec3 d) const {
   const sky& s = environment;
   const double elevation = std::asin(clamp(d.y, -1.0, 1.0));
-  const double azimuth = std::atan2(d.x, d.z);
-  const double ca = std::cos(azimuth), sa = std::sin(azimuth);
+  const double horizontal = std::sqrt(d.x * d.x + d.z * d.z) + 1e-12;
+  const double ca = d.z / horizontal, sa = d.x / horizontal;  // cos and sin of the azimuth
   // A far tree line (or hills) on the horizon: a silhouette that depends only on the azimuth.
   if (s.treeline > 0) {
     const double profile = s.treeline * (0.55 + 0.45 * fbm(ca * 4.0, sa * 4.0, 2.0, 5, 0.0, s.seed ^ 0x7ull));
     if (elevation < profile) {
       if (elevation < 0) return s.ground * (1.0 + 0.3 * fbm(ca * 40.0, elevation * 200.0, 1.0, 3, 0.0, s.seed));
-      const double leaves = fbm(azimuth * 300.0, elevation * 300.0, 1.5, 4, 0.0, s.seed ^ 0x11ull);
+      const double leaves = fbm(std::atan2(d.x, d.z) * 300.0, elevation * 300.0, 1.5, 4, 0.0, s.seed ^ 0x11ull);
       return s.treeline_albedo * (1.0 + 0.45 * leaves);
     }
   } else if (elevation < 0) {

@@ -16,10 +16,11 @@ inline constexpr double infinity = std::numeric_limits<double>::infinity();
 
 enum class surface : std::uint8_t { diffuse, glass };
 
-// A window pane: two air-glass interfaces (Fresnel, n = ior), an optional reflective coating,
+// A window: 2 or 4 air-glass interfaces (Fresnel, n = ior), an optional reflective coating,
 // and a room behind it that is traced analytically ("interior mapping") at its own depth.
 struct glass_parameters {
   double ior = 1.5;
+  int interfaces = 4;          // air-glass interfaces: 2 = single pane, 4 = double glazing
   double coating = 0.0;        // extra unpolarised reflectance of a metal-oxide coating (office glass)
   double transmission = 0.85;  // body absorption / tint of the pane
   double dirt = 0.015;         // albedo of the film of dust on the pane (its own, weak texture)
@@ -117,19 +118,29 @@ class world {
   double sky_radiance(vec3 d) const;
 
  private:
-  struct node {
+  // A binary SAH tree is built first, then collapsed into a 4-wide tree whose node holds its
+  // children's boxes in float (structure of arrays), so one step tests four boxes at once.
+  // child >= 0: an inner node; child < 0: a leaf of count primitives from order_[~child].
+  struct binary_node {
     vec3 lo, hi;
-    int first = 0;  // leaf: first index into order_; inner: left child (right = first + 1)
-    int count = 0;  // leaf primitive count, 0 for inner nodes
+    int left = -1, right = -1;  // -1: leaf
+    int first = 0, count = 0;
   };
-  void build_node(int index, int begin, int end, const std::vector<vec3>& lo, const std::vector<vec3>& hi,
-                  const std::vector<vec3>& centre);
+  struct node {
+    alignas(16) float lo_x[4], lo_y[4], lo_z[4], hi_x[4], hi_y[4], hi_z[4];
+    int child[4];
+    int count[4];
+  };
+  int build_binary(int begin, int end, const std::vector<vec3>& lo, const std::vector<vec3>& hi,
+                   const std::vector<vec3>& centre, std::vector<binary_node>& out);
+  int collapse(int index, const std::vector<binary_node>& tree);
   template <bool AnyHit>
   bool traverse(const ray& r, hit& h) const;
   bool hit_primitive(const primitive& p, const ray& r, double tmax, hit& h) const;
 
   std::vector<node> nodes_;
   std::vector<int> order_;
+  int root_ = 0, root_count_ = 0;
   int objects_ = 0;
 };
 

@@ -80,6 +80,41 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
   return batch<std::uint16_t, A>::load_unaligned(v + 1);
 }
 
+template <class A>
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                      requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint8_t, A>();
+  alignas(64) std::uint8_t x[n], y[n];
+  a.store_aligned(x);
+  b.store_aligned(y);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<std::uint8_t>((x[i] + y[i] + 1) >> 1);
+  return batch<std::uint8_t, A>::load_aligned(x);
+}
+template <class A>
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                             requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint8_t, A>();
+  alignas(64) std::uint8_t x[n], y[n], z[n];
+  a.store_aligned(x);
+  b.store_aligned(y);
+  for (std::size_t i = 0; i < n / 2; ++i) {
+    z[2 * i] = x[i];
+    z[2 * i + 1] = y[i];
+  }
+  return batch<std::uint8_t, A>::load_aligned(z);
+}
+template <class A>
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
+                                     requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint16_t, A>();
+  alignas(64) std::uint16_t x[2 * n];
+  alignas(64) std::uint8_t z[2 * n];
+  lo.store_aligned(x);
+  hi.store_aligned(x + n);
+  for (std::size_t i = 0; i < 2 * n; ++i) z[i] = static_cast<std::uint8_t>(x[i] > 255 ? 255 : x[i]);
+  return batch<std::uint8_t, A>::load_aligned(z);
+}
+
 // ---------------------------------------------------------------- SSE4.1 / SSE4.2
 #if XSIMD_WITH_SSE4_1
 inline __m128i popcount8_128(__m128i x) noexcept {
@@ -115,6 +150,21 @@ template <class A>
 inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
                                              requires_arch<xsimd::sse4_1>) noexcept {
   return _mm_alignr_epi8(next, cur, 2);
+}
+template <class A>
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                      requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_avg_epu8(a, b);
+}
+template <class A>
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                             requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_unpacklo_epi8(a, b);
+}
+template <class A>
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
+                                     requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_packus_epi16(_mm_min_epu16(lo, _mm_set1_epi16(255)), _mm_min_epu16(hi, _mm_set1_epi16(255)));
 }
 #endif
 
@@ -161,9 +211,30 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
                                              requires_arch<xsimd::avx2>) noexcept {
   return _mm256_alignr_epi8(_mm256_permute2x128_si256(cur, next, 0x21), cur, 2);
 }
+template <class A>
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                      requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_avg_epu8(a, b);
+}
+template <class A>
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                             requires_arch<xsimd::avx2>) noexcept {
+  // unpack works within 128-bit lanes: first bring qwords 0 and 1 to the bottom of each lane
+  const __m256i x = _mm256_permute4x64_epi64(a, _MM_SHUFFLE(3, 1, 2, 0));
+  const __m256i y = _mm256_permute4x64_epi64(b, _MM_SHUFFLE(3, 1, 2, 0));
+  return _mm256_unpacklo_epi8(x, y);
+}
+template <class A>
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
+                                     requires_arch<xsimd::avx2>) noexcept {
+  const __m256i cap = _mm256_set1_epi16(255);
+  const __m256i p = _mm256_packus_epi16(_mm256_min_epu16(lo, cap), _mm256_min_epu16(hi, cap));
+  return _mm256_permute4x64_epi64(p, _MM_SHUFFLE(3, 1, 2, 0));  // packus interleaves the lanes
+}
 #endif
 
 // ---------------------------------------------------------------- AVX-512BW
+// (maskz forms where GCC 12 would warn that the plain intrinsic reads _mm512_undefined)
 #if XSIMD_WITH_AVX512BW
 template <class A>
 inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
@@ -208,6 +279,24 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
                                        16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1);
   return _mm512_permutex2var_epi16(cur, idx, next);
 }
+template <class A>
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                      requires_arch<xsimd::avx512bw>) noexcept {
+  return _mm512_avg_epu8(a, b);
+}
+template <class A>
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                             requires_arch<xsimd::avx512bw>) noexcept {
+  const __m512i order = _mm512_set_epi64(7, 3, 6, 2, 5, 1, 4, 0);  // qword i to the bottom of lane i
+  return _mm512_unpacklo_epi8(_mm512_maskz_permutexvar_epi64(0xff, order, a), _mm512_maskz_permutexvar_epi64(0xff, order, b));
+}
+template <class A>
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
+                                     requires_arch<xsimd::avx512bw>) noexcept {
+  const __m512i cap = _mm512_set1_epi16(255);
+  const __m512i p = _mm512_packus_epi16(_mm512_min_epu16(lo, cap), _mm512_min_epu16(hi, cap));
+  return _mm512_maskz_permutexvar_epi64(0xff, _mm512_set_epi64(7, 5, 3, 1, 6, 4, 2, 0), p);
+}
 #endif
 
 // ---------------------------------------------------------------- NEON (AArch64)
@@ -233,6 +322,21 @@ template <class A>
 inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
                                              requires_arch<xsimd::neon64>) noexcept {
   return vextq_u16(cur, next, 1);
+}
+template <class A>
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                      requires_arch<xsimd::neon64>) noexcept {
+  return vrhaddq_u8(a, b);
+}
+template <class A>
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                             requires_arch<xsimd::neon64>) noexcept {
+  return vzip1q_u8(a, b);
+}
+template <class A>
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
+                                     requires_arch<xsimd::neon64>) noexcept {
+  return vcombine_u8(vqmovn_u16(lo), vqmovn_u16(hi));
 }
 #endif
 }  // namespace kernel
@@ -268,6 +372,21 @@ inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& pre
 template <class A>
 inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next) noexcept {
   return kernel::shift_in_last<A>(cur, next, A{});
+}
+// (a + b + 1) / 2 per byte, without overflow.
+template <class A>
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b) noexcept {
+  return kernel::average<A>(a, b, A{});
+}
+// [a0, b0, a1, b1, ...]: the low halves of a and b, interleaved.
+template <class A>
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b) noexcept {
+  return kernel::interleave_low<A>(a, b, A{});
+}
+// [lo..., hi...] narrowed to bytes, saturating at 255.
+template <class A>
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi) noexcept {
+  return kernel::narrow<A>(lo, hi, A{});
 }
 // Lane i holds i.
 template <class T, class A>

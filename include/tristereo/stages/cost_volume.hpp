@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "../core/image.hpp"
 #include "../simd/ops.hpp"
@@ -23,6 +24,16 @@ struct cost_volume_view {
   int disparities = 0;
   std::ptrdiff_t pixel_stride = 0;
   std::ptrdiff_t row_stride = 0;
+
+  constexpr cost_volume_view() noexcept = default;
+  constexpr cost_volume_view(T* data_, int width_, int height_, int disparities_, std::ptrdiff_t pixel_stride_,
+                             std::ptrdiff_t row_stride_) noexcept
+      : data(data_), width(width_), height(height_), disparities(disparities_), pixel_stride(pixel_stride_),
+        row_stride(row_stride_) {}
+  // A view of T converts to a view of const T.
+  template <class U, class = std::enable_if_t<std::is_same<const U, T>::value>>
+  constexpr cost_volume_view(const cost_volume_view<U>& o) noexcept
+      : cost_volume_view(o.data, o.width, o.height, o.disparities, o.pixel_stride, o.row_stride) {}
 
   T* at(int x, int y) const noexcept { return data + y * row_stride + x * pixel_stride; }
   T* row(int y) const noexcept { return data + y * row_stride; }
@@ -42,15 +53,15 @@ class cost_volume {
     if (width <= 0 || height <= 0) return {errc::empty_image, "cost volume: size must be positive"};
     if (disparities < 1 || pixel_stride < disparities) return {errc::bad_disparity_range, "cost volume: bad disparity run"};
     const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width * pixel_stride) * sizeof(T), cache_line) / sizeof(T));
-    if (!memory_.reset(static_cast<std::size_t>(row) * height * sizeof(T))) return {errc::out_of_memory, "cost volume: cannot allocate"};
+    // one spare vector past the last run: readers may load a whole vector from any run
+    if (!memory_.reset(static_cast<std::size_t>(row) * height * sizeof(T) + cache_line))
+      return {errc::out_of_memory, "cost volume: cannot allocate"};
     std::memset(memory_.data(), 0, memory_.size());
     view_ = {reinterpret_cast<T*>(memory_.data()), width, height, disparities, pixel_stride, row};
     return {};
   }
   const cost_volume_view<T>& view() const noexcept { return view_; }
-  operator cost_volume_view<const T>() const noexcept {
-    return {view_.data, view_.width, view_.height, view_.disparities, view_.pixel_stride, view_.row_stride};
-  }
+  operator cost_volume_view<const T>() const noexcept { return view_; }
 
  private:
   aligned_buffer memory_;
@@ -99,8 +110,7 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
       out.height != base.height)
     return {errc::size_mismatch, "cost volume: census images and volume differ in size"};
   if (!partner.mirrored || base.mirrored) return {errc::bad_parameter, "cost volume: partner census must be mirrored"};
-  if (out.disparities < 1 || out.disparities > base.width)
-    return {errc::bad_disparity_range, "cost volume: disparities must be in [1, width]"};
+  if (out.disparities < 1) return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
   if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
       out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
     return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
