@@ -36,12 +36,13 @@ std::string key(const char* method, size2 s, int n, int threads) {
          "/threads:" + std::to_string(threads);
 }
 
-void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads) {
+void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales) {
   const auto& p = bench::pair_of_size(s.w, s.h);
   tool::match_config c;
   c.parameters = tool::match_config::default_parameters(n);
   c.paths = paths;
   c.threads = threads;
+  c.scales = scales;
   status error;
   auto m = tool::make_matcher(c, s.w, s.h, error);
   if (!m) {
@@ -85,17 +86,20 @@ class table_reporter : public benchmark::ConsoleReporter {
     return it == ms_.end() ? NAN : it->second;
   }
   void print_ratios() const {
-    std::printf("\n| size | N | threads | OpenCV SGBM ms | tristereo 8 paths ms | ratio | tristereo 4 paths ms | ratio | "
-                "SGBM_3WAY ms | HH ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
+                "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | 8 paths, 3 levels | 4 paths, 1 level | "
+                "3 levels / 1 level |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
           const double cv = get(key("e2e/opencv_sgbm", s, n, t));
-          const double t8 = get(key("e2e/tristereo_8_paths", s, n, t));
-          const double t4 = get(key("e2e/tristereo_4_paths", s, n, t));
-          if (std::isnan(t8)) continue;
-          std::printf("| %dx%d | %d | %d | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f | %.1f |\n", s.w, s.h, n, t, cv, t8,
-                      t8 / cv, t4, t4 / cv, get(key("e2e/opencv_sgbm_3way", s, n, t)), get(key("e2e/opencv_hh", s, n, t)));
+          const double t81 = get(key("e2e/tristereo_8_paths_1_levels", s, n, t));
+          const double t83 = get(key("e2e/tristereo_8_paths_3_levels", s, n, t));
+          const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
+          if (std::isnan(t81)) continue;
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f (%.1f) | %.2f |\n", s.w,
+                      s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv, get(key("e2e/opencv_hh", s, n, t)) / cv,
+                      t81 / cv, t81, t83 / cv, t83, t41 / cv, t41, t83 / t81);
         }
   }
 
@@ -109,10 +113,13 @@ int main(int argc, char** argv) {
   for (const auto& s : sizes)
     for (int n : ranges)
       for (int t : {1, 2}) {
-        benchmark::RegisterBenchmark(key("e2e/tristereo_8_paths", s, n, t).c_str(), tristereo_e2e, s, n, 8, t)
-            ->Unit(benchmark::kMillisecond)->UseRealTime();
-        benchmark::RegisterBenchmark(key("e2e/tristereo_4_paths", s, n, t).c_str(), tristereo_e2e, s, n, 4, t)
-            ->Unit(benchmark::kMillisecond)->UseRealTime();
+        for (int levels : {1, 2, 3})
+          for (int paths : {4, 8}) {
+            const std::string name = "e2e/tristereo_" + std::to_string(paths) + "_paths_" + std::to_string(levels) + "_levels";
+            benchmark::RegisterBenchmark(key(name.c_str(), s, n, t).c_str(), tristereo_e2e, s, n, paths, t, levels)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime();
+          }
         if (tool::opencv_available()) {
           benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::sgbm, t)
               ->Unit(benchmark::kMillisecond)->UseRealTime();

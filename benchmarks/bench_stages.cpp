@@ -1,5 +1,6 @@
 // Per-stage benchmarks, compiled once per arch (tristereo_add_arch_objects): census, the
-// Hamming cost row, one SGM sweep (4 of the 8 paths) and winner-takes-all, at 640x480, N = 128.
+// Hamming cost row, the coarse-to-fine cost addition, one SGM sweep (4 of the 8 paths) and
+// winner-takes-all, at 640x480, N = 128.
 // Rates are in million disparity evaluations (cells) per second, or pixels for the census.
 #include <benchmark/benchmark.h>
 
@@ -86,6 +87,23 @@ void sgm_sweep_bench(benchmark::State& state) {
   rate(state, double(width) * height * disparities);
 }
 
+void upsampling_bench(benchmark::State& state) {
+  // adds the level-1 volume to every full-resolution cost row (what each sweep does)
+  fixture f;
+  auto* row = reinterpret_cast<std::uint8_t*>(f.cost_row.data());
+  const int cn = coarser_disparities(disparities);
+  cost_volume<std::uint8_t> coarse;
+  coarse.resize(coarser_size(width), coarser_size(height), cn, padded_disparities<std::uint8_t, A>(cn));
+  std::vector<std::uint8_t> scratch(upsampling_scratch_bytes(coarse.view().pixel_stride) + 64);
+  const upsampling mode{disparity_interpolation::unbiased, static_cast<spatial_interpolation>(state.range(0))};
+  for (auto _ : state) {
+    for (int y = 0; y < height; ++y)
+      add_upsampled_row<A>(coarse, y, row, f.n8, width, disparities, mode, scratch.data());
+    benchmark::ClobberMemory();
+  }
+  rate(state, double(width) * height * disparities);
+}
+
 void wta_bench(benchmark::State& state) {
   const std::ptrdiff_t stride = padded_disparities<std::uint16_t, A>(disparities);
   aligned_buffer sums(static_cast<std::size_t>(width) * stride * 2);
@@ -109,4 +127,6 @@ void TRISTEREO_PASTE(register_stage_benchmarks_, TRISTEREO_ARCH_NAME)() {
   benchmark::RegisterBenchmark(("stage/cost_row/" + a).c_str(), cost_bench)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths/" + a).c_str(), sgm_sweep_bench)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/winner_takes_all/" + a).c_str(), wta_bench)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/upsample_add_nearest/" + a).c_str(), upsampling_bench)->Arg(0)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/upsample_add_bilinear/" + a).c_str(), upsampling_bench)->Arg(1)->Unit(benchmark::kMillisecond);
 }

@@ -46,6 +46,12 @@ int builder::rect(vec3 o, vec3 eu, vec3 ev, double su, double sv, int mat, int o
   return static_cast<int>(w_.primitives.size()) - 1;
 }
 
+int builder::triangle(vec3 o, vec3 eu, vec3 ev, double su, double sv, int mat, int object) {
+  const int i = rect(o, eu, ev, su, sv, mat, object);
+  w_.primitives[i].type = primitive::shape::triangle;
+  return i;
+}
+
 int builder::capsule(vec3 a, vec3 b, double radius, int mat, int object, std::uint8_t flags) {
   primitive p;
   p.type = primitive::shape::capsule;
@@ -112,6 +118,25 @@ void builder::building(vec3 o, vec3 along, double width, double depth, double he
   rect(o + world_up * height, along, inward, width, depth, roof);
 }
 
+void builder::gable_roof(vec3 o, vec3 along, double width, double depth, double eave, double ridge, int roof,
+                         int gable_wall) {
+  const vec3 inward = normalize(cross(along, world_up));
+  const double over = 0.4, half = 0.5 * depth;
+  const vec3 front = o + world_up * eave - inward * over - along * over;
+  const vec3 back = o + world_up * eave + inward * (depth + over) - along * over;
+  const vec3 slope_front = normalize(inward * (half + over) + world_up * ridge);
+  const vec3 slope_back = normalize(-inward * (half + over) + world_up * ridge);
+  const double slope_len = length(inward * (half + over) + world_up * ridge);
+  const int obj = w_.next_object();
+  rect(front, along, slope_front, width + 2 * over, slope_len, roof, obj);
+  rect(back, along, slope_back, width + 2 * over, slope_len, roof, obj);
+  for (double u : {0.0, width}) {  // gable ends: two right triangles each, right angle under the ridge
+    const vec3 mid = o + along * u + inward * half + world_up * eave;
+    triangle(mid, -inward, world_up, half, ridge, gable_wall);
+    triangle(mid, inward, world_up, half, ridge, gable_wall);
+  }
+}
+
 std::vector<opening> builder::window_grid(double u0, double v0, double pitch_u, double pitch_v, int cols, int rows,
                                           double width, double height) {
   std::vector<opening> out;
@@ -121,25 +146,27 @@ std::vector<opening> builder::window_grid(double u0, double v0, double pitch_u, 
 }
 
 void builder::tree(vec3 foot, double height, double crown_radius, int trunk, const texture& leaves) {
-  const vec3 centre = foot + world_up * (height - crown_radius);
-  capsule(foot, centre + world_up * (0.3 * crown_radius), 0.04 * height + 0.06, trunk);
+  // the crown is an ellipsoid, a little taller than wide, reaching the top of the tree
+  const double rv = 1.15 * crown_radius;
+  const vec3 centre = foot + world_up * (height - rv);
+  capsule(foot, centre + world_up * (0.4 * rv), 0.1 + 0.012 * height, trunk);
   const int obj = w_.next_object();
   auto billboard = [&](vec3 c, double size, double yaw) {
     texture t = leaves;
     t.seed = rng_.seed();
     t.size_u = size;
-    t.size_v = size * rng_.uniform(0.85, 1.1);
+    t.size_v = size * rng_.uniform(1.0, 1.25);
     const vec3 along = heading(yaw);
     const int m = material(t, 0.35);
     rect(c - along * (0.5 * t.size_u) - world_up * (0.5 * t.size_v), along, world_up, t.size_u, t.size_v, m, obj);
   };
   const double yaw0 = rng_.uniform(0, pi);
   for (int k = 0; k < 3; ++k) billboard(centre, 2.0 * crown_radius, yaw0 + k * pi / 3.0);
-  // scattered clumps give the crown depth in every direction
-  for (int k = 0; k < 6; ++k) {
-    const double a = rng_.uniform(0, 2 * pi), e = rng_.uniform(-0.6, 0.8), r = crown_radius * rng_.uniform(0.3, 0.65);
-    const vec3 c = centre + vec3{std::cos(a) * std::cos(e), std::sin(e), std::sin(a) * std::cos(e)} * r;
-    billboard(c, crown_radius * rng_.uniform(0.8, 1.1), rng_.uniform(0, pi));
+  // clumps scattered through the crown give it depth and an irregular outline
+  for (int k = 0; k < 9; ++k) {
+    const double a = rng_.uniform(0, 2 * pi), e = rng_.uniform(-0.7, 0.9), r = rng_.uniform(0.35, 0.7);
+    const vec3 c = centre + vec3{std::cos(a) * std::cos(e) * crown_radius, std::sin(e) * rv, std::sin(a) * std::cos(e) * crown_radius} * r;
+    billboard(c, crown_radius * rng_.uniform(0.8, 1.2), rng_.uniform(0, pi));
   }
 }
 

@@ -41,6 +41,8 @@ class builder {
   // Rectangle with corner o spanning su metres along eu and sv along ev (unit vectors).
   int rect(vec3 o, vec3 eu, vec3 ev, double su, double sv, int material, int object = 0, std::uint8_t flags = 0);
   int capsule(vec3 a, vec3 b, double radius, int material, int object = 0, std::uint8_t flags = 0);
+  // Right triangle with legs su along eu and sv along ev from o.
+  int triangle(vec3 o, vec3 eu, vec3 ev, double su, double sv, int material, int object = 0);
 
   // A wall seen from outside: foot corner o at its left, `along` to the right (horizontal unit),
   // windows cut in and built (recess, reveals, frame, sill, glass). Returns the wall primitive.
@@ -50,6 +52,9 @@ class builder {
   // walls[0..3] = front, right, back, left materials; windows only on the front.
   void building(vec3 o, vec3 along, double width, double depth, double height, const int walls[4], int roof,
                 const std::vector<opening>& windows = {}, const window_style& style = {});
+  // A gable roof over a box of that footprint: two slopes rising `ridge` metres from the
+  // eaves to a ridge along `along`, 0.4 m overhang, and the two triangular gable walls.
+  void gable_roof(vec3 o, vec3 along, double width, double depth, double eave, double ridge, int roof, int gable_wall);
   // A regular grid of openings.
   static std::vector<opening> window_grid(double u0, double v0, double pitch_u, double pitch_v, int cols, int rows,
                                           double width, double height);

@@ -266,6 +266,7 @@ void facade_brick(scene_setup& s, builder& b) {
     texture t = b.make(pattern::treeline, 0.12, 0.3, 0.8);
     t.size_v = 40;
     t.cutout = true;
+    t.aspect = 0.0;
     return t;
   }());
   b.far_background(s.cameras.position, {0, 0, 1}, 450, 1200, 60, far);
@@ -311,7 +312,7 @@ void forest(builder& b, const kit& k, double x0, double x1, double z0, double z1
   rng& r = b.random();
   for (int i = 0; i < count; ++i) {
     const double hgt = r.uniform(h_lo, h_hi);
-    b.tree({r.uniform(x0, x1), 0, r.uniform(z0, z1)}, hgt, hgt * r.uniform(0.22, 0.32), k.bark, k.leaves);
+    b.tree({r.uniform(x0, x1), 0, r.uniform(z0, z1)}, hgt, hgt * r.uniform(0.28, 0.38), k.bark, k.leaves);
   }
 }
 
@@ -320,6 +321,7 @@ void far_trees(builder& b, const scene_setup& s, double distance, double height)
   texture t = b.make(pattern::treeline, b.random().uniform(0.1, 0.16), 0.3, 0.9);
   t.size_v = height;
   t.cutout = true;
+  t.aspect = 0.0;  // opaque below the skyline
   const vec3 f = heading(s.cameras.yaw);
   b.far_background(s.cameras.position, f, distance, 6.0 * distance, 1.5 * height, b.material(t));
 }
@@ -500,14 +502,7 @@ void wires_yard(scene_setup& s, builder& b) {
   b.building({hx, 0, hz}, {1, 0, 0}, width, 9, eave, walls, roof,
              {{1.2, 0.9, 1.2, 1.4}, {width - 2.4, 0.9, 1.2, 1.4}, {1.2, 3.4, 1.0, 1.2}, {width - 2.2, 3.4, 1.0, 1.2}},
              ws);
-  // a pitched roof: two slopes meeting at the ridge
-  const double ridge = 2.6;
-  const vec3 ro{hx - 0.4, eave, hz - 0.5};
-  const vec3 up_slope = normalize(vec3{0, ridge, 5.0});
-  b.rect(ro, {1, 0, 0}, up_slope, width + 0.8, length(vec3{0, ridge, 5.0}), roof);
-  const vec3 ro2{hx - 0.4, eave, hz + 9.5};
-  const vec3 up_slope2 = normalize(vec3{0, ridge, -5.0});
-  b.rect(ro2, {1, 0, 0}, up_slope2, width + 0.8, length(vec3{0, ridge, -5.0}), roof);
+  b.gable_roof({hx, 0, hz}, {1, 0, 0}, width, 9, eave, 2.8, roof, wall);
   // pole with a guy wire
   const vec3 pole{r.uniform(3, 6), 0, r.uniform(7, 10)};
   b.utility_pole(pole, 8.5, {1, 0, 0}, 0, 0, k.wood, k.insulator);
@@ -597,16 +592,17 @@ void slats(scene_setup& s, builder& b) {
   rng& r = b.random();
   const kit k = make_kit(b);
   b.ground(-200, -50, 200, 300, 0.0, k.asphalt);
-  s.cameras.position = {0, r.uniform(1.6, 2.4), 0};
+  s.cameras.position = {0, r.uniform(1.4, 2.0), 0};
   s.cameras.yaw = r.uniform(-0.08, 0.08);
-  s.cameras.pitch = r.uniform(0.04, 0.12);
+  s.cameras.pitch = r.uniform(0.08, 0.14);
   s.cameras.baseline = 0.3;
+  set_sky(b.scene(), r, 0.75 * pi, 1.25 * pi);  // the sun behind the camera lights the fronts
   // an office block behind: louvres (horizontal aluminium slats) in front of every window band
   const double bz = r.uniform(16, 22);
   const int walls[4] = {b.material(stucco_texture(b)), k.metal, k.metal, k.metal};
   const int roof = b.material(b.make(pattern::noise, 0.3, 0.2, 2.0));
   std::vector<opening> bands;
-  for (int f = 0; f < 4; ++f) bands.push_back({1.0, 1.0 + 3.4 * f, 22.0, 1.8});
+  for (int f = 0; f < 3; ++f) bands.push_back({1.0, 1.0 + 3.4 * f, 22.0, 1.8});
   window_style ws;
   ws.glass = b.glass(house_glass(r));
   ws.frame_material = k.frame;
@@ -614,13 +610,17 @@ void slats(scene_setup& s, builder& b) {
   ws.sill_material = k.stone;
   ws.mullion = false;
   ws.transom = false;
-  b.building({-12, 0, bz}, {1, 0, 0}, 24, 12, 14.5, walls, roof, bands, ws);
+  b.building({-12, 0, bz}, {1, 0, 0}, 24, 12, 11.0, walls, roof, bands, ws);
   texture louvre = b.make(pattern::slats, 0.55, 0.05, 0.12);
   louvre.aspect = 0.6;
   louvre.cutout = true;
   louvre.grain = 0.03;
   const int lm = b.material(louvre);
-  for (int f = 0; f < 4; ++f) b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm, 0, flag_fine);
+  for (int f = 0; f < 3; ++f) b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm, 0, flag_fine);
+  // a flat-roofed block beside it whose roof edge and parapet cap run parallel to the baseline
+  const int walls2[4] = {b.material(brick_texture(b)), k.metal, k.metal, k.metal};
+  b.building({12.5, 0, bz + 4}, {1, 0, 0}, 14, 10, 7.5, walls2, roof, builder::window_grid(1.0, 1.0, 3.0, 3.2, 4, 2, 1.4, 1.6), ws);
+  b.rect({12.3, 7.5, bz + 3.7}, {1, 0, 0}, world_up, 14.4, 0.4, k.metal);
   // a clapboard house on the left with balcony rails
   texture siding = b.make(pattern::siding, r.uniform(0.5, 0.65), 0.06, 0.18);
   siding.line = 0.02;
@@ -635,7 +635,7 @@ void slats(scene_setup& s, builder& b) {
   door.aspect = 0.5;
   door.accent = 0.36;
   door.grain = 0.03;
-  const double gx = r.uniform(3, 5), gz = r.uniform(7, 9);
+  const double gx = r.uniform(0.0, 1.5), gz = r.uniform(10, 12);
   const int gw = b.material(stucco_texture(b));
   const int garage[4] = {gw, gw, gw, gw};
   b.building({gx, 0, gz}, {1, 0, 0}, 6, 6, 3.0, garage, roof, {}, ws);
@@ -644,8 +644,8 @@ void slats(scene_setup& s, builder& b) {
   texture boards = b.make(pattern::slats, 0.4, 0.15, 0.15);
   boards.aspect = 0.75;
   boards.cutout = true;
-  const double fz = r.uniform(4.5, 6.0);
-  b.rect({-7, 0.05, fz}, {1, 0, 0}, world_up, 7.5, 1.6, b.material(boards), 0, flag_fine);
+  const double fz = r.uniform(6.5, 8.0);
+  b.rect({-6.5, 0.05, fz}, {1, 0, 0}, world_up, 6.0, 1.6, b.material(boards), 0, flag_fine);
   s.description = "louvres, clapboards, a horizontal board fence, a ribbed door and rails parallel to the baseline";
   far_trees(b, s, 300, 20);
 }
@@ -678,7 +678,9 @@ void mixed(scene_setup& s, builder& b) {
     const double w = r.uniform(9, 12);
     const vec3 o{-6.0 + i * 14.0 + r.uniform(-1, 1), 0, r.uniform(14, 18) + 2.0 * i};
     const vec3 along = normalize(vec3{1, 0, r.uniform(-0.15, 0.15)});
-    b.building(o, along, w, 9, 6.2, walls, roof, builder::window_grid(1.2, 0.9, 2.7, 3.0, static_cast<int>((w - 1.5) / 2.7), 2, 1.3, 1.5), ws);
+    b.building(o, along, w, 9, 6.2, walls, roof,
+               builder::window_grid(1.2, 0.9, 2.7, 3.0, static_cast<int>((w - 1.5) / 2.7), 2, 1.3, 1.5), ws);
+    b.gable_roof(o, along, w, 9, 6.2, r.uniform(2.2, 3.2), roof, m);
   }
   forest(b, k, -12, 40, 8, 14, 3, 7, 11);
   forest(b, k, -20, 60, 35, 60, 12, 9, 15);

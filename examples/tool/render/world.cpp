@@ -12,7 +12,7 @@ namespace render {
 namespace {
 
 void bounds_of(const primitive& p, vec3& lo, vec3& hi) {
-  if (p.type == primitive::shape::rect) {
+  if (p.type != primitive::shape::capsule) {
     const vec3 c[4] = {p.origin, p.origin + p.eu * p.su, p.origin + p.ev * p.sv, p.origin + p.eu * p.su + p.ev * p.sv};
     lo = hi = c[0];
     for (const vec3& v : c) {
@@ -220,7 +220,7 @@ bool world::hit_primitive(const primitive& p, const ray& r, double tmax, hit& h)
   if (r.skip_wires && (p.flags & flag_wire)) return false;
   double t, u, v;
   vec3 q, n;
-  if (p.type == primitive::shape::rect) {
+  if (p.type != primitive::shape::capsule) {
     const double denom = dot(p.normal, r.dir);
     if (std::fabs(denom) < 1e-12) return false;
     t = dot(p.normal, p.origin - r.origin) / denom;
@@ -230,6 +230,7 @@ bool world::hit_primitive(const primitive& p, const ray& r, double tmax, hit& h)
     u = dot(rel, p.eu);
     v = dot(rel, p.ev);
     if (u < 0 || u > p.su || v < 0 || v > p.sv) return false;
+    if (p.type == primitive::shape::triangle && u / p.su + v / p.sv > 1.0) return false;
     if (p.flags & flag_fine) h.fine_t = std::fmin(h.fine_t, t);
     for (int i = p.holes_begin; i < p.holes_end; ++i) {
       const hole& o = holes[i];

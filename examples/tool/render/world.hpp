@@ -46,10 +46,11 @@ enum primitive_flags : std::uint8_t {
   flag_no_shadow = 4,  // lets sunlight through (glass)
 };
 
-// A rectangle (corner origin, unit edges eu and ev, sizes su x sv, normal eu x ev) or a capsule
-// (segment a-b with radius; wires, poles, rails).
+// A rectangle (corner origin, unit edges eu and ev, sizes su x sv, normal eu x ev), the right
+// triangle that is its half at the origin (gables), or a capsule (segment a-b with radius;
+// wires, poles, rails).
 struct primitive {
-  enum class shape : std::uint8_t { rect, capsule };
+  enum class shape : std::uint8_t { rect, triangle, capsule };
   shape type = shape::rect;
   std::uint8_t flags = 0;
   int material = 0;
