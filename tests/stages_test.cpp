@@ -146,14 +146,14 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
       }
     }
     // shifts across two vectors
-    simd::shift_in_first<A>(va, vb).store_aligned(out);
+    simd::shift_in_first(va, vb).store_aligned(out);
     simd::kernel::shift_in_first<A>(va, vb, xsimd::generic{}).store_aligned(gen);
     for (int i = 0; i < n16; ++i) {
       const std::uint16_t want = i == 0 ? a[n16 - 1] : b[i - 1];
       REQUIRE(out[i] == want);
       REQUIRE(gen[i] == want);
     }
-    simd::shift_in_last<A>(va, vb).store_aligned(out);
+    simd::shift_in_last(va, vb).store_aligned(out);
     simd::kernel::shift_in_last<A>(va, vb, xsimd::generic{}).store_aligned(gen);
     for (int i = 0; i < n16; ++i) {
       const std::uint16_t want = i + 1 < n16 ? a[i + 1] : b[0];
@@ -227,7 +227,7 @@ void check_sgm(int w, int h, int n, int max_cost, const sgm_penalties& pen, std:
   path_aggregation<Paths, A> probe;
   REQUIRE(probe.configure(w, n, pen, max_cost).ok());
   REQUIRE(sum.resize(w, h, n, probe.sum_stride()).ok());
-  aligned_buffer memory(aggregation_workspace_bytes<Paths, A>(w, n));
+  aligned_buffer memory(aggregation_workspace_bytes<Paths, A>(w, n, pen, max_cost));
   workspace ws(memory.data(), memory.size());
   REQUIRE(aggregate_paths<Paths, A>(costs, guide, pen, max_cost, sum.view(), ws).ok());
   const auto expected = reference::sgm(flat, w, h, n, Paths, pen.p1, pen.p2, pen.adaptive_scale, guide);
@@ -259,6 +259,14 @@ TEST_CASE("SGM path aggregation equals the scalar reference", "[sgm]") {
     }
   }
   check_sgm<8>(41, 23, 17, 62, equal, seed++);
+  // the edge of the byte path costs: max cost + P2 = 254 runs in bytes, 255 in uint16
+  path_aggregation<8, A> probe;
+  REQUIRE(probe.configure(50, 40, {10, 192, 0}, 62).ok());
+  CHECK(probe.byte_paths());
+  REQUIRE(probe.configure(50, 40, {10, 193, 0}, 62).ok());
+  CHECK_FALSE(probe.byte_paths());
+  check_sgm<8>(50, 7, 40, 62, {10, 192, 0}, seed++);
+  check_sgm<8>(50, 7, 40, 62, {10, 193, 0}, seed++);
   check_sgm<8>(300, 4, 256, 62, plain, seed++);
   check_sgm<4>(257, 5, 128, 186, {20, 300, 0}, seed++);
   check_sgm<8>(631, 47, 64, 62, plain, seed++);
@@ -286,9 +294,9 @@ TEST_CASE("SGM at the worst case does not overflow 16 bits", "[sgm]") {
       }
   cost_volume<std::uint16_t> sum;
   REQUIRE(sum.resize(w, h, n, probe.sum_stride()).ok());
-  aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n));
-  workspace ws(memory.data(), memory.size());
   const sgm_penalties pen{1, static_cast<std::uint16_t>(p2), 0};
+  aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost));
+  workspace ws(memory.data(), memory.size());
   REQUIRE(aggregate_paths<8, A>(costs, {}, pen, max_cost, sum.view(), ws).ok());
   const auto expected = reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2);
   long largest = 0, mismatches = 0;

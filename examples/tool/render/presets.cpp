@@ -50,9 +50,10 @@ kit make_kit(builder& b) {
 
 // Sun in the upper sky (azimuth from +z towards +x, or anywhere when negative), clouds, a far
 // tree line.
-void set_sky(world& w, rng& r, double azimuth_lo = -1, double azimuth_hi = -1) {
+void set_sky(world& w, rng& r, double azimuth_lo = -1, double azimuth_hi = -1, double elevation_lo = 0.45,
+             double elevation_hi = 1.0) {
   sky& s = w.environment;
-  const double elevation = r.uniform(0.45, 1.0);
+  const double elevation = r.uniform(elevation_lo, elevation_hi);
   const double azimuth = azimuth_lo < 0 ? r.uniform(0, 2 * pi) : r.uniform(azimuth_lo, azimuth_hi);
   s.sun = {std::cos(elevation) * std::sin(azimuth), std::sin(elevation), std::cos(elevation) * std::cos(azimuth)};
   s.clouds = r.uniform(0.15, 0.55);
@@ -95,11 +96,51 @@ texture panel_texture(builder& b) {
   return t;
 }
 
+// Double glazing with a low-emissivity coating (a few per cent of extra reflectance), rooms lit
+// at a few per cent of daylight: what makes real windows look like mirrors from outside.
 glass_parameters house_glass(rng& r) {
   glass_parameters g;
-  g.interior_light = r.uniform(0.03, 0.06);
+  g.coating = r.uniform(0.03, 0.08);
+  g.dirt = 0.006;
+  g.interior_light = r.uniform(0.02, 0.045);
   g.room_depth = r.uniform(3.5, 5.5);
+  g.blinds = 0.15;
+  g.curtains = 0.15;
   return g;
+}
+
+// A parked car: body and cabin boxes, dark glass all round the cabin, four wheels.
+void car(builder& b, vec3 centre, vec3 along, int paint, int glass, int tyre) {
+  const vec3 across = normalize(cross(along, world_up));
+  const double l = 4.3, w = 1.75;
+  const vec3 o = centre - along * (0.5 * l) - across * (0.5 * w) + world_up * 0.25;
+  const int body[4] = {paint, paint, paint, paint};
+  b.building(o, along, l, w, 0.75, body, paint);
+  const vec3 c = o + along * 1.1 + across * 0.08 + world_up * 0.75;
+  const int cabin[4] = {glass, glass, glass, glass};
+  b.building(c, along, 2.2, w - 0.16, 0.6, cabin, paint);
+  for (double s : {0.8, l - 0.8})
+    for (double t : {0.0, w}) {
+      const vec3 hub = o + along * s + across * t + world_up * 0.1;
+      b.capsule(hub - across * 0.1, hub + across * 0.1, 0.3, tyre);
+    }
+}
+
+// Cars along a curb at x (facing along +z).
+void parked_cars(builder& b, double x, double z0, double z1) {
+  rng& r = b.random();
+  glass_parameters g;
+  g.interfaces = 2;
+  g.spandrel = true;
+  g.interior_light = 0.01;
+  const int glass = b.glass(g);
+  const int tyre = b.material(b.make(pattern::noise, 0.05, 0.2, 0.3));
+  for (double z = z0 + r.uniform(0, 4); z < z1; z += r.uniform(5.5, 9.0)) {
+    if (r.chance(0.2)) continue;
+    texture paint = b.make(pattern::noise, r.chance(0.5) ? r.uniform(0.05, 0.2) : r.uniform(0.4, 0.75), 0.05, 1.0);
+    paint.grain = 0.02;
+    car(b, {x + r.uniform(-0.2, 0.2), 0, z}, normalize(vec3{r.uniform(-0.03, 0.03), 0, 1}), b.material(paint), glass, tyre);
+  }
 }
 
 enum class block { brick, stucco, office, shop };
@@ -119,11 +160,11 @@ void curtain_wall(builder& b, const kit& k, vec3 o, vec3 along, double width, do
       b.rect(p + world_up * 1.0, along, world_up, pw, storey - 1.0, vision, 0, flag_no_shadow);
     }
   const double top = floors * storey;
-  for (int c = 0; c <= columns; ++c) {  // vertical fins: two sides and a face
-    const vec3 p = o + along * (c * pw - 0.03);
-    b.rect(p, outward, world_up, 0.15, top, k.metal);
-    b.rect(p + along * 0.06, outward, world_up, 0.15, top, k.metal);
-    b.rect(p + outward * 0.15, along, world_up, 0.06, top, k.metal);
+  for (int c = 0; c <= columns; ++c) {  // mullion caps: two sides and a face
+    const vec3 p = o + along * (c * pw - 0.025);
+    b.rect(p, outward, world_up, 0.07, top, k.metal);
+    b.rect(p + along * 0.05, outward, world_up, 0.07, top, k.metal);
+    b.rect(p + outward * 0.07, along, world_up, 0.05, top, k.metal);
   }
   for (int f = 0; f <= floors; ++f) {  // slab edges
     const vec3 p = o + world_up * (f * storey);
@@ -137,7 +178,7 @@ void curtain_wall(builder& b, const kit& k, vec3 o, vec3 along, double width, do
 // A row of buildings whose fronts face the street (which runs along +z).
 // side +1: fronts at x = +x_front facing -x; side -1: at x = -x_front facing +x.
 void street_side(builder& b, const kit& k, int side, double x_front, double z0, double z1, block style,
-                 const glass_parameters& glass_base, bool gaps = true) {
+                 const glass_parameters& glass_base, bool gaps = true, int extra_floors = 0) {
   rng& r = b.random();
   const vec3 along = side > 0 ? vec3{0, 0, -1} : vec3{0, 0, 1};
   double z = z0;
@@ -175,12 +216,12 @@ void street_side(builder& b, const kit& k, int side, double x_front, double z0, 
       curtain_wall(b, k, o + normalize(cross(world_up, along)) * 0.05, along, width, height, storey, vm, sm);
     } else {
       const double storey = r.uniform(3.0, 3.4);
-      const int floors = style == block::shop ? r.below(2) + 3 : r.below(3) + 3;
+      const int floors = (style == block::shop ? r.below(2) + 3 : r.below(3) + 3) + extra_floors;
       const double height = floors * storey + r.uniform(0.6, 1.2);
       const int facade = b.material(style == block::brick && r.chance(0.75) ? brick_texture(b) : stucco_texture(b));
       const int side_wall = b.material(stucco_texture(b));
-      const double ww = r.uniform(1.1, 1.5), wh = r.uniform(1.4, 1.8);
-      const double pitch = r.uniform(2.6, 3.4);
+      const double ww = r.uniform(1.3, 1.7), wh = r.uniform(1.6, 2.0);
+      const double pitch = ww + r.uniform(0.9, 1.6);
       const int cols = std::max(1, static_cast<int>((width - 1.0) / pitch));
       const double u0 = 0.5 * (width - (cols - 1) * pitch - ww);
       std::vector<opening> windows;
@@ -232,8 +273,8 @@ void sidewalks_and_road(builder& b, const kit& k, double xa, double xb, double z
 // Trees and a power line along the far side of the street: what the windows will reflect.
 void street_furniture(builder& b, const kit& k, double x, double z0, double z1, bool line) {
   rng& r = b.random();
-  for (double z = z0 + r.uniform(0, 6); z < z1; z += r.uniform(7, 13))
-    b.tree({x + r.uniform(-0.4, 0.4), 0, z}, r.uniform(6, 10), r.uniform(2.0, 3.2), k.bark, k.leaves);
+  for (double z = z0 + r.uniform(0, 4); z < z1; z += r.uniform(5, 9))
+    b.tree({x + r.uniform(-0.4, 0.4), 0, z}, r.uniform(7, 12), r.uniform(2.4, 3.6), k.bark, k.leaves);
   if (!line) return;
   std::vector<vec3> prev;
   for (double z = z0; z < z1; z += r.uniform(30, 40)) {
@@ -254,13 +295,15 @@ void facade_brick(scene_setup& s, builder& b) {
   const double xa = r.uniform(7, 9.5), xb = r.uniform(8, 11);
   sidewalks_and_road(b, k, xa, xb, -60, 300);
   street_side(b, k, +1, xa, -30, 180, block::brick, house_glass(r));
-  street_side(b, k, -1, xb, -30, 200, r.chance(0.5) ? block::brick : block::stucco, house_glass(r));
+  street_side(b, k, -1, xb, -30, 200, r.chance(0.5) ? block::brick : block::stucco, house_glass(r), true, 2);
   street_furniture(b, k, -xb + 1.3, -20, 160, true);
-  // mostly the classic case: the facade in shade, the houses it reflects in the sun
-  if (r.chance(0.75)) set_sky(b.scene(), r, 0.35 * pi, 0.75 * pi);
-  s.cameras.position = {r.uniform(-xb + 3.5, -1.0), r.uniform(1.6, 4.0), 0};
-  s.cameras.yaw = r.uniform(0.4, 0.6);
-  s.cameras.pitch = r.uniform(0.1, 0.2);
+  parked_cars(b, -xb + 3.6, -10, 120);
+  parked_cars(b, xa - 3.6, -10, 120);
+  // the classic case: the facade in shade, the houses it reflects in the sun
+  set_sky(b.scene(), r, 0.4 * pi, 0.7 * pi, 0.35, 0.8);
+  s.cameras.position = {r.uniform(-2.0, 1.0), r.uniform(1.6, 4.0), 0};
+  s.cameras.yaw = r.uniform(0.45, 0.65);
+  s.cameras.pitch = r.uniform(0.08, 0.16);
   s.cameras.baseline = 0.25;
   const int far = b.material([&] {
     texture t = b.make(pattern::treeline, 0.12, 0.3, 0.8);
@@ -281,6 +324,7 @@ void facade_office(scene_setup& s, builder& b) {
   street_side(b, k, +1, xa, -40, 220, block::office, house_glass(r));
   street_side(b, k, -1, xb, -40, 240, r.chance(0.5) ? block::brick : block::stucco, house_glass(r));
   street_furniture(b, k, -xb + 1.3, -20, 200, false);
+  parked_cars(b, -xb + 3.6, -10, 150);
   if (r.chance(0.6)) set_sky(b.scene(), r, 0.35 * pi, 0.75 * pi);
   s.cameras.position = {r.uniform(-3.0, 0.0), r.uniform(1.6, 6.0), 0};
   s.cameras.yaw = r.uniform(0.6, 0.85);
@@ -298,7 +342,8 @@ void facade_shop(scene_setup& s, builder& b) {
   street_side(b, k, +1, xa, -40, 120, block::shop, house_glass(r), false);
   street_side(b, k, -1, xb, -40, 120, block::brick, house_glass(r));
   street_furniture(b, k, -xb + 1.5, -25, 60, true);
-  if (r.chance(0.75)) set_sky(b.scene(), r, 0.35 * pi, 0.75 * pi);
+  parked_cars(b, -xb + 3.6, -25, 60);
+  set_sky(b.scene(), r, 0.4 * pi, 0.7 * pi, 0.35, 0.8);
   s.cameras.position = {r.uniform(-2.0, -0.5), r.uniform(1.4, 2.2), 0};
   s.cameras.yaw = r.uniform(1.15, 1.35);
   s.cameras.pitch = r.uniform(0.0, 0.08);
@@ -362,40 +407,72 @@ void wires_power(scene_setup& s, builder& b) {
   const vec3 dir = heading(pi / 2 + angle);
   const vec3 start = vec3{0, 0, distance} - dir * 70.0;
   pole_line(b, k, start, dir, r.uniform(38, 48), 5, r.uniform(9, 11), 3, r.uniform(0.6, 1.4), 0.011, true, 0.014);
-  forest(b, k, -45, 45, distance + 15, distance + 55, 22, 8, 16);
+  forest(b, k, -50, 50, distance + 14, distance + 30, 30, 14, 22);
+  forest(b, k, -60, 60, distance + 30, distance + 60, 25, 14, 22);
   far_trees(b, s, 300, 25);
 }
 
-// Telephone and power cables along a village street, in front of houses and trees; service
-// drops run from the poles to the houses.
+// A row of two-storey houses with gable roofs facing -x at x_front, with front gardens.
+void house_row(builder& b, const kit& k, double x_front, double z0, double z1) {
+  rng& r = b.random();
+  window_style ws;
+  ws.glass = b.glass(house_glass(r));
+  ws.frame_material = k.frame;
+  ws.reveal = k.reveal;
+  ws.sill_material = k.stone;
+  ws.recess = 0.12;
+  const int roof = b.material([&] {
+    texture t = b.make(pattern::roof_tiles, r.uniform(0.18, 0.3), 0.2, 0.3);
+    t.aspect = 0.25;
+    t.line = 0.01;
+    t.accent = 0.1;
+    return t;
+  }());
+  for (double z = z0; z < z1;) {
+    const double width = r.uniform(8, 12), depth = r.uniform(8, 10), eave = r.uniform(5.4, 6.2);
+    texture t = r.chance(0.5) ? brick_texture(b) : b.make(pattern::siding, r.uniform(0.45, 0.68), 0.07, 0.2);
+    if (t.kind == pattern::siding) t.line = 0.02, t.accent = 0.2;
+    const int m = b.material(t);
+    const int walls[4] = {m, m, m, m};
+    const vec3 o{x_front + r.uniform(0, 2), 0, z + width};
+    const int cols = std::max(1, static_cast<int>((width - 1.5) / 2.6));
+    b.building(o, {0, 0, -1}, width, depth, eave, walls, roof,
+               builder::window_grid(1.0, 0.9, (width - 2.0 - 1.3) / std::max(1, cols - 1), 2.8, cols, 2, 1.3, 1.5), ws);
+    b.gable_roof(o, {0, 0, -1}, width, depth, eave, r.uniform(2.2, 3.2), roof, m);
+    z += width + r.uniform(3, 8);
+  }
+}
+
+// Telephone and low-voltage cables strung along a village street, seen across the street: they
+// cross the view in front of the houses (twice as far away) and the trees behind them.
 void wires_telephone(scene_setup& s, builder& b) {
   rng& r = b.random();
   const kit k = make_kit(b);
-  const double xa = r.uniform(9, 12);
-  b.ground(-200, -50, 200, 400, 0.0, k.asphalt);
-  street_side(b, k, +1, xa, -20, 200, block::stucco, house_glass(r));
-  forest(b, k, -60, -8, 10, 120, 16, 7, 13);
-  // poles on the near side of the houses; cables run along the street (receding)
-  const double px = xa - r.uniform(2.0, 3.5);
+  const double pole_x = r.uniform(9, 12), house_x = pole_x + r.uniform(8, 12);
+  b.ground(-200, -100, 2.0, 300, 0.0, k.sidewalk);
+  b.ground(2.0, -100, pole_x - 1.0, 300, 0.0, k.asphalt);
+  b.ground(pole_x - 1.0, -100, 400, 300, 0.0, k.grass);
+  house_row(b, k, house_x, -60, 90);
+  forest(b, k, house_x + 14, house_x + 40, -60, 90, 26, 10, 18);
+  far_trees(b, s, 300, 25);
+  // poles along the far curb; three cables at different heights, a thick bundled one on top
   std::vector<vec3> prev;
   const vec3 across{1, 0, 0};
   for (int i = 0; i < 6; ++i) {
-    const vec3 foot{px, 0, r.uniform(-2, 2) + i * r.uniform(28, 34) + 6.0};
+    const vec3 foot{pole_x + r.uniform(-0.2, 0.2), 0, -70.0 + i * r.uniform(27, 32)};
     b.utility_pole(foot, r.uniform(7.5, 8.5), across, 0, 0, k.wood, k.insulator);
     std::vector<vec3> attach;
-    for (int c = 0; c < 3; ++c) attach.push_back(foot + world_up * (7.0 - 0.45 * c) - across * 0.16);
-    if (i > 0) {
+    for (int c = 0; c < 3; ++c) attach.push_back(foot + world_up * (7.0 - 0.5 * c) - across * 0.16);
+    if (i > 0)
       for (int c = 0; c < 3; ++c)
-        b.wire(prev[c], attach[c], r.uniform(0.4, 0.9), c == 0 ? 0.018 : r.uniform(0.006, 0.012), k.black_cable);
-    }
-    // service drop to the house behind
-    if (r.chance(0.7))
-      b.wire(attach[2], vec3{xa, r.uniform(5.0, 6.5), foot.z + r.uniform(-4, 4)}, 0.25, 0.006, k.black_cable);
+        b.wire(prev[c], attach[c], r.uniform(0.4, 0.9), c == 0 ? 0.016 : r.uniform(0.005, 0.01), k.black_cable);
+    if (r.chance(0.6))  // a service drop to a house
+      b.wire(attach[2], vec3{house_x, r.uniform(4.5, 5.5), foot.z + r.uniform(-4, 4)}, 0.25, 0.006, k.black_cable);
     prev = attach;
   }
-  s.cameras.position = {r.uniform(-1.5, 1.5), r.uniform(1.5, 2.5), 0};
-  s.cameras.yaw = r.uniform(0.15, 0.35);
-  s.cameras.pitch = r.uniform(0.1, 0.18);
+  s.cameras.position = {r.uniform(-1.0, 1.0), r.uniform(1.5, 2.5), 0};
+  s.cameras.yaw = pi / 2 + r.uniform(-0.3, 0.3);
+  s.cameras.pitch = r.uniform(0.15, 0.25);
   s.cameras.baseline = 0.3;
 }
 
@@ -457,10 +534,10 @@ void wires_forest(scene_setup& s, builder& b) {
   const double side = r.uniform(4.5, 6.5);
   pole_line(b, k, {side, 0, r.uniform(5, 10)}, normalize(vec3{r.uniform(-0.02, 0.02), 0, 1}), r.uniform(30, 38), 7,
             r.uniform(9, 10.5), 3, r.uniform(0.5, 1.0), 0.011, true, 0.016);
-  // a cable crossing the road to a pole on the far side
-  const double z = r.uniform(18, 30);
-  b.utility_pole({-side, 0, z}, 8.0, {0, 0, 1}, 0, 0, k.wood, k.insulator);
-  b.wire({-side + 0.16, 7.0, z}, {side - 0.16, 6.8, z + r.uniform(-2, 2)}, 0.3, 0.01, k.black_cable);
+  // a line crossing the road through a cutting in the forest, and a cable from it to the other line
+  const double z = r.uniform(16, 24);
+  pole_line(b, k, {-90, 0, z}, normalize(vec3{1, 0, r.uniform(-0.1, 0.1)}), r.uniform(35, 42), 6, r.uniform(9, 10), 3,
+            r.uniform(0.6, 1.0), 0.01, true, 0.012);
   s.cameras.position = {r.uniform(-1.5, 1.5), r.uniform(1.6, 3.0), 0};
   s.cameras.yaw = r.uniform(-0.12, 0.12);
   s.cameras.pitch = r.uniform(0.06, 0.14);
@@ -525,7 +602,7 @@ void wires_yard(scene_setup& s, builder& b) {
   pk.size_v = 1.1;
   pk.cutout = true;
   pk.accent = 0.0;
-  b.rect({-20, 0, 10}, {1, 0, 0}, world_up, 40, 1.3, b.material(pk), 0, flag_fine);
+  b.rect({-20, 0, 10}, {1, 0, 0}, world_up, 40, 1.3, b.material(pk));
   forest(b, k, -40, 40, 30, 60, 16, 9, 16);
   far_trees(b, s, 300, 25);
 }
@@ -569,7 +646,7 @@ void repeating(scene_setup& s, builder& b) {
   pk.aspect = 0.55;
   pk.size_v = 1.0;
   pk.cutout = true;
-  b.rect({-12, 0, r.uniform(6, 7.5)}, {1, 0, 0}, world_up, 12.5, 1.2, b.material(pk), 0, flag_fine);
+  b.rect({-12, 0, r.uniform(6, 7.5)}, {1, 0, 0}, world_up, 12.5, 1.2, b.material(pk));
   texture mesh = b.make(pattern::chain_link, 0.5, 0.1, 0.06);
   mesh.line = 0.0045;
   mesh.cutout = true;
@@ -616,7 +693,7 @@ void slats(scene_setup& s, builder& b) {
   louvre.cutout = true;
   louvre.grain = 0.03;
   const int lm = b.material(louvre);
-  for (int f = 0; f < 3; ++f) b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm, 0, flag_fine);
+  for (int f = 0; f < 3; ++f) b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm);
   // a flat-roofed block beside it whose roof edge and parapet cap run parallel to the baseline
   const int walls2[4] = {b.material(brick_texture(b)), k.metal, k.metal, k.metal};
   b.building({12.5, 0, bz + 4}, {1, 0, 0}, 14, 10, 7.5, walls2, roof, builder::window_grid(1.0, 1.0, 3.0, 3.2, 4, 2, 1.4, 1.6), ws);
@@ -645,7 +722,7 @@ void slats(scene_setup& s, builder& b) {
   boards.aspect = 0.75;
   boards.cutout = true;
   const double fz = r.uniform(6.5, 8.0);
-  b.rect({-6.5, 0.05, fz}, {1, 0, 0}, world_up, 6.0, 1.6, b.material(boards), 0, flag_fine);
+  b.rect({-6.5, 0.05, fz}, {1, 0, 0}, world_up, 6.0, 1.6, b.material(boards));
   s.description = "louvres, clapboards, a horizontal board fence, a ribbed door and rails parallel to the baseline";
   far_trees(b, s, 300, 20);
 }
@@ -695,7 +772,7 @@ void mixed(scene_setup& s, builder& b) {
   pk.aspect = 0.6;
   pk.size_v = 1.0;
   pk.cutout = true;
-  b.rect({-15, 0, r.uniform(9.5, 11)}, {1, 0, 0}, world_up, 45, 1.2, b.material(pk), 0, flag_fine);
+  b.rect({-15, 0, r.uniform(9.5, 11)}, {1, 0, 0}, world_up, 45, 1.2, b.material(pk));
   far_trees(b, s, 350, 25);
 }
 

@@ -27,7 +27,7 @@ double positive_mod(double a, double m) { return a - m * std::floor(a / m); }
 
 // Leaf clusters: where this is low the crown is thin and has holes.
 double leaf_density(const texture& t, double u, double v, double footprint) {
-  return 0.5 + 0.5 * fbm(u, v, t.period * 8.0, 3, footprint, t.seed ^ 0x51ull);
+  return 0.5 + 0.5 * fbm(u, v, t.period * 8.0, 2, footprint, t.seed ^ 0x51ull);
 }
 
 // Leaves: bright leaf centres, dark gaps between them; dense clusters are brighter (less shadow).
@@ -138,19 +138,30 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
     case pattern::foliage:
     case pattern::crown:
     case pattern::treeline: {
-      const double density = leaf_density(t, u, v, footprint);
       bool inside = true;
       if (t.kind == pattern::crown) {
+        // an ellipse with a noisy outline (radius 0.4 .. 1.25 of the half-size); outside the
+        // outer bound a ray passes without any noise evaluated (most crossings of a crown)
         const double cu = (u / t.size_u - 0.5) * 2.0, cv = (v / t.size_v - 0.5) * 2.0;
         const double r = std::sqrt(cu * cu + cv * cv);
-        const double angle = std::atan2(cv, cu);
-        const double edge = 0.82 + 0.22 * gradient_noise(std::cos(angle) * 2.5 + 7.0, std::sin(angle) * 2.5, t.seed) +
-                            0.12 * fbm(u, v, t.period * 6.0, 2, footprint, t.seed ^ 0x99ull);
-        inside = r < edge;
+        if (r >= 1.25) {
+          out.opaque = !t.cutout;
+          if (opacity_only || t.cutout) return out;
+        }
+        if (r > 0.4) {
+          const double edge = 0.82 + 0.22 * gradient_noise(cu / r * 2.5 + 7.0, cv / r * 2.5, t.seed) +
+                              0.12 * fbm(u, v, t.period * 6.0, 1, footprint, t.seed ^ 0x99ull);
+          inside = r < edge;
+        }
       } else if (t.kind == pattern::treeline) {
         const double h = t.size_v * (0.62 + 0.3 * fbm(u, 0.0, t.size_v * 2.5, 5, footprint, t.seed ^ 0x1234ull));
         inside = v < h;
       }
+      if (!inside && t.cutout) {
+        out.opaque = false;
+        return out;
+      }
+      const double density = t.aspect > 0 || !opacity_only ? leaf_density(t, u, v, footprint) : 1.0;
       out.opaque = !t.cutout || (inside && density >= t.aspect);
       if (opacity_only) return out;
       a = t.albedo * leaf_shade(t, u, v, footprint, density) *

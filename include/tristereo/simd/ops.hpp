@@ -5,10 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "compat.hpp"
 
-#if XSIMD_WITH_SSE4_1 || XSIMD_WITH_AVX2 || XSIMD_WITH_AVX512BW
+#if XSIMD_WITH_SSE2
 #include <immintrin.h>
 #endif
 #if XSIMD_WITH_NEON
@@ -78,6 +79,45 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
   cur.store_aligned(v);
   next.store_aligned(v + n);
   return batch<std::uint16_t, A>::load_unaligned(v + 1);
+}
+
+template <class A>
+inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+  alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
+  x.store_aligned(v);
+  std::uint8_t m = v[0];
+  for (auto e : v) m = e < m ? e : m;
+  return m;
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
+                                             requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint8_t, A>();
+  alignas(64) std::uint8_t v[2 * n];
+  prev.store_aligned(v);
+  cur.store_aligned(v + n);
+  return batch<std::uint8_t, A>::load_unaligned(v + n - 1);
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, const batch<std::uint8_t, A>& next,
+                                            requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint8_t, A>();
+  alignas(64) std::uint8_t v[2 * n];
+  cur.store_aligned(v);
+  next.store_aligned(v + n);
+  return batch<std::uint8_t, A>::load_unaligned(v + 1);
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+  alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
+  x.store_aligned(v);
+  return load_widen<A>(v, generic{});
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+  alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
+  x.store_aligned(v);
+  return load_widen<A>(v + lanes<std::uint16_t, A>(), generic{});
 }
 
 template <class A>
@@ -152,6 +192,30 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
   return _mm_alignr_epi8(next, cur, 2);
 }
 template <class A>
+inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  // the smaller byte of every 16-bit lane, then the 16-bit horizontal minimum
+  const __m128i m = _mm_min_epu8(x, _mm_srli_epi16(x, 8));
+  return static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_and_si128(m, _mm_set1_epi16(0xff)))));
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
+                                             requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_alignr_epi8(cur, prev, 15);
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, const batch<std::uint8_t, A>& next,
+                                            requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_alignr_epi8(next, cur, 1);
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_cvtepu8_epi16(x);
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_unpackhi_epi8(x, _mm_setzero_si128());
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::sse4_1>) noexcept {
   return _mm_avg_epu8(a, b);
@@ -210,6 +274,30 @@ template <class A>
 inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
                                              requires_arch<xsimd::avx2>) noexcept {
   return _mm256_alignr_epi8(_mm256_permute2x128_si256(cur, next, 0x21), cur, 2);
+}
+template <class A>
+inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  const __m128i m = _mm_min_epu8(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+  const __m128i n = _mm_min_epu8(m, _mm_srli_epi16(m, 8));
+  return static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_and_si128(n, _mm_set1_epi16(0xff)))));
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
+                                             requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_alignr_epi8(cur, _mm256_permute2x128_si256(prev, cur, 0x21), 15);
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, const batch<std::uint8_t, A>& next,
+                                            requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_alignr_epi8(_mm256_permute2x128_si256(cur, next, 0x21), cur, 1);
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_cvtepu8_epi16(_mm256_castsi256_si128(x));
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_cvtepu8_epi16(_mm256_extracti128_si256(x, 1));
 }
 template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
@@ -280,6 +368,32 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
   return _mm512_permutex2var_epi16(cur, idx, next);
 }
 template <class A>
+inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+  const __m256i m = _mm256_min_epu8(_mm512_maskz_extracti64x4_epi64(0xff, x, 0), _mm512_maskz_extracti64x4_epi64(0xff, x, 1));
+  const __m128i n = _mm_min_epu8(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  const __m128i o = _mm_min_epu8(n, _mm_srli_epi16(n, 8));
+  return static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_and_si128(o, _mm_set1_epi16(0xff)))));
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
+                                             requires_arch<xsimd::avx512bw>) noexcept {
+  // [prev's last 128 bits, cur's first 384], then a byte align within each 128-bit lane
+  return _mm512_alignr_epi8(cur, _mm512_maskz_alignr_epi64(0xff, cur, prev, 6), 15);
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, const batch<std::uint8_t, A>& next,
+                                            requires_arch<xsimd::avx512bw>) noexcept {
+  return _mm512_alignr_epi8(_mm512_maskz_alignr_epi64(0xff, next, cur, 2), cur, 1);
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+  return _mm512_cvtepu8_epi16(_mm512_maskz_extracti64x4_epi64(0xff, x, 0));
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+  return _mm512_cvtepu8_epi16(_mm512_maskz_extracti64x4_epi64(0xff, x, 1));
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::avx512bw>) noexcept {
   return _mm512_avg_epu8(a, b);
@@ -324,6 +438,28 @@ inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
   return vextq_u16(cur, next, 1);
 }
 template <class A>
+inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xsimd::neon64>) noexcept {
+  return vminvq_u8(x);
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
+                                             requires_arch<xsimd::neon64>) noexcept {
+  return vextq_u8(prev, cur, 15);
+}
+template <class A>
+inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, const batch<std::uint8_t, A>& next,
+                                            requires_arch<xsimd::neon64>) noexcept {
+  return vextq_u8(cur, next, 1);
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requires_arch<xsimd::neon64>) noexcept {
+  return vmovl_u8(vget_low_u8(x));
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<xsimd::neon64>) noexcept {
+  return vmovl_high_u8(x);
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::neon64>) noexcept {
   return vrhaddq_u8(a, b);
@@ -343,15 +479,58 @@ inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const ba
 
 // ---------------------------------------------------------------- public API
 
+// Stores a whole aligned vector past the caches (a result that will not be read again soon:
+// it saves the read-for-ownership of every line). Call stream_fence() after the last one.
+template <class T, class A>
+inline void store_stream(T* p, const batch<T, A>& v) noexcept {
+#if XSIMD_WITH_AVX512BW
+  if constexpr (std::is_base_of<xsimd::avx512f, A>::value) {
+    _mm512_stream_si512(reinterpret_cast<__m512i*>(p), v);
+    return;
+  }
+#endif
+#if XSIMD_WITH_AVX2
+  if constexpr (std::is_base_of<xsimd::avx, A>::value) {
+    _mm256_stream_si256(reinterpret_cast<__m256i*>(p), v);
+    return;
+  }
+#endif
+#if XSIMD_WITH_SSE2
+  if constexpr (std::is_base_of<xsimd::sse2, A>::value) {
+    _mm_stream_si128(reinterpret_cast<__m128i*>(p), v);
+    return;
+  }
+#endif
+  v.store_aligned(p);
+}
+inline void stream_fence() noexcept {
+#if XSIMD_WITH_SSE2
+  _mm_sfence();
+#endif
+}
+
 // Per-byte population count.
 template <class A>
 inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x) noexcept {
   return kernel::popcount8<A>(x, A{});
 }
-// Smallest lane.
+// Smallest lane (8- or 16-bit lanes).
 template <class A>
 inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x) noexcept {
   return kernel::reduce_min<A>(x, A{});
+}
+template <class A>
+inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x) noexcept {
+  return kernel::reduce_min<A>(x, A{});
+}
+// The low and the high half of x, zero-extended to 16 bits.
+template <class A>
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x) noexcept {
+  return kernel::widen_low<A>(x, A{});
+}
+template <class A>
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x) noexcept {
+  return kernel::widen_high<A>(x, A{});
 }
 // Index of the first lane equal to value, or -1.
 template <class A>
@@ -363,14 +542,15 @@ template <class A>
 inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p) noexcept {
   return kernel::load_widen<A>(p, A{});
 }
-// [prev[last], cur[0], ..., cur[n-2]]: lane i holds the element one position before it.
-template <class A>
-inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur) noexcept {
+// [prev[last], cur[0], ..., cur[n-2]]: lane i holds the element one position before it
+// (8- or 16-bit lanes).
+template <class T, class A>
+inline batch<T, A> shift_in_first(const batch<T, A>& prev, const batch<T, A>& cur) noexcept {
   return kernel::shift_in_first<A>(prev, cur, A{});
 }
 // [cur[1], ..., cur[n-1], next[0]]: lane i holds the element one position after it.
-template <class A>
-inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next) noexcept {
+template <class T, class A>
+inline batch<T, A> shift_in_last(const batch<T, A>& cur, const batch<T, A>& next) noexcept {
   return kernel::shift_in_last<A>(cur, next, A{});
 }
 // (a + b + 1) / 2 per byte, without overflow.
