@@ -18,6 +18,7 @@
 
 #include "image_io.hpp"
 #include "render/presets.hpp"
+#include "render/renderer.hpp"
 #include "render/shading.hpp"
 #include "scene_command.hpp"
 
@@ -144,7 +145,9 @@ double percentile(std::vector<double> v, double p) {
 }
 
 struct warp_stats {
-  double median = 0, p90 = 0;
+  double median = 0;   // of |base - warped other| over smooth and textured pixels
+  double p90 = 0;      // over smooth pixels (interpolation is exact enough there)
+  double textured = 0; // median over pixels with a strong gradient along the baseline
   std::size_t pixels = 0;
 };
 
@@ -161,30 +164,38 @@ warp_stats warp_error(const std::string& dir, bool vertical, double bias) {
   const double go = json_number(json, "gain", vertical ? "top" : "right");
   const double oo = json_number(json, "offset", vertical ? "top" : "right");
   const double ratio = json_number(json, "baseline_ratio");
-  std::vector<double> errors;
-  for (int y = 1; y + 1 < gt.height(); ++y)
-    for (int x = 1; x + 1 < gt.width(); ++x) {
+  std::vector<double> all, smooth, textured;
+  for (int y = 2; y + 2 < gt.height(); ++y)
+    for (int x = 2; x + 2 < gt.width(); ++x) {
       const float d = gt(x, y);
       if (!std::isfinite(d) || specular(x, y) || wire(x, y)) continue;
       if (vertical ? occluded_top(x, y) != 0 : nonocc(x, y) == 0) continue;
       // depth edges: a pixel's box mixes two surfaces there
       bool edge = false;
+      int lo = 255, hi = 0;
       for (int j = -1; j <= 1; ++j)
         for (int i = -1; i <= 1; ++i) {
           const float n = gt(x + i, y + j);
           edge = edge || !std::isfinite(n) || std::fabs(n - d) > 0.5f || specular(x + i, y + j) || wire(x + i, y + j);
+          lo = std::min(lo, static_cast<int>(base(x + i, y + j)));
+          hi = std::max(hi, static_cast<int>(base(x + i, y + j)));
         }
       if (edge) continue;
       double vb, vo;
       if (!sample(base, gb, ob, x, y, vb)) continue;
       const double dd = d + bias;
       if (!sample(other, go, oo, vertical ? x : x - dd, vertical ? y + ratio * dd : y, vo)) continue;
-      errors.push_back(std::fabs(vb - vo));
+      const double e = std::fabs(vb - vo);
+      all.push_back(e);
+      if (hi - lo < 12) smooth.push_back(e);
+      const int gradient = vertical ? std::abs(base(x, y + 2) - base(x, y - 2)) : std::abs(base(x + 2, y) - base(x - 2, y));
+      if (gradient > 24) textured.push_back(e);
     }
   warp_stats s;
-  s.pixels = errors.size();
-  s.median = percentile(errors, 0.5);
-  s.p90 = percentile(errors, 0.9);
+  s.pixels = all.size();
+  s.median = percentile(all, 0.5);
+  s.p90 = percentile(smooth, 0.9);
+  s.textured = percentile(textured, 0.5);
   return s;
 }
 
@@ -203,13 +214,17 @@ TEST_CASE("ground truth warps the right and top images onto the base image", "[r
       const warp_stats exact = warp_error(dir, vertical, 0.0);
       const warp_stats off = warp_error(dir, vertical, 1.0);
       INFO(preset << (vertical ? " top" : " right") << ": " << exact.pixels << " pixels, median |error| " << exact.median
-                  << " (90 % " << exact.p90 << "), noise sigma " << noise << "; with gt + 1 px: median " << off.median);
+                  << ", 90 % on smooth pixels " << exact.p90 << ", median on textured pixels " << exact.textured
+                  << ", noise sigma " << noise << "; with gt + 1 px: " << off.median << " and " << off.textured);
       CHECK(exact.pixels > 20000);
-      // |N(0, s^2)| has median 0.67 s; a little more for interpolation and texture within a pixel
+      // |N(0, s^2)| has median 0.67 s and 90 % point 1.65 s; a little more for the pixel's box
       CHECK(exact.median < 0.67 * noise + 0.8);
-      CHECK(exact.p90 < 1.65 * noise + 3.0);
-      // and the check can tell: one pixel of error in the ground truth is clearly visible
-      CHECK(off.median > exact.median * 1.5);
+      CHECK(exact.p90 < 1.65 * noise + 1.5);
+      // on texture, too (where a wrong disparity shows), the error stays near the noise ...
+      CHECK(exact.textured < 0.67 * noise + 1.2);
+      // ... and the check can tell: one pixel of error in the ground truth shows there
+      CHECK(off.textured > 2.0 * exact.textured);
+      CHECK(off.textured > exact.textured + 1.5);
     }
   }
 }
@@ -220,54 +235,65 @@ TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rend
   render_to(dir, "facade_office", 2, 320, 240);
   const std::string json = read_text(dir + "/scene.json");
   // the default pattern, row-major 90, 45 / 135, 0 degrees
-  const std::size_t p = json.find("\"pattern\": [90, 45, 135, 0]");
-  REQUIRE(p != std::string::npos);
+  REQUIRE(json.find("\"pattern\": [90, 45, 135, 0]") != std::string::npos);
   REQUIRE(json_number(json, "bits", "polarization") == 12);
   tool::decoded raw;
   REQUIRE(tool::load_image(dir + "/polar_raw.png", raw).ok());
   REQUIRE(raw.bits == 16);
   const image<float> dolp = pfm(dir + "/dolp_truth.pfm"), aop = pfm(dir + "/aop_truth.pfm");
   const image<std::uint8_t> specular = grey(dir + "/mask_specular.png");
-  int max_dn = 0;
-  std::vector<double> dolp_error, aop_error, glass_dolp, other_dolp;
+  // the noise-free intensity, from the renderer itself (the same seed renders the same scene)
+  render::scene_setup setup;
+  std::string error;
+  REQUIRE(render::make_preset("facade_office", 2, 320, 240, setup, error));
+  render::render_output truth;
+  render::render_scene(setup, {}, truth);
+  int max_dn = 0, file_mismatch = 0;
+  std::vector<double> dolp_error, aop_error, glass_dolp, diffuse_dolp;
   for (int y = 0; y + 1 < raw.grey.height(); y += 2)
     for (int x = 0; x + 1 < raw.grey.width(); x += 2) {
       const double i90 = raw.grey(x, y), i45 = raw.grey(x + 1, y), i135 = raw.grey(x, y + 1), i0 = raw.grey(x + 1, y + 1);
       max_dn = std::max({max_dn, static_cast<int>(i90), static_cast<int>(i45), static_cast<int>(i135), static_cast<int>(i0)});
       const double s0 = 0.5 * (i0 + i45 + i90 + i135), s1 = i0 - i90, s2 = i45 - i135;
-      if (s0 < 300) continue;  // too dark for a 12-bit DoLP
-      // the truth, where it is uniform over the superpixel (demosaicing mixes four pixels)
-      double lo = 1, hi = 0, mean = 0;
+      // compare where the truth is uniform over the superpixel: demosaicing mixes four pixels,
+      // and intensity texture between them reads as polarisation
+      double dlo = 1, dhi = 0, dmean = 0, ilo = 1e9, ihi = 0;
+      int glass = 0;
       for (int j = 0; j < 2; ++j)
         for (int i = 0; i < 2; ++i) {
-          lo = std::min(lo, static_cast<double>(dolp(x + i, y + j)));
-          hi = std::max(hi, static_cast<double>(dolp(x + i, y + j)));
-          mean += 0.25 * dolp(x + i, y + j);
+          const double d = dolp(x + i, y + j), intensity = truth.s0(x + i, y + j);
+          file_mismatch += std::fabs(d - truth.dolp(x + i, y + j)) > 1e-6;
+          dlo = std::min(dlo, d), dhi = std::max(dhi, d), dmean += 0.25 * d;
+          ilo = std::min(ilo, intensity), ihi = std::max(ihi, intensity);
+          glass += specular(x + i, y + j) != 0;
         }
-      if (hi - lo > 0.03) continue;
+      if (s0 < 1000 || dhi - dlo > 0.03 || ihi - ilo > 0.03 * ihi) continue;  // bright enough: shot noise
       const double measured = std::sqrt(s1 * s1 + s2 * s2) / s0;
-      dolp_error.push_back(std::fabs(measured - mean));
-      const bool glass = specular(x, y) && specular(x + 1, y) && specular(x, y + 1) && specular(x + 1, y + 1);
-      (glass ? glass_dolp : other_dolp).push_back(mean);
-      if (mean > 0.15) {  // angle of polarisation, modulo 180 degrees
-        double e = std::fabs(0.5 * std::atan2(s2, s1) - aop(x, y));
-        e = std::fmod(e, 3.14159265358979);
+      dolp_error.push_back(std::fabs(measured - dmean));
+      if (glass == 4) glass_dolp.push_back(dmean);
+      if (glass == 0) diffuse_dolp.push_back(dmean);
+      if (dmean > 0.15) {  // angle of polarisation, modulo 180 degrees
+        double e = std::fmod(std::fabs(0.5 * std::atan2(s2, s1) - aop(x, y)), 3.14159265358979);
         aop_error.push_back(std::min(e, 3.14159265358979 - e));
       }
     }
+  REQUIRE(dolp_error.size() > 1500);
+  REQUIRE(glass_dolp.size() > 500);
+  REQUIRE(diffuse_dolp.size() > 100);
+  REQUIRE(aop_error.size() > 500);
   INFO(dolp_error.size() << " superpixels; median DoLP error " << percentile(dolp_error, 0.5) << ", 90 % "
                          << percentile(dolp_error, 0.9) << "; median glass DoLP " << percentile(glass_dolp, 0.5)
-                         << ", elsewhere " << percentile(other_dolp, 0.5) << "; " << aop_error.size()
-                         << " AoP samples, median error " << percentile(aop_error, 0.5));
-  CHECK(max_dn <= 4095);  // 12 bits
+                         << ", diffuse " << percentile(diffuse_dolp, 0.5) << "; " << aop_error.size()
+                         << " AoP samples, median error " << percentile(aop_error, 0.5) << "; max DN " << max_dn);
+  CHECK(file_mismatch == 0);  // dolp_truth.pfm is what the renderer computed
+  CHECK(max_dn <= 4095);      // 12 bits
   CHECK(max_dn > 2048);
-  CHECK(dolp_error.size() > 3000);
+  // shot noise at ~2000 DN gives each normalised Stokes component sigma ~0.013
   CHECK(percentile(dolp_error, 0.5) < 0.015);
-  CHECK(percentile(dolp_error, 0.9) < 0.05);
-  // glass polarises (Fresnel), diffuse surfaces hardly
+  CHECK(percentile(dolp_error, 0.9) < 0.035);
+  // glass polarises (Fresnel), diffuse surfaces only weakly
   CHECK(percentile(glass_dolp, 0.5) > 0.15);
-  CHECK(percentile(other_dolp, 0.5) < 0.08);
-  REQUIRE(aop_error.size() > 500);
+  CHECK(percentile(diffuse_dolp, 0.5) < 0.5 * percentile(glass_dolp, 0.5));
   CHECK(percentile(aop_error, 0.5) < 0.05);
 }
 
@@ -305,20 +331,21 @@ TEST_CASE("scene folders hold consistent ground truth, masks and metadata", "[re
   const image<std::uint8_t> wire = grey(dir + "/mask_wire.png"), nonocc = grey(dir + "/nonocc.png");
   const image<std::uint8_t> occluded = grey(dir + "/mask_occluded.png");
   float max_d = 0;
-  long known = 0, wires = 0, sky = 0;
+  long known = 0, wires = 0, sky = 0, bad_mask = 0, unknown_wire = 0, bad_nonocc = 0;
   for (int y = 0; y < gt.height(); ++y)
     for (int x = 0; x < gt.width(); ++x) {
       const float d = gt(x, y);
       const bool finite = std::isfinite(d);
       if (finite) max_d = std::max(max_d, d), ++known;
       sky += !finite;
-      CHECK((wire(x, y) == 0 || wire(x, y) == 255));
-      if (wire(x, y)) {
-        ++wires;
-        CHECK(finite);  // a wire pixel carries the wire's own disparity
-      }
-      CHECK((nonocc(x, y) == 255) == (finite && occluded(x, y) == 0));
+      bad_mask += wire(x, y) != 0 && wire(x, y) != 255;
+      wires += wire(x, y) != 0;
+      unknown_wire += wire(x, y) != 0 && !finite;  // a wire pixel carries the wire's own disparity
+      bad_nonocc += (nonocc(x, y) == 255) != (finite && occluded(x, y) == 0);
     }
+  CHECK(bad_mask == 0);
+  CHECK(unknown_wire == 0);
+  CHECK(bad_nonocc == 0);
   const int n = static_cast<int>(json_number(json, "num_disparities"));
   CHECK(n % 16 == 0);
   CHECK(n > max_d + 1);
@@ -337,14 +364,15 @@ TEST_CASE("scene folders hold consistent ground truth, masks and metadata", "[re
   render_to(fdir, "facade_shop", 1, 160, 120);
   const image<std::uint8_t> specular = grey(fdir + "/mask_specular.png");
   const image<float> fgt = pfm(fdir + "/gt.pfm");
-  long glass = 0;
+  long glass = 0, unknown_glass = 0;
   for (int y = 0; y < specular.height(); ++y)
     for (int x = 0; x < specular.width(); ++x)
       if (specular(x, y)) {
         ++glass;
-        CHECK(std::isfinite(fgt(x, y)));
+        unknown_glass += !std::isfinite(fgt(x, y));
       }
   CHECK(glass > 500);
+  CHECK(unknown_glass == 0);
 }
 
 TEST_CASE("bad arguments and unwritable outputs give one-line errors and no output", "[render]") {

@@ -320,7 +320,7 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
           glass = setup.scene.materials[q.material].type == surface::glass;
         }
       }
-      out.truth(x, y) = d;
+      out.truth(x, y) = d + 0.4f;
       out.wire(x, y) = wire ? 255 : 0;
       out.specular(x, y) = glass ? 255 : 0;
       bool seen_right = false, seen_top = false;

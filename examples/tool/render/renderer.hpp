@@ -65,7 +65,7 @@ struct polar_sensor {
   int angles[4] = {90, 45, 135, 0};
   int bits = 12;
   double gain = 1.0;
-  double full_scale = 3600.0;
+  double full_scale = 6000.0;  // unpolarised white (exposure * S0 = 1) reads 3000 DN
   double electrons_per_dn = 2.5;
   double read_noise = 2.0;  // DN
 };
