@@ -80,3 +80,6 @@ if(TRISTEREO_INSTALL)
 endif()
 add_test(NAME consumer_add_subdirectory COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh" subdirectory
          "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory")
+
+# The trinocular kernels and pipeline, per arch.
+tristereo_add_arch_test(trinocular SOURCES trinocular_test.cpp)

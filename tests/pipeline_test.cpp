@@ -130,6 +130,49 @@ TEST_CASE("the hierarchy resolves a repeating pattern that one level cannot", "[
     }
 }
 
+TEST_CASE("horizontal stripes defeat the binocular pair and not the trinocular one", "[trinocular][analytic]") {
+  const int w = 160, h = 120, d = 9;
+  image<std::uint8_t> base, right, top;
+  reference::stripes_triple(base, right, top, w, h, d, 4);
+  auto bad1 = [&](const image<float>& out) {
+    long bad = 0, total = 0;
+    for (int y = 5; y < h - 32; ++y)  // the top camera needs rows y + d below
+      for (int x = 32; x < w - 5; ++x, ++total) bad += !(std::fabs(out(x, y) - d) <= 1.0f);
+    return 100.0 * bad / total;
+  };
+  image<float> bin(w, h), tri(w, h), sum(w, h);
+  binocular<census_9x7, sgm<8>, levels<1>> b(w, h, params(32));
+  REQUIRE(b.compute(base.view(), right.view(), bin.view()).ok());
+  trinocular<census_9x7, sgm<8>, levels<1>> t(w, h, params(32));
+  REQUIRE(t.compute(base.view(), right.view(), top.view(), tri.view()).ok());
+  matcher_parameters p = params(32);
+  p.weighting = trinocular_weighting::sum;
+  trinocular<census_9x7, sgm<8>, levels<1>> s(w, h, p);
+  REQUIRE(s.compute(base.view(), right.view(), top.view(), sum.view()).ok());
+  INFO("bad-1: binocular " << bad1(bin) << " %, trinocular weighted " << bad1(tri) << " %, summed " << bad1(sum) << " %");
+  CHECK(bad1(bin) > 50.0);
+  CHECK(bad1(tri) < 1.0);
+  CHECK(bad1(sum) < 5.0);
+  // the weights hand these pixels to the vertical pair: w_h near 0
+  CHECK(t.weights()(80, 60) <= 4);
+}
+
+TEST_CASE("trinocular rejects images and ranges that do not fit", "[trinocular][errors]") {
+  image<std::uint8_t> a(40, 30), b(40, 30), c(40, 30), small(40, 29);
+  image<float> out(40, 30);
+  trinocular<> t(40, 30, params(16));
+  REQUIRE(t.state().ok());
+  CHECK(t.compute(a.view(), b.view(), c.view(), out.view()).ok());
+  CHECK(t.compute(a.view(), b.view(), small.view(), out.view()).code() == errc::size_mismatch);
+  CHECK(t.compute(a.view(), b.view(), image_view<const std::uint8_t>{}, out.view()).code() == errc::empty_image);
+  CHECK(trinocular<>(40, 30, params(31)).state().code() == errc::bad_disparity_range);  // N > height
+  matcher_parameters p = params(16);
+  p.vertical_ratio = 2.0f;  // the top camera then needs 32 rows of range
+  CHECK(trinocular<>(40, 30, p).state().code() == errc::bad_disparity_range);
+  p.vertical_ratio = 0.0f;
+  CHECK(trinocular<>(40, 30, p).state().code() == errc::bad_parameter);
+}
+
 TEST_CASE("invalid parameters are rejected at construction", "[errors]") {
   CHECK(binocular<>(0, 10, params(4)).state().code() == errc::empty_image);
   CHECK(binocular<>(10, -1, params(4)).state().code() == errc::empty_image);

@@ -54,7 +54,8 @@ std::string read_text(const std::string& path) {
 }
 
 // The number after "key": in text, searched from the first occurrence of `within` (or the start).
-double json_number(const std::string& text, const std::string& key, const std::string& within = "") {
+double json_number(const std::string& text, const std::string& key,
+                   const std::string& within = "") {
   std::size_t from = 0;
   if (!within.empty()) {
     from = text.find("\"" + within + "\"");
@@ -99,9 +100,15 @@ std::vector<std::string> error_lines(const std::string& err) {
   return lines;
 }
 
-void render_to(const std::string& dir, const std::string& preset, int seed, int width = 320, int height = 240) {
-  const cli_result r = run_scene({"--preset", preset, "--seed", std::to_string(seed), "--out", dir, "--width",
-                                  std::to_string(width), "--height", std::to_string(height)});
+void render_to(const std::string& dir, const std::string& preset, int seed, int width = 320,
+               int height = 240, const std::string& ratio = "") {
+  std::vector<std::string> args = {"--preset", preset,
+                                   "--seed",   std::to_string(seed),
+                                   "--out",    dir,
+                                   "--width",  std::to_string(width),
+                                   "--height", std::to_string(height)};
+  if (!ratio.empty()) args.insert(args.end(), {"--baseline-ratio", ratio});
+  const cli_result r = run_scene(args);
   INFO(r.err);
   REQUIRE(r.status == 0);
 }
@@ -123,7 +130,8 @@ image<float> pfm(const std::string& path) {
 }
 
 // Bilinear sample of the camera's ideal grey level (gain and offset undone); false outside.
-bool sample(const image<std::uint8_t>& img, double gain, double offset, double x, double y, double& v) {
+bool sample(const image<std::uint8_t>& img, double gain, double offset, double x, double y,
+            double& v) {
   if (x < 0 || y < 0 || x > img.width() - 1.001 || y > img.height() - 1.001) return false;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const double fx = x - x0, fy = y - y0;
@@ -145,9 +153,9 @@ double percentile(std::vector<double> v, double p) {
 }
 
 struct warp_stats {
-  double median = 0;   // of |base - warped other| over smooth and textured pixels
-  double p90 = 0;      // over smooth pixels (interpolation is exact enough there)
-  double textured = 0; // median over pixels with a strong gradient along the baseline
+  double median = 0;    // of |base - warped other| over smooth and textured pixels
+  double p90 = 0;       // over smooth pixels (interpolation is exact enough there)
+  double textured = 0;  // median over pixels with a strong gradient along the baseline
   std::size_t pixels = 0;
 };
 
@@ -158,8 +166,10 @@ warp_stats warp_error(const std::string& dir, bool vertical, double bias) {
   const image<std::uint8_t> base = grey(dir + "/left.png");
   const image<std::uint8_t> other = grey(dir + (vertical ? "/top.png" : "/right.png"));
   const image<float> gt = pfm(dir + "/gt.pfm");
-  const image<std::uint8_t> nonocc = grey(dir + "/nonocc.png"), occluded_top = grey(dir + "/mask_occluded_top.png");
-  const image<std::uint8_t> specular = grey(dir + "/mask_specular.png"), wire = grey(dir + "/mask_wire.png");
+  const image<std::uint8_t> nonocc = grey(dir + "/nonocc.png"),
+                            occluded_top = grey(dir + "/mask_occluded_top.png");
+  const image<std::uint8_t> specular = grey(dir + "/mask_specular.png"),
+                            wire = grey(dir + "/mask_wire.png");
   const double gb = json_number(json, "gain", "base"), ob = json_number(json, "offset", "base");
   const double go = json_number(json, "gain", vertical ? "top" : "right");
   const double oo = json_number(json, "offset", vertical ? "top" : "right");
@@ -176,7 +186,8 @@ warp_stats warp_error(const std::string& dir, bool vertical, double bias) {
       for (int j = -1; j <= 1; ++j)
         for (int i = -1; i <= 1; ++i) {
           const float n = gt(x + i, y + j);
-          edge = edge || !std::isfinite(n) || std::fabs(n - d) > 0.5f || specular(x + i, y + j) || wire(x + i, y + j);
+          edge = edge || !std::isfinite(n) || std::fabs(n - d) > 0.5f || specular(x + i, y + j) ||
+                 wire(x + i, y + j);
           lo = std::min(lo, static_cast<int>(base(x + i, y + j)));
           hi = std::max(hi, static_cast<int>(base(x + i, y + j)));
         }
@@ -184,11 +195,13 @@ warp_stats warp_error(const std::string& dir, bool vertical, double bias) {
       double vb, vo;
       if (!sample(base, gb, ob, x, y, vb)) continue;
       const double dd = d + bias;
-      if (!sample(other, go, oo, vertical ? x : x - dd, vertical ? y + ratio * dd : y, vo)) continue;
+      if (!sample(other, go, oo, vertical ? x : x - dd, vertical ? y + ratio * dd : y, vo))
+        continue;
       const double e = std::fabs(vb - vo);
       all.push_back(e);
       if (hi - lo < 12) smooth.push_back(e);
-      const int gradient = vertical ? std::abs(base(x, y + 2) - base(x, y - 2)) : std::abs(base(x + 2, y) - base(x - 2, y));
+      const int gradient = vertical ? std::abs(base(x, y + 2) - base(x, y - 2))
+                                    : std::abs(base(x + 2, y) - base(x - 2, y));
       if (gradient > 24) textured.push_back(e);
     }
   warp_stats s;
@@ -205,17 +218,27 @@ TEST_CASE("ground truth warps the right and top images onto the base image", "[r
   temp_dir tmp;
   for (const char* preset : {"facade_brick", "wires_power", "slats"}) {
     const std::string dir = tmp.path() + "/" + preset;
-    render_to(dir, preset, 3);
+    // one with a longer vertical baseline: top(x, y + ratio d)
+    const std::string ratio = std::string(preset) == "wires_power" ? "1.5" : "";
+    // the louvres are near the Nyquist limit at 320 x 240, beyond what bilinear warping follows
+    const bool fine = std::string(preset) == "slats";
+    render_to(dir, preset, 3, fine ? 480 : 320, fine ? 360 : 240, ratio);
+    if (!ratio.empty())
+      REQUIRE(json_number(read_text(dir + "/scene.json"), "baseline_ratio") == 1.5);
     const std::string json = read_text(dir + "/scene.json");
-    // the two cameras' noise, in the base camera's grey levels
-    const double noise = std::hypot(json_number(json, "noise_sigma", "base") / json_number(json, "gain", "base"),
-                                    json_number(json, "noise_sigma", "right") / json_number(json, "gain", "right"));
     for (bool vertical : {false, true}) {
+      // the two cameras' noise, in ideal grey levels
+      const char* other = vertical ? "top" : "right";
+      const double noise =
+          std::hypot(json_number(json, "noise_sigma", "base") / json_number(json, "gain", "base"),
+                     json_number(json, "noise_sigma", other) / json_number(json, "gain", other));
       const warp_stats exact = warp_error(dir, vertical, 0.0);
       const warp_stats off = warp_error(dir, vertical, 1.0);
-      INFO(preset << (vertical ? " top" : " right") << ": " << exact.pixels << " pixels, median |error| " << exact.median
-                  << ", 90 % on smooth pixels " << exact.p90 << ", median on textured pixels " << exact.textured
-                  << ", noise sigma " << noise << "; with gt + 1 px: " << off.median << " and " << off.textured);
+      INFO(preset << (vertical ? " top" : " right") << ": " << exact.pixels
+                  << " pixels, median |error| " << exact.median << ", 90 % on smooth pixels "
+                  << exact.p90 << ", median on textured pixels " << exact.textured
+                  << ", noise sigma " << noise << "; with gt + 1 px: " << off.median << " and "
+                  << off.textured);
       CHECK(exact.pixels > 20000);
       // |N(0, s^2)| has median 0.67 s and 90 % point 1.65 s; a little more for the pixel's box
       CHECK(exact.median < 0.67 * noise + 0.8);
@@ -229,7 +252,8 @@ TEST_CASE("ground truth warps the right and top images onto the base image", "[r
   }
 }
 
-TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rendered ones", "[render]") {
+TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rendered ones",
+          "[render]") {
   temp_dir tmp;
   const std::string dir = tmp.path() + "/office";
   render_to(dir, "facade_office", 2, 320, 240);
@@ -252,8 +276,10 @@ TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rend
   std::vector<double> dolp_error, aop_error, glass_dolp, diffuse_dolp;
   for (int y = 0; y + 1 < raw.grey.height(); y += 2)
     for (int x = 0; x + 1 < raw.grey.width(); x += 2) {
-      const double i90 = raw.grey(x, y), i45 = raw.grey(x + 1, y), i135 = raw.grey(x, y + 1), i0 = raw.grey(x + 1, y + 1);
-      max_dn = std::max({max_dn, static_cast<int>(i90), static_cast<int>(i45), static_cast<int>(i135), static_cast<int>(i0)});
+      const double i90 = raw.grey(x, y), i45 = raw.grey(x + 1, y), i135 = raw.grey(x, y + 1),
+                   i0 = raw.grey(x + 1, y + 1);
+      max_dn = std::max({max_dn, static_cast<int>(i90), static_cast<int>(i45),
+                         static_cast<int>(i135), static_cast<int>(i0)});
       const double s0 = 0.5 * (i0 + i45 + i90 + i135), s1 = i0 - i90, s2 = i45 - i135;
       // compare where the truth is uniform over the superpixel: demosaicing mixes four pixels,
       // and intensity texture between them reads as polarisation
@@ -267,7 +293,8 @@ TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rend
           ilo = std::min(ilo, intensity), ihi = std::max(ihi, intensity);
           glass += specular(x + i, y + j) != 0;
         }
-      if (s0 < 1000 || dhi - dlo > 0.03 || ihi - ilo > 0.03 * ihi) continue;  // bright enough: shot noise
+      if (s0 < 1000 || dhi - dlo > 0.03 || ihi - ilo > 0.03 * ihi)
+        continue;  // bright enough: shot noise
       const double measured = std::sqrt(s1 * s1 + s2 * s2) / s0;
       dolp_error.push_back(std::fabs(measured - dmean));
       if (glass == 4) glass_dolp.push_back(dmean);
@@ -281,10 +308,12 @@ TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rend
   REQUIRE(glass_dolp.size() > 500);
   REQUIRE(diffuse_dolp.size() > 100);
   REQUIRE(aop_error.size() > 500);
-  INFO(dolp_error.size() << " superpixels; median DoLP error " << percentile(dolp_error, 0.5) << ", 90 % "
-                         << percentile(dolp_error, 0.9) << "; median glass DoLP " << percentile(glass_dolp, 0.5)
-                         << ", diffuse " << percentile(diffuse_dolp, 0.5) << "; " << aop_error.size()
-                         << " AoP samples, median error " << percentile(aop_error, 0.5) << "; max DN " << max_dn);
+  INFO(dolp_error.size() << " superpixels; median DoLP error " << percentile(dolp_error, 0.5)
+                         << ", 90 % " << percentile(dolp_error, 0.9) << "; median glass DoLP "
+                         << percentile(glass_dolp, 0.5) << ", diffuse "
+                         << percentile(diffuse_dolp, 0.5) << "; " << aop_error.size()
+                         << " AoP samples, median error " << percentile(aop_error, 0.5)
+                         << "; max DN " << max_dn);
   CHECK(file_mismatch == 0);  // dolp_truth.pfm is what the renderer computed
   CHECK(max_dn <= 4095);      // 12 bits
   CHECK(max_dn > 2048);
@@ -300,13 +329,24 @@ TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rend
 TEST_CASE("a seed gives the same files, another seed other files", "[render]") {
   temp_dir tmp;
   render_to(tmp.path() + "/a", "mixed", 5, 200, 150);
-  const cli_result threaded = run_scene({"--preset", "mixed", "--seed", "5", "--out", tmp.path() + "/b", "--width", "200",
-                                         "--height", "150", "--threads", "2"});
+  const cli_result threaded =
+      run_scene({"--preset", "mixed", "--seed", "5", "--out", tmp.path() + "/b", "--width", "200",
+                 "--height", "150", "--threads", "2"});
   REQUIRE(threaded.status == 0);
   render_to(tmp.path() + "/c", "mixed", 6, 200, 150);
-  const char* files[] = {"left.png", "right.png", "top.png", "polar_raw.png", "gt.pfm", "nonocc.png", "mask_wire.png",
-                         "mask_specular.png", "mask_occluded.png", "mask_occluded_top.png", "dolp_truth.pfm",
-                         "aop_truth.pfm", "scene.json"};
+  const char* files[] = {"left.png",
+                         "right.png",
+                         "top.png",
+                         "polar_raw.png",
+                         "gt.pfm",
+                         "nonocc.png",
+                         "mask_wire.png",
+                         "mask_specular.png",
+                         "mask_occluded.png",
+                         "mask_occluded_top.png",
+                         "dolp_truth.pfm",
+                         "aop_truth.pfm",
+                         "scene.json"};
   int differ = 0;
   for (const char* f : files) {
     INFO(f);
@@ -388,10 +428,10 @@ TEST_CASE("bad arguments and unwritable outputs give one-line errors and no outp
   one_line_error(run_scene({"--preset", "no_such_preset", "--out", out}));
   CHECK(!exists(out));
   CHECK(!exists(out + ".partial"));
-  one_line_error(run_scene({"--preset", "mixed", "--out", "/proc/tristereo_cannot_write_here", "--width", "64",
-                            "--height", "48"}));
-  one_line_error(run_scene({"--preset", "mixed", "--out", tmp.path() + "/missing/parent/dir", "--width", "64",
-                            "--height", "48"}));
+  one_line_error(run_scene({"--preset", "mixed", "--out", "/proc/tristereo_cannot_write_here",
+                            "--width", "64", "--height", "48"}));
+  one_line_error(run_scene({"--preset", "mixed", "--out", tmp.path() + "/missing/parent/dir",
+                            "--width", "64", "--height", "48"}));
   CHECK(!exists(tmp.path() + "/missing"));
   one_line_error(run_scene({"--preset", "mixed"}));
   one_line_error(run_scene({"--preset", "mixed", "--seed", "x", "--out", out}));
@@ -402,7 +442,8 @@ TEST_CASE("bad arguments and unwritable outputs give one-line errors and no outp
   const std::string mine = tmp.path() + "/mine";
   ::mkdir(mine.c_str(), 0777);
   { std::ofstream(mine + "/notes.txt") << "keep me"; }
-  one_line_error(run_scene({"--preset", "mixed", "--out", mine, "--width", "64", "--height", "48"}));
+  one_line_error(
+      run_scene({"--preset", "mixed", "--out", mine, "--width", "64", "--height", "48"}));
   CHECK(read_text(mine + "/notes.txt") == "keep me");
   // a scene folder is replaced whole
   render_to(out, "mixed", 1, 64, 48);

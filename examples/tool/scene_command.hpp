@@ -1,6 +1,7 @@
 // `tristereo scene`: synthetic trinocular + polarisation scenes with exact ground truth.
-//   tristereo scene --preset NAME [--seed S] --out DIR [--width W --height H] [--threads N]
-//   tristereo scene --all --out DIR [--width W --height H] [--threads N]   # the standard set
+//   tristereo scene --preset NAME [--seed S] --out DIR [--width W] [--height H] [--threads N]
+//                   [--baseline-ratio R]          # vertical / horizontal baseline, default 1
+//   tristereo scene --all --out DIR [...]         # the standard set, one sub-folder per scene
 //   tristereo scene --list
 // Errors: one line `tristereo: <message>` on stderr, exit status 2, nothing written.
 #pragma once

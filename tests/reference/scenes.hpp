@@ -86,4 +86,23 @@ inline void periodic_pair(tristereo::image<std::uint8_t>& left, tristereo::image
     }
 }
 
+// Horizontal stripes (a random profile along y, nothing along x), a plane at disparity d, seen
+// by a right camera (base(x, y) = right(x - d, y)) and a top camera (base(x, y) = top(x, y + d)).
+// The horizontal pair has nothing to match; the vertical pair has everything.
+inline void stripes_triple(tristereo::image<std::uint8_t>& base, tristereo::image<std::uint8_t>& right,
+                           tristereo::image<std::uint8_t>& top, int w, int h, int d, std::uint64_t seed) {
+  texture profile(seed);
+  rng noise(seed + 5);
+  auto value = [&](double v) { return profile(0.0, v * 1.5); };
+  base.resize(w, h);
+  right.resize(w, h);
+  top.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      base(x, y) = to_pixel(value(y) + noise.uniform(-1, 1));
+      right(x, y) = to_pixel(value(y) + noise.uniform(-1, 1));
+      top(x, y) = to_pixel(value(y - d) + noise.uniform(-1, 1));
+    }
+}
+
 }  // namespace reference

@@ -13,7 +13,9 @@
 namespace tristereo {
 namespace render {
 
-inline double quintic(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+inline double quintic(double t) {
+  return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
 
 // Value noise in [0, 1).
 inline double value_noise(double x, double y, std::uint64_t seed) {
@@ -21,7 +23,8 @@ inline double value_noise(double x, double y, std::uint64_t seed) {
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
   const double tx = quintic(x - fx), ty = quintic(y - fy);
   const double a = to_unit(hash_lattice(seed, ix, iy)), b = to_unit(hash_lattice(seed, ix + 1, iy));
-  const double c = to_unit(hash_lattice(seed, ix, iy + 1)), d = to_unit(hash_lattice(seed, ix + 1, iy + 1));
+  const double c = to_unit(hash_lattice(seed, ix, iy + 1)),
+               d = to_unit(hash_lattice(seed, ix + 1, iy + 1));
   return lerp(lerp(a, b, tx), lerp(c, d, tx), ty);
 }
 
@@ -29,10 +32,12 @@ inline double value_noise(double x, double y, std::uint64_t seed) {
 // improved Perlin noise) rather than from sin/cos of a hashed angle, which cost a third of
 // the render time.
 inline double gradient_noise(double x, double y, std::uint64_t seed) {
-  static constexpr double gx[16] = {1.0, 0.92388, 0.70711, 0.38268, 0.0, -0.38268, -0.70711, -0.92388,
-                                    -1.0, -0.92388, -0.70711, -0.38268, 0.0, 0.38268, 0.70711, 0.92388};
-  static constexpr double gy[16] = {0.0, 0.38268, 0.70711, 0.92388, 1.0, 0.92388, 0.70711, 0.38268,
-                                    0.0, -0.38268, -0.70711, -0.92388, -1.0, -0.92388, -0.70711, -0.38268};
+  static constexpr double gx[16] = {1.0,      0.92388,  0.70711, 0.38268,  0.0,      -0.38268,
+                                    -0.70711, -0.92388, -1.0,    -0.92388, -0.70711, -0.38268,
+                                    0.0,      0.38268,  0.70711, 0.92388};
+  static constexpr double gy[16] = {0.0,     0.38268,  0.70711,  0.92388,  1.0,      0.92388,
+                                    0.70711, 0.38268,  0.0,      -0.38268, -0.70711, -0.92388,
+                                    -1.0,    -0.92388, -0.70711, -0.38268};
   const double fx = std::floor(x), fy = std::floor(y);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
   const double rx = x - fx, ry = y - fy;
@@ -53,14 +58,16 @@ inline double octave_weight(double wavelength, double footprint) {
 }
 
 // Fractal sum of gradient noise with the coarsest wavelength `scale`, in about [-1, 1].
-inline double fbm(double x, double y, double scale, int octaves, double footprint, std::uint64_t seed,
-                  double gain = 0.5) {
+inline double fbm(double x, double y, double scale, int octaves, double footprint,
+                  std::uint64_t seed, double gain = 0.5) {
   double sum = 0, norm = 0, amplitude = 1, wavelength = scale;
   for (int o = 0; o < octaves; ++o) {
     const double w = octave_weight(wavelength, footprint);
     norm += amplitude;
     if (w <= 0) break;
-    sum += w * amplitude * gradient_noise(x / wavelength, y / wavelength, seed + static_cast<std::uint64_t>(o) * 7919);
+    sum +=
+        w * amplitude *
+        gradient_noise(x / wavelength, y / wavelength, seed + static_cast<std::uint64_t>(o) * 7919);
     amplitude *= gain;
     wavelength *= 0.5;
   }

@@ -50,12 +50,13 @@ kit make_kit(builder& b) {
 
 // Sun in the upper sky (azimuth from +z towards +x, or anywhere when negative), clouds, a far
 // tree line.
-void set_sky(world& w, rng& r, double azimuth_lo = -1, double azimuth_hi = -1, double elevation_lo = 0.45,
-             double elevation_hi = 1.0) {
+void set_sky(world& w, rng& r, double azimuth_lo = -1, double azimuth_hi = -1,
+             double elevation_lo = 0.45, double elevation_hi = 1.0) {
   sky& s = w.environment;
   const double elevation = r.uniform(elevation_lo, elevation_hi);
   const double azimuth = azimuth_lo < 0 ? r.uniform(0, 2 * pi) : r.uniform(azimuth_lo, azimuth_hi);
-  s.sun = {std::cos(elevation) * std::sin(azimuth), std::sin(elevation), std::cos(elevation) * std::cos(azimuth)};
+  s.sun = {std::cos(elevation) * std::sin(azimuth), std::sin(elevation),
+           std::cos(elevation) * std::cos(azimuth)};
   s.clouds = r.uniform(0.15, 0.55);
   s.treeline = r.uniform(0.015, 0.04);
   s.seed = r.seed();
@@ -137,17 +138,19 @@ void parked_cars(builder& b, double x, double z0, double z1) {
   const int tyre = b.material(b.make(pattern::noise, 0.05, 0.2, 0.3));
   for (double z = z0 + r.uniform(0, 4); z < z1; z += r.uniform(5.5, 9.0)) {
     if (r.chance(0.2)) continue;
-    texture paint = b.make(pattern::noise, r.chance(0.5) ? r.uniform(0.05, 0.2) : r.uniform(0.4, 0.75), 0.05, 1.0);
+    texture paint = b.make(pattern::noise,
+                           r.chance(0.5) ? r.uniform(0.05, 0.2) : r.uniform(0.4, 0.75), 0.05, 1.0);
     paint.grain = 0.02;
-    car(b, {x + r.uniform(-0.2, 0.2), 0, z}, normalize(vec3{r.uniform(-0.03, 0.03), 0, 1}), b.material(paint), glass, tyre);
+    car(b, {x + r.uniform(-0.2, 0.2), 0, z}, normalize(vec3{r.uniform(-0.03, 0.03), 0, 1}),
+        b.material(paint), glass, tyre);
   }
 }
 
 enum class block { brick, stucco, office, shop };
 
 // A curtain wall: storey-high vision panes over coated spandrel panes, aluminium fins.
-void curtain_wall(builder& b, const kit& k, vec3 o, vec3 along, double width, double height, double storey, int vision,
-                  int spandrel) {
+void curtain_wall(builder& b, const kit& k, vec3 o, vec3 along, double width, double height,
+                  double storey, int vision, int spandrel) {
   const vec3 outward = normalize(cross(world_up, along));
   const double pane = 1.5;
   const int columns = std::max(1, static_cast<int>(width / pane));
@@ -177,8 +180,9 @@ void curtain_wall(builder& b, const kit& k, vec3 o, vec3 along, double width, do
 
 // A row of buildings whose fronts face the street (which runs along +z).
 // side +1: fronts at x = +x_front facing -x; side -1: at x = -x_front facing +x.
-void street_side(builder& b, const kit& k, int side, double x_front, double z0, double z1, block style,
-                 const glass_parameters& glass_base, bool gaps = true, int extra_floors = 0) {
+void street_side(builder& b, const kit& k, int side, double x_front, double z0, double z1,
+                 block style, const glass_parameters& glass_base, bool gaps = true,
+                 int extra_floors = 0) {
   rng& r = b.random();
   const vec3 along = side > 0 ? vec3{0, 0, -1} : vec3{0, 0, 1};
   double z = z0;
@@ -213,12 +217,14 @@ void street_side(builder& b, const kit& k, int side, double x_front, double z0, 
       const int walls[4] = {k.metal, k.metal, k.metal, k.metal};
       b.building(o, along, width, depth, height, walls, roof);
       // the curtain wall hangs 5 cm in front of the front wall
-      curtain_wall(b, k, o + normalize(cross(world_up, along)) * 0.05, along, width, height, storey, vm, sm);
+      curtain_wall(b, k, o + normalize(cross(world_up, along)) * 0.05, along, width, height, storey,
+                   vm, sm);
     } else {
       const double storey = r.uniform(3.0, 3.4);
       const int floors = (style == block::shop ? r.below(2) + 3 : r.below(3) + 3) + extra_floors;
       const double height = floors * storey + r.uniform(0.6, 1.2);
-      const int facade = b.material(style == block::brick && r.chance(0.75) ? brick_texture(b) : stucco_texture(b));
+      const int facade = b.material(style == block::brick && r.chance(0.75) ? brick_texture(b)
+                                                                            : stucco_texture(b));
       const int side_wall = b.material(stucco_texture(b));
       const double ww = r.uniform(1.3, 1.7), wh = r.uniform(1.6, 2.0);
       const double pitch = ww + r.uniform(0.9, 1.6);
@@ -227,7 +233,8 @@ void street_side(builder& b, const kit& k, int side, double x_front, double z0, 
       std::vector<opening> windows;
       const int first_floor = style == block::shop ? 1 : 0;
       for (int f = first_floor; f < floors; ++f)
-        for (int c = 0; c < cols; ++c) windows.push_back({u0 + c * pitch, f * storey + 0.9, ww, wh});
+        for (int c = 0; c < cols; ++c)
+          windows.push_back({u0 + c * pitch, f * storey + 0.9, ww, wh});
       if (style == block::shop) {
         // ground floor: display windows and a glazed door, shop interiors are deeper and dimmer
         glass_parameters shop = g;
@@ -250,7 +257,8 @@ void street_side(builder& b, const kit& k, int side, double x_front, double z0, 
           u += w + r.uniform(0.5, 0.9);
         }
       } else if (r.chance(0.5)) {
-        windows.erase(windows.begin() + r.below(static_cast<int>(std::min<std::size_t>(windows.size(), cols))));
+        windows.erase(windows.begin() +
+                      r.below(static_cast<int>(std::min<std::size_t>(windows.size(), cols))));
       }
       const int walls[4] = {facade, side_wall, side_wall, side_wall};
       b.building(o, along, width, depth, height, walls, roof, windows, ws);
@@ -274,13 +282,16 @@ void sidewalks_and_road(builder& b, const kit& k, double xa, double xb, double z
 void street_furniture(builder& b, const kit& k, double x, double z0, double z1, bool line) {
   rng& r = b.random();
   for (double z = z0 + r.uniform(0, 4); z < z1; z += r.uniform(5, 9))
-    b.tree({x + r.uniform(-0.4, 0.4), 0, z}, r.uniform(7, 12), r.uniform(2.4, 3.6), k.bark, k.leaves);
+    b.tree({x + r.uniform(-0.4, 0.4), 0, z}, r.uniform(7, 12), r.uniform(2.4, 3.6), k.bark,
+           k.leaves);
   if (!line) return;
   std::vector<vec3> prev;
   for (double z = z0; z < z1; z += r.uniform(30, 40)) {
-    const auto attach = b.utility_pole({x - 0.6, 0, z}, r.uniform(8.5, 10), {1, 0, 0}, 3, 2.2, k.wood, k.insulator);
+    const auto attach =
+        b.utility_pole({x - 0.6, 0, z}, r.uniform(8.5, 10), {1, 0, 0}, 3, 2.2, k.wood, k.insulator);
     if (!prev.empty())
-      for (std::size_t i = 0; i < attach.size(); ++i) b.wire(prev[i], attach[i], r.uniform(0.5, 1.0), 0.01, k.grey_conductor);
+      for (std::size_t i = 0; i < attach.size(); ++i)
+        b.wire(prev[i], attach[i], r.uniform(0.5, 1.0), 0.01, k.grey_conductor);
     prev = attach;
   }
 }
@@ -295,7 +306,8 @@ void facade_brick(scene_setup& s, builder& b) {
   const double xa = r.uniform(7, 9.5), xb = r.uniform(8, 11);
   sidewalks_and_road(b, k, xa, xb, -60, 300);
   street_side(b, k, +1, xa, -30, 180, block::brick, house_glass(r));
-  street_side(b, k, -1, xb, -30, 200, r.chance(0.5) ? block::brick : block::stucco, house_glass(r), true, 2);
+  street_side(b, k, -1, xb, -30, 200, r.chance(0.5) ? block::brick : block::stucco, house_glass(r),
+              true, 2);
   street_furniture(b, k, -xb + 1.3, -20, 160, true);
   parked_cars(b, -xb + 3.6, -10, 120);
   parked_cars(b, xa - 3.6, -10, 120);
@@ -353,11 +365,13 @@ void facade_shop(scene_setup& s, builder& b) {
 // --- wire scenes ----------------------------------------------------------------------------
 
 // A scattering of trees over an area (x0..x1, z0..z1).
-void forest(builder& b, const kit& k, double x0, double x1, double z0, double z1, int count, double h_lo, double h_hi) {
+void forest(builder& b, const kit& k, double x0, double x1, double z0, double z1, int count,
+            double h_lo, double h_hi) {
   rng& r = b.random();
   for (int i = 0; i < count; ++i) {
     const double hgt = r.uniform(h_lo, h_hi);
-    b.tree({r.uniform(x0, x1), 0, r.uniform(z0, z1)}, hgt, hgt * r.uniform(0.28, 0.38), k.bark, k.leaves);
+    b.tree({r.uniform(x0, x1), 0, r.uniform(z0, z1)}, hgt, hgt * r.uniform(0.28, 0.38), k.bark,
+           k.leaves);
   }
 }
 
@@ -373,20 +387,23 @@ void far_trees(builder& b, const scene_setup& s, double distance, double height)
 
 // A run of poles along `dir` through `start`, spaced `span`, each span strung with the
 // conductors of the crossarm and a lower telephone cable. Returns nothing; wires are objects.
-void pole_line(builder& b, const kit& k, vec3 start, vec3 dir, double span, int poles, double height, int conductors,
-               double sag, double conductor_radius, bool telephone, double telephone_radius) {
+void pole_line(builder& b, const kit& k, vec3 start, vec3 dir, double span, int poles,
+               double height, int conductors, double sag, double conductor_radius, bool telephone,
+               double telephone_radius) {
   rng& r = b.random();
   const vec3 across = normalize(cross(dir, world_up));
   std::vector<vec3> prev;
   vec3 prev_phone;
   for (int i = 0; i < poles; ++i) {
     const vec3 foot = start + dir * (i * span + r.uniform(-0.1, 0.1) * span);
-    const auto attach = b.utility_pole(foot, height + r.uniform(-0.4, 0.4), across, conductors, 2.4, k.wood, k.insulator);
+    const auto attach = b.utility_pole(foot, height + r.uniform(-0.4, 0.4), across, conductors, 2.4,
+                                       k.wood, k.insulator);
     const vec3 phone = foot + world_up * (height - 3.2) + across * 0.16;
     if (i > 0) {
       for (std::size_t c = 0; c < attach.size(); ++c)
         b.wire(prev[c], attach[c], sag * r.uniform(0.85, 1.15), conductor_radius, k.grey_conductor);
-      if (telephone) b.wire(prev_phone, phone, sag * r.uniform(1.1, 1.5), telephone_radius, k.black_cable);
+      if (telephone)
+        b.wire(prev_phone, phone, sag * r.uniform(1.1, 1.5), telephone_radius, k.black_cable);
     }
     prev = attach;
     prev_phone = phone;
@@ -406,7 +423,8 @@ void wires_power(scene_setup& s, builder& b) {
   const double distance = r.uniform(12, 18), angle = r.uniform(-0.35, 0.35);
   const vec3 dir = heading(pi / 2 + angle);
   const vec3 start = vec3{0, 0, distance} - dir * 70.0;
-  pole_line(b, k, start, dir, r.uniform(38, 48), 5, r.uniform(9, 11), 3, r.uniform(0.6, 1.4), 0.011, true, 0.014);
+  pole_line(b, k, start, dir, r.uniform(38, 48), 5, r.uniform(9, 11), 3, r.uniform(0.6, 1.4), 0.011,
+            true, 0.014);
   forest(b, k, -50, 50, distance + 14, distance + 30, 30, 14, 22);
   forest(b, k, -60, 60, distance + 30, distance + 60, 25, 14, 22);
   far_trees(b, s, 300, 25);
@@ -430,14 +448,17 @@ void house_row(builder& b, const kit& k, double x_front, double z0, double z1) {
   }());
   for (double z = z0; z < z1;) {
     const double width = r.uniform(8, 12), depth = r.uniform(8, 10), eave = r.uniform(5.4, 6.2);
-    texture t = r.chance(0.5) ? brick_texture(b) : b.make(pattern::siding, r.uniform(0.45, 0.68), 0.07, 0.2);
+    texture t = r.chance(0.5) ? brick_texture(b)
+                              : b.make(pattern::siding, r.uniform(0.45, 0.68), 0.07, 0.2);
     if (t.kind == pattern::siding) t.line = 0.02, t.accent = 0.2;
     const int m = b.material(t);
     const int walls[4] = {m, m, m, m};
     const vec3 o{x_front + r.uniform(0, 2), 0, z + width};
     const int cols = std::max(1, static_cast<int>((width - 1.5) / 2.6));
     b.building(o, {0, 0, -1}, width, depth, eave, walls, roof,
-               builder::window_grid(1.0, 0.9, (width - 2.0 - 1.3) / std::max(1, cols - 1), 2.8, cols, 2, 1.3, 1.5), ws);
+               builder::window_grid(1.0, 0.9, (width - 2.0 - 1.3) / std::max(1, cols - 1), 2.8,
+                                    cols, 2, 1.3, 1.5),
+               ws);
     b.gable_roof(o, {0, 0, -1}, width, depth, eave, r.uniform(2.2, 3.2), roof, m);
     z += width + r.uniform(3, 8);
   }
@@ -465,14 +486,17 @@ void wires_telephone(scene_setup& s, builder& b) {
     for (int c = 0; c < 3; ++c) attach.push_back(foot + world_up * (7.0 - 0.5 * c) - across * 0.16);
     if (i > 0)
       for (int c = 0; c < 3; ++c)
-        b.wire(prev[c], attach[c], r.uniform(0.4, 0.9), c == 0 ? 0.016 : r.uniform(0.005, 0.01), k.black_cable);
+        b.wire(prev[c], attach[c], r.uniform(0.4, 0.9), c == 0 ? 0.016 : r.uniform(0.005, 0.01),
+               k.black_cable);
     if (r.chance(0.6))  // a service drop to a house
-      b.wire(attach[2], vec3{house_x, r.uniform(4.5, 5.5), foot.z + r.uniform(-4, 4)}, 0.25, 0.006, k.black_cable);
+      b.wire(attach[2], vec3{house_x, r.uniform(4.5, 5.5), foot.z + r.uniform(-4, 4)}, 0.25, 0.006,
+             k.black_cable);
     prev = attach;
   }
-  s.cameras.position = {r.uniform(-1.0, 1.0), r.uniform(1.5, 2.5), 0};
+  // a drone at cable height: the cables cross the houses and trees rather than the sky
+  s.cameras.position = {r.uniform(-1.0, 1.0), r.uniform(4.0, 6.0), 0};
   s.cameras.yaw = pi / 2 + r.uniform(-0.3, 0.3);
-  s.cameras.pitch = r.uniform(0.15, 0.25);
+  s.cameras.pitch = r.uniform(-0.04, 0.06);
   s.cameras.baseline = 0.3;
 }
 
@@ -509,8 +533,8 @@ void wires_sky(scene_setup& s, builder& b) {
       const auto attach = h_frame(start + dir * (i * span), across, r.uniform(17, 21));
       if (i > 0)
         for (std::size_t c = 0; c < attach.size(); ++c)
-          b.wire(prev[c], attach[c], c < 3 ? r.uniform(2.5, 4.0) : r.uniform(2.0, 3.0), c < 3 ? 0.014 : 0.006,
-                 c < 3 ? k.grey_conductor : k.steel, 1.0);
+          b.wire(prev[c], attach[c], c < 3 ? r.uniform(2.5, 4.0) : r.uniform(2.0, 3.0),
+                 c < 3 ? 0.014 : 0.006, c < 3 ? k.grey_conductor : k.steel, 1.0);
       prev = attach;
     }
   };
@@ -532,12 +556,12 @@ void wires_forest(scene_setup& s, builder& b) {
   forest(b, k, -70, -7, -10, 200, 70, 10, 20);
   forest(b, k, 10, 70, -10, 200, 60, 10, 20);
   const double side = r.uniform(4.5, 6.5);
-  pole_line(b, k, {side, 0, r.uniform(5, 10)}, normalize(vec3{r.uniform(-0.02, 0.02), 0, 1}), r.uniform(30, 38), 7,
-            r.uniform(9, 10.5), 3, r.uniform(0.5, 1.0), 0.011, true, 0.016);
+  pole_line(b, k, {side, 0, r.uniform(5, 10)}, normalize(vec3{r.uniform(-0.02, 0.02), 0, 1}),
+            r.uniform(30, 38), 7, r.uniform(9, 10.5), 3, r.uniform(0.5, 1.0), 0.011, true, 0.016);
   // a line crossing the road through a cutting in the forest, and a cable from it to the other line
   const double z = r.uniform(16, 24);
-  pole_line(b, k, {-90, 0, z}, normalize(vec3{1, 0, r.uniform(-0.1, 0.1)}), r.uniform(35, 42), 6, r.uniform(9, 10), 3,
-            r.uniform(0.6, 1.0), 0.01, true, 0.012);
+  pole_line(b, k, {-90, 0, z}, normalize(vec3{1, 0, r.uniform(-0.1, 0.1)}), r.uniform(35, 42), 6,
+            r.uniform(9, 10), 3, r.uniform(0.6, 1.0), 0.01, true, 0.012);
   s.cameras.position = {r.uniform(-1.5, 1.5), r.uniform(1.6, 3.0), 0};
   s.cameras.yaw = r.uniform(-0.12, 0.12);
   s.cameras.pitch = r.uniform(0.06, 0.14);
@@ -577,7 +601,10 @@ void wires_yard(scene_setup& s, builder& b) {
   ws.recess = 0.1;
   const int walls[4] = {wall, wall, wall, wall};
   b.building({hx, 0, hz}, {1, 0, 0}, width, 9, eave, walls, roof,
-             {{1.2, 0.9, 1.2, 1.4}, {width - 2.4, 0.9, 1.2, 1.4}, {1.2, 3.4, 1.0, 1.2}, {width - 2.2, 3.4, 1.0, 1.2}},
+             {{1.2, 0.9, 1.2, 1.4},
+              {width - 2.4, 0.9, 1.2, 1.4},
+              {1.2, 3.4, 1.0, 1.2},
+              {width - 2.2, 3.4, 1.0, 1.2}},
              ws);
   b.gable_roof({hx, 0, hz}, {1, 0, 0}, width, 9, eave, 2.8, roof, wall);
   // pole with a guy wire
@@ -658,8 +685,10 @@ void repeating(scene_setup& s, builder& b) {
     const vec3 post = vec3{-1.0, 0, fz} + normalize(vec3{1, 0, 0.15}) * (3.0 * i);
     b.capsule(post, post + world_up * 2.05, 0.03, k.metal);
   }
-  b.capsule({-1.0, 2.0, fz}, vec3{-1.0, 2.0, fz} + normalize(vec3{1, 0, 0.15}) * 9.0, 0.02, k.metal);
-  s.description = "chain-link and picket fences, a plain tiled wall and a car park of identical openings";
+  b.capsule({-1.0, 2.0, fz}, vec3{-1.0, 2.0, fz} + normalize(vec3{1, 0, 0.15}) * 9.0, 0.02,
+            k.metal);
+  s.description =
+      "chain-link and picket fences, a plain tiled wall and a car park of identical openings";
   far_trees(b, s, 300, 20);
 }
 
@@ -693,10 +722,12 @@ void slats(scene_setup& s, builder& b) {
   louvre.cutout = true;
   louvre.grain = 0.03;
   const int lm = b.material(louvre);
-  for (int f = 0; f < 3; ++f) b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm);
+  for (int f = 0; f < 3; ++f)
+    b.rect({-11.2, 0.9 + 3.4 * f, bz - 0.35}, {1, 0, 0}, world_up, 22.4, 2.0, lm);
   // a flat-roofed block beside it whose roof edge and parapet cap run parallel to the baseline
   const int walls2[4] = {b.material(brick_texture(b)), k.metal, k.metal, k.metal};
-  b.building({12.5, 0, bz + 4}, {1, 0, 0}, 14, 10, 7.5, walls2, roof, builder::window_grid(1.0, 1.0, 3.0, 3.2, 4, 2, 1.4, 1.6), ws);
+  b.building({12.5, 0, bz + 4}, {1, 0, 0}, 14, 10, 7.5, walls2, roof,
+             builder::window_grid(1.0, 1.0, 3.0, 3.2, 4, 2, 1.4, 1.6), ws);
   b.rect({12.3, 7.5, bz + 3.7}, {1, 0, 0}, world_up, 14.4, 0.4, k.metal);
   // a clapboard house on the left with balcony rails
   texture siding = b.make(pattern::siding, r.uniform(0.5, 0.65), 0.06, 0.18);
@@ -705,8 +736,10 @@ void slats(scene_setup& s, builder& b) {
   const int sw = b.material(siding);
   const int house[4] = {sw, sw, sw, sw};
   const double hz = r.uniform(9, 12);
-  b.building({-16, 0, hz}, {1, 0, 0}, 9, 8, 6.5, house, roof, {{1.5, 1.0, 1.3, 1.4}, {5.5, 3.8, 1.3, 1.4}}, ws);
-  for (int i = 0; i < 3; ++i) b.capsule({-11, 3.3 + 0.35 * i, hz - 1.2}, {-7.5, 3.3 + 0.35 * i, hz - 1.2}, 0.025, k.metal);
+  b.building({-16, 0, hz}, {1, 0, 0}, 9, 8, 6.5, house, roof,
+             {{1.5, 1.0, 1.3, 1.4}, {5.5, 3.8, 1.3, 1.4}}, ws);
+  for (int i = 0; i < 3; ++i)
+    b.capsule({-11, 3.3 + 0.35 * i, hz - 1.2}, {-7.5, 3.3 + 0.35 * i, hz - 1.2}, 0.025, k.metal);
   // a garage with a ribbed roller door
   texture door = b.make(pattern::stripes, 0.5, 0.05, 0.1);
   door.aspect = 0.5;
@@ -723,7 +756,9 @@ void slats(scene_setup& s, builder& b) {
   boards.cutout = true;
   const double fz = r.uniform(6.5, 8.0);
   b.rect({-6.5, 0.05, fz}, {1, 0, 0}, world_up, 6.0, 1.6, b.material(boards));
-  s.description = "louvres, clapboards, a horizontal board fence, a ribbed door and rails parallel to the baseline";
+  s.description =
+      "louvres, clapboards, a horizontal board fence, a ribbed door and rails parallel to the "
+      "baseline";
   far_trees(b, s, 300, 20);
 }
 
@@ -738,9 +773,10 @@ void mixed(scene_setup& s, builder& b) {
   b.ground(-200, 2.0, 200, 8.0, 0.001, k.asphalt);
   s.cameras.position = {0, r.uniform(1.6, 3.0), 0};
   s.cameras.yaw = r.uniform(0.2, 0.4);
-  s.cameras.pitch = r.uniform(0.08, 0.15);
+  s.cameras.pitch = r.uniform(0.12, 0.18);
   s.cameras.baseline = 0.3;
-  if (r.chance(0.7)) set_sky(b.scene(), r, 1.1 * pi, 1.5 * pi);  // houses in shade, reflecting the lit side
+  if (r.chance(0.7))
+    set_sky(b.scene(), r, 1.1 * pi, 1.5 * pi);  // houses in shade, reflecting the lit side
   window_style ws;
   ws.glass = b.glass(house_glass(r));
   ws.frame_material = k.frame;
@@ -748,15 +784,18 @@ void mixed(scene_setup& s, builder& b) {
   ws.sill_material = k.stone;
   const int roof = b.material(b.make(pattern::noise, 0.28, 0.2, 2.0));
   for (int i = 0; i < 3; ++i) {
-    texture t = r.chance(0.5) ? brick_texture(b) : b.make(pattern::siding, r.uniform(0.45, 0.65), 0.07, 0.2);
+    texture t = r.chance(0.5) ? brick_texture(b)
+                              : b.make(pattern::siding, r.uniform(0.45, 0.65), 0.07, 0.2);
     t.line = t.kind == pattern::siding ? 0.02 : t.line;
     const int m = b.material(t);
     const int walls[4] = {m, m, m, m};
     const double w = r.uniform(9, 12);
     const vec3 o{-6.0 + i * 14.0 + r.uniform(-1, 1), 0, r.uniform(14, 18) + 2.0 * i};
     const vec3 along = normalize(vec3{1, 0, r.uniform(-0.15, 0.15)});
-    b.building(o, along, w, 9, 6.2, walls, roof,
-               builder::window_grid(1.2, 0.9, 2.7, 3.0, static_cast<int>((w - 1.5) / 2.7), 2, 1.3, 1.5), ws);
+    b.building(
+        o, along, w, 9, 6.2, walls, roof,
+        builder::window_grid(1.2, 0.9, 2.7, 3.0, static_cast<int>((w - 1.5) / 2.7), 2, 1.3, 1.5),
+        ws);
     b.gable_roof(o, along, w, 9, 6.2, r.uniform(2.2, 3.2), roof, m);
   }
   forest(b, k, -12, 40, 8, 14, 3, 7, 11);
@@ -765,9 +804,10 @@ void mixed(scene_setup& s, builder& b) {
   forest(b, k, -20, 20, -25, -8, 8, 7, 12);
   const int bw = b.material(brick_texture(b));
   const int back[4] = {bw, bw, bw, bw};
-  b.building({20, 0, -20}, {-1, 0, 0}, 30, 10, 9, back, roof, builder::window_grid(1.5, 1.0, 3.0, 3.2, 9, 2, 1.3, 1.5), ws);
-  pole_line(b, k, {-60, 0, r.uniform(8, 11)}, normalize(vec3{1, 0, r.uniform(-0.12, 0.12)}), 35, 5, 9.5, 3,
-            r.uniform(0.6, 1.1), 0.011, true, 0.014);
+  b.building({20, 0, -20}, {-1, 0, 0}, 30, 10, 9, back, roof,
+             builder::window_grid(1.5, 1.0, 3.0, 3.2, 9, 2, 1.3, 1.5), ws);
+  pole_line(b, k, {-60, 0, r.uniform(12, 15)}, normalize(vec3{1, 0, r.uniform(-0.12, 0.12)}), 35, 5,
+            9.5, 3, r.uniform(0.6, 1.1), 0.011, true, 0.014);
   texture pk = b.make(pattern::pickets, 0.6, 0.08, 0.14);
   pk.aspect = 0.6;
   pk.size_v = 1.0;
@@ -784,22 +824,39 @@ struct preset_entry {
 
 const std::vector<preset_entry>& registry() {
   static const std::vector<preset_entry> r = {
-      {{"facade_brick", "brick and plaster houses seen obliquely; windows reflect trees, a power line, the houses opposite"},
+      {{"facade_brick",
+        "brick and plaster houses seen obliquely; windows reflect trees, a power line, the houses "
+        "opposite"},
        facade_brick},
-      {{"facade_office", "office towers with coated curtain walls, looking up; storey-high mirrors of the street"},
+      {{"facade_office",
+        "office towers with coated curtain walls, looking up; storey-high mirrors of the street"},
        facade_office},
-      {{"facade_shop", "shop fronts nearly face-on; display windows reflect the street behind the camera"}, facade_shop},
-      {{"wires_power", "power line (three conductors, a telephone cable) across a meadow in front of trees"},
+      {{"facade_shop",
+        "shop fronts nearly face-on; display windows reflect the street behind the camera"},
+       facade_shop},
+      {{"wires_power",
+        "power line (three conductors, a telephone cable) across a meadow in front of trees"},
        wires_power},
-      {{"wires_telephone", "telephone cables and service drops along a village street, before houses and trees"},
+      {{"wires_telephone",
+        "telephone cables and service drops along a village street, before houses and trees"},
        wires_telephone},
-      {{"wires_sky", "high-voltage line on H-frame poles against the sky: half-pixel conductors, shield wires"},
+      {{"wires_sky",
+        "high-voltage line on H-frame poles against the sky: half-pixel conductors, shield wires"},
        wires_sky},
-      {{"wires_forest", "pole line along a forest road: wires receding into foliage at low contrast"}, wires_forest},
-      {{"wires_yard", "back yard: guy wire, service drop, clothesline, telephone cable at many depths"}, wires_yard},
-      {{"repeating", "chain-link and picket fences, a plain tiled wall, a car park of identical openings"}, repeating},
-      {{"slats", "louvres, clapboards, a board fence, a ribbed door and rails parallel to the baseline"}, slats},
-      {{"mixed", "suburban corner: windows, a tree, power and telephone wires, fences, clapboards"}, mixed},
+      {{"wires_forest",
+        "pole line along a forest road: wires receding into foliage at low contrast"},
+       wires_forest},
+      {{"wires_yard",
+        "back yard: guy wire, service drop, clothesline, telephone cable at many depths"},
+       wires_yard},
+      {{"repeating",
+        "chain-link and picket fences, a plain tiled wall, a car park of identical openings"},
+       repeating},
+      {{"slats",
+        "louvres, clapboards, a board fence, a ribbed door and rails parallel to the baseline"},
+       slats},
+      {{"mixed", "suburban corner: windows, a tree, power and telephone wires, fences, clapboards"},
+       mixed},
   };
   return r;
 }
@@ -815,8 +872,8 @@ const std::vector<preset_info>& presets() {
   return list;
 }
 
-bool make_preset(const std::string& name, std::uint64_t seed, int width, int height, scene_setup& out,
-                 std::string& error) {
+bool make_preset(const std::string& name, std::uint64_t seed, int width, int height,
+                 scene_setup& out, std::string& error) {
   const preset_entry* entry = nullptr;
   for (const auto& e : registry())
     if (name == e.info.name) entry = &e;
@@ -843,9 +900,13 @@ bool make_preset(const std::string& name, std::uint64_t seed, int width, int hei
   return true;
 }
 
+// Every preset once, and a second variant of the scenes the paper has most of (windows and
+// wires): 14 scenes, about 30 s on one core at 640 x 480.
 std::vector<std::pair<std::string, std::uint64_t>> standard_set() {
   std::vector<std::pair<std::string, std::uint64_t>> set;
   for (const auto& e : registry()) set.emplace_back(e.info.name, 1);
+  for (const char* name : {"facade_brick", "wires_power", "wires_telephone"})
+    set.emplace_back(name, 2);
   return set;
 }
 

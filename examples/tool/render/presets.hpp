@@ -21,8 +21,8 @@ struct preset_info {
 const std::vector<preset_info>& presets();
 // Builds the scene; false (and error) for an unknown name. width/height of 0 keep the preset's
 // size (640 x 480); the focal length scales with the width so the field of view stays.
-bool make_preset(const std::string& name, std::uint64_t seed, int width, int height, scene_setup& out,
-                 std::string& error);
+bool make_preset(const std::string& name, std::uint64_t seed, int width, int height,
+                 scene_setup& out, std::string& error);
 // The standard benchmark set: (preset, seed) pairs, written by `tristereo scene --all`.
 std::vector<std::pair<std::string, std::uint64_t>> standard_set();
 

@@ -16,8 +16,12 @@ inline std::uint64_t mix64(std::uint64_t z) {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
 }
-inline std::uint64_t hash(std::uint64_t a, std::uint64_t b) { return mix64(a ^ mix64(b)); }
-inline std::uint64_t hash(std::uint64_t a, std::uint64_t b, std::uint64_t c) { return hash(hash(a, b), c); }
+inline std::uint64_t hash(std::uint64_t a, std::uint64_t b) {
+  return mix64(a ^ mix64(b));
+}
+inline std::uint64_t hash(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  return hash(hash(a, b), c);
+}
 inline std::uint64_t hash(std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
   return hash(hash(a, b, c), d);
 }
@@ -27,7 +31,9 @@ inline std::uint64_t hash_lattice(std::uint64_t seed, std::int64_t i, std::int64
                             static_cast<std::uint64_t>(j) * 0xc2b2ae3d27d4eb4full));
 }
 // Uniform in [0, 1) from the top 53 bits.
-inline double to_unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
+inline double to_unit(std::uint64_t h) {
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
 // Standard normal from one hash (Box-Muller on its two 32-bit halves).
 inline double to_gaussian(std::uint64_t h) {
   const double u1 = (static_cast<double>(h >> 32) + 0.5) * 0x1.0p-32;

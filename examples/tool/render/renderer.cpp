@@ -16,7 +16,8 @@ namespace render {
 
 camera make_camera(const rig& r, view v) {
   camera c;
-  c.forward = {std::sin(r.yaw) * std::cos(r.pitch), std::sin(r.pitch), std::cos(r.yaw) * std::cos(r.pitch)};
+  c.forward = {std::sin(r.yaw) * std::cos(r.pitch), std::sin(r.pitch),
+               std::cos(r.yaw) * std::cos(r.pitch)};
   c.right = normalize(cross(world_up, c.forward));
   const vec3 up = cross(c.forward, c.right);
   c.down = -up;
@@ -48,8 +49,8 @@ struct pixel_sum {
   double wire_radius = 0;
 };
 
-// Pixels within reach of a thin capsule (wires): always fully supersampled, because four
-// sub-samples can miss a 0.5-pixel wire altogether.
+// Pixels within reach of a thin capsule (wires): always fully supersampled, because the centre
+// ray alone misses a 0.5-pixel wire more often than not.
 std::vector<std::uint8_t> thin_map(const world& w, const camera& c) {
   std::vector<std::uint8_t> map(static_cast<std::size_t>(c.width) * c.height, 0);
   for (const primitive& p : w.primitives) {
@@ -108,7 +109,8 @@ struct view_result {
 // another reflected primitive) than a 4-neighbour, differs from one in brightness, passed a
 // sub-pixel mesh, or lies near a thin wire. Elsewhere textures are band-limited to the pixel,
 // so the centre sample is the pixel's value.
-void render_view(const scene_setup& setup, const camera& cam, view which, int threads, view_result& out) {
+void render_view(const scene_setup& setup, const camera& cam, view which, int threads,
+                 view_result& out) {
   const world& w = setup.scene;
   const int width = cam.width, height = cam.height;
   const std::vector<std::uint8_t> thin = thin_map(w, cam);
@@ -116,7 +118,8 @@ void render_view(const scene_setup& setup, const camera& cam, view which, int th
   std::vector<trace_result>& centre = out.centre;
   centre.assign(static_cast<std::size_t>(width) * height, trace_result{});
   std::atomic<long> rays{0};
-  const std::uint64_t view_seed = hash(setup.seed, 0x7669657700ull + static_cast<std::uint64_t>(which));
+  const std::uint64_t view_seed =
+      hash(setup.seed, 0x7669657700ull + static_cast<std::uint64_t>(which));
   const double disparity_scale = cam.focal * setup.cameras.baseline;
   auto trace_at = [&](double sx, double sy) {
     ray r;
@@ -141,7 +144,8 @@ void render_view(const scene_setup& setup, const camera& cam, view which, int th
     }
   };
   for_rows(height, threads, [&](int y) {
-    for (int x = 0; x < width; ++x) centre[static_cast<std::size_t>(y) * width + x] = trace_at(x, y);
+    for (int x = 0; x < width; ++x)
+      centre[static_cast<std::size_t>(y) * width + x] = trace_at(x, y);
     rays += width;
   });
   for_rows(height, threads, [&](int y) {
@@ -155,9 +159,11 @@ void render_view(const scene_setup& setup, const camera& cam, view which, int th
         if (nx < 0 || ny < 0 || nx >= width || ny >= height) return false;
         const trace_result& n = centre[static_cast<std::size_t>(ny) * width + nx];
         const double mean = 0.5 * (c.light.s0 + n.light.s0);
-        return n.signature != c.signature || n.touched_fine || std::fabs(n.light.s0 - c.light.s0) > 0.4 * mean + 0.03;
+        return n.signature != c.signature || n.touched_fine ||
+               std::fabs(n.light.s0 - c.light.s0) > 0.4 * mean + 0.03;
       };
-      full = full || differs(x - 1, y) || differs(x + 1, y) || differs(x, y - 1) || differs(x, y + 1);
+      full =
+          full || differs(x - 1, y) || differs(x + 1, y) || differs(x, y - 1) || differs(x, y + 1);
       pixel_sum& px = out.pixels[i];
       if (!full) {
         add(px, c);
@@ -165,9 +171,10 @@ void render_view(const scene_setup& setup, const camera& cam, view which, int th
       }
       const int grid = thin_detail ? fine_grid : edge_grid;
       for (int s = 0; s < grid * grid; ++s) {
-        const std::uint64_t h = hash(view_seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y),
-                                     static_cast<std::uint64_t>(s));
-        add(px, trace_at(x - 0.5 + ((s % grid) + to_unit(h)) / grid, y - 0.5 + ((s / grid) + to_unit(mix64(h))) / grid));
+        const std::uint64_t h = hash(view_seed, static_cast<std::uint64_t>(x),
+                                     static_cast<std::uint64_t>(y), static_cast<std::uint64_t>(s));
+        add(px, trace_at(x - 0.5 + ((s % grid) + to_unit(h)) / grid,
+                         y - 0.5 + ((s / grid) + to_unit(mix64(h))) / grid));
       }
       row_rays += grid * grid;
     }
@@ -181,7 +188,8 @@ void render_view(const scene_setup& setup, const camera& cam, view which, int th
 bool visible_from(const world& w, const camera& c, vec3 p, int object, double object_tolerance) {
   double px, py;
   if (!c.project(p, px, py)) return false;
-  if (px < -0.5 || px > c.width - 0.5 || py < -0.5 || py > c.height - 0.5) return false;  // outside the frame
+  if (px < -0.5 || px > c.width - 0.5 || py < -0.5 || py > c.height - 0.5)
+    return false;  // outside the frame
   const vec3 d = p - c.center;
   const double dist = length(d);
   ray r;
@@ -197,22 +205,25 @@ bool visible_from(const world& w, const camera& c, vec3 p, int object, double ob
   return object != 0 && w.primitives[h.prim].object == object && h.t >= dist - object_tolerance;
 }
 
-std::uint8_t to_u8(double v) { return static_cast<std::uint8_t>(clamp(std::nearbyint(v), 0.0, 255.0)); }
+std::uint8_t to_u8(double v) {
+  return static_cast<std::uint8_t>(clamp(std::nearbyint(v), 0.0, 255.0));
+}
 
 // Ideal 8-bit grey level of linear radiance: exposure, then gamma encoding.
 double encode(double radiance, double exposure, double gamma) {
   return 255.0 * std::pow(clamp(radiance * exposure, 0.0, 1.0), 1.0 / gamma);
 }
 
-void develop(const std::vector<pixel_sum>& pixels, const scene_setup& s, const radiometry& r, std::uint64_t seed,
-             image<std::uint8_t>& out) {
+void develop(const std::vector<pixel_sum>& pixels, const scene_setup& s, const radiometry& r,
+             std::uint64_t seed, image<std::uint8_t>& out) {
   const int w = s.cameras.width, h = s.cameras.height;
   out.resize(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const pixel_sum& p = pixels[static_cast<std::size_t>(y) * w + x];
       const double v = encode(p.s0 / p.samples, s.exposure, s.gamma);
-      const double n = r.noise * to_gaussian(hash(seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y)));
+      const double n = r.noise * to_gaussian(hash(seed, static_cast<std::uint64_t>(x),
+                                                  static_cast<std::uint64_t>(y)));
       out(x, y) = to_u8(r.gain * v + r.offset + n);
     }
 }
@@ -225,7 +236,8 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   const int w = rg.width, h = rg.height;
   out.width = w;
   out.height = h;
-  const camera base = make_camera(rg, view::base), right = make_camera(rg, view::right), top = make_camera(rg, view::top);
+  const camera base = make_camera(rg, view::base), right = make_camera(rg, view::right),
+               top = make_camera(rg, view::top);
   view_result vb, vr, vt;
   render_view(setup, base, view::base, options.threads, vb);
   render_view(setup, right, view::right, options.threads, vr);
@@ -233,7 +245,9 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   out.rays = vb.rays + vr.rays + vt.rays;
   out.samples.resize(w, h);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) out.samples(x, y) = static_cast<std::uint8_t>(vb.pixels[static_cast<std::size_t>(y) * w + x].samples);
+    for (int x = 0; x < w; ++x)
+      out.samples(x, y) =
+          static_cast<std::uint8_t>(vb.pixels[static_cast<std::size_t>(y) * w + x].samples);
   out.primitives = static_cast<int>(setup.scene.primitives.size());
 
   develop(vb.pixels, setup, setup.base, hash(setup.seed, 0x4c), out.left);
@@ -264,7 +278,8 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
       const double intensity = 0.5 * (s0 + s1 * std::cos(2 * phi) + s2 * std::sin(2 * phi));
       const double signal = ps.gain * ps.full_scale * std::fmax(0.0, intensity);
       const double sigma = std::sqrt(signal / ps.electrons_per_dn + ps.read_noise * ps.read_noise);
-      const double dn = signal + sigma * to_gaussian(hash(polar_seed, static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y)));
+      const double dn = signal + sigma * to_gaussian(hash(polar_seed, static_cast<std::uint64_t>(x),
+                                                          static_cast<std::uint64_t>(y)));
       out.polar_raw(x, y) = static_cast<std::uint16_t>(clamp(std::nearbyint(dn), 0.0, max_dn));
     }
 
@@ -320,12 +335,13 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
           glass = setup.scene.materials[q.material].type == surface::glass;
         }
       }
-      out.truth(x, y) = d + 0.4f;
+      out.truth(x, y) = d;
       out.wire(x, y) = wire ? 255 : 0;
       out.specular(x, y) = glass ? 255 : 0;
       bool seen_right = false, seen_top = false;
       if (std::isfinite(d)) {
-        max_per_row[static_cast<std::size_t>(y)] = std::fmax(max_per_row[static_cast<std::size_t>(y)], d);
+        max_per_row[static_cast<std::size_t>(y)] =
+            std::fmax(max_per_row[static_cast<std::size_t>(y)], d);
         seen_right = visible_from(setup.scene, right, point, object, object_tolerance);
         seen_top = visible_from(setup.scene, top, point, object, object_tolerance);
         row_rays += 2;
@@ -339,8 +355,10 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   out.rays += extra_rays;
   out.max_disparity = *std::max_element(max_per_row.begin(), max_per_row.end());
   // A search range [0, N) with N a multiple of 16 and room for the sub-pixel fit above the largest.
-  out.num_disparities = std::max(16, static_cast<int>(std::ceil((std::floor(out.max_disparity) + 2.0) / 16.0)) * 16);
-  out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.num_disparities =
+      std::max(16, static_cast<int>(std::ceil((std::floor(out.max_disparity) + 2.0) / 16.0)) * 16);
+  out.milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace render

@@ -2,7 +2,8 @@
 //
 //   base  : the polarisation camera (intensity = S0, plus a 2x2 micropolariser mosaic)
 //   right : displaced by baseline b along the base camera's +x; base(x, y) matches right(x - d, y)
-//   top   : displaced by ratio * b above the base (towards -y); base(x, y) matches top(x, y + ratio d)
+//   top   : displaced by ratio * b above the base (towards -y); base(x, y) matches top(x, y + ratio
+//   d)
 //
 // with d = f b / Z (Z = depth along the optical axis). Pixel centres are at integer coordinates,
 // the principal point at ((W - 1) / 2, (H - 1) / 2), all three cameras share intrinsics and
@@ -91,11 +92,12 @@ struct render_output {
   int width = 0, height = 0;
   image<std::uint8_t> left, right, top;  // left = base camera intensity (S0)
   image<std::uint16_t> polar_raw;
-  image<float> truth;  // disparity of the first surface in the base camera, +inf unknown (sky)
+  image<float> truth;       // disparity of the first surface in the base camera, +inf unknown (sky)
   image<float> s0, s1, s2;  // base camera Stokes vectors, noise-free, linear, times exposure
   image<float> dolp, aop;   // from them (aop in radians, image x towards image y)
   image<std::uint8_t> nonocc, wire, specular, occluded, occluded_top;  // 255 = inside
-  image<std::uint8_t> samples;  // sub-samples traced per base-camera pixel (1 or 16), for inspection
+  image<std::uint8_t>
+      samples;  // sub-samples traced per base-camera pixel (1 or 16), for inspection
   int num_disparities = 0;
   double max_disparity = 0;
   long rays = 0;

@@ -31,11 +31,13 @@ std::string quoted(const std::string& s) {
   return o + "\"";
 }
 
-std::string vec(vec3 v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+std::string vec(vec3 v) {
+  return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]";
+}
 
 std::string camera_json(const char* file, const radiometry& r) {
-  return std::string("{\"file\": \"") + file + "\", \"gain\": " + num(r.gain) + ", \"offset\": " + num(r.offset) +
-         ", \"noise_sigma\": " + num(r.noise) + "}";
+  return std::string("{\"file\": \"") + file + "\", \"gain\": " + num(r.gain) +
+         ", \"offset\": " + num(r.offset) + ", \"noise_sigma\": " + num(r.noise) + "}";
 }
 
 bool is_dir(const std::string& p) {
@@ -47,14 +49,19 @@ bool exists(const std::string& p) {
   return ::lstat(p.c_str(), &st) == 0;
 }
 
-// Removes a folder this tool made (files and sub-folders of files only).
+bool is_real_dir(const std::string& p) {  // a folder, not a link to one
+  struct stat st;
+  return ::lstat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+// Removes a folder this tool made (files and sub-folders; links are removed, never followed).
 void remove_tree(const std::string& dir) {
   if (DIR* d = ::opendir(dir.c_str())) {
     while (dirent* e = ::readdir(d)) {
       const std::string n = e->d_name;
       if (n == "." || n == "..") continue;
       const std::string p = dir + "/" + n;
-      if (is_dir(p))
+      if (is_real_dir(p))
         remove_tree(p);
       else
         ::unlink(p.c_str());
@@ -85,7 +92,8 @@ bool write_bytes(const std::string& path, const std::string& bytes) {
 
 std::string mask_png(const image<std::uint8_t>& m) {
   std::vector<std::uint8_t> packed(static_cast<std::size_t>(m.width()) * m.height());
-  for (int y = 0; y < m.height(); ++y) std::memcpy(&packed[static_cast<std::size_t>(y) * m.width()], m.row(y), m.width());
+  for (int y = 0; y < m.height(); ++y)
+    std::memcpy(&packed[static_cast<std::size_t>(y) * m.width()], m.row(y), m.width());
   return tool::encode_png(packed.data(), m.width(), m.height(), 1);
 }
 
@@ -104,14 +112,18 @@ std::string scene_json(const scene_setup& s, const render_output& out) {
   j += "  \"num_disparities\": " + std::to_string(out.num_disparities) + ",\n";
   j += "  \"max_disparity\": " + num(out.max_disparity) + ",\n";
   j += "  \"focal_px\": " + num(r.focal) + ",\n";
-  j += "  \"principal_point\": [" + num(0.5 * (r.width - 1)) + ", " + num(0.5 * (r.height - 1)) + "],\n";
+  j += "  \"principal_point\": [" + num(0.5 * (r.width - 1)) + ", " + num(0.5 * (r.height - 1)) +
+       "],\n";
   j += "  \"baseline_m\": " + num(r.baseline) + ",\n";
   j += "  \"baseline_vertical_m\": " + num(r.baseline * r.ratio) + ",\n";
   j += "  \"baseline_ratio\": " + num(r.ratio) + ",\n";
-  j += "  \"disparity\": \"d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and top(x, y + "
-       "baseline_ratio * d); gt.pfm: first surface hit at the pixel centre (glass, not its reflection), a wire's "
+  j += "  \"disparity\": \"d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and "
+       "top(x, y + "
+       "baseline_ratio * d); gt.pfm: first surface hit at the pixel centre (glass, not its "
+       "reflection), a wire's "
        "own disparity inside mask_wire, +inf for the sky\",\n";
-  j += "  \"intensity_model\": \"value = gain * 255 * (exposure * radiance)^(1 / gamma) + offset + N(0, "
+  j += "  \"intensity_model\": \"value = gain * 255 * (exposure * radiance)^(1 / gamma) + offset + "
+       "N(0, "
        "noise_sigma^2), rounded, clipped to [0, 255]\",\n";
   j += "  \"exposure\": " + num(s.exposure) + ",\n";
   j += "  \"gamma\": " + num(s.gamma) + ",\n";
@@ -119,22 +131,30 @@ std::string scene_json(const scene_setup& s, const render_output& out) {
   j += "    \"base\": " + camera_json("left.png", s.base) + ",\n";
   j += "    \"right\": " + camera_json("right.png", s.right) + ",\n";
   j += "    \"top\": " + camera_json("top.png", s.top) + "\n  },\n";
-  j += "  \"polarization\": {\"file\": \"polar_raw.png\", \"pattern\": [" + std::to_string(p.angles[0]) + ", " +
-       std::to_string(p.angles[1]) + ", " + std::to_string(p.angles[2]) + ", " + std::to_string(p.angles[3]) +
-       "], \"pattern_order\": \"(x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1); degrees from image +x towards "
+  j += "  \"polarization\": {\"file\": \"polar_raw.png\", \"pattern\": [" +
+       std::to_string(p.angles[0]) + ", " + std::to_string(p.angles[1]) + ", " +
+       std::to_string(p.angles[2]) + ", " + std::to_string(p.angles[3]) +
+       "], \"pattern_order\": \"(x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1); degrees from "
+       "image +x towards "
        "image +y\", \"bits\": " +
-       std::to_string(p.bits) + ", \"black_level\": 0, \"model\": \"dn = gain * full_scale * exposure * (S0 + S1 cos "
+       std::to_string(p.bits) +
+       ", \"black_level\": 0, \"model\": \"dn = gain * full_scale * exposure * (S0 + S1 cos "
        "2phi + S2 sin 2phi) / 2 + shot and read noise\", \"gain\": " +
-       num(p.gain) + ", \"full_scale\": " + num(p.full_scale) + ", \"electrons_per_dn\": " + num(p.electrons_per_dn) +
-       ", \"read_noise_dn\": " + num(p.read_noise) + ", \"glass_ior\": 1.5, \"truth\": [\"dolp_truth.pfm\", "
+       num(p.gain) + ", \"full_scale\": " + num(p.full_scale) +
+       ", \"electrons_per_dn\": " + num(p.electrons_per_dn) +
+       ", \"read_noise_dn\": " + num(p.read_noise) +
+       ", \"glass_ior\": 1.5, \"truth\": [\"dolp_truth.pfm\", "
        "\"aop_truth.pfm\"]},\n";
-  j += "  \"rig\": {\"position\": " + vec(r.position) + ", \"yaw\": " + num(r.yaw) + ", \"pitch\": " + num(r.pitch) +
-       ", \"world\": \"x east, y up, z north, metres\"},\n";
+  j += "  \"rig\": {\"position\": " + vec(r.position) + ", \"yaw\": " + num(r.yaw) +
+       ", \"pitch\": " + num(r.pitch) + ", \"world\": \"x east, y up, z north, metres\"},\n";
   j += "  \"sun\": " + vec(s.scene.environment.sun) + ",\n";
-  j += "  \"supersampling\": \"4x4 stratified per pixel (2x2 first, all 16 at edges, wires and fine detail)\",\n";
+  j += "  \"supersampling\": \"4x4 stratified per pixel (2x2 first, all 16 at edges, wires and "
+       "fine detail)\",\n";
   j += "  \"rays\": " + std::to_string(out.rays) + ",\n";
-  j += "  \"masks\": {\"nonocc\": \"known and visible from the right camera\", \"wire\": \"a wire covers >= 1/4 of "
-       "the pixel\", \"specular\": \"glass at the pixel centre\", \"occluded\": \"known, not visible from the right "
+  j += "  \"masks\": {\"nonocc\": \"known and visible from the right camera\", \"wire\": \"a wire "
+       "covers >= 1/4 of "
+       "the pixel\", \"specular\": \"glass at the pixel centre\", \"occluded\": \"known, not "
+       "visible from the right "
        "camera\", \"occluded_top\": \"known, not visible from the top camera\"}\n";
   j += "}\n";
   return j;
@@ -159,8 +179,8 @@ std::vector<named_file> encode_scene(const scene_setup& s, const render_output& 
   return f;
 }
 
-bool write_folders(const std::string& dir, const std::vector<folder_content>& content, const std::string& marker,
-                   std::string& error) {
+bool write_folders(const std::string& dir, const std::vector<folder_content>& content,
+                   const std::string& marker, std::string& error) {
   std::string target = dir;
   while (target.size() > 1 && target.back() == '/') target.pop_back();
   if (exists(target) && !is_dir(target)) {
@@ -169,7 +189,8 @@ bool write_folders(const std::string& dir, const std::vector<folder_content>& co
   }
   const bool replace = is_dir(target);
   if (replace && !empty_dir(target) && !exists(target + "/" + marker)) {
-    error = "'" + target + "' exists and was not written by tristereo scene (no " + marker + "); not replacing it";
+    error = "'" + target + "' exists and was not written by tristereo scene (no " + marker +
+            "); not replacing it";
     return false;
   }
   for (const auto& c : content)
@@ -191,15 +212,18 @@ bool write_folders(const std::string& dir, const std::vector<folder_content>& co
   }
   for (const auto& c : content) {
     const std::string folder = c.subfolder.empty() ? partial : partial + "/" + c.subfolder;
-    if (!c.subfolder.empty() && ::mkdir(folder.c_str(), 0777) != 0) return fail("cannot create '" + folder + "'");
+    if (!c.subfolder.empty() && ::mkdir(folder.c_str(), 0777) != 0)
+      return fail("cannot create '" + folder + "'");
     for (const auto& f : c.files)
-      if (!write_bytes(folder + "/" + f.name, f.bytes)) return fail("cannot write '" + folder + "/" + f.name + "'");
+      if (!write_bytes(folder + "/" + f.name, f.bytes))
+        return fail("cannot write '" + folder + "/" + f.name + "'");
   }
   std::string old;
   if (replace) {  // move the old folder aside first, so dir never holds a mixture
     old = target + ".old";
     if (exists(old)) remove_tree(old);
-    if (::rename(target.c_str(), old.c_str()) != 0) return fail("cannot move '" + target + "' aside");
+    if (::rename(target.c_str(), old.c_str()) != 0)
+      return fail("cannot move '" + target + "' aside");
   }
   if (::rename(partial.c_str(), target.c_str()) != 0) {
     const std::string why = std::strerror(errno);

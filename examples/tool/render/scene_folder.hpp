@@ -27,8 +27,8 @@ struct folder_content {
   std::string subfolder;
   std::vector<named_file> files;
 };
-bool write_folders(const std::string& dir, const std::vector<folder_content>& content, const std::string& marker,
-                   std::string& error);
+bool write_folders(const std::string& dir, const std::vector<folder_content>& content,
+                   const std::string& marker, std::string& error);
 
 }  // namespace render
 }  // namespace tristereo

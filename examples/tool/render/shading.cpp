@@ -11,9 +11,12 @@ namespace render {
 namespace {
 
 // Any unit vector perpendicular to d.
-vec3 perpendicular(vec3 d) { return normalize(cross(d, std::fabs(d.y) < 0.9 ? world_up : vec3{1, 0, 0})); }
+vec3 perpendicular(vec3 d) {
+  return normalize(cross(d, std::fabs(d.y) < 0.9 ? world_up : vec3{1, 0, 0}));
+}
 
-// Irradiance (in units of the sun's) at p with normal n: sun if unshadowed, sky above, ground below.
+// Irradiance (in units of the sun's) at p with normal n: sun if unshadowed, sky above, ground
+// below.
 double irradiance(const world& w, vec3 p, vec3 n, double translucency, bool* lit = nullptr) {
   const sky& s = w.environment;
   double e = s.sky_ambient * (0.5 + 0.5 * n.y) + s.ground_ambient * (0.5 - 0.5 * n.y);
@@ -56,13 +59,17 @@ stokes shade_diffuse(const world& w, const ray& r, const hit& h, bool* lit = nul
   return s;
 }
 
-double positive_fraction(double a) { return a - std::floor(a); }
+double positive_fraction(double a) {
+  return a - std::floor(a);
+}
 
 // The room behind a pane, traced analytically in the pane's frame (u along, v up, w inwards):
 // blinds or curtains just behind the glass, or a box room with furnished back wall, floor and
 // ceiling. Returns unpolarised radiance; the room's depth never enters the ground truth.
-double interior_radiance(const world& w, const primitive& p, const glass_parameters& g, const hit& h, const ray& r) {
-  const std::uint64_t id = hash(static_cast<std::uint64_t>(p.object), w.environment.seed, 0x1a7e11ull);
+double interior_radiance(const world& w, const primitive& p, const glass_parameters& g,
+                         const hit& h, const ray& r) {
+  const std::uint64_t id =
+      hash(static_cast<std::uint64_t>(p.object), w.environment.seed, 0x1a7e11ull);
   const double du = dot(r.dir, p.eu), dv = dot(r.dir, p.ev);
   const double dw = h.front ? -dot(r.dir, p.normal) : dot(r.dir, p.normal);  // > 0 going in
   if (dw <= 1e-6) return 0.0;
@@ -90,7 +97,8 @@ double interior_radiance(const world& w, const primitive& p, const glass_paramet
     const double u = h.u + du / dw * 0.1, v = h.v + dv / dw * 0.1;
     const double rel = u / p.su;
     if (std::fabs(rel - 0.5) > 0.5 * open) {
-      const double fold = 0.6 + 0.4 * std::sin(6.283185307179586 * u / 0.13 + 2.0 * fbm(u, v, 0.4, 2, 0.0, id));
+      const double fold =
+          0.6 + 0.4 * std::sin(6.283185307179586 * u / 0.13 + 2.0 * fbm(u, v, 0.4, 2, 0.0, id));
       return 0.45 * fold * light * 3.0;
     }
   }
@@ -109,7 +117,8 @@ double interior_radiance(const world& w, const primitive& p, const glass_paramet
   if (face == 0) {
     // furniture and pictures: a coarse grid of darker and lighter blocks
     const double cu = std::floor(u / 0.7), cv = std::floor((v - v_lo) / 0.6);
-    const std::uint64_t cell = hash_lattice(id, static_cast<std::int64_t>(cu), static_cast<std::int64_t>(cv));
+    const std::uint64_t cell =
+        hash_lattice(id, static_cast<std::int64_t>(cu), static_cast<std::int64_t>(cv));
     albedo = to_unit(cell) < 0.4 ? 0.12 + 0.5 * to_unit(mix64(cell)) : 0.55;
   } else if (face == 1) {
     albedo = 0.5;
@@ -226,9 +235,11 @@ trace_result trace_camera_ray(const world& w, const ray& r, vec3 camera_axis) {
     mirrored.spread = r.spread;
     mirrored.path = r.path + h.t;
     int reflected = -1;
-    const stokes incoming = rotate_reference(trace_secondary(w, mirrored, reflected), mirrored.dir, s_axis);
+    const stokes incoming =
+        rotate_reference(trace_secondary(w, mirrored, reflected), mirrored.dir, s_axis);
     out.signature =
-        hash(out.signature, reflected < 0 ? 0 : static_cast<std::uint64_t>(w.primitives[reflected].object) + 1);
+        hash(out.signature,
+             reflected < 0 ? 0 : static_cast<std::uint64_t>(w.primitives[reflected].object) + 1);
     light.axis = s_axis;
     light.s0 = 0.5 * ((f.rs + f.rp) * incoming.s0 + (f.rs - f.rp) * incoming.s1);
     light.s1 = 0.5 * ((f.rs - f.rp) * incoming.s0 + (f.rs + f.rp) * incoming.s1);
@@ -240,7 +251,8 @@ trace_result trace_camera_ray(const world& w, const ray& r, vec3 camera_axis) {
     light.s1 += 0.5 * (ts - tp) * room;
     // Dust on the pane: faint diffuse texture at the glass's own depth.
     if (g.dirt > 0) {
-      const double dust = g.dirt * (1.0 + 0.8 * fbm(h.u, h.v, 0.3, 5, r.spread * (r.path + h.t), 0xd057ull + p.object));
+      const double dust = g.dirt * (1.0 + 0.8 * fbm(h.u, h.v, 0.3, 5, r.spread * (r.path + h.t),
+                                                    0xd057ull + p.object));
       const sky& s = w.environment;
       light.s0 += dust * (s.sky_ambient + s.sun_irradiance * std::fmax(0.0, dot(h.normal, s.sun)));
     }

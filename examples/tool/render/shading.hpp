@@ -36,11 +36,12 @@ fresnel_terms pane_reflectance(double cos_incidence, const glass_parameters& g);
 double diffuse_dolp(double cos_emission, double ior);
 
 struct trace_result {
-  stokes light;               // relative to the camera axis given to trace_camera_ray
-  int prim = -1;              // first primitive hit, -1 = sky
-  std::uint64_t signature = 0;  // what the sample saw (first and reflected primitive), for adaptive sampling
+  stokes light;   // relative to the camera axis given to trace_camera_ray
+  int prim = -1;  // first primitive hit, -1 = sky
+  std::uint64_t signature =
+      0;  // what the sample saw (first and reflected primitive), for adaptive sampling
   bool wire = false, glass = false;
-  vec3 point;                 // first hit
+  vec3 point;  // first hit
   double t = infinity;
   bool touched_fine = false;  // passed a sub-pixel mesh before its hit
 };

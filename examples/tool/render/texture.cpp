@@ -23,7 +23,9 @@ double band_coverage(double position, double period, double width, double footpr
   return clamp((integral(position + 0.5 * f) - integral(position - 0.5 * f)) / f, 0.0, 1.0);
 }
 
-double positive_mod(double a, double m) { return a - m * std::floor(a / m); }
+double positive_mod(double a, double m) {
+  return a - m * std::floor(a / m);
+}
 
 // Leaf clusters: where this is low the crown is thin and has holes.
 double leaf_density(const texture& t, double u, double v, double footprint) {
@@ -36,7 +38,7 @@ double leaf_shade(const texture& t, double u, double v, double footprint, double
   const double w = octave_weight(t.period, footprint);
   if (w > 0) {
     const cell_sample c = cellular(u / t.period, v / t.period, t.seed);
-    const double lit = 0.55 + 0.9 * to_unit(c.id);                     // leaf orientation to the sun
+    const double lit = 0.55 + 0.9 * to_unit(c.id);  // leaf orientation to the sun
     const double edge = smoothstep(0.0, 0.35, c.second - c.distance);  // dark between leaves
     shade = lerp(0.85, lit * (0.35 + 0.65 * edge), w);
   }
@@ -61,7 +63,8 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
       const double row = std::floor(v / course);
       const double shift = positive_mod(row, 2.0) * 0.5 * t.period;
       const double col = std::floor((u + shift) / t.period);
-      const std::uint64_t id = hash_lattice(t.seed, static_cast<std::int64_t>(col), static_cast<std::int64_t>(row));
+      const std::uint64_t id =
+          hash_lattice(t.seed, static_cast<std::int64_t>(col), static_cast<std::int64_t>(row));
       const double brick = t.albedo * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0)) *
                            (1.0 + 0.5 * t.contrast * fbm(u, v, 0.06, 3, footprint, id));
       // Mortar: horizontal joints at the bottom of each course, vertical ones staggered.
@@ -73,7 +76,8 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
     }
     case pattern::tiles: {
       const double iu = std::floor(u / t.period), iv = std::floor(v / t.period);
-      const std::uint64_t id = hash_lattice(t.seed, static_cast<std::int64_t>(iu), static_cast<std::int64_t>(iv));
+      const std::uint64_t id =
+          hash_lattice(t.seed, static_cast<std::int64_t>(iu), static_cast<std::int64_t>(iv));
       const double tile = t.albedo * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0));
       const double g = 1.0 - (1.0 - band_coverage(u, t.period, t.line, footprint)) *
                                  (1.0 - band_coverage(v, t.period, t.line, footprint));
@@ -94,16 +98,20 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
       }
       // A curved slat is lit more at its top than its bottom.
       const double across = phase / std::fmax(t.aspect, 1e-3);
-      const double shade = lerp(1.0, 0.65 + 0.5 * clamp(across, 0.0, 1.0), octave_weight(t.period, footprint));
-      const std::uint64_t id = hash_lattice(t.seed, 0, static_cast<std::int64_t>(std::floor(v / t.period)));
+      const double shade =
+          lerp(1.0, 0.65 + 0.5 * clamp(across, 0.0, 1.0), octave_weight(t.period, footprint));
+      const std::uint64_t id =
+          hash_lattice(t.seed, 0, static_cast<std::int64_t>(std::floor(v / t.period)));
       const double board = t.albedo * shade * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0));
       a = t.cutout ? board : lerp(t.accent, board, slat);
       break;
     }
     case pattern::siding: {
       const double phase = positive_mod(v, t.period) / t.period;
-      const std::uint64_t id = hash_lattice(t.seed, 0, static_cast<std::int64_t>(std::floor(v / t.period)));
-      const double board = t.albedo * (0.8 + 0.35 * phase) * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0));
+      const std::uint64_t id =
+          hash_lattice(t.seed, 0, static_cast<std::int64_t>(std::floor(v / t.period)));
+      const double board =
+          t.albedo * (0.8 + 0.35 * phase) * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0));
       const double shadow = band_coverage(v, t.period, t.line, footprint);  // under the board above
       a = lerp(board, t.accent, shadow);
       break;
@@ -116,7 +124,8 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
       const bool on = band_coverage(u, t.period, board_width, footprint) >= 0.5 && v <= top;
       out.opaque = on || !t.cutout;
       if (opacity_only) return out;
-      const std::uint64_t id = hash_lattice(t.seed, static_cast<std::int64_t>(std::floor(u / t.period)), 0);
+      const std::uint64_t id =
+          hash_lattice(t.seed, static_cast<std::int64_t>(std::floor(u / t.period)), 0);
       a = on ? t.albedo * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0)) *
                    (1.0 + 0.3 * fbm(u * 6.0, v, 0.3, 3, footprint, id))
              : t.accent;
@@ -149,12 +158,14 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
           if (opacity_only || t.cutout) return out;
         }
         if (r > 0.4) {
-          const double edge = 0.82 + 0.22 * gradient_noise(cu / r * 2.5 + 7.0, cv / r * 2.5, t.seed) +
+          const double edge = 0.82 +
+                              0.22 * gradient_noise(cu / r * 2.5 + 7.0, cv / r * 2.5, t.seed) +
                               0.12 * fbm(u, v, t.period * 6.0, 1, footprint, t.seed ^ 0x99ull);
           inside = r < edge;
         }
       } else if (t.kind == pattern::treeline) {
-        const double h = t.size_v * (0.62 + 0.3 * fbm(u, 0.0, t.size_v * 2.5, 5, footprint, t.seed ^ 0x1234ull));
+        const double h =
+            t.size_v * (0.62 + 0.3 * fbm(u, 0.0, t.size_v * 2.5, 5, footprint, t.seed ^ 0x1234ull));
         inside = v < h;
       }
       if (!inside && t.cutout) {
@@ -188,17 +199,21 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
       const double phase = positive_mod(v, t.period) / t.period;
       const double shift = positive_mod(row, 2.0) * 0.5 * t.aspect;
       const double col = std::floor((u + shift) / t.aspect);
-      const std::uint64_t id = hash_lattice(t.seed, static_cast<std::int64_t>(col), static_cast<std::int64_t>(row));
-      const double tile = t.albedo * (0.7 + 0.45 * phase) * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0));
+      const std::uint64_t id =
+          hash_lattice(t.seed, static_cast<std::int64_t>(col), static_cast<std::int64_t>(row));
+      const double tile =
+          t.albedo * (0.7 + 0.45 * phase) * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0));
       const double joint = band_coverage(u + shift, t.aspect, t.line, footprint);
       a = lerp(tile, t.accent, 0.6 * joint);
       break;
     }
     case pattern::panels: {
       const double iu = std::floor(u / t.period), iv = std::floor(v / t.aspect);
-      const std::uint64_t id = hash_lattice(t.seed, static_cast<std::int64_t>(iu), static_cast<std::int64_t>(iv));
+      const std::uint64_t id =
+          hash_lattice(t.seed, static_cast<std::int64_t>(iu), static_cast<std::int64_t>(iv));
       const double stain = fbm(u, v, 0.8, 4, footprint, id);
-      const double panel = t.albedo * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0) + 0.6 * t.contrast * stain);
+      const double panel =
+          t.albedo * (1.0 + t.contrast * (2.0 * to_unit(id) - 1.0) + 0.6 * t.contrast * stain);
       const double seam = 1.0 - (1.0 - band_coverage(u, t.period, t.line, footprint)) *
                                     (1.0 - band_coverage(v, t.aspect, t.line, footprint));
       a = lerp(panel, t.accent, seam);
@@ -206,7 +221,8 @@ texel evaluate(const texture& t, double u, double v, double footprint, bool opac
     }
   }
   if (opacity_only) return out;
-  if (t.grain > 0) a *= 1.0 + t.grain * fbm(u, v, t.grain_scale, 4, footprint, t.seed ^ 0xabcdefull);
+  if (t.grain > 0)
+    a *= 1.0 + t.grain * fbm(u, v, t.grain_scale, 4, footprint, t.seed ^ 0xabcdefull);
   out.albedo = clamp(a, 0.0, 1.0);
   return out;
 }

@@ -13,7 +13,8 @@ namespace {
 
 void bounds_of(const primitive& p, vec3& lo, vec3& hi) {
   if (p.type != primitive::shape::capsule) {
-    const vec3 c[4] = {p.origin, p.origin + p.eu * p.su, p.origin + p.ev * p.sv, p.origin + p.eu * p.su + p.ev * p.sv};
+    const vec3 c[4] = {p.origin, p.origin + p.eu * p.su, p.origin + p.ev * p.sv,
+                       p.origin + p.eu * p.su + p.ev * p.sv};
     lo = hi = c[0];
     for (const vec3& v : c) {
       lo = min(lo, v);
@@ -37,17 +38,25 @@ inline float4 load4(const float* p) {
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline float4 splat(float f) { return float4{f, f, f, f}; }
-inline float4 min4(float4 a, float4 b) { return a < b ? a : b; }
-inline float4 max4(float4 a, float4 b) { return a > b ? a : b; }
+inline float4 splat(float f) {
+  return float4{f, f, f, f};
+}
+inline float4 min4(float4 a, float4 b) {
+  return a < b ? a : b;
+}
+inline float4 max4(float4 a, float4 b) {
+  return a > b ? a : b;
+}
 
 // Rounds a box outwards to float with a margin for the float ray arithmetic.
 void to_float_box(vec3 lo, vec3 hi, float* l, float* h) {
   const double v[6] = {lo.x, lo.y, lo.z, hi.x, hi.y, hi.z};
   for (int k = 0; k < 3; ++k) {
     const double margin = 1e-5 * (std::fabs(v[k]) + std::fabs(v[k + 3])) + 1e-4;
-    l[k] = std::nextafter(static_cast<float>(v[k] - margin), -std::numeric_limits<float>::infinity());
-    h[k] = std::nextafter(static_cast<float>(v[k + 3] + margin), std::numeric_limits<float>::infinity());
+    l[k] =
+        std::nextafter(static_cast<float>(v[k] - margin), -std::numeric_limits<float>::infinity());
+    h[k] = std::nextafter(static_cast<float>(v[k + 3] + margin),
+                          std::numeric_limits<float>::infinity());
   }
 }
 
@@ -55,7 +64,8 @@ void to_float_box(vec3 lo, vec3 hi, float* l, float* h) {
 // -1 (after I. Quilez's capsule intersection).
 double capsule_entry(vec3 ro, vec3 rd, vec3 pa, vec3 pb, double ra) {
   const vec3 ba = pb - pa, oa = ro - pa;
-  const double baba = dot(ba, ba), bard = dot(ba, rd), baoa = dot(ba, oa), rdoa = dot(rd, oa), oaoa = dot(oa, oa);
+  const double baba = dot(ba, ba), bard = dot(ba, rd), baoa = dot(ba, oa), rdoa = dot(rd, oa),
+               oaoa = dot(oa, oa);
   const double a = baba - bard * bard;
   const double b = baba * rdoa - baoa * bard;
   const double c = baba * oaoa - baoa * baoa - ra * ra * baba;
@@ -107,8 +117,9 @@ double half_area(vec3 lo, vec3 hi) {
 
 // Binned surface-area heuristic: streets mix 300 m ground planes with 2 cm wires, where a
 // median split makes deep, overlapping trees.
-int world::build_binary(int begin, int end, const std::vector<vec3>& lo, const std::vector<vec3>& hi,
-                        const std::vector<vec3>& centre, std::vector<binary_node>& out) {
+int world::build_binary(int begin, int end, const std::vector<vec3>& lo,
+                        const std::vector<vec3>& hi, const std::vector<vec3>& centre,
+                        std::vector<binary_node>& out) {
   binary_node nd;
   nd.lo = lo[order_[begin]];
   nd.hi = hi[order_[begin]];
@@ -136,7 +147,8 @@ int world::build_binary(int begin, int end, const std::vector<vec3>& lo, const s
       int n = 0;
     } b[bins];
     for (int i = begin; i < end; ++i) {
-      const int k = std::min(bins - 1, static_cast<int>((centre[order_[i]][axis] - clo[axis]) / extent * bins));
+      const int k = std::min(
+          bins - 1, static_cast<int>((centre[order_[i]][axis] - clo[axis]) / extent * bins));
       b[k].lo = min(b[k].lo, lo[order_[i]]);
       b[k].hi = max(b[k].hi, hi[order_[i]]);
       ++b[k].n;
@@ -162,10 +174,12 @@ int world::build_binary(int begin, int end, const std::vector<vec3>& lo, const s
     }
   }
   // a leaf when no split beats testing everything here (a traversal step ~ one primitive test)
-  if (best_axis < 0 || (count <= 4 && best_cost >= (count - 1) * half_area(nd.lo, nd.hi))) return index;
+  if (best_axis < 0 || (count <= 4 && best_cost >= (count - 1) * half_area(nd.lo, nd.hi)))
+    return index;
   const double extent = chi[best_axis] - clo[best_axis];
   const auto mid_it = std::partition(order_.begin() + begin, order_.begin() + end, [&](int p) {
-    return std::min(bins - 1, static_cast<int>((centre[p][best_axis] - clo[best_axis]) / extent * bins)) < best_split;
+    return std::min(bins - 1, static_cast<int>((centre[p][best_axis] - clo[best_axis]) / extent *
+                                               bins)) < best_split;
   });
   int mid = static_cast<int>(mid_it - order_.begin());
   if (mid == begin || mid == end) mid = (begin + end) / 2;
@@ -287,9 +301,11 @@ bool world::traverse(const ray& r, hit& h) const {
     leaf(~root_, root_count_);
     return found;
   }
-  const float4 ox = splat(static_cast<float>(r.origin.x)), oy = splat(static_cast<float>(r.origin.y)),
+  const float4 ox = splat(static_cast<float>(r.origin.x)),
+               oy = splat(static_cast<float>(r.origin.y)),
                oz = splat(static_cast<float>(r.origin.z));
-  const float4 ix = splat(static_cast<float>(1.0 / r.dir.x)), iy = splat(static_cast<float>(1.0 / r.dir.y)),
+  const float4 ix = splat(static_cast<float>(1.0 / r.dir.x)),
+               iy = splat(static_cast<float>(1.0 / r.dir.y)),
                iz = splat(static_cast<float>(1.0 / r.dir.z));
   const float4 tmin = splat(static_cast<float>(r.tmin));
   int stack[256];
@@ -302,7 +318,8 @@ bool world::traverse(const ray& r, hit& h) const {
     const float4 ay = (load4(nd.lo_y) - oy) * iy, by = (load4(nd.hi_y) - oy) * iy;
     const float4 az = (load4(nd.lo_z) - oz) * iz, bz = (load4(nd.hi_z) - oz) * iz;
     const float4 enter = max4(max4(min4(ax, bx), min4(ay, by)), max4(min4(az, bz), tmin));
-    const float4 leave = min4(min4(max4(ax, bx), max4(ay, by)), min4(max4(az, bz), splat(static_cast<float>(best))));
+    const float4 leave =
+        min4(min4(max4(ax, bx), max4(ay, by)), min4(max4(az, bz), splat(static_cast<float>(best))));
     // children hit, sorted near to far (at most four: insertion sort)
     int order[4];
     float dist[4];
@@ -348,10 +365,13 @@ double world::sky_radiance(vec3 d) const {
   const double ca = d.z / horizontal, sa = d.x / horizontal;  // cos and sin of the azimuth
   // A far tree line (or hills) on the horizon: a silhouette that depends only on the azimuth.
   if (s.treeline > 0) {
-    const double profile = s.treeline * (0.55 + 0.45 * fbm(ca * 4.0, sa * 4.0, 2.0, 5, 0.0, s.seed ^ 0x7ull));
+    const double profile =
+        s.treeline * (0.55 + 0.45 * fbm(ca * 4.0, sa * 4.0, 2.0, 5, 0.0, s.seed ^ 0x7ull));
     if (elevation < profile) {
-      if (elevation < 0) return s.ground * (1.0 + 0.3 * fbm(ca * 40.0, elevation * 200.0, 1.0, 3, 0.0, s.seed));
-      const double leaves = fbm(std::atan2(d.x, d.z) * 300.0, elevation * 300.0, 1.5, 4, 0.0, s.seed ^ 0x11ull);
+      if (elevation < 0)
+        return s.ground * (1.0 + 0.3 * fbm(ca * 40.0, elevation * 200.0, 1.0, 3, 0.0, s.seed));
+      const double leaves =
+          fbm(std::atan2(d.x, d.z) * 300.0, elevation * 300.0, 1.5, 4, 0.0, s.seed ^ 0x11ull);
       return s.treeline_albedo * (1.0 + 0.45 * leaves);
     }
   } else if (elevation < 0) {
@@ -368,7 +388,7 @@ double world::sky_radiance(vec3 d) const {
   }
   const double cos_sun = dot(d, s.sun);
   radiance += 0.35 * std::exp((cos_sun - 1.0) * 15.0);  // glow around the sun
-  if (cos_sun > 0.99996) radiance += 8.0;              // the disc itself (0.5 degrees)
+  if (cos_sun > 0.99996) radiance += 8.0;               // the disc itself (0.5 degrees)
   return radiance;
 }
 

@@ -20,29 +20,30 @@ enum class surface : std::uint8_t { diffuse, glass };
 // and a room behind it that is traced analytically ("interior mapping") at its own depth.
 struct glass_parameters {
   double ior = 1.5;
-  int interfaces = 4;          // air-glass interfaces: 2 = single pane, 4 = double glazing
-  double coating = 0.0;        // extra unpolarised reflectance of a metal-oxide coating (office glass)
-  double transmission = 0.85;  // body absorption / tint of the pane
-  double dirt = 0.015;         // albedo of the film of dust on the pane (its own, weak texture)
+  int interfaces = 4;    // air-glass interfaces: 2 = single pane, 4 = double glazing
+  double coating = 0.0;  // extra unpolarised reflectance of a metal-oxide coating (office glass)
+  double transmission = 0.85;    // body absorption / tint of the pane
+  double dirt = 0.015;           // albedo of the film of dust on the pane (its own, weak texture)
   double interior_light = 0.05;  // irradiance inside the room relative to the sun
-  double room_depth = 4.0;     // metres behind the pane (varies per window)
-  double sill = 0.9;           // floor below the bottom of the opening, metres
-  double lintel = 0.4;         // ceiling above the top of the opening, metres
+  double room_depth = 4.0;       // metres behind the pane (varies per window)
+  double sill = 0.9;             // floor below the bottom of the opening, metres
+  double lintel = 0.4;           // ceiling above the top of the opening, metres
   double blinds = 0.25, curtains = 0.2;  // share of windows with blinds / curtains
-  bool spandrel = false;       // opaque back (no room): dark insulated panel behind the glass
+  bool spandrel = false;  // opaque back (no room): dark insulated panel behind the glass
 };
 
 struct material {
   surface type = surface::diffuse;
   texture tex;
-  double depolarization = 0.5;  // share of the ideal diffuse (Fresnel transmission) polarisation kept
-  double translucency = 0.0;    // share of sunlight passing through from the back (leaves)
+  double depolarization =
+      0.5;                    // share of the ideal diffuse (Fresnel transmission) polarisation kept
+  double translucency = 0.0;  // share of sunlight passing through from the back (leaves)
   glass_parameters glass;
 };
 
 enum primitive_flags : std::uint8_t {
-  flag_wire = 1,       // a wire conductor: mask_wire, its own disparity in gt
-  flag_fine = 2,       // sub-pixel detail (cutout meshes): pixels touching it are supersampled fully
+  flag_wire = 1,  // a wire conductor: mask_wire, its own disparity in gt
+  flag_fine = 2,  // sub-pixel detail (cutout meshes): pixels touching it are supersampled fully
   flag_no_shadow = 4,  // lets sunlight through (glass)
 };
 
@@ -54,7 +55,7 @@ struct primitive {
   shape type = shape::rect;
   std::uint8_t flags = 0;
   int material = 0;
-  int object = 0;  // primitives of one object (a wire, a window) share it
+  int object = 0;                      // primitives of one object (a wire, a window) share it
   int holes_begin = 0, holes_end = 0;  // rectangular openings cut into a rect, in its (u, v)
   vec3 origin, eu, ev, normal;
   double su = 0, sv = 0;
@@ -67,15 +68,15 @@ struct hole {
 };
 
 struct sky {
-  vec3 sun{0.4, 0.7, -0.6};     // unit vector towards the sun
-  double sun_irradiance = 0.85;  // radiance of a white surface facing the sun (plus ambient)
-  double sky_ambient = 0.32;     // from the upper hemisphere
-  double ground_ambient = 0.12;  // from the lower hemisphere
+  vec3 sun{0.4, 0.7, -0.6};             // unit vector towards the sun
+  double sun_irradiance = 0.85;         // radiance of a white surface facing the sun (plus ambient)
+  double sky_ambient = 0.32;            // from the upper hemisphere
+  double ground_ambient = 0.12;         // from the lower hemisphere
   double horizon = 0.95, zenith = 0.5;  // sky radiance
-  double clouds = 0.3;           // cloud contrast
-  double treeline = 0.035;       // elevation (radians) of a far tree line on the horizon, 0 = none
+  double clouds = 0.3;                  // cloud contrast
+  double treeline = 0.035;  // elevation (radians) of a far tree line on the horizon, 0 = none
   double treeline_albedo = 0.12;
-  double ground = 0.16;          // radiance below the horizon where no geometry is
+  double ground = 0.16;  // radiance below the horizon where no geometry is
   std::uint64_t seed = 1;
 };
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "compat.hpp"
@@ -121,6 +122,18 @@ inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requi
 }
 
 template <class A>
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w, requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint8_t, A>();
+  alignas(64) std::uint8_t x[n], y[n], z[n];
+  a.store_aligned(x);
+  b.store_aligned(y);
+  w.store_aligned(z);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<std::uint8_t>((z[i] * x[i] + (64 - z[i]) * y[i] + 32) >> 6);
+  return batch<std::uint8_t, A>::load_aligned(x);
+}
+
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
@@ -216,6 +229,17 @@ inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requi
   return _mm_unpackhi_epi8(x, _mm_setzero_si128());
 }
 template <class A>
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w, requires_arch<xsimd::sse4_1>) noexcept {
+  // (a, b) byte pairs times (w, 64 - w) pairs, summed into 16 bits by maddubs; unpack and pack
+  // are both per 128-bit lane, so the order comes back as it was
+  const __m128i v = _mm_sub_epi8(_mm_set1_epi8(64), w);
+  const __m128i round = _mm_set1_epi16(32);
+  const __m128i lo = _mm_maddubs_epi16(_mm_unpacklo_epi8(a, b), _mm_unpacklo_epi8(w, v));
+  const __m128i hi = _mm_maddubs_epi16(_mm_unpackhi_epi8(a, b), _mm_unpackhi_epi8(w, v));
+  return _mm_packus_epi16(_mm_srli_epi16(_mm_add_epi16(lo, round), 6), _mm_srli_epi16(_mm_add_epi16(hi, round), 6));
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::sse4_1>) noexcept {
   return _mm_avg_epu8(a, b);
@@ -298,6 +322,16 @@ inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requir
 template <class A>
 inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
   return _mm256_cvtepu8_epi16(_mm256_extracti128_si256(x, 1));
+}
+template <class A>
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w, requires_arch<xsimd::avx2>) noexcept {
+  const __m256i v = _mm256_sub_epi8(_mm256_set1_epi8(64), w);
+  const __m256i round = _mm256_set1_epi16(32);
+  const __m256i lo = _mm256_maddubs_epi16(_mm256_unpacklo_epi8(a, b), _mm256_unpacklo_epi8(w, v));
+  const __m256i hi = _mm256_maddubs_epi16(_mm256_unpackhi_epi8(a, b), _mm256_unpackhi_epi8(w, v));
+  return _mm256_packus_epi16(_mm256_srli_epi16(_mm256_add_epi16(lo, round), 6),
+                             _mm256_srli_epi16(_mm256_add_epi16(hi, round), 6));
 }
 template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
@@ -394,6 +428,16 @@ inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requi
   return _mm512_cvtepu8_epi16(_mm512_maskz_extracti64x4_epi64(0xff, x, 1));
 }
 template <class A>
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w, requires_arch<xsimd::avx512bw>) noexcept {
+  const __m512i v = _mm512_sub_epi8(_mm512_set1_epi8(64), w);
+  const __m512i round = _mm512_set1_epi16(32);
+  const __m512i lo = _mm512_maddubs_epi16(_mm512_unpacklo_epi8(a, b), _mm512_unpacklo_epi8(w, v));
+  const __m512i hi = _mm512_maddubs_epi16(_mm512_unpackhi_epi8(a, b), _mm512_unpackhi_epi8(w, v));
+  return _mm512_packus_epi16(_mm512_srli_epi16(_mm512_add_epi16(lo, round), 6),
+                             _mm512_srli_epi16(_mm512_add_epi16(hi, round), 6));
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::avx512bw>) noexcept {
   return _mm512_avg_epu8(a, b);
@@ -460,6 +504,14 @@ inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requi
   return vmovl_high_u8(x);
 }
 template <class A>
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w, requires_arch<xsimd::neon64>) noexcept {
+  const uint8x16_t v = vsubq_u8(vdupq_n_u8(64), w);
+  const uint16x8_t lo = vmlal_u8(vmull_u8(vget_low_u8(a), vget_low_u8(w)), vget_low_u8(b), vget_low_u8(v));
+  const uint16x8_t hi = vmlal_high_u8(vmull_high_u8(a, w), b, v);
+  return vcombine_u8(vrshrn_n_u16(lo, 6), vrshrn_n_u16(hi, 6));
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::neon64>) noexcept {
   return vrhaddq_u8(a, b);
@@ -473,6 +525,100 @@ template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
                                      requires_arch<xsimd::neon64>) noexcept {
   return vcombine_u8(vqmovn_u16(lo), vqmovn_u16(hi));
+}
+#endif
+// ---------------------------------------------------------------- float conversion (polarization)
+// load_as_float: lanes<float, A>() unsigned samples, zero-extended and converted to float (exact:
+// every uint16 is a float). store_as_u8: truncates each float lane to an integer, saturates it to
+// [0, 255] and stores lanes<float, A>() bytes. The lanes must lie in the int32 range (NaN gives 0).
+template <class A>
+inline batch<float, A> load_as_float(const std::uint16_t* p, requires_arch<generic>) noexcept {
+  alignas(64) float v[lanes<float, A>()];
+  for (std::size_t i = 0; i < lanes<float, A>(); ++i) v[i] = static_cast<float>(p[i]);
+  return batch<float, A>::load_aligned(v);
+}
+template <class A>
+inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<generic>) noexcept {
+  alignas(64) float v[lanes<float, A>()];
+  for (std::size_t i = 0; i < lanes<float, A>(); ++i) v[i] = static_cast<float>(p[i]);
+  return batch<float, A>::load_aligned(v);
+}
+template <class A>
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<generic>) noexcept {
+  alignas(64) float v[lanes<float, A>()];
+  x.store_aligned(v);
+  for (std::size_t i = 0; i < lanes<float, A>(); ++i)
+    p[i] = !(v[i] >= 1.0f) ? 0 : (v[i] >= 255.0f ? 255 : static_cast<std::uint8_t>(v[i]));  // NaN: 0
+}
+#if XSIMD_WITH_SSE4_1
+template <class A>
+inline batch<float, A> load_as_float(const std::uint16_t* p, requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_cvtepi32_ps(_mm_cvtepu16_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+}
+template <class A>
+inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<xsimd::sse4_1>) noexcept {
+  std::int32_t four;
+  std::memcpy(&four, p, sizeof four);
+  return _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(four)));
+}
+template <class A>
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  const __m128i i = _mm_cvttps_epi32(x);  // out of range and NaN: INT_MIN, saturated to 0 below
+  const __m128i w = _mm_packs_epi32(i, i);
+  const std::int32_t four = _mm_cvtsi128_si32(_mm_packus_epi16(w, w));
+  std::memcpy(p, &four, sizeof four);
+}
+#endif
+#if XSIMD_WITH_AVX2
+template <class A>
+inline batch<float, A> load_as_float(const std::uint16_t* p, requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+}
+template <class A>
+inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<xsimd::avx2>) noexcept {
+  return _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+}
+template <class A>
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  const __m256i i = _mm256_cvttps_epi32(x);
+  const __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(i), _mm256_extracti128_si256(i, 1));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(p), _mm_packus_epi16(w, w));
+}
+#endif
+#if XSIMD_WITH_AVX512F
+// (maskz forms: the plain conversions pass _mm512_undefined_*, which GCC 12 flags)
+template <class A>
+inline batch<float, A> load_as_float(const std::uint16_t* p, requires_arch<xsimd::avx512f>) noexcept {
+  const __m512i i = _mm512_maskz_cvtepu16_epi32(0xffff, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+  return _mm512_maskz_cvtepi32_ps(0xffff, i);
+}
+template <class A>
+inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<xsimd::avx512f>) noexcept {
+  const __m512i i = _mm512_maskz_cvtepu8_epi32(0xffff, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+  return _mm512_maskz_cvtepi32_ps(0xffff, i);
+}
+template <class A>
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<xsimd::avx512f>) noexcept {
+  const __m512i i = _mm512_max_epi32(_mm512_maskz_cvttps_epi32(0xffff, x), _mm512_setzero_si512());
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm512_maskz_cvtusepi32_epi8(0xffff, i));
+}
+#endif
+#if XSIMD_WITH_NEON64
+template <class A>
+inline batch<float, A> load_as_float(const std::uint16_t* p, requires_arch<xsimd::neon64>) noexcept {
+  return vcvtq_f32_u32(vmovl_u16(vld1_u16(p)));
+}
+template <class A>
+inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<xsimd::neon64>) noexcept {
+  std::uint32_t four;
+  std::memcpy(&four, p, sizeof four);
+  return vcvtq_f32_u32(vmovl_u16(vget_low_u16(vmovl_u8(vreinterpret_u8_u32(vdup_n_u32(four))))));
+}
+template <class A>
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<xsimd::neon64>) noexcept {
+  const uint16x4_t w = vqmovun_s32(vcvtq_s32_f32(x));  // NaN converts to 0
+  const std::uint32_t four = vget_lane_u32(vreinterpret_u32_u8(vqmovn_u16(vcombine_u16(w, w))), 0);
+  std::memcpy(p, &four, sizeof four);
 }
 #endif
 }  // namespace kernel
@@ -553,6 +699,12 @@ template <class T, class A>
 inline batch<T, A> shift_in_last(const batch<T, A>& cur, const batch<T, A>& next) noexcept {
   return kernel::shift_in_last<A>(cur, next, A{});
 }
+// (w a + (64 - w) b + 32) / 64 per byte, for weights w in [0, 64].
+template <class A>
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w) noexcept {
+  return kernel::weighted_average<A>(a, b, w, A{});
+}
 // (a + b + 1) / 2 per byte, without overflow.
 template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b) noexcept {
@@ -567,6 +719,19 @@ inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, co
 template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi) noexcept {
   return kernel::narrow<A>(lo, hi, A{});
+}
+// Loads lanes<float, A>() samples (8- or 16-bit) and converts them to float, exactly.
+template <class A, class T>
+inline batch<float, A> load_as_float(const T* p) noexcept {
+  static_assert(std::is_same<T, std::uint8_t>::value || std::is_same<T, std::uint16_t>::value,
+                "load_as_float reads uint8 or uint16 samples");
+  return kernel::load_as_float<A>(p, A{});
+}
+// Stores lanes<float, A>() bytes: each lane truncated to an integer and saturated to [0, 255]
+// (lanes within the int32 range; NaN stores 0).
+template <class A>
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x) noexcept {
+  kernel::store_as_u8<A>(p, x, A{});
 }
 // Lane i holds i.
 template <class T, class A>

@@ -33,6 +33,8 @@ struct census_window {
   // The largest Hamming distance between two codes.
   static constexpr int max_cost = bits;
   using code_type = std::conditional_t<(bits <= 32), std::uint32_t, std::uint64_t>;
+  // The same window on a transposed image (the vertical pair matches along columns).
+  using transposed = census_window<Height, Width>;
 
   // Offset of the neighbour that bit b compares with the centre.
   static constexpr int dx(int b) noexcept { return position(b) % Width - radius_x; }

@@ -102,6 +102,37 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
   }
 }
 
+// Vertical pair: base(x, y) matches partner(x, y + d); the largest cost where y + d is past the
+// last row. Both census images are of the *transposed* images (pixel (x, y) at row x, column y,
+// computed with Window::transposed so that both codes share one bit order), which makes the
+// run partner(x, y + d), d = 0, 1, ... ascending in memory. Writes row y of the base image's
+// costs; the partner's rows must be readable round_up(disparities, lanes) bytes past their end.
+template <class Window, class A>
+inline void vertical_cost_row(const census_view& base_t, const census_view& partner_t, int y, int disparities,
+                              std::uint8_t* out, std::ptrdiff_t pixel_stride) noexcept {
+  using b8 = simd::batch<std::uint8_t, A>;
+  constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
+  const int w = base_t.height, h = base_t.width;  // the base image's width and height
+  const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
+  const b8 iota = simd::iota<std::uint8_t, A>();
+  const int last = h - 1 - y;  // the largest disparity with a partner row
+  for (int x = 0; x < w; ++x) {
+    std::uint8_t* o = out + x * pixel_stride;
+    for (int d0 = 0; d0 < disparities; d0 += n) {
+      b8 acc(std::uint8_t{0});
+      for (int j = 0; j < Window::planes; ++j) {
+        const b8 code(base_t.row(j, x)[y]);
+        acc = acc + simd::popcount8<A>(code ^ simd::load<std::uint8_t, A>(partner_t.row(j, x) + y + d0));
+      }
+      if (d0 + n - 1 > last) {
+        const int t = last - d0;
+        acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+      }
+      simd::store(o + d0, acc);
+    }
+  }
+}
+
 // The whole volume, row by row.
 template <class Window, class A = simd::default_arch>
 inline status horizontal_cost(const census_view& base, const census_view& partner,
@@ -119,6 +150,26 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
     return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
   for (int y = 0; y < base.height; ++y)
     horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride);
+  return {};
+}
+
+// The whole vertical volume (out is in base-image order: width = base_t.height).
+template <class Window, class A = simd::default_arch>
+inline status vertical_cost(const census_view& base_t, const census_view& partner_t,
+                            const cost_volume_view<std::uint8_t>& out) noexcept {
+  if (base_t.width != partner_t.width || base_t.height != partner_t.height || out.width != base_t.height ||
+      out.height != base_t.width)
+    return {errc::size_mismatch, "cost volume: transposed census images and volume differ in size"};
+  if (base_t.mirrored || partner_t.mirrored) return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
+  if (out.disparities < 1) return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
+  if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
+      out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
+    return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
+  if (partner_t.stride < census_stride(base_t.width, padded_disparities<std::uint8_t, A>(out.disparities)) -
+                             static_cast<std::ptrdiff_t>(cache_line))
+    return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
+  for (int y = 0; y < out.height; ++y)
+    vertical_cost_row<Window, A>(base_t, partner_t, y, out.disparities, out.row(y), out.pixel_stride);
   return {};
 }
 

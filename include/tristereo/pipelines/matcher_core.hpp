@@ -1,0 +1,213 @@
+// What every SGM pipeline shares: the parameters, the forward path sums, the two sweeps and
+// the selection. A pipeline supplies the cost row of each image row (from one camera pair, or
+// several combined) and the guide image for the adaptive P2.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <type_traits>
+
+#include "../core/image.hpp"
+#include "../core/workspace.hpp"
+#include "../stages/consistency_check.hpp"
+#include "../stages/cost_volume.hpp"
+#include "../stages/path_aggregation.hpp"
+#include "../stages/subpixel.hpp"
+#include "../stages/trinocular_weights.hpp"
+#include "../stages/winner_takes_all.hpp"
+#include "stereo_pair.hpp"
+
+namespace tristereo {
+
+// Aggregation tag: semi-global matching over 4 or 8 paths.
+template <int Paths>
+struct sgm {
+  static_assert(Paths == 4 || Paths == 8, "SGM aggregates 4 or 8 paths");
+  static constexpr int paths = Paths;
+};
+
+// Hierarchy tag: the number of pyramid levels whose costs are summed (1 = no hierarchy).
+template <int Levels>
+struct levels {
+  static_assert(Levels >= 1 && Levels <= 3, "1 to 3 pyramid levels");
+  static constexpr int count = Levels;
+};
+
+// Fixed-point disparities: int16 with 4 fractional bits; invalid pixels hold this sentinel
+// (-1.0, the value OpenCV's StereoSGBM uses with minDisparity = 0).
+inline constexpr int disparity_fraction_bits = 4;
+inline constexpr std::int16_t invalid_fixed_disparity = -16;
+inline constexpr float invalid_disparity = std::numeric_limits<float>::infinity();
+
+struct matcher_parameters {
+  int disparities = 64;            // N: disparities 0 .. N-1 are searched
+  sgm_penalties penalties{};       // P1, P2 and the adaptive P2 scale
+  float uniqueness = 0.0f;         // in [0, 1): see is_unique()
+  int lr_tolerance = -1;           // left-right check tolerance in pixels; < 0 turns it off
+  bool subpixel = true;            // parabola fit; false gives integer disparities
+  upsampling upsample{};           // hierarchy: disparity and spatial interpolation
+  // hierarchy: the weight of each level's own costs (full resolution first; unused levels are
+  // ignored) in w0 C0 + up(w1 C1 + up(w2 C2)); the sum must fit a byte: census bits x
+  // (sum of the used weights) <= 255, and w0 >= 1
+  std::uint8_t level_weights[3] = {1, 1, 1};
+  // trinocular only: how the two pairs' costs are combined, the vertical baseline over the
+  // horizontal one (the top camera's disparity is ratio x d), and the regularization e of the
+  // structure-tensor weights per window pixel (trinocular_weights.hpp)
+  trinocular_weighting weighting = trinocular_weighting::structure_tensor;
+  float vertical_ratio = 1.0f;
+  std::uint16_t weight_regularization = 16;
+
+  hierarchy_parameters hierarchy() const noexcept {
+    hierarchy_parameters h;
+    h.upsample = upsample;
+    for (int i = 0; i < 3; ++i) h.level_weights[i] = level_weights[i];
+    return h;
+  }
+};
+
+// Milliseconds spent in each part of the last compute().
+struct matcher_timing {
+  double census = 0, hierarchy = 0, forward = 0, backward = 0, total = 0;
+};
+
+namespace detail {
+
+using clock = std::chrono::steady_clock;
+inline double ms_since(clock::time_point t0) noexcept {
+  return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+}
+
+template <class Census, int Paths, int Levels, class A>
+class matcher_core {
+ public:
+  // The checks of every pipeline; max_cost: the largest summed cost of a cell.
+  status configure(int width, int height, const matcher_parameters& p) noexcept {
+    if (width <= 0 || height <= 0) return {errc::empty_image, "image size must be positive"};
+    if (p.disparities < 1) return {errc::bad_disparity_range, "number of disparities must be at least 1"};
+    if (p.disparities > width) return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
+    if (!(p.uniqueness >= 0.0f && p.uniqueness < 1.0f)) return {errc::bad_parameter, "uniqueness ratio must be in [0, 1)"};
+    int weight = 0;
+    for (int l = 0; l < Levels; ++l) weight += p.level_weights[l];
+    if (p.level_weights[0] < 1) return {errc::bad_parameter, "the full-resolution level weight must be at least 1"};
+    if (weight * Census::max_cost > 255)
+      return {errc::bad_parameter, "level weights too large: the summed census cost must fit a byte"};
+    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost); !s) return s;
+    width_ = width;
+    height_ = height;
+    parameters_ = p;
+    cost_stride_ = padded_disparities<std::uint8_t, A>(p.disparities);
+    return {};
+  }
+
+  bool layout(workspace& ws) noexcept {
+    cost_row_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width_) * cost_stride_);
+    const std::size_t sum_row = static_cast<std::size_t>(width_) * sgm_.sum_stride();
+    forward_sum_ = ws.take<std::uint16_t>(sum_row * height_);
+    total_row_ = ws.take<std::uint16_t>(sum_row);
+    candidates_ = ws.take<disparity_candidate>(static_cast<std::size_t>(width_));
+    right_ = ws.take<std::uint16_t>(static_cast<std::size_t>(width_));
+    return sgm_.bind(ws) && cost_row_ && forward_sum_ && total_row_ && candidates_ && right_;
+  }
+
+  const matcher_parameters& parameters() const noexcept { return parameters_; }
+  std::uint8_t* cost_row() const noexcept { return cost_row_; }
+  std::ptrdiff_t cost_stride() const noexcept { return cost_stride_; }
+
+  // Both sweeps and the selection. make_cost_row(y, out, stride) fills the cost row of y;
+  // guide is the base image (for the adaptive P2). Adds the sweep times to timing.
+  template <class CostRow, class T>
+  void run(CostRow&& make_cost_row, image_view<const std::uint8_t> guide, const image_view<T>& out,
+           matcher_timing& timing) noexcept {
+    const auto t1 = clock::now();
+    const std::ptrdiff_t sum_row = static_cast<std::ptrdiff_t>(width_) * sgm_.sum_stride();
+    const bool g = parameters_.penalties.adaptive_scale != 0;
+    sgm_.start_sweep();
+    for (int y = 0; y < height_; ++y) {
+      make_cost_row(y, cost_row_, cost_stride_);
+      sgm_.forward_row(cost_row_, cost_stride_, g ? guide.row(y) : nullptr, g && y > 0 ? guide.row(y - 1) : nullptr,
+                       forward_sum_ + y * sum_row);
+    }
+    timing.forward = ms_since(t1);
+
+    const auto t2 = clock::now();
+    sgm_.start_sweep();
+    for (int y = height_ - 1; y >= 0; --y) {
+      make_cost_row(y, cost_row_, cost_stride_);
+      sgm_.backward_row(cost_row_, cost_stride_, g ? guide.row(y) : nullptr,
+                        g && y + 1 < height_ ? guide.row(y + 1) : nullptr, forward_sum_ + y * sum_row, total_row_);
+      select_row(out.row(y));
+    }
+    timing.backward = ms_since(t2);
+  }
+
+ private:
+  template <class T>
+  void select_row(T* out) noexcept {
+    const int n = parameters_.disparities;
+    winner_takes_all_row<A>(total_row_, width_, n, sgm_.sum_stride(), candidates_);
+    const bool lr = parameters_.lr_tolerance >= 0;
+    if (lr) right_disparity_row(total_row_, width_, n, sgm_.sum_stride(), right_);
+    for (int x = 0; x < width_; ++x) {
+      const disparity_candidate& c = candidates_[x];
+      const bool valid = is_unique(c, parameters_.uniqueness) &&
+                         (!lr || is_consistent(x, c.disparity, right_, parameters_.lr_tolerance));
+      const float d = parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
+      if constexpr (std::is_same<T, float>::value) {
+        out[x] = valid ? d : invalid_disparity;
+      } else {
+        out[x] = valid ? static_cast<std::int16_t>(std::lround(d * (1 << disparity_fraction_bits)))
+                       : invalid_fixed_disparity;
+      }
+    }
+  }
+
+  matcher_parameters parameters_{};
+  int width_ = 0, height_ = 0, cost_stride_ = 0;
+  path_aggregation<Paths, A> sgm_{};
+  std::uint8_t* cost_row_ = nullptr;
+  std::uint16_t* forward_sum_ = nullptr;
+  std::uint16_t* total_row_ = nullptr;
+  disparity_candidate* candidates_ = nullptr;
+  std::uint16_t* right_ = nullptr;
+};
+
+// The checks every compute() makes on its images.
+template <class T>
+status check_images(int width, int height, std::initializer_list<image_view<const std::uint8_t>> inputs,
+                    const image_view<T>& out) noexcept {
+  for (const auto& in : inputs) {
+    if (in.empty()) return {errc::empty_image, "empty image"};
+    if (in.stride < in.width) return {errc::bad_stride, "image stride smaller than its width"};
+    if (!in.same_size(width, height)) return {errc::size_mismatch, "images differ from the size the matcher was built for"};
+  }
+  if (out.empty()) return {errc::empty_image, "empty output image"};
+  if (out.stride < out.width) return {errc::bad_stride, "output stride smaller than its width"};
+  if (!out.same_size(width, height)) return {errc::size_mismatch, "output differs from the size the matcher was built for"};
+  return {};
+}
+
+// One allocation (or caller memory) for a pipeline whose layout(workspace&) describes it.
+template <class Pipeline>
+status allocate(Pipeline& p, aligned_buffer& memory) noexcept {
+  workspace sizing;
+  p.layout(sizing);
+  if (!memory.reset(sizing.used())) return {errc::out_of_memory, "cannot allocate the matcher's workspace"};
+  workspace ws(memory.data(), memory.size());
+  p.layout(ws);
+  return {};
+}
+template <class Pipeline>
+status place(Pipeline& p, std::byte* memory, std::size_t bytes) noexcept {
+  if (reinterpret_cast<std::uintptr_t>(memory) % cache_line != 0)
+    return {errc::bad_parameter, "matcher memory must be aligned to 64 bytes"};
+  workspace ws(memory, bytes);
+  if (!p.layout(ws) || ws.overflowed()) return {errc::out_of_memory, "matcher memory smaller than required_bytes()"};
+  return {};
+}
+
+}  // namespace detail
+}  // namespace tristereo

@@ -1,0 +1,178 @@
+// One camera pair of a pipeline: the census codes of the base and the partner image at every
+// pyramid level, the coarse levels' summed cost volumes, and the full-resolution cost row on
+// demand. A horizontal pair matches base(x, y) with partner(x - d, y); a vertical pair matches
+// base(x, y) with partner(x, y + d) and works on transposed images, so that its disparity runs
+// along memory too (see vertical_cost_row).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "../core/image.hpp"
+#include "../core/workspace.hpp"
+#include "../stages/census_transform.hpp"
+#include "../stages/cost_upsampling.hpp"
+#include "../stages/cost_volume.hpp"
+#include "../stages/pyramid.hpp"
+#include "../stages/transpose.hpp"
+
+namespace tristereo {
+
+enum class pair_orientation : std::uint8_t { horizontal, vertical };
+
+// Hierarchy parameters shared by every pair of a pipeline.
+struct hierarchy_parameters {
+  upsampling upsample{};
+  // w0 C0 + up(w1 C1 + up(w2 C2)); unused levels are ignored
+  std::uint8_t level_weights[3] = {1, 1, 1};
+};
+
+template <class Census, int Levels, pair_orientation Orientation, class A>
+class stereo_pair {
+ public:
+  // The census window in the orientation of the images it runs on (transposed for the
+  // vertical pair: the same window on the scene, in the bit order both its codes share).
+  using window = std::conditional_t<Orientation == pair_orientation::vertical, typename Census::transposed, Census>;
+
+  // Sizes only; checks are the pipeline's. disparities: of the full-resolution level.
+  void configure(int width, int height, int disparities, const hierarchy_parameters& h) noexcept {
+    width_ = width;
+    height_ = height;
+    disparities_ = disparities;
+    hierarchy_ = h;
+  }
+
+  bool layout(workspace& ws) noexcept {
+    bool ok = true;
+    int w = width_, h = height_, n = disparities_;
+    for (int l = 0; l < Levels; ++l) {
+      if (l > 0) {
+        w = coarser_size(w);
+        h = coarser_size(h);
+        n = coarser_disparities(n);
+      }
+      level& v = levels_[l];
+      v.width = w;
+      v.height = h;
+      const int run = padded_disparities<std::uint8_t, A>(n);
+      // images in matching orientation: transposed for the vertical pair
+      const int iw = vertical() ? h : w, ih = vertical() ? w : h;
+      if (vertical() || l > 0) {
+        v.base = make_image(ws, iw, ih);
+        v.partner = make_image(ws, iw, ih);
+        ok = ok && v.base.data && v.partner.data;
+      }
+      v.base_census = make_census(ws, iw, ih, 0, false);
+      v.partner_census = make_census(ws, iw, ih, run, !vertical());
+      ok = ok && v.base_census.data && v.partner_census.data;
+      if (l > 0) {
+        const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(w) * run;
+        // one spare vector past the last run: the upsampling reads whole vectors
+        v.costs = {ws.take<std::uint8_t>(static_cast<std::size_t>(row) * h + cache_line), w, h, n, run, row};
+        ok = ok && v.costs.data;
+        largest_run_ = run > largest_run_ ? run : largest_run_;
+      }
+    }
+    const int iw = vertical() ? height_ : width_, ih = vertical() ? width_ : height_;
+    const std::ptrdiff_t scratch_stride = census_scratch_stride<window>(iw);
+    scratch_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(scratch_stride) * ih),
+                                        iw + 2 * window::radius_x, ih, scratch_stride);
+    upsampling_scratch_ = Levels > 1 ? ws.take<std::uint8_t>(upsampling_scratch_bytes(largest_run_)) : nullptr;
+    return ok && scratch_.data && (Levels == 1 || upsampling_scratch_);
+  }
+
+  // Census codes of every level and the coarse levels' summed costs.
+  template <class Executor>
+  void build(image_view<const std::uint8_t> base, image_view<const std::uint8_t> partner, Executor& executor) noexcept {
+    for (int l = 0; l < Levels; ++l) {
+      level& v = levels_[l];
+      image_view<const std::uint8_t> b = base, p = partner;
+      if (l > 0) {  // box filtering commutes with the transpose: downsample what the level above holds
+        downsample_box(levels_[l - 1].matching_base(base), v.base);
+        downsample_box(levels_[l - 1].matching_partner(partner), v.partner);
+        b = v.base;
+        p = v.partner;
+      } else if (vertical()) {
+        transpose(base, v.base);
+        transpose(partner, v.partner);
+        b = v.base;
+        p = v.partner;
+      }
+      census_transform<window, A>(b, v.base_census, scratch_, executor);
+      census_transform<window, A>(p, v.partner_census, scratch_, executor);
+    }
+    for (int l = 1; l < Levels; ++l) {
+      const level& v = levels_[l];
+      constexpr int rows_per_task = 8;
+      executor.parallel_for((v.height + rows_per_task - 1) / rows_per_task, [&](int t) {
+        for (int y = t * rows_per_task; y < v.height && y < (t + 1) * rows_per_task; ++y) cost_row_at(l, y, v.costs.row(y));
+      });
+      scale_costs<A>(v.costs, hierarchy_.level_weights[l]);
+    }
+    for (int l = Levels - 2; l >= 1; --l)
+      add_upsampled<A>(levels_[l + 1].costs, levels_[l].costs, hierarchy_.upsample, upsampling_scratch_);
+  }
+
+  // Row y of the full-resolution summed costs, runs of `stride` bytes (whole vectors).
+  void cost_row(int y, std::uint8_t* out, std::ptrdiff_t stride) noexcept {
+    cost_row_at(0, y, out, stride);
+    if (hierarchy_.level_weights[0] != 1)
+      scale_bytes<A>(out, static_cast<std::ptrdiff_t>(width_) * stride, hierarchy_.level_weights[0]);
+    if (Levels > 1)
+      add_upsampled_row<A>(levels_[1].costs, y, out, stride, width_, disparities_, hierarchy_.upsample, upsampling_scratch_);
+  }
+
+  int disparities() const noexcept { return disparities_; }
+
+ private:
+  struct level {
+    int width = 0, height = 0;                    // in base-image orientation
+    image_view<std::uint8_t> base{}, partner{};  // level > 0, or transposed (vertical)
+    census_view base_census{}, partner_census{};
+    cost_volume_view<std::uint8_t> costs{};       // level > 0
+    image_view<const std::uint8_t> matching_base(image_view<const std::uint8_t> original) const noexcept {
+      return base.data ? image_view<const std::uint8_t>(base) : original;
+    }
+    image_view<const std::uint8_t> matching_partner(image_view<const std::uint8_t> original) const noexcept {
+      return partner.data ? image_view<const std::uint8_t>(partner) : original;
+    }
+  };
+
+  static constexpr bool vertical() noexcept { return Orientation == pair_orientation::vertical; }
+
+  void cost_row_at(int l, int y, std::uint8_t* out, std::ptrdiff_t stride = 0) noexcept {
+    const level& v = levels_[l];
+    const int n = l == 0 ? disparities_ : v.costs.disparities;
+    if (stride == 0) stride = v.costs.pixel_stride;
+    if (vertical())
+      vertical_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride);
+    else
+      horizontal_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride);
+  }
+
+  static image_view<std::uint8_t> make_image(workspace& ws, int w, int h) noexcept {
+    const std::ptrdiff_t stride = padded_stride<std::uint8_t>(w);
+    return {ws.take<std::uint8_t>(static_cast<std::size_t>(stride) * h), w, h, stride};
+  }
+  static census_view make_census(workspace& ws, int w, int h, int overread, bool mirrored) noexcept {
+    census_view c;
+    c.width = w;
+    c.height = h;
+    c.planes = window::planes;
+    c.stride = census_stride(w, overread);
+    c.plane_stride = c.stride * h;
+    c.mirrored = mirrored;
+    c.data = ws.take<std::uint8_t>(static_cast<std::size_t>(c.plane_stride) * window::planes);
+    return c;
+  }
+
+  int width_ = 0, height_ = 0, disparities_ = 0;
+  hierarchy_parameters hierarchy_{};
+  level levels_[Levels]{};
+  image_view<std::uint8_t> scratch_{};
+  std::uint8_t* upsampling_scratch_ = nullptr;
+  int largest_run_ = 0;
+};
+
+}  // namespace tristereo

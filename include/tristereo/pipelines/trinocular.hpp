@@ -1,0 +1,176 @@
+// The trinocular matcher (DESIGN.md step 6): the binocular pair plus a top camera displaced
+// perpendicular to the baseline. Both pairs get census costs (with the same hierarchy); per
+// pixel they are weighted by how much image structure lies across each pair's baseline
+// (structure tensor over the census window) or simply averaged, then one SGM runs on the
+// combined costs. Where one pair has no partner pixel the other pair's cost is used alone.
+//
+//     tristereo::trinocular<> m(w, h, params);           // params.weighting, .vertical_ratio
+//     m.compute(base, right, top, disparity);
+//
+// A vertical baseline other than the horizontal one (vertical_ratio != 1) matches the top image
+// over ratio x the disparity range and resamples those costs along the disparity axis (linear,
+// in 64ths); that path is scalar and slower than ratio 1.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "../core/executor.hpp"
+#include "../stages/trinocular_weights.hpp"
+#include "matcher_core.hpp"
+#include "stereo_pair.hpp"
+
+namespace tristereo {
+
+template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<3>,
+          class A = simd::default_arch>
+class trinocular {
+ public:
+  using census_type = Census;
+  using arch_type = A;
+  static constexpr int paths = Aggregation::paths;
+  static constexpr int level_count = Hierarchy::count;
+  static_assert(level_count * Census::max_cost <= 255, "summed census costs must fit uint8");
+
+  trinocular(int width, int height, const matcher_parameters& parameters) noexcept {
+    state_ = configure(width, height, parameters);
+    if (state_) state_ = detail::allocate(*this, memory_);
+  }
+  trinocular(int width, int height, const matcher_parameters& parameters, std::byte* memory, std::size_t bytes) noexcept {
+    state_ = configure(width, height, parameters);
+    if (state_) state_ = detail::place(*this, memory, bytes);
+  }
+  static std::size_t required_bytes(int width, int height, const matcher_parameters& parameters) noexcept {
+    trinocular probe;
+    if (!probe.configure(width, height, parameters)) return 0;
+    workspace sizing;
+    probe.layout(sizing);
+    return sizing.used();
+  }
+
+  const status& state() const noexcept { return state_; }
+  const matcher_parameters& parameters() const noexcept { return core_.parameters(); }
+  const matcher_timing& timing() const noexcept { return timing_; }
+  // The last frame's per-pixel weights of the horizontal pair, in 64ths.
+  image_view<const std::uint8_t> weights() const noexcept { return weights_; }
+
+  // Disparity of the base image (+inf where invalid) from the base, right and top images.
+  template <class Executor = serial_executor>
+  status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
+    return run(base, right, top, disparity, executor);
+  }
+  template <class Executor = serial_executor>
+  status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<std::int16_t> disparity,
+                 Executor&& executor = Executor{}) noexcept {
+    return run(base, right, top, disparity, executor);
+  }
+
+  bool layout(workspace& ws) noexcept {
+    const bool core = core_.layout(ws);
+    const bool h = horizontal_.layout(ws);
+    const bool v = vertical_.layout(ws);
+    const std::size_t row = static_cast<std::size_t>(width_) * core_.cost_stride();
+    horizontal_row_ = ws.take<std::uint8_t>(row);
+    vertical_row_ = ws.take<std::uint8_t>(row);
+    raw_vertical_ = resampled() ? ws.take<std::uint8_t>(static_cast<std::size_t>(width_) * raw_stride_) : nullptr;
+    const std::ptrdiff_t ws_stride = padded_stride<std::uint8_t>(width_);
+    weights_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(ws_stride) * height_), width_,
+                                        height_, ws_stride);
+    weights_scratch_ = ws.take<std::byte>(weights_scratch_bytes(width_));
+    return core && h && v && horizontal_row_ && vertical_row_ && (!resampled() || raw_vertical_) && weights_.data &&
+           weights_scratch_ && !ws.overflowed();
+  }
+
+ private:
+  trinocular() noexcept = default;
+
+  bool resampled() const noexcept { return ratio64_ != weight_one; }
+
+  status configure(int width, int height, const matcher_parameters& p) noexcept {
+    if (status s = core_.configure(width, height, p); !s) return s;
+    if (!(p.vertical_ratio >= 0.125f && p.vertical_ratio <= 8.0f))
+      return {errc::bad_parameter, "vertical baseline ratio must be in [0.125, 8]"};
+    if (p.weight_regularization < 1) return {errc::bad_parameter, "weight regularization must be at least 1"};
+    width_ = width;
+    height_ = height;
+    ratio64_ = static_cast<int>(std::lround(p.vertical_ratio * weight_one));
+    // the top camera's range: ratio x (N - 1), plus one for the interpolation partner
+    vertical_disparities_ = resampled() ? (ratio64_ * (p.disparities - 1) + weight_one - 1) / weight_one + 2 : p.disparities;
+    if (vertical_disparities_ > height)
+      return {errc::bad_disparity_range, "disparity range of the top camera exceeds the image height"};
+    raw_stride_ = padded_disparities<std::uint8_t, A>(vertical_disparities_);
+    horizontal_.configure(width, height, p.disparities, p.hierarchy());
+    vertical_.configure(width, height, vertical_disparities_, p.hierarchy());
+    return {};
+  }
+
+  // Vertical costs at ratio x d, linear between the two nearest top-camera disparities.
+  void resample_row(int n) noexcept {
+    for (int x = 0; x < width_; ++x) {
+      const std::uint8_t* raw = raw_vertical_ + x * raw_stride_;
+      std::uint8_t* out = vertical_row_ + x * core_.cost_stride();
+      for (int d = 0; d < n; ++d) {
+        const int pos = ratio64_ * d, i = pos / weight_one, f = pos % weight_one;
+        out[d] = static_cast<std::uint8_t>(((weight_one - f) * raw[i] + f * raw[i + 1] + weight_one / 2) / weight_one);
+      }
+    }
+  }
+
+  void cost_row(int y, std::uint8_t* out, std::ptrdiff_t stride) noexcept {
+    const int n = core_.parameters().disparities;
+    horizontal_.cost_row(y, horizontal_row_, stride);
+    if (resampled()) {
+      vertical_.cost_row(y, raw_vertical_, raw_stride_);
+      resample_row(n);
+    } else {
+      vertical_.cost_row(y, vertical_row_, stride);
+    }
+    // the vertical pair has no partner where ratio x d passes the last row
+    const int rows = resampled() ? (height_ - 1 - y) * weight_one / ratio64_ + y + 1 : height_;
+    combine_pair_costs<A>(horizontal_row_, vertical_row_, weights_.row(y), width_, rows, y, n, stride, out);
+  }
+
+  template <class T, class Executor>
+  status run(const image_view<const std::uint8_t>& base, const image_view<const std::uint8_t>& right,
+             const image_view<const std::uint8_t>& top, const image_view<T>& out, Executor& executor) noexcept {
+    if (!state_) return {errc::not_initialized, state_.message()};
+    if (status s = detail::check_images(width_, height_, {base, right, top}, out); !s) return s;
+    const auto t0 = detail::clock::now();
+    horizontal_.build(base, right, executor);
+    vertical_.build(base, top, executor);
+    const matcher_parameters& p = core_.parameters();
+    if (p.weighting == trinocular_weighting::structure_tensor) {
+      structure_tensor_weights(base, weights_, Census::width, Census::height, p.weight_regularization,
+                               weights_scratch_, weights_scratch_bytes(width_));
+    } else {
+      for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) weights_(x, y) = weight_one / 2;
+    }
+    timing_.census = detail::ms_since(t0);
+    timing_.hierarchy = 0;
+    core_.run([&](int y, std::uint8_t* row, std::ptrdiff_t stride) { cost_row(y, row, stride); }, base, out, timing_);
+    timing_.total = detail::ms_since(t0);
+    return {};
+  }
+
+  status state_{errc::not_initialized, "matcher not constructed"};
+  matcher_timing timing_{};
+  int width_ = 0, height_ = 0;
+  int ratio64_ = weight_one;  // vertical baseline ratio in 64ths
+  int vertical_disparities_ = 0;
+  std::ptrdiff_t raw_stride_ = 0;
+  detail::matcher_core<Census, paths, level_count, A> core_{};
+  stereo_pair<Census, level_count, pair_orientation::horizontal, A> horizontal_{};
+  stereo_pair<Census, level_count, pair_orientation::vertical, A> vertical_{};
+  std::uint8_t* horizontal_row_ = nullptr;
+  std::uint8_t* vertical_row_ = nullptr;
+  std::uint8_t* raw_vertical_ = nullptr;
+  image_view<std::uint8_t> weights_{};
+  std::byte* weights_scratch_ = nullptr;
+  aligned_buffer memory_{};
+};
+
+}  // namespace tristereo
