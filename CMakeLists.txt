@@ -12,7 +12,7 @@ option(TRISTEREO_BUILD_EXAMPLES "Build the tristereo tool and the examples" ${TR
 option(TRISTEREO_BUILD_BENCHMARKS "Build the benchmarks" ${TRISTEREO_IS_TOP_LEVEL})
 option(TRISTEREO_INSTALL "Generate the install target" ${TRISTEREO_IS_TOP_LEVEL})
 option(TRISTEREO_NATIVE "Compile the tool, tests and benchmarks for this machine (-march=native)" ON)
-option(TRISTEREO_WITH_RENDER "Build the synthetic scene renderer into the tool" OFF)
+option(TRISTEREO_WITH_RENDER "Build the synthetic scene renderer into the tool (tristereo scene)" ON)
 option(TRISTEREO_WITH_OPENCV "Compare against OpenCV's StereoSGBM where OpenCV is found" ON)
 
 include(GNUInstallDirs)

@@ -18,8 +18,9 @@ else()
 endif()
 
 # The synthetic scene renderer (`tristereo scene`).
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render.cmake" AND TRISTEREO_WITH_RENDER)
+if(TRISTEREO_WITH_RENDER)
   include("${CMAKE_CURRENT_SOURCE_DIR}/render.cmake")
+  target_compile_definitions(tristereo_tool_support PUBLIC TRISTEREO_WITH_RENDER=1)
 endif()
 
 add_executable(tristereo_cli tool/main.cpp)

@@ -17,7 +17,7 @@ function(tristereo_add_test name)
 endfunction()
 
 # Synthetic scenes (the renderer's own tests live in render.cmake).
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render.cmake" AND TRISTEREO_WITH_RENDER)
+if(TRISTEREO_WITH_RENDER)
   include("${CMAKE_CURRENT_SOURCE_DIR}/render.cmake")
 endif()
 

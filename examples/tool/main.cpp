@@ -20,6 +20,9 @@
 #include "opencv_baseline.hpp"
 #include "options.hpp"
 #include "scene.hpp"
+#if TRISTEREO_WITH_RENDER
+#include "scene_command.hpp"
+#endif
 
 #ifndef TRISTEREO_DEMO_SCENE
 #define TRISTEREO_DEMO_SCENE "tests/data/middlebury/cones"
@@ -104,6 +107,7 @@ int usage() {
                "                  [--adaptive-p2 S] [--uniqueness R] [--lr-check N] [--no-subpixel]\n"
                "                  [--threads N] [--repeat N] [--timing]\n"
                "  tristereo eval  --dataset DIR [-d N] [match options] [--json FILE] [--baseline opencv]\n"
+               "  tristereo scene --preset NAME --seed S --out DIR | --all --out DIR | --list\n"
                "  tristereo demo  [--scene DIR]\n");
   return 0;
 }
@@ -355,11 +359,14 @@ int main(int argc, char** argv) {
   if (command == "match") return cmd_match(args);
   if (command == "eval") return cmd_eval(args);
   if (command == "demo") return cmd_demo(args);
+#if TRISTEREO_WITH_RENDER
+  if (command == "scene") return tristereo::tool::cmd_scene(args);
+#endif
   if (command == "--help" || command == "-h" || command == "help") return usage();
   if (command == "--version") {
     std::printf("tristereo %d.%d.%d (%s)\n", TRISTEREO_VERSION_MAJOR, TRISTEREO_VERSION_MINOR, TRISTEREO_VERSION_PATCH,
                 tristereo::simd::default_arch::name());
     return 0;
   }
-  return fail("unknown command '" + command + "': use match, eval or demo (try tristereo --help)");
+  return fail("unknown command '" + command + "': use match, eval, scene or demo (try tristereo --help)");
 }

@@ -1,0 +1,308 @@
+// Specular regions (DESIGN.md step 8): connected areas of high degree of linear polarization,
+// where glass or water reflect the sky and a matcher finds the reflection's depth, not the
+// surface's.
+//
+//   1. threshold: candidate where DoLP >= dolp_threshold (NaN is not);
+//   2. cleanup with a (2r+1) x (2r+1) square: an opening (erode, dilate) removes speckles
+//      narrower than the square, then a closing (dilate, erode) fills holes and cracks narrower
+//      than it. The square is clipped at the image border (pixels outside do not count), so a
+//      region touching the border is not eaten from there;
+//   3. connected components (4- or 8-connectivity), two raster passes with union-find;
+//      components of fewer than min_area pixels are dropped.
+// Labels are 1..count in the raster order of each region's first pixel; 0 is not specular.
+//
+// A specular_regions object is configured once for an image size: it takes all its memory then
+// (its own, or carved from a caller's workspace) and compute() never allocates.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "../core/image.hpp"
+#include "../core/memory.hpp"
+#include "../core/status.hpp"
+#include "../core/workspace.hpp"
+
+namespace tristereo {
+
+enum class connectivity : std::uint8_t { four = 4, eight = 8 };
+
+struct specular_parameters {
+  float dolp_threshold = 0.25f;  // in (0, 1]
+  int cleanup_radius = 1;        // r of the square, 0..16; 0 skips the cleanup
+  int min_area = 64;             // pixels, >= 1
+  connectivity neighbours = connectivity::eight;
+};
+
+// Inclusive pixel bounds.
+struct pixel_box {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+
+struct specular_region {
+  std::int32_t label = 0;
+  int area = 0;  // pixels
+  pixel_box box;
+};
+
+namespace detail {
+
+// 1-D box erosion (all of the clipped window set) or dilation (any set) of 0/1 bytes along a row.
+inline void morph_row(const std::uint8_t* src, std::uint8_t* dst, int n, int r, bool erode) noexcept {
+  int count = 0;
+  for (int i = 0; i <= r && i < n; ++i) count += src[i];
+  for (int x = 0; x < n; ++x) {
+    const int lo = x - r < 0 ? 0 : x - r, hi = x + r >= n ? n - 1 : x + r;
+    dst[x] = static_cast<std::uint8_t>(erode ? count == hi - lo + 1 : count > 0);
+    if (x + r + 1 < n) count += src[x + r + 1];
+    if (x - r >= 0) count -= src[x - r];
+  }
+}
+
+// The same along columns, all columns at once (counts: width ints).
+inline void morph_columns(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst, int r, bool erode,
+                          int* counts) noexcept {
+  const int w = src.width, h = src.height;
+  for (int x = 0; x < w; ++x) counts[x] = 0;
+  for (int y = 0; y <= r && y < h; ++y)
+    for (int x = 0; x < w; ++x) counts[x] += src(x, y);
+  for (int y = 0; y < h; ++y) {
+    const int lo = y - r < 0 ? 0 : y - r, hi = y + r >= h ? h - 1 : y + r;
+    const int full = hi - lo + 1;
+    std::uint8_t* d = dst.row(y);
+    for (int x = 0; x < w; ++x) d[x] = static_cast<std::uint8_t>(erode ? counts[x] == full : counts[x] > 0);
+    if (y + r + 1 < h) {
+      const std::uint8_t* a = src.row(y + r + 1);
+      for (int x = 0; x < w; ++x) counts[x] += a[x];
+    }
+    if (y - r >= 0) {
+      const std::uint8_t* s = src.row(y - r);
+      for (int x = 0; x < w; ++x) counts[x] -= s[x];
+    }
+  }
+}
+
+// Square (2r+1)^2 erosion or dilation of a 0/1 image, clipped at the border; tmp: same size.
+// src and dst may be the same image.
+inline void morph_square(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst, image_view<std::uint8_t> tmp,
+                         int r, bool erode, int* counts) noexcept {
+  for (int y = 0; y < src.height; ++y) morph_row(src.row(y), tmp.row(y), src.width, r, erode);
+  morph_columns(tmp, dst, r, erode, counts);
+}
+
+// Union-find over provisional labels: parent[i] <= i, so a forward pass resolves every root.
+inline std::int32_t find_root(std::int32_t* parent, std::int32_t i) noexcept {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+inline std::int32_t unite(std::int32_t* parent, std::int32_t a, std::int32_t b) noexcept {
+  a = find_root(parent, a);
+  b = find_root(parent, b);
+  if (a < b) {
+    parent[b] = a;
+    return a;
+  }
+  parent[a] = b;
+  return b;
+}
+
+}  // namespace detail
+
+class specular_regions {
+ public:
+  specular_regions() noexcept = default;
+  specular_regions(const specular_regions&) = delete;
+  specular_regions& operator=(const specular_regions&) = delete;
+  specular_regions(specular_regions&&) noexcept = default;
+  specular_regions& operator=(specular_regions&&) noexcept = default;
+
+  static status check(int width, int height, const specular_parameters& p) noexcept {
+    if (width < 1 || height < 1) return {errc::empty_image, "specular regions: image size must be positive"};
+    if (!(p.dolp_threshold > 0.0f && p.dolp_threshold <= 1.0f))
+      return {errc::bad_parameter, "specular regions: DoLP threshold must be in (0, 1]"};
+    if (p.cleanup_radius < 0 || p.cleanup_radius > 16)
+      return {errc::bad_parameter, "specular regions: cleanup radius must be 0 to 16"};
+    if (p.min_area < 1) return {errc::bad_parameter, "specular regions: minimum area must be at least 1"};
+    if (p.neighbours != connectivity::four && p.neighbours != connectivity::eight)
+      return {errc::bad_parameter, "specular regions: connectivity must be 4 or 8"};
+    return {};
+  }
+
+  // Bytes of workspace configure(..., ws) takes (0 when the arguments are invalid).
+  static std::size_t workspace_bytes(int width, int height, const specular_parameters& p) noexcept {
+    if (!check(width, height, p)) return 0;
+    specular_regions probe;
+    workspace sizing;
+    probe.layout(width, height, p, sizing);
+    return sizing.used();
+  }
+
+  // Checks the parameters and allocates everything compute() needs.
+  status configure(int width, int height, const specular_parameters& p) noexcept {
+    state_ = check(width, height, p);
+    if (!state_) return state_;
+    memory_.release();
+    if (!memory_.reset(workspace_bytes(width, height, p)))
+      return state_ = {errc::out_of_memory, "specular regions: cannot allocate"};
+    workspace ws(memory_.data(), memory_.size());
+    return configure(width, height, p, ws);
+  }
+  // The same in caller memory (ws must hold workspace_bytes()).
+  status configure(int width, int height, const specular_parameters& p, workspace& ws) noexcept {
+    state_ = check(width, height, p);
+    if (!state_) return state_;
+    if (!layout(width, height, p, ws) || ws.overflowed())
+      return state_ = {errc::out_of_memory, "specular regions: workspace too small"};
+    count_ = 0;
+    return state_;
+  }
+  const status& state() const noexcept { return state_; }
+
+  // Finds the regions of a DoLP image; labels receives 0 or the region's label per pixel.
+  status compute(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
+    if (!state_) return {errc::not_initialized, "specular regions: not configured"};
+    count_ = 0;
+    if (status s = check_view(dolp, "specular regions: empty DoLP image", "specular regions: DoLP stride smaller than width"); !s)
+      return s;
+    if (!dolp.same_size(width_, height_) || !labels.same_size(width_, height_))
+      return {errc::size_mismatch, "specular regions: images differ from the configured size"};
+    if (labels.data == nullptr || labels.stride < labels.width)
+      return {errc::bad_stride, "specular regions: label stride smaller than width"};
+    const int w = width_, h = height_;
+    const float t = params_.dolp_threshold;
+    for (int y = 0; y < h; ++y) {
+      const float* d = dolp.row(y);
+      std::uint8_t* m = mask_.row(y);
+      for (int x = 0; x < w; ++x) m[x] = static_cast<std::uint8_t>(d[x] >= t);
+    }
+    if (const int r = params_.cleanup_radius; r > 0) {
+      detail::morph_square(mask_, mask_, tmp_, r, true, counts_);   // opening: speckles go
+      detail::morph_square(mask_, mask_, tmp_, r, false, counts_);
+      detail::morph_square(mask_, mask_, tmp_, r, false, counts_);  // closing: holes fill
+      detail::morph_square(mask_, mask_, tmp_, r, true, counts_);
+    }
+    label_components(labels);
+    return {};
+  }
+
+  // The regions of the last compute(), in label order (regions()[i].label == i + 1).
+  const specular_region* regions() const noexcept { return regions_; }
+  int count() const noexcept { return count_; }
+  // The cleaned candidate mask of the last compute() (1 = specular, before the area filter).
+  image_view<const std::uint8_t> cleaned_mask() const noexcept { return mask_; }
+  const specular_parameters& parameters() const noexcept { return params_; }
+
+ private:
+  bool layout(int width, int height, const specular_parameters& p, workspace& ws) noexcept {
+    width_ = width;
+    height_ = height;
+    params_ = p;
+    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    // a new provisional label needs a background pixel on its left: at most ceil(w / 2) per row
+    labels_capacity_ = static_cast<std::size_t>(height) * static_cast<std::size_t>((width + 1) / 2) + 1;
+    region_capacity_ = pixels / static_cast<std::size_t>(p.min_area) + 1;
+    std::uint8_t* m = ws.take<std::uint8_t>(pixels);
+    std::uint8_t* t = ws.take<std::uint8_t>(pixels);
+    counts_ = ws.take<int>(static_cast<std::size_t>(width));
+    parent_ = ws.take<std::int32_t>(labels_capacity_);
+    area_ = ws.take<std::int32_t>(labels_capacity_);
+    regions_ = ws.take<specular_region>(region_capacity_);
+    mask_ = {m, width, height, width};
+    tmp_ = {t, width, height, width};
+    return m && t && counts_ && parent_ && area_ && regions_;
+  }
+
+  void label_components(image_view<std::int32_t> labels) noexcept {
+    const int w = width_, h = height_;
+    const bool eight = params_.neighbours == connectivity::eight;
+    std::int32_t next = 1;
+    parent_[0] = 0;
+    // pass 1: provisional labels, equivalences in parent_
+    for (int y = 0; y < h; ++y) {
+      const std::uint8_t* m = mask_.row(y);
+      std::int32_t* l = labels.row(y);
+      const std::int32_t* up = y > 0 ? labels.row(y - 1) : nullptr;
+      for (int x = 0; x < w; ++x) {
+        if (!m[x]) {
+          l[x] = 0;
+          continue;
+        }
+        std::int32_t id = 0;
+        auto join = [&](std::int32_t other) {
+          if (other == 0) return;
+          id = id == 0 ? detail::find_root(parent_, other) : detail::unite(parent_, id, other);
+        };
+        if (x > 0) join(l[x - 1]);
+        if (up) {
+          join(up[x]);
+          if (eight) {
+            if (x > 0) join(up[x - 1]);
+            if (x + 1 < w) join(up[x + 1]);
+          }
+        }
+        if (id == 0) {
+          id = next++;
+          parent_[id] = id;
+        }
+        l[x] = id;
+      }
+    }
+    // resolve roots (parent <= self) and count each component's area
+    for (std::int32_t i = 1; i < next; ++i) {
+      parent_[i] = parent_[parent_[i]];
+      area_[i] = 0;
+    }
+    for (int y = 0; y < h; ++y) {
+      const std::int32_t* l = labels.row(y);
+      for (int x = 0; x < w; ++x)
+        if (l[x]) ++area_[parent_[l[x]]];
+    }
+    // final labels: roots in increasing order are in the raster order of their first pixel
+    for (std::int32_t i = 1; i < next; ++i) {
+      if (parent_[i] != i) continue;
+      if (area_[i] >= params_.min_area) {
+        specular_region& r = regions_[count_];
+        r.label = ++count_;
+        r.area = area_[i];
+        r.box = {w, h, -1, -1};
+        area_[i] = r.label;
+      } else {
+        area_[i] = 0;
+      }
+    }
+    // pass 2: final labels and boxes
+    for (int y = 0; y < h; ++y) {
+      std::int32_t* l = labels.row(y);
+      for (int x = 0; x < w; ++x) {
+        if (!l[x]) continue;
+        const std::int32_t f = area_[parent_[l[x]]];
+        l[x] = f;
+        if (f) {
+          pixel_box& b = regions_[f - 1].box;
+          b.x0 = x < b.x0 ? x : b.x0;
+          b.x1 = x > b.x1 ? x : b.x1;
+          b.y0 = y < b.y0 ? y : b.y0;
+          b.y1 = y;
+        }
+      }
+    }
+  }
+
+  aligned_buffer memory_;
+  status state_{errc::not_initialized, "specular regions: not configured"};
+  specular_parameters params_;
+  int width_ = 0, height_ = 0;
+  std::size_t labels_capacity_ = 0, region_capacity_ = 0;
+  image_view<std::uint8_t> mask_, tmp_;
+  int* counts_ = nullptr;
+  std::int32_t* parent_ = nullptr;
+  std::int32_t* area_ = nullptr;
+  specular_region* regions_ = nullptr;
+  int count_ = 0;
+};
+
+}  // namespace tristereo
