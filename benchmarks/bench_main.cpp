@@ -50,8 +50,8 @@ void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threa
     return;
   }
   image<float> out(s.w, s.h);
-  m->compute(p.left.view(), p.right.view(), out.view());  // first touch of the workspace
-  for (auto _ : state) m->compute(p.left.view(), p.right.view(), out.view());
+  m->compute(p.left.view(), p.right.view(), {}, out.view());  // first touch of the workspace
+  for (auto _ : state) m->compute(p.left.view(), p.right.view(), {}, out.view());
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["bytes/cell"] = double(m->memory_bytes()) / (double(s.w) * s.h * n);
 }

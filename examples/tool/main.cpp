@@ -106,7 +106,8 @@ int usage() {
                "                  [--upsample unbiased|paper] [--spatial nearest|bilinear] [--level-weights W0,W1,W2]\n"
                "                  [--adaptive-p2 S] [--uniqueness R] [--lr-check N] [--no-subpixel]\n"
                "                  [--threads N] [--repeat N] [--timing]\n"
-               "  tristereo eval  --dataset DIR [-d N] [match options] [--json FILE] [--baseline opencv]\n"
+               "                  [--top T.png [--weighting structure|sum] [--vertical-ratio R]]\n"
+               "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [match options] [--json FILE] [--baseline opencv]\n"
                "  tristereo scene --preset NAME --seed S --out DIR | --all --out DIR | --list\n"
                "  tristereo demo  [--scene DIR]\n");
   return 0;
@@ -122,7 +123,6 @@ int cmd_match(const std::vector<std::string>& args) {
   if (!a.parse(args, valued, flags, error)) return fail(error);
   match_config c;
   if (!read_match_config(a, true, c, error)) return fail(error);
-  if (a.has("--top")) return fail("--top (trinocular matching) is not available in this build");
   if (a.has("--polar-raw")) return fail("--polar-raw (polarization camera) is not available in this build");
   if (a.has("--wires")) return fail("--wires (wire triangulation) is not available in this build");
   if (!a.has("--left")) return fail("missing --left B.png");
@@ -141,12 +141,20 @@ int cmd_match(const std::vector<std::string>& args) {
   if (left.width() != right.width() || left.height() != right.height())
     return fail("--left is " + std::to_string(left.width()) + "x" + std::to_string(left.height()) + " but --right is " +
                 std::to_string(right.width()) + "x" + std::to_string(right.height()));
+  image<std::uint8_t> top;
+  if (a.has("--top")) {
+    if (status s = load_grey8(a.get("--top"), top); !s) return fail("cannot read '" + a.get("--top") + "': " + s.message());
+    if (top.width() != left.width() || top.height() != left.height())
+      return fail("--left is " + std::to_string(left.width()) + "x" + std::to_string(left.height()) + " but --top is " +
+                  std::to_string(top.width()) + "x" + std::to_string(top.height()));
+    c.cameras = 3;
+  }
   status st;
   auto matcher = make_matcher(c, left.width(), left.height(), st);
   if (!matcher) return fail(st.message());
   image<float> disparity(left.width(), left.height());
   for (long run = 1; run <= repeat; ++run) {
-    if (status s = matcher->compute(left.view(), right.view(), disparity.view()); !s) return fail(s.message());
+    if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
     if (a.has("--timing")) print_timing(static_cast<int>(run), left.width(), left.height(), c, matcher->timing());
   }
   outputs out;
@@ -169,10 +177,12 @@ struct scene_row {
 void print_table(const std::vector<scene_row>& rows, const std::vector<std::string>& labels) {
   std::printf("| scene | N | bad-1 | bad-2 | bad-4 |");
   for (const auto& l : labels) std::printf(" %s bad-1 | %s bad-2 | %s bad-4 |", l.c_str(), l.c_str(), l.c_str());
-  std::printf(" density | ms |\n|---|---:|---:|---:|---:|");
+  const bool wires = std::find(labels.begin(), labels.end(), "wire") != labels.end();
+  std::printf("%s density | ms |\n|---|---:|---:|---:|---:|", wires ? " wire recall |" : "");
   for (std::size_t i = 0; i < labels.size(); ++i) std::printf("---:|---:|---:|");
-  std::printf("---:|---:|\n");
-  std::vector<double> sum(3 + 3 * labels.size() + 2, 0.0);
+  std::printf("%s---:|---:|\n", wires ? "---:|" : "");
+  // columns: bad-1/2/4, then per mask bad-1/2/4, then wire recall, density, ms
+  std::vector<double> sum(3 + 3 * labels.size() + 3, 0.0);
   std::vector<int> count(sum.size(), 0);
   auto cell = [&](std::size_t column, double v, int digits = 2) {
     if (!std::isnan(v)) {
@@ -190,13 +200,22 @@ void print_table(const std::vector<scene_row>& rows, const std::vector<std::stri
         if (p.first == labels[l]) m = &p.second;
       for (int i = 0; i < 3; ++i) cell(3 + 3 * l + static_cast<std::size_t>(i), m ? m->bad_percent(i) : NAN);
     }
+    if (wires) {
+      // wire recall: wire pixels valid and within 2 px of the wire's own disparity
+      double recall = NAN;
+      for (const auto& p : r.masks)
+        if (p.first == "wire" && p.second.pixels > 0) recall = 100.0 - p.second.bad2();
+      cell(sum.size() - 3, recall);
+    }
     cell(sum.size() - 2, r.density);
     cell(sum.size() - 1, r.ms, 1);
     std::printf("\n");
   }
   std::printf("| **mean** | |");
-  for (std::size_t i = 0; i < sum.size(); ++i)
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    if (i == sum.size() - 3 && !wires) continue;
     std::printf(" %s |", count[i] ? fmt(sum[i] / count[i], i + 1 == sum.size() ? 1 : 2).c_str() : "-");
+  }
   std::printf("\n");
 }
 
@@ -219,13 +238,16 @@ std::string json_rows(const std::vector<scene_row>& rows) {
 
 int cmd_eval(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
-  valued.insert({"--dataset", "--json", "--baseline"});
+  valued.insert({"--dataset", "--json", "--baseline", "--cameras"});
   arguments a;
   std::string error;
   if (!a.parse(args, valued, match_flag_options(), error)) return fail(error);
   if (!a.has("--dataset")) return fail("missing --dataset DIR");
   match_config base;
   if (!read_match_config(a, false, base, error)) return fail(error);
+  long cameras = 2;
+  if (!a.get_int("--cameras", 2, 3, cameras, error)) return fail(error);
+  base.cameras = static_cast<int>(cameras);
   const bool opencv = a.has("--baseline");
   if (opencv && a.get("--baseline") != "opencv") return fail("--baseline must be 'opencv'");
   if (opencv && !opencv_available()) return fail("--baseline opencv: this tristereo was built without OpenCV");
@@ -238,7 +260,9 @@ int cmd_eval(const std::vector<std::string>& args) {
     scene s;
     if (!load_scene(folder, s, error)) return fail(error);
     if (s.truth.empty()) return fail("scene '" + folder + "' has no gt.pfm");
+    if (base.cameras == 3 && s.top.empty()) return fail("scene '" + folder + "' has no top.png (needed by --cameras 3)");
     match_config c = base;
+    if (!a.has("--vertical-ratio")) c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
     if (!a.has("-d")) {
       if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities; pass -d N");
       const matcher_parameters d = match_config::default_parameters(s.disparities);
@@ -250,7 +274,7 @@ int cmd_eval(const std::vector<std::string>& args) {
     auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
     if (!matcher) return fail("scene '" + s.name + "': " + st.message());
     image<float> disparity(s.left.width(), s.left.height());
-    if (status r = matcher->compute(s.left.view(), s.right.view(), disparity.view()); !r)
+    if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r)
       return fail("scene '" + s.name + "': " + r.message());
     auto score = [&](const image<float>& d, double ms, const std::string& name) {
       scene_row row;
@@ -313,10 +337,10 @@ int cmd_demo(const std::vector<std::string>& args) {
   auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
   if (!matcher) return fail(st.message());
   image<float> disparity(s.left.width(), s.left.height());
-  if (status r = matcher->compute(s.left.view(), s.right.view(), disparity.view()); !r) return fail(r.message());
+  if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r) return fail(r.message());
   double best = matcher->timing().total;
   for (int i = 0; i < 4; ++i) {  // the first run warms caches; report the best of five
-    matcher->compute(s.left.view(), s.right.view(), disparity.view());
+    matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
     best = std::min(best, matcher->timing().total);
   }
   const std::string png = folder + "/tristereo_disparity.png", pfm = folder + "/tristereo_disparity.pfm";

@@ -20,7 +20,7 @@ matcher_parameters match_config::default_parameters(int disparities) {
 const std::set<std::string>& match_valued_options() {
   static const std::set<std::string> s = {"-d", "--census", "--scales", "--paths", "--p1", "--p2", "--adaptive-p2",
                                           "--uniqueness", "--lr-check", "--threads", "--upsample", "--spatial",
-                                          "--level-weights"};
+                                          "--level-weights", "--weighting", "--vertical-ratio", "--weight-regularization"};
   return s;
 }
 const std::set<std::string>& match_flag_options() {
@@ -99,35 +99,61 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
   if (!args.get_int("--threads", 1, 256, v, error)) return false;
   c.threads = static_cast<int>(v);
   if (args.has("--no-subpixel")) p.subpixel = false;
+  const std::string weighting = args.get("--weighting", "structure");
+  if (weighting != "structure" && weighting != "sum") {
+    error = "--weighting must be 'structure' or 'sum', got '" + weighting + "'";
+    return false;
+  }
+  p.weighting = weighting == "sum" ? trinocular_weighting::sum : trinocular_weighting::structure_tensor;
+  v = p.weight_regularization;
+  if (!args.get_int("--weight-regularization", 1, 65535, v, error)) return false;
+  p.weight_regularization = static_cast<std::uint16_t>(v);
+  double ratio = p.vertical_ratio;
+  if (!args.get_double("--vertical-ratio", 0.125, 8.0, ratio, error)) return false;
+  p.vertical_ratio = static_cast<float>(ratio);
   return true;
 }
 
 namespace {
 
-template <class Census, int Paths, int Levels>
-class binocular_matcher final : public any_matcher {
+// Pipeline: binocular<...> or trinocular<...>.
+template <class Pipeline, bool Trinocular>
+class pipeline_matcher final : public any_matcher {
  public:
-  binocular_matcher(int width, int height, const match_config& c)
-      : matcher_(width, height, c.parameters), pool_(c.threads), bytes_(decltype(matcher_)::required_bytes(width, height, c.parameters)) {}
+  pipeline_matcher(int width, int height, const match_config& c)
+      : matcher_(width, height, c.parameters), pool_(c.threads), bytes_(Pipeline::required_bytes(width, height, c.parameters)) {}
   status state() const { return matcher_.state(); }
   status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                 image_view<float> disparity) override {
-    return matcher_.compute(base, right, disparity, pool_);
+                 image_view<const std::uint8_t> top, image_view<float> disparity) override {
+    if constexpr (Trinocular)
+      return matcher_.compute(base, right, top, disparity, pool_);
+    else
+      return matcher_.compute(base, right, disparity, pool_);
   }
   const matcher_timing& timing() const override { return matcher_.timing(); }
   std::size_t memory_bytes() const override { return bytes_; }
 
  private:
-  binocular<Census, sgm<Paths>, levels<Levels>> matcher_;
+  Pipeline matcher_;
   thread_pool pool_;
   std::size_t bytes_;
 };
 
 template <class Census, int Paths, int Levels>
 std::unique_ptr<any_matcher> build(const match_config& c, int width, int height, status& error) {
-  auto m = std::make_unique<binocular_matcher<Census, Paths, Levels>>(width, height, c);
-  if (!m->state()) {
-    error = m->state();
+  std::unique_ptr<any_matcher> m;
+  status st;
+  if (c.cameras == 3) {
+    auto t = std::make_unique<pipeline_matcher<trinocular<Census, sgm<Paths>, levels<Levels>>, true>>(width, height, c);
+    st = t->state();
+    m = std::move(t);
+  } else {
+    auto b = std::make_unique<pipeline_matcher<binocular<Census, sgm<Paths>, levels<Levels>>, false>>(width, height, c);
+    st = b->state();
+    m = std::move(b);
+  }
+  if (!st) {
+    error = st;
     return nullptr;
   }
   return m;

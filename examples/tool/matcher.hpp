@@ -7,6 +7,7 @@
 
 #include <tristereo/core/image.hpp>
 #include <tristereo/pipelines/binocular.hpp>
+#include <tristereo/pipelines/trinocular.hpp>
 
 #include "options.hpp"
 
@@ -16,8 +17,9 @@ namespace tool {
 struct match_config {
   std::string census = "9x7";  // 5x5, 7x7 or 9x7
   int paths = 8;               // 4 or 8
-  int scales = 3;              // pyramid levels (the paper's hierarchy), 1 to 3
+  int scales = 1;              // pyramid levels (the paper's hierarchy), 1 to 3; see README
   int threads = 1;
+  int cameras = 2;             // 2: binocular, 3: trinocular (base, right, top)
   matcher_parameters parameters = default_parameters(64);
 
   // The defaults of the tool; see README ("Choosing parameters") for how they were measured.
@@ -34,8 +36,9 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
 class any_matcher {
  public:
   virtual ~any_matcher() = default;
+  // top: the third camera's image for a trinocular matcher (ignored by a binocular one)
   virtual status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                         image_view<float> disparity) = 0;
+                         image_view<const std::uint8_t> top, image_view<float> disparity) = 0;
   virtual const matcher_timing& timing() const = 0;
   virtual std::size_t memory_bytes() const = 0;
 };

@@ -66,6 +66,13 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
   };
   if (status st = load_grey8(folder + "/left.png", s.left); !st) return fail("left.png", st);
   if (status st = load_grey8(folder + "/right.png", s.right); !st) return fail("right.png", st);
+  if (exists(folder + "/top.png")) {
+    if (status st = load_grey8(folder + "/top.png", s.top); !st) return fail("top.png", st);
+    if (s.top.width() != s.left.width() || s.top.height() != s.left.height()) {
+      error = "'" + folder + "/top.png' differs in size from left.png";
+      return false;
+    }
+  }
   if (exists(folder + "/gt.pfm")) {
     if (status st = io::read_pfm(folder + "/gt.pfm", s.truth); !st) return fail("gt.pfm", st);
     if (s.truth.width() != s.left.width() || s.truth.height() != s.left.height()) {
@@ -101,6 +108,12 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
     std::stringstream ss;
     ss << json.rdbuf();
     s.disparities = json_int(ss.str(), "num_disparities");
+    const std::string text = ss.str();
+    const auto k = text.find("\"baseline_ratio\"");
+    if (k != std::string::npos) {
+      const auto colon = text.find(':', k);
+      if (colon != std::string::npos) s.baseline_ratio = std::atof(text.c_str() + colon + 1);
+    }
   }
   if (s.disparities == 0) {
     const auto slash = folder.find_last_of('/');

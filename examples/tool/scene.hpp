@@ -14,10 +14,11 @@ namespace tool {
 struct scene {
   std::string name;
   std::string folder;
-  image<std::uint8_t> left, right;
+  image<std::uint8_t> left, right, top;  // top: empty when the folder has no top.png
   image<float> truth;  // empty when the folder has no gt.pfm
   std::vector<std::pair<std::string, image<std::uint8_t>>> masks;  // "nonocc", "wire", ...
   int disparities = 0;  // from scene.json ("num_disparities") or the dataset's scenes.tsv; 0 if unknown
+  double baseline_ratio = 1.0;  // scene.json "baseline_ratio": vertical over horizontal baseline
 };
 
 // Loads one scene folder; error names the file that failed.

@@ -1,4 +1,5 @@
-// The binocular matcher: census -> Hamming costs (1 to 3 pyramid levels, added coarse to fine)
+// The binocular matcher: census -> Hamming costs (1 to 3 pyramid levels, added coarse to fine;
+// one by default, measured best on Middlebury and the synthetic set, see README)
 // -> SGM (4 or 8 paths) -> winner-takes-all, uniqueness, sub-pixel parabola, optional
 // left-right check. Composed at compile time:
 //
@@ -22,7 +23,7 @@
 
 namespace tristereo {
 
-template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<3>,
+template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<1>,
           class A = simd::default_arch>
 class binocular {
  public:

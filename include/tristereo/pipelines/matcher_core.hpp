@@ -59,7 +59,7 @@ struct matcher_parameters {
   // structure-tensor weights per window pixel (trinocular_weights.hpp)
   trinocular_weighting weighting = trinocular_weighting::structure_tensor;
   float vertical_ratio = 1.0f;
-  std::uint16_t weight_regularization = 16;
+  std::uint16_t weight_regularization = 256;
 
   hierarchy_parameters hierarchy() const noexcept {
     hierarchy_parameters h;

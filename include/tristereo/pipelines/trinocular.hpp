@@ -23,7 +23,7 @@
 
 namespace tristereo {
 
-template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<3>,
+template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<1>,
           class A = simd::default_arch>
 class trinocular {
  public:

@@ -168,6 +168,21 @@ inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const ba
   return batch<std::uint8_t, A>::load_aligned(z);
 }
 
+// (wires) float min, max and sqrt: xsimd's own everywhere but AVX-512, where its plain
+// _mm512_{min,max,sqrt}_ps pass _mm512_undefined_ps and GCC 12 flags maybe-uninitialized.
+template <class A>
+inline batch<float, A> min_f32(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+  return xsimd::min(a, b);
+}
+template <class A>
+inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+  return xsimd::max(a, b);
+}
+template <class A>
+inline batch<float, A> sqrt_f32(const batch<float, A>& x, requires_arch<generic>) noexcept {
+  return xsimd::sqrt(x);
+}
+
 // ---------------------------------------------------------------- SSE4.1 / SSE4.2
 #if XSIMD_WITH_SSE4_1
 inline __m128i popcount8_128(__m128i x) noexcept {
@@ -455,6 +470,19 @@ inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const ba
   const __m512i p = _mm512_packus_epi16(_mm512_min_epu16(lo, cap), _mm512_min_epu16(hi, cap));
   return _mm512_maskz_permutexvar_epi64(0xff, _mm512_set_epi64(7, 5, 3, 1, 6, 4, 2, 0), p);
 }
+// (wires) the maskz forms of float min, max and sqrt (see the generic ones)
+template <class A>
+inline batch<float, A> min_f32(const batch<float, A>& a, const batch<float, A>& b, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_min_ps(0xffff, a, b);
+}
+template <class A>
+inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& b, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_max_ps(0xffff, a, b);
+}
+template <class A>
+inline batch<float, A> sqrt_f32(const batch<float, A>& x, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_sqrt_ps(0xffff, x);
+}
 #endif
 
 // ---------------------------------------------------------------- NEON (AArch64)
@@ -599,8 +627,44 @@ inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<xsimd:
 }
 template <class A>
 inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<xsimd::avx512f>) noexcept {
-  const __m512i i = _mm512_max_epi32(_mm512_maskz_cvttps_epi32(0xffff, x), _mm512_setzero_si512());
+  const __m512i i = _mm512_maskz_max_epi32(0xffff, _mm512_maskz_cvttps_epi32(0xffff, x), _mm512_setzero_si512());
   _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm512_maskz_cvtusepi32_epi8(0xffff, i));
+}
+#endif
+// sqrt, min, max and floor of float lanes: xsimd's own, except on AVX-512, where xsimd's
+// intrinsics pass _mm512_undefined_ps and GCC 12 warns (-Wmaybe-uninitialized): maskz forms there.
+template <class A>
+inline batch<float, A> sqrt_f(const batch<float, A>& x, requires_arch<generic>) noexcept {
+  return xsimd::sqrt(x);
+}
+template <class A>
+inline batch<float, A> min_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+  return xsimd::min(a, b);
+}
+template <class A>
+inline batch<float, A> max_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+  return xsimd::max(a, b);
+}
+template <class A>
+inline batch<float, A> floor_f(const batch<float, A>& x, requires_arch<generic>) noexcept {
+  return xsimd::floor(x);
+}
+#if XSIMD_WITH_AVX512F
+template <class A>
+inline batch<float, A> sqrt_f(const batch<float, A>& x, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_sqrt_ps(0xffff, x);
+}
+template <class A>
+inline batch<float, A> min_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_min_ps(0xffff, a, b);
+}
+template <class A>
+inline batch<float, A> max_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_max_ps(0xffff, a, b);
+}
+template <class A>
+inline batch<float, A> floor_f(const batch<float, A>& x, requires_arch<xsimd::avx512f>) noexcept {
+  return _mm512_maskz_roundscale_ps(0xffff, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 }
 #endif
 #if XSIMD_WITH_NEON64
@@ -732,6 +796,38 @@ inline batch<float, A> load_as_float(const T* p) noexcept {
 template <class A>
 inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x) noexcept {
   kernel::store_as_u8<A>(p, x, A{});
+}
+// Float min, max (for lanes that are not NaN) and square root, free of GCC 12's AVX-512
+// maybe-uninitialized false positives.
+template <class A>
+inline batch<float, A> min_f32(const batch<float, A>& a, const batch<float, A>& b) noexcept {
+  return kernel::min_f32<A>(a, b, A{});
+}
+template <class A>
+inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& b) noexcept {
+  return kernel::max_f32<A>(a, b, A{});
+}
+template <class A>
+inline batch<float, A> sqrt_f32(const batch<float, A>& x) noexcept {
+  return kernel::sqrt_f32<A>(x, A{});
+}
+// Square root, minimum, maximum and floor of float lanes, as xsimd computes them (NaN lanes of
+// min and max: whatever the arch's instruction gives).
+template <class A>
+inline batch<float, A> sqrt(const batch<float, A>& x) noexcept {
+  return kernel::sqrt_f<A>(x, A{});
+}
+template <class A>
+inline batch<float, A> min(const batch<float, A>& a, const batch<float, A>& b) noexcept {
+  return kernel::min_f<A>(a, b, A{});
+}
+template <class A>
+inline batch<float, A> max(const batch<float, A>& a, const batch<float, A>& b) noexcept {
+  return kernel::max_f<A>(a, b, A{});
+}
+template <class A>
+inline batch<float, A> floor(const batch<float, A>& x) noexcept {
+  return kernel::floor_f<A>(x, A{});
 }
 // Lane i holds i.
 template <class T, class A>

@@ -179,8 +179,8 @@ TRISTEREO_ALWAYS_INLINE void put_stokes(const polarization_plan& plan, int x, in
   if (o.s2.data) put<A>(o.s2.row(y) + x, s2, count);
   if (o.dolp.data) {
     const bf zero(0.0f), one(1.0f);
-    const bf ratio = xsimd::sqrt(s1 * s1 + s2 * s2) / s0;  // 0/0 lanes are selected away
-    put<A>(o.dolp.row(y) + x, xsimd::select(s0 > zero, xsimd::min(ratio, one), zero), count);
+    const bf ratio = simd::sqrt<A>(s1 * s1 + s2 * s2) / s0;  // 0/0 lanes are selected away
+    put<A>(o.dolp.row(y) + x, xsimd::select(s0 > zero, simd::min<A>(ratio, one), zero), count);
   }
   if (o.aop.data) {
     const bf zero(0.0f);
@@ -189,8 +189,8 @@ TRISTEREO_ALWAYS_INLINE void put_stokes(const polarization_plan& plan, int x, in
   }
   if (o.intensity.data) {
     // S0 * 2^(7 - bits) is exact, so a fused multiply-add cannot change the rounding
-    const bf q = xsimd::floor(s0 * bf(plan.intensity_scale) + bf(0.5f));
-    const bf v = xsimd::min(xsimd::max(q, bf(0.0f)), bf(255.0f));
+    const bf q = simd::floor<A>(s0 * bf(plan.intensity_scale) + bf(0.5f));
+    const bf v = simd::min<A>(simd::max<A>(q, bf(0.0f)), bf(255.0f));
     std::uint8_t* p = o.intensity.row(y) + x;
     constexpr int n = static_cast<int>(simd::lanes<float, A>());
     if (count == n) {

@@ -1,0 +1,5 @@
+# Polarization stages (DESIGN.md step 8); included from tests/CMakeLists.txt.
+# Demosaicing and Stokes on every arch against the scalar reference; specular regions and the
+# plane fill (scalar code) once.
+tristereo_add_arch_test(polarization SOURCES polarization_test.cpp)
+tristereo_add_test(polarization_regions_test SOURCES polarization_regions_test.cpp)

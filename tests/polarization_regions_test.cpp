@@ -1,0 +1,392 @@
+// Specular regions (threshold, cleanup, components) and the robust plane fill: against a
+// brute-force reference, on synthetic scenes with known answers, and on bad input.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <tristereo/core/memory.hpp>
+#include <tristereo/core/workspace.hpp>
+#include <tristereo/stages/plane_fill.hpp>
+#include <tristereo/stages/specular_regions.hpp>
+
+#include "reference/polarization.hpp"
+#include "reference/random.hpp"
+
+using namespace tristereo;
+
+namespace {
+
+constexpr float inf = std::numeric_limits<float>::infinity();
+
+struct rect {
+  int x0, y0, x1, y1;  // inclusive
+  bool contains(int x, int y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+};
+
+void fill(image<float>& img, const rect& r, float v) {
+  for (int y = r.y0; y <= r.y1; ++y)
+    for (int x = r.x0; x <= r.x1; ++x) img(x, y) = v;
+}
+
+specular_regions configured(int w, int h, const specular_parameters& p) {
+  specular_regions s;
+  REQUIRE(s.configure(w, h, p).ok());
+  return s;
+}
+
+// labels of compute() against the brute-force reference, pixel for pixel
+long label_mismatches(const image<std::int32_t>& labels, const reference::labelling& want) {
+  long n = 0;
+  for (int y = 0; y < want.h; ++y)
+    for (int x = 0; x < want.w; ++x) n += labels(x, y) != want.label[static_cast<std::size_t>(y) * want.w + x];
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("specular regions: two blobs among speckles give exactly the two regions", "[polarization][specular]") {
+  const int w = 120, h = 90;
+  image<float> dolp(w, h);
+  reference::rng r(5);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) dolp(x, y) = 0.02f + 0.03f * static_cast<float>(r.uniform(0, 1000)) / 1000.0f;
+  // blob 1: a pane with small holes (1 and 2 pixels) of low DoLP
+  const rect pane{10, 10, 39, 29};
+  for (int y = pane.y0; y <= pane.y1; ++y)
+    for (int x = pane.x0; x <= pane.x1; ++x) dolp(x, y) = 0.55f + 0.1f * static_cast<float>(r.uniform(0, 100)) / 100.0f;
+  dolp(20, 15) = dolp(21, 15) = dolp(30, 22) = dolp(14, 26) = dolp(14, 27) = 0.05f;
+  // blob 2: a disk (water)
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if ((x - 85) * (x - 85) + (y - 60) * (y - 60) <= 144) dolp(x, y) = 0.8f;
+  // speckles: single pixels, 2x2 dots and a one-pixel line; a small square below min_area
+  for (int i = 0; i < 25; ++i) {
+    const int x = r.uniform(45, 65), y = r.uniform(40, 85);
+    dolp(x, y) = 0.9f;
+    if (i % 2) dolp(x + 1, y) = dolp(x, y + 1) = dolp(x + 1, y + 1) = 0.9f;
+  }
+  for (int x = 5; x < 30; ++x) dolp(x, 80) = 0.7f;
+  fill(dolp, {100, 5, 105, 10}, 0.7f);
+
+  specular_parameters p;  // threshold 0.25, radius 1, min area 64, 8-connectivity
+  specular_regions s = configured(w, h, p);
+  image<std::int32_t> labels(w, h);
+  REQUIRE(s.compute(dolp.view(), labels.view()).ok());
+  REQUIRE(s.count() == 2);
+  const specular_region& a = s.regions()[0];
+  const specular_region& b = s.regions()[1];
+  CHECK(a.label == 1);
+  CHECK(a.area == 600);  // the holes are filled
+  CHECK(a.box.x0 == 10);
+  CHECK(a.box.y0 == 10);
+  CHECK(a.box.x1 == 39);
+  CHECK(a.box.y1 == 29);
+  CHECK(b.label == 2);
+  CHECK(b.box.x0 >= 72);
+  CHECK(b.box.x0 <= 74);
+  CHECK(b.box.x1 >= 96);
+  CHECK(b.box.x1 <= 98);
+  CHECK(b.box.y0 >= 47);
+  CHECK(b.box.y1 <= 73);
+  CHECK(std::abs(b.area - 452) < 30);  // pi 12^2, less the disk's one-pixel tips
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      INFO(x << "," << y);
+      if (pane.contains(x, y)) REQUIRE(labels(x, y) == 1);
+      if (labels(x, y) == 2) REQUIRE((x - 85) * (x - 85) + (y - 60) * (y - 60) <= 144);
+    }
+  const auto want = reference::specular_labels(dolp.view(), p.dolp_threshold, p.cleanup_radius, p.min_area, true);
+  CHECK(want.count == 2);
+  CHECK(label_mismatches(labels, want) == 0);
+  CHECK(b.area == want.area[1]);
+
+  // without the cleanup the speckles and the line are regions of their own once min_area allows
+  specular_parameters raw = p;
+  raw.cleanup_radius = 0;
+  raw.min_area = 1;
+  specular_regions t = configured(w, h, raw);
+  REQUIRE(t.compute(dolp.view(), labels.view()).ok());
+  CHECK(t.count() > 5);
+}
+
+TEST_CASE("specular regions equal the brute-force reference on random images", "[polarization][specular]") {
+  const int w = 67, h = 41;
+  image<float> dolp(w, h);
+  reference::rng r(11);
+  for (int trial = 0; trial < 3; ++trial) {
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) dolp(x, y) = static_cast<float>(r.uniform(0, 100)) / 100.0f;
+    for (int radius : {0, 1, 2})
+      for (bool eight : {false, true})
+        for (int min_area : {1, 4, 30}) {
+          specular_parameters p;
+          p.dolp_threshold = trial == 0 ? 0.5f : 0.35f;
+          p.cleanup_radius = radius;
+          p.min_area = min_area;
+          p.neighbours = eight ? connectivity::eight : connectivity::four;
+          specular_regions s = configured(w, h, p);
+          image<std::int32_t> labels(w, h);
+          REQUIRE(s.compute(dolp.view(), labels.view()).ok());
+          const auto want = reference::specular_labels(dolp.view(), p.dolp_threshold, radius, min_area, eight);
+          INFO("radius " << radius << (eight ? " 8" : " 4") << "-connected, min area " << min_area);
+          REQUIRE(s.count() == want.count);
+          CHECK(label_mismatches(labels, want) == 0);
+          for (int i = 0; i < s.count(); ++i) {
+            const specular_region& g = s.regions()[i];
+            CHECK(g.label == i + 1);
+            CHECK(g.area == want.area[static_cast<std::size_t>(i)]);
+            int x0 = w, y0 = h, x1 = -1, y1 = -1;
+            for (int y = 0; y < h; ++y)
+              for (int x = 0; x < w; ++x)
+                if (labels(x, y) == g.label) {
+                  x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+                }
+            CHECK((g.box.x0 == x0 && g.box.y0 == y0 && g.box.x1 == x1 && g.box.y1 == y1));
+          }
+        }
+  }
+  // two squares that touch at a corner: one region with 8-connectivity, two with 4
+  image<float> two(20, 20);
+  fill(two, {2, 2, 5, 5}, 1.0f);
+  fill(two, {6, 6, 9, 9}, 1.0f);
+  specular_parameters p;
+  p.cleanup_radius = 0;
+  p.min_area = 1;
+  image<std::int32_t> labels(20, 20);
+  specular_regions s8 = configured(20, 20, p);
+  REQUIRE(s8.compute(two.view(), labels.view()).ok());
+  CHECK(s8.count() == 1);
+  p.neighbours = connectivity::four;
+  specular_regions s4 = configured(20, 20, p);
+  REQUIRE(s4.compute(two.view(), labels.view()).ok());
+  CHECK(s4.count() == 2);
+}
+
+TEST_CASE("specular regions: caller memory and bad input", "[polarization][specular][errors]") {
+  specular_parameters p;
+  const std::size_t bytes = specular_regions::workspace_bytes(50, 40, p);
+  REQUIRE(bytes > 0);
+  aligned_buffer memory(bytes);
+  workspace ws(memory.data(), memory.size());
+  specular_regions s;
+  image<float> dolp(50, 40);
+  image<std::int32_t> labels(50, 40);
+  CHECK(s.compute(dolp.view(), labels.view()).code() == errc::not_initialized);
+  REQUIRE(s.configure(50, 40, p, ws).ok());
+  fill(dolp, {10, 10, 30, 30}, 0.9f);
+  REQUIRE(s.compute(dolp.view(), labels.view()).ok());
+  CHECK(s.count() == 1);
+  workspace small(memory.data(), bytes / 2);
+  specular_regions t;
+  CHECK(t.configure(50, 40, p, small).code() == errc::out_of_memory);
+  CHECK(t.compute(dolp.view(), labels.view()).code() == errc::not_initialized);
+
+  image<float> other(51, 40);
+  CHECK(s.compute(other.view(), labels.view()).code() == errc::size_mismatch);
+  CHECK(s.compute({dolp.data(), 50, 40, 20}, labels.view()).code() == errc::bad_stride);
+  CHECK(s.compute({nullptr, 50, 40, 50}, labels.view()).code() == errc::empty_image);
+  specular_parameters bad = p;
+  bad.dolp_threshold = 0.0f;
+  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.min_area = 0;
+  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.cleanup_radius = -1;
+  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
+  CHECK(t.configure(0, 40, p).code() == errc::empty_image);
+}
+
+TEST_CASE("the robust plane fit recovers a known plane among 40 % outliers", "[polarization][plane]") {
+  const double a = 0.03, b = -0.02, c = 25.0;
+  reference::rng r(21);
+  std::vector<float> xs, ys, ds;
+  int outliers = 0;
+  for (int i = 0; i < 500; ++i) {
+    const int x = r.uniform(0, 199), y = r.uniform(0, 149);
+    const double plane = a * x + b * y + c;
+    double d = plane + 0.05 * (r.uniform(-1000, 1000) / 1000.0);
+    if (i % 5 < 2) {  // 40 %: far from the plane (at least 2 px)
+      do d = r.uniform(0, 6000) / 100.0;
+      while (std::fabs(d - plane) < 2.0);
+      ++outliers;
+    }
+    xs.push_back(static_cast<float>(x));
+    ys.push_back(static_cast<float>(y));
+    ds.push_back(static_cast<float>(d));
+  }
+  REQUIRE(outliers == 200);
+  ransac_parameters p;
+  const plane_fit fit = fit_plane(xs.data(), ys.data(), ds.data(), 500, p);
+  REQUIRE(fit.ok);
+  CHECK(std::fabs(fit.plane.a - a) < 1e-3);
+  CHECK(std::fabs(fit.plane.b - b) < 1e-3);
+  double worst = 0;
+  for (int y = 0; y < 150; y += 149)
+    for (int x = 0; x < 200; x += 199) worst = std::max(worst, std::fabs(fit.plane.at(x, y) - (a * x + b * y + c)));
+  CHECK(worst < 0.05);
+  CHECK(fit.inliers == 300);
+  CHECK(fit.rms < 0.05f);
+  // deterministic: the same seed gives the same plane; another seed the same inliers
+  const plane_fit again = fit_plane(xs.data(), ys.data(), ds.data(), 500, p);
+  CHECK(again.plane.a == fit.plane.a);
+  CHECK(again.plane.c == fit.plane.c);
+  p.seed = 99;
+  const plane_fit other = fit_plane(xs.data(), ys.data(), ds.data(), 500, p);
+  CHECK(other.inliers == 300);
+  CHECK(std::fabs(other.plane.c - fit.plane.c) < 1e-6);
+  // plain least squares over every point would miss the tolerances above: the outliers matter
+  disparity_plane plain;
+  REQUIRE(detail::refit_plane(xs.data(), ys.data(), ds.data(), 500, {a, b, c}, 1e9, 0.0, plain));
+  CHECK(std::fabs(plain.a - a) > 5e-3);
+
+  // degenerate input: too few points, points on a line
+  CHECK_FALSE(fit_plane(xs.data(), ys.data(), ds.data(), 2, p).ok);
+  std::vector<float> lx, ly, ld;
+  for (int i = 0; i < 50; ++i) {
+    lx.push_back(static_cast<float>(i));
+    ly.push_back(static_cast<float>(2 * i));
+    ld.push_back(static_cast<float>(3 + 0.1 * i));
+  }
+  CHECK_FALSE(fit_plane(lx.data(), ly.data(), ld.data(), 50, p).ok);
+}
+
+namespace {
+
+struct fill_scene {
+  static constexpr int w = 160, h = 120;
+  image<float> disparity{w, h}, dolp{w, h};
+  const rect window{50, 30, 99, 69};    // filled
+  const rect negative{0, 20, 15, 50};   // at the left edge, its ring's plane goes below 0
+  const rect poor{10, 85, 29, 104};     // ring of random disparities
+  const rect sparse{120, 85, 139, 104};  // ring mostly invalid
+  static double truth(int x, int y) { return 0.04 * x + 0.02 * y + 12.0; }
+
+  fill_scene() {
+    reference::rng r(8);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        disparity(x, y) = static_cast<float>(truth(x, y) + 0.03 * (r.uniform(-1000, 1000) / 1000.0));
+        dolp(x, y) = 0.03f;
+      }
+    auto band = [](const rect& q, int x, int y, int width) {
+      return !q.contains(x, y) && x >= q.x0 - width && x <= q.x1 + width && y >= q.y0 - width && y <= q.y1 + width;
+    };
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        // the window: the reflection's disparities, some invalid; a fifth of its ring corrupted
+        if (window.contains(x, y)) disparity(x, y) = r.uniform(0, 9) == 0 ? inf : static_cast<float>(30 + r.uniform(0, 10));
+        if (band(window, x, y, 3) && r.uniform(0, 4) == 0) disparity(x, y) = static_cast<float>(r.uniform(0, 60));
+        if (band(negative, x, y, 4)) disparity(x, y) = static_cast<float>(0.5 * x - 3.0);
+        if (negative.contains(x, y)) disparity(x, y) = 20.0f;
+        if (band(poor, x, y, 4)) disparity(x, y) = static_cast<float>(r.uniform(0, 5000) / 100.0);
+        if (poor.contains(x, y)) disparity(x, y) = 21.0f;
+        if (band(sparse, x, y, 5)) disparity(x, y) = inf;
+        if (sparse.contains(x, y)) disparity(x, y) = 22.0f;
+      }
+    for (int i = 0; i < 5; ++i) disparity(118 + 6 * i, 84) = static_cast<float>(truth(118 + 6 * i, 84));  // 5 valid
+    for (const rect& q : {window, negative, poor, sparse}) fill(dolp, q, 0.7f);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings are left alone", "[polarization][plane]") {
+  fill_scene s;
+  image<float> before(fill_scene::w, fill_scene::h);
+  for (int y = 0; y < fill_scene::h; ++y)
+    for (int x = 0; x < fill_scene::w; ++x) before(x, y) = s.disparity(x, y);
+
+  specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
+  image<std::int32_t> labels(fill_scene::w, fill_scene::h);
+  REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
+  REQUIRE(regions.count() == 4);  // raster order: negative, window, poor, sparse
+  const rect* order[4] = {&s.negative, &s.window, &s.poor, &s.sparse};
+  for (int i = 0; i < 4; ++i) {
+    const pixel_box& b = regions.regions()[i].box;
+    INFO("region " << i);
+    CHECK((b.x0 == order[i]->x0 && b.y0 == order[i]->y0 && b.x1 == order[i]->x1 && b.y1 == order[i]->y1));
+  }
+
+  plane_fill filler;
+  REQUIRE(filler.configure(fill_scene::w, fill_scene::h, plane_fill_parameters{}).ok());
+  plane_fill_result results[4];
+  image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
+  REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view()).ok());
+  for (const auto& res : results)
+    UNSCOPED_INFO("label " << res.label << ": " << to_string(res.outcome) << ", ring " << res.ring_pixels << ", inliers "
+                  << res.inliers << ", rms " << res.rms);
+  CHECK(results[0].outcome == fill_outcome::negative_disparity);
+  CHECK(results[1].outcome == fill_outcome::filled);
+  CHECK(results[2].outcome == fill_outcome::poor_fit);
+  CHECK(results[3].outcome == fill_outcome::sparse_ring);
+  CHECK(results[3].ring_pixels == 5);
+  CHECK(results[1].filled_pixels == 50 * 40);
+  CHECK(results[1].inlier_share > 0.7f);
+  CHECK(std::fabs(results[1].plane.a - 0.04) < 0.005);
+
+  double worst = 0;
+  long changed_outside = 0, mask_errors = 0;
+  for (int y = 0; y < fill_scene::h; ++y)
+    for (int x = 0; x < fill_scene::w; ++x) {
+      const bool in = s.window.contains(x, y);
+      if (in)
+        worst = std::max(worst, std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)));
+      else
+        changed_outside += !(s.disparity(x, y) == before(x, y) || (std::isinf(before(x, y)) && std::isinf(s.disparity(x, y))));
+      mask_errors += filled(x, y) != (in ? 255 : 0);
+    }
+  CHECK(worst < 0.1);
+  CHECK(changed_outside == 0);  // the other regions and every ring are left alone
+  CHECK(mask_errors == 0);
+
+  // the same again from the same input: the same numbers
+  fill_scene s2;
+  plane_fill_result again[4];
+  REQUIRE(filler.compute(s2.disparity.view(), s2.dolp.view(), labels.view(), regions.regions(), 4, again).ok());
+  for (int i = 0; i < 4; ++i) {
+    CHECK(again[i].outcome == results[i].outcome);
+    CHECK(again[i].plane.c == results[i].plane.c);
+  }
+}
+
+TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][errors]") {
+  fill_scene s;
+  specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
+  image<std::int32_t> labels(fill_scene::w, fill_scene::h);
+  REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
+  plane_fill_parameters p;
+  const std::size_t bytes = plane_fill::workspace_bytes(fill_scene::w, fill_scene::h, p);
+  REQUIRE(bytes > 0);
+  aligned_buffer memory(bytes);
+  workspace ws(memory.data(), memory.size());
+  plane_fill f;
+  plane_fill_result results[4];
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).code() ==
+        errc::not_initialized);
+  REQUIRE(f.configure(fill_scene::w, fill_scene::h, p, ws).ok());
+  REQUIRE(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).ok());
+  CHECK(results[1].outcome == fill_outcome::filled);
+  workspace small(memory.data(), bytes - 64);
+  plane_fill g;
+  CHECK(g.configure(fill_scene::w, fill_scene::h, p, small).code() == errc::out_of_memory);
+
+  image<float> other(10, 10);
+  CHECK(f.compute(other.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).code() == errc::size_mismatch);
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), nullptr, 4, results).code() == errc::bad_parameter);
+  specular_region outside = regions.regions()[0];
+  outside.box.x1 = fill_scene::w;
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), &outside, 1, results).code() == errc::bad_parameter);
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 0, nullptr).ok());
+  plane_fill_parameters bad = p;
+  bad.ring_width = 0;
+  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.ransac.inlier_threshold = 0.0f;
+  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.min_inlier_share = 1.5f;
+  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
+}
