@@ -4,6 +4,8 @@
 // Rates are in million disparity evaluations (cells) per second, or pixels for the census.
 #include <benchmark/benchmark.h>
 
+#include <cstring>
+
 #include <tristereo/tristereo.hpp>
 
 #include "bench_data.hpp"
@@ -65,23 +67,35 @@ void cost_bench(benchmark::State& state) {
 }
 
 void sgm_sweep_bench(benchmark::State& state) {
+  // the forward sweep (4 of the 8 paths) over a stored cost volume
   fixture f;
-  auto* row = reinterpret_cast<std::uint8_t*>(f.cost_row.data());
-  horizontal_cost_row<W, A>(f.base.view(), f.partner.view(), height / 2, disparities, row, f.n8);
-  path_aggregation<8, A> sgm;
-  sgm.configure(width, disparities, sgm_penalties{}, W::max_cost);
-  workspace sizing;
-  sgm.bind(sizing);
-  aligned_buffer memory(sizing.used());
-  workspace ws(memory.data(), memory.size());
-  sgm.bind(ws);
-  aligned_buffer sums(static_cast<std::size_t>(width) * height * sgm.sum_stride() * 2);
-  auto* s = reinterpret_cast<std::uint16_t*>(sums.data());
+  cost_volume<std::uint8_t> costs;
+  costs.resize(width, height, disparities, f.n8);
+  for (int y = 0; y < height; ++y) horizontal_cost_row<W, A>(f.base.view(), f.partner.view(), y, disparities, costs.view().row(y), f.n8);
   const auto& p = bench::pair_of_size(width, height);
+  const sgm_penalties pen{};
+  path_aggregation<8, A> sgm;
+  sgm.configure(width, disparities, pen, W::max_cost);
+  aligned_buffer memory(aggregation_workspace_bytes<8, A>(width, disparities, pen, W::max_cost));
+  workspace ws(memory.data(), memory.size());
+  sgm.bind(ws, f.n8);
+  cost_volume<std::uint16_t> sums;
+  sums.resize(width, height, disparities, sgm.sum_stride());
+  struct source {
+    const cost_volume_view<std::uint8_t>& c;
+    const bench::stereo_pair& p;
+    const cost_volume_view<std::uint16_t>& s;
+    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int) const noexcept {
+      std::memcpy(out, c.at(x0, y), static_cast<std::size_t>((x1 - x0) * stride));
+    }
+    const std::uint8_t* guide(int y) const noexcept { return p.left.row(y); }
+    const std::uint16_t* sum_in(int) const noexcept { return nullptr; }
+    std::uint16_t* sum_out(int y) const noexcept { return s.row(y); }
+    void row_done(int) const noexcept {}
+  } src{costs.view(), p, sums.view()};
+  serial_executor serial;
   for (auto _ : state) {
-    sgm.start_sweep();
-    for (int y = 0; y < height; ++y)
-      sgm.forward_row(row, f.n8, p.left.row(y), y > 0 ? p.left.row(y - 1) : nullptr, s + y * width * sgm.sum_stride());
+    sgm.sweep<+1>(height, f.n8, src, serial, 1);
     benchmark::ClobberMemory();
   }
   rate(state, double(width) * height * disparities);

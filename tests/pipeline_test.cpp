@@ -265,9 +265,13 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
   CHECK(binocular<>(120, 50, p, block.data() + 8, bytes).state().code() == errc::bad_parameter);
   // at VGA size the workspace is about two bytes per (pixel, disparity) cell, the forward sum,
   // and the coarse levels add a third (their runs are padded to whole vectors: N/2 + 2 -> N)
+  // (planned for one thread; each more thread adds a row of path state and a cost row)
   const double cells = 640.0 * 480 * 128;
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) / cells < 2.25);
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, params(128))) / cells < 2.6);
+  matcher_parameters one = params(128);
+  one.max_threads = 1;
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) / cells < 2.25);
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) / cells < 2.6);
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) / cells < 2.35);
 }
 
 TEST_CASE("thread counts give bit-identical results", "[threads]") {

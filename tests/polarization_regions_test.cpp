@@ -40,22 +40,26 @@ specular_regions configured(int w, int h, const specular_parameters& p) {
 long label_mismatches(const image<std::int32_t>& labels, const reference::labelling& want) {
   long n = 0;
   for (int y = 0; y < want.h; ++y)
-    for (int x = 0; x < want.w; ++x) n += labels(x, y) != want.label[static_cast<std::size_t>(y) * want.w + x];
+    for (int x = 0; x < want.w; ++x)
+      n += labels(x, y) != want.label[static_cast<std::size_t>(y) * want.w + x];
   return n;
 }
 
 }  // namespace
 
-TEST_CASE("specular regions: two blobs among speckles give exactly the two regions", "[polarization][specular]") {
+TEST_CASE("specular regions: two blobs among speckles give exactly the two regions",
+          "[polarization][specular]") {
   const int w = 120, h = 90;
   image<float> dolp(w, h);
   reference::rng r(5);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) dolp(x, y) = 0.02f + 0.03f * static_cast<float>(r.uniform(0, 1000)) / 1000.0f;
+    for (int x = 0; x < w; ++x)
+      dolp(x, y) = 0.02f + 0.03f * static_cast<float>(r.uniform(0, 1000)) / 1000.0f;
   // blob 1: a pane with small holes (1 and 2 pixels) of low DoLP
   const rect pane{10, 10, 39, 29};
   for (int y = pane.y0; y <= pane.y1; ++y)
-    for (int x = pane.x0; x <= pane.x1; ++x) dolp(x, y) = 0.55f + 0.1f * static_cast<float>(r.uniform(0, 100)) / 100.0f;
+    for (int x = pane.x0; x <= pane.x1; ++x)
+      dolp(x, y) = 0.55f + 0.1f * static_cast<float>(r.uniform(0, 100)) / 100.0f;
   dolp(20, 15) = dolp(21, 15) = dolp(30, 22) = dolp(14, 26) = dolp(14, 27) = 0.05f;
   // blob 2: a disk (water)
   for (int y = 0; y < h; ++y)
@@ -97,7 +101,8 @@ TEST_CASE("specular regions: two blobs among speckles give exactly the two regio
       if (pane.contains(x, y)) REQUIRE(labels(x, y) == 1);
       if (labels(x, y) == 2) REQUIRE((x - 85) * (x - 85) + (y - 60) * (y - 60) <= 144);
     }
-  const auto want = reference::specular_labels(dolp.view(), p.dolp_threshold, p.cleanup_radius, p.min_area, true);
+  const auto want =
+      reference::specular_labels(dolp.view(), p.dolp_threshold, p.cleanup_radius, p.min_area, true);
   CHECK(want.count == 2);
   CHECK(label_mismatches(labels, want) == 0);
   CHECK(b.area == want.area[1]);
@@ -111,7 +116,8 @@ TEST_CASE("specular regions: two blobs among speckles give exactly the two regio
   CHECK(t.count() > 5);
 }
 
-TEST_CASE("specular regions equal the brute-force reference on random images", "[polarization][specular]") {
+TEST_CASE("specular regions equal the brute-force reference on random images",
+          "[polarization][specular]") {
   const int w = 67, h = 41;
   image<float> dolp(w, h);
   reference::rng r(11);
@@ -129,7 +135,8 @@ TEST_CASE("specular regions equal the brute-force reference on random images", "
           specular_regions s = configured(w, h, p);
           image<std::int32_t> labels(w, h);
           REQUIRE(s.compute(dolp.view(), labels.view()).ok());
-          const auto want = reference::specular_labels(dolp.view(), p.dolp_threshold, radius, min_area, eight);
+          const auto want =
+              reference::specular_labels(dolp.view(), p.dolp_threshold, radius, min_area, eight);
           INFO("radius " << radius << (eight ? " 8" : " 4") << "-connected, min area " << min_area);
           REQUIRE(s.count() == want.count);
           CHECK(label_mismatches(labels, want) == 0);
@@ -141,7 +148,8 @@ TEST_CASE("specular regions equal the brute-force reference on random images", "
             for (int y = 0; y < h; ++y)
               for (int x = 0; x < w; ++x)
                 if (labels(x, y) == g.label) {
-                  x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+                  x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x),
+                  y1 = std::max(y1, y);
                 }
             CHECK((g.box.x0 == x0 && g.box.y0 == y0 && g.box.x1 == x1 && g.box.y1 == y1));
           }
@@ -199,7 +207,8 @@ TEST_CASE("specular regions: caller memory and bad input", "[polarization][specu
   CHECK(t.configure(0, 40, p).code() == errc::empty_image);
 }
 
-TEST_CASE("the robust plane fit recovers a known plane among 40 % outliers", "[polarization][plane]") {
+TEST_CASE("the robust plane fit recovers a known plane among 40 % outliers",
+          "[polarization][plane]") {
   const double a = 0.03, b = -0.02, c = 25.0;
   reference::rng r(21);
   std::vector<float> xs, ys, ds;
@@ -225,7 +234,8 @@ TEST_CASE("the robust plane fit recovers a known plane among 40 % outliers", "[p
   CHECK(std::fabs(fit.plane.b - b) < 1e-3);
   double worst = 0;
   for (int y = 0; y < 150; y += 149)
-    for (int x = 0; x < 200; x += 199) worst = std::max(worst, std::fabs(fit.plane.at(x, y) - (a * x + b * y + c)));
+    for (int x = 0; x < 200; x += 199)
+      worst = std::max(worst, std::fabs(fit.plane.at(x, y) - (a * x + b * y + c)));
   CHECK(worst < 0.05);
   CHECK(fit.inliers == 300);
   CHECK(fit.rms < 0.05f);
@@ -258,9 +268,9 @@ namespace {
 struct fill_scene {
   static constexpr int w = 160, h = 120;
   image<float> disparity{w, h}, dolp{w, h};
-  const rect window{50, 30, 99, 69};    // filled
-  const rect negative{0, 20, 15, 50};   // at the left edge, its ring's plane goes below 0
-  const rect poor{10, 85, 29, 104};     // ring of random disparities
+  const rect window{50, 30, 99, 69};     // filled
+  const rect negative{0, 20, 15, 50};    // at the left edge, its ring's plane goes below 0
+  const rect poor{10, 85, 29, 104};      // ring of random disparities
   const rect sparse{120, 85, 139, 104};  // ring mostly invalid
   static double truth(int x, int y) { return 0.04 * x + 0.02 * y + 12.0; }
 
@@ -268,17 +278,21 @@ struct fill_scene {
     reference::rng r(8);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        disparity(x, y) = static_cast<float>(truth(x, y) + 0.03 * (r.uniform(-1000, 1000) / 1000.0));
+        disparity(x, y) =
+            static_cast<float>(truth(x, y) + 0.03 * (r.uniform(-1000, 1000) / 1000.0));
         dolp(x, y) = 0.03f;
       }
     auto band = [](const rect& q, int x, int y, int width) {
-      return !q.contains(x, y) && x >= q.x0 - width && x <= q.x1 + width && y >= q.y0 - width && y <= q.y1 + width;
+      return !q.contains(x, y) && x >= q.x0 - width && x <= q.x1 + width && y >= q.y0 - width &&
+             y <= q.y1 + width;
     };
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         // the window: the reflection's disparities, some invalid; a fifth of its ring corrupted
-        if (window.contains(x, y)) disparity(x, y) = r.uniform(0, 9) == 0 ? inf : static_cast<float>(30 + r.uniform(0, 10));
-        if (band(window, x, y, 3) && r.uniform(0, 4) == 0) disparity(x, y) = static_cast<float>(r.uniform(0, 60));
+        if (window.contains(x, y))
+          disparity(x, y) = r.uniform(0, 9) == 0 ? inf : static_cast<float>(30 + r.uniform(0, 10));
+        if (band(window, x, y, 3) && r.uniform(0, 4) == 0)
+          disparity(x, y) = static_cast<float>(r.uniform(0, 60));
         if (band(negative, x, y, 4)) disparity(x, y) = static_cast<float>(0.5 * x - 3.0);
         if (negative.contains(x, y)) disparity(x, y) = 20.0f;
         if (band(poor, x, y, 4)) disparity(x, y) = static_cast<float>(r.uniform(0, 5000) / 100.0);
@@ -286,14 +300,16 @@ struct fill_scene {
         if (band(sparse, x, y, 5)) disparity(x, y) = inf;
         if (sparse.contains(x, y)) disparity(x, y) = 22.0f;
       }
-    for (int i = 0; i < 5; ++i) disparity(118 + 6 * i, 84) = static_cast<float>(truth(118 + 6 * i, 84));  // 5 valid
+    for (int i = 0; i < 5; ++i)
+      disparity(118 + 6 * i, 84) = static_cast<float>(truth(118 + 6 * i, 84));  // 5 valid
     for (const rect& q : {window, negative, poor, sparse}) fill(dolp, q, 0.7f);
   }
 };
 
 }  // namespace
 
-TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings are left alone", "[polarization][plane]") {
+TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings are left alone",
+          "[polarization][plane]") {
   fill_scene s;
   image<float> before(fill_scene::w, fill_scene::h);
   for (int y = 0; y < fill_scene::h; ++y)
@@ -307,17 +323,22 @@ TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings 
   for (int i = 0; i < 4; ++i) {
     const pixel_box& b = regions.regions()[i].box;
     INFO("region " << i);
-    CHECK((b.x0 == order[i]->x0 && b.y0 == order[i]->y0 && b.x1 == order[i]->x1 && b.y1 == order[i]->y1));
+    CHECK((b.x0 == order[i]->x0 && b.y0 == order[i]->y0 && b.x1 == order[i]->x1 &&
+           b.y1 == order[i]->y1));
   }
 
   plane_fill filler;
   REQUIRE(filler.configure(fill_scene::w, fill_scene::h, plane_fill_parameters{}).ok());
   plane_fill_result results[4];
   image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
-  REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view()).ok());
+  REQUIRE(filler
+              .compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4,
+                       results, filled.view())
+              .ok());
   for (const auto& res : results)
-    UNSCOPED_INFO("label " << res.label << ": " << to_string(res.outcome) << ", ring " << res.ring_pixels << ", inliers "
-                  << res.inliers << ", rms " << res.rms);
+    UNSCOPED_INFO("label " << res.label << ": " << to_string(res.outcome) << ", ring "
+                           << res.ring_pixels << ", inliers " << res.inliers << ", rms "
+                           << res.rms);
   CHECK(results[0].outcome == fill_outcome::negative_disparity);
   CHECK(results[1].outcome == fill_outcome::filled);
   CHECK(results[2].outcome == fill_outcome::poor_fit);
@@ -335,7 +356,8 @@ TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings 
       if (in)
         worst = std::max(worst, std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)));
       else
-        changed_outside += !(s.disparity(x, y) == before(x, y) || (std::isinf(before(x, y)) && std::isinf(s.disparity(x, y))));
+        changed_outside += !(s.disparity(x, y) == before(x, y) ||
+                             (std::isinf(before(x, y)) && std::isinf(s.disparity(x, y))));
       mask_errors += filled(x, y) != (in ? 255 : 0);
     }
   CHECK(worst < 0.1);
@@ -345,7 +367,10 @@ TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings 
   // the same again from the same input: the same numbers
   fill_scene s2;
   plane_fill_result again[4];
-  REQUIRE(filler.compute(s2.disparity.view(), s2.dolp.view(), labels.view(), regions.regions(), 4, again).ok());
+  REQUIRE(
+      filler
+          .compute(s2.disparity.view(), s2.dolp.view(), labels.view(), regions.regions(), 4, again)
+          .ok());
   for (int i = 0; i < 4; ++i) {
     CHECK(again[i].outcome == results[i].outcome);
     CHECK(again[i].plane.c == results[i].plane.c);
@@ -364,22 +389,28 @@ TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][erro
   workspace ws(memory.data(), memory.size());
   plane_fill f;
   plane_fill_result results[4];
-  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).code() ==
-        errc::not_initialized);
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results)
+            .code() == errc::not_initialized);
   REQUIRE(f.configure(fill_scene::w, fill_scene::h, p, ws).ok());
-  REQUIRE(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).ok());
+  REQUIRE(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results)
+              .ok());
   CHECK(results[1].outcome == fill_outcome::filled);
   workspace small(memory.data(), bytes - 64);
   plane_fill g;
   CHECK(g.configure(fill_scene::w, fill_scene::h, p, small).code() == errc::out_of_memory);
 
   image<float> other(10, 10);
-  CHECK(f.compute(other.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).code() == errc::size_mismatch);
-  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), nullptr, 4, results).code() == errc::bad_parameter);
+  CHECK(
+      f.compute(other.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results).code() ==
+      errc::size_mismatch);
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), nullptr, 4, results).code() ==
+        errc::bad_parameter);
   specular_region outside = regions.regions()[0];
   outside.box.x1 = fill_scene::w;
-  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), &outside, 1, results).code() == errc::bad_parameter);
-  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 0, nullptr).ok());
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), &outside, 1, results).code() ==
+        errc::bad_parameter);
+  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 0, nullptr)
+            .ok());
   plane_fill_parameters bad = p;
   bad.ring_width = 0;
   CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);

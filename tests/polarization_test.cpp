@@ -30,13 +30,15 @@ template <class T>
 struct padded {
   std::vector<T> buf;
   image_view<T> view;
-  padded(int w, int h, std::ptrdiff_t stride, T fill) : buf(static_cast<std::size_t>(stride) * h + 64, fill) {
+  padded(int w, int h, std::ptrdiff_t stride, T fill)
+      : buf(static_cast<std::size_t>(stride) * h + 64, fill) {
     view = {buf.data(), w, h, stride};
   }
   long outside_writes(T fill) const {
     long n = 0;
     for (std::size_t i = 0; i < buf.size(); ++i) {
-      const std::ptrdiff_t y = static_cast<std::ptrdiff_t>(i) / view.stride, x = static_cast<std::ptrdiff_t>(i) % view.stride;
+      const std::ptrdiff_t y = static_cast<std::ptrdiff_t>(i) / view.stride,
+                           x = static_cast<std::ptrdiff_t>(i) % view.stride;
       const bool inside = y < view.height && x < view.width;
       if (!inside) n += std::memcmp(&buf[i], &fill, sizeof(T)) != 0;
     }
@@ -49,8 +51,12 @@ struct all_outputs {
   padded<std::uint8_t> intensity;
   std::vector<padded<float>> angle;
   all_outputs(int w, int h, std::ptrdiff_t stride)
-      : s0(w, h, stride, sentinel), s1(w, h, stride, sentinel), s2(w, h, stride, sentinel), dolp(w, h, stride, sentinel),
-        aop(w, h, stride, sentinel), intensity(w, h, stride, byte_sentinel) {
+      : s0(w, h, stride, sentinel),
+        s1(w, h, stride, sentinel),
+        s2(w, h, stride, sentinel),
+        dolp(w, h, stride, sentinel),
+        aop(w, h, stride, sentinel),
+        intensity(w, h, stride, byte_sentinel) {
     for (int k = 0; k < 4; ++k) angle.emplace_back(w, h, stride, sentinel);
   }
   polarization_images images() {
@@ -65,14 +71,17 @@ struct all_outputs {
     return o;
   }
   long outside_writes() const {
-    long n = s0.outside_writes(sentinel) + s1.outside_writes(sentinel) + s2.outside_writes(sentinel) +
-             dolp.outside_writes(sentinel) + aop.outside_writes(sentinel) + intensity.outside_writes(byte_sentinel);
+    long n = s0.outside_writes(sentinel) + s1.outside_writes(sentinel) +
+             s2.outside_writes(sentinel) + dolp.outside_writes(sentinel) +
+             aop.outside_writes(sentinel) + intensity.outside_writes(byte_sentinel);
     for (const auto& a : angle) n += a.outside_writes(sentinel);
     return n;
   }
 };
 
-bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(float a, float b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 // Compares every output with the reference: exact where the arithmetic is exact, DoLP to a few
 // ulps, AoP to 2e-6 rad.
@@ -82,7 +91,8 @@ void compare(all_outputs& got, const reference::polar_planes& want, const char* 
     for (int x = 0; x < want.w; ++x) {
       const std::size_t i = want.index(x, y);
       for (int k = 0; k < 4; ++k)
-        exact += !same_bits(got.angle[static_cast<std::size_t>(k)].view(x, y), static_cast<float>(want.angle[k][i]));
+        exact += !same_bits(got.angle[static_cast<std::size_t>(k)].view(x, y),
+                            static_cast<float>(want.angle[k][i]));
       exact += !same_bits(got.s0.view(x, y), static_cast<float>(want.s0[i]));
       exact += !same_bits(got.s1.view(x, y), static_cast<float>(want.s1[i]));
       exact += !same_bits(got.s2.view(x, y), static_cast<float>(want.s2[i]));
@@ -108,10 +118,12 @@ struct raw_image {
 // A random mosaic, with a few rows and blocks of zeros and of full-scale samples (S0 = 0, DoLP
 // = 1 and saturation cases).
 template <class T>
-raw_image<T> random_mosaic(int w, int h, std::ptrdiff_t stride, int bits, const int angles[4], std::uint64_t seed) {
+raw_image<T> random_mosaic(int w, int h, std::ptrdiff_t stride, int bits, const int angles[4],
+                           std::uint64_t seed) {
   raw_image<T> r;
   reference::rng g(seed);
-  r.buf.assign(static_cast<std::size_t>(stride) * h + 64, static_cast<T>(0x7FFF & ((1u << (sizeof(T) * 8 - 1)) - 1)));
+  r.buf.assign(static_cast<std::size_t>(stride) * h + 64,
+               static_cast<T>(0x7FFF & ((1u << (sizeof(T) * 8 - 1)) - 1)));
   r.ref.w = w;
   r.ref.h = h;
   r.ref.bits = bits;
@@ -134,11 +146,13 @@ struct size_case {
   int w, h;
   std::ptrdiff_t stride;
 };
-const size_case sizes[] = {{2, 2, 2}, {2, 2, 3}, {6, 4, 7}, {10, 6, 13}, {18, 2, 18}, {34, 18, 37}, {66, 10, 66}, {630, 478, 640}};
+const size_case sizes[] = {{2, 2, 2},   {2, 2, 3},    {6, 4, 7},    {10, 6, 13},
+                           {18, 2, 18}, {34, 18, 37}, {66, 10, 66}, {630, 478, 640}};
 const int patterns[][4] = {{90, 45, 135, 0}, {0, 45, 135, 90}, {0, 90, 45, 135}, {45, 135, 0, 90}};
 
 template <class T>
-void check_demosaic(const size_case& s, int bits, const int pattern[4], demosaic_mode mode, std::uint64_t seed) {
+void check_demosaic(const size_case& s, int bits, const int pattern[4], demosaic_mode mode,
+                    std::uint64_t seed) {
   const auto raw = random_mosaic<T>(s.w, s.h, s.stride, bits, pattern, seed);
   const int ow = demosaiced_width(s.w, mode), oh = demosaiced_height(s.h, mode);
   all_outputs out(ow, oh, mode == demosaic_mode::bilinear ? s.stride : ow + 3);
@@ -146,15 +160,18 @@ void check_demosaic(const size_case& s, int bits, const int pattern[4], demosaic
   for (int k = 0; k < 4; ++k) f.pattern.angles[k] = pattern[k];
   f.bits = bits;
   REQUIRE(demosaic<A>(raw.view, f, mode, out.images()).ok());
-  const auto want = mode == demosaic_mode::bilinear ? reference::demosaic_bilinear(raw.ref) : reference::demosaic_superpixel(raw.ref);
-  INFO("pattern " << pattern[0] << "," << pattern[1] << "," << pattern[2] << "," << pattern[3] << " bits " << bits
-                  << " stride " << s.stride << (sizeof(T) == 1 ? " uint8" : " uint16"));
+  const auto want = mode == demosaic_mode::bilinear ? reference::demosaic_bilinear(raw.ref)
+                                                    : reference::demosaic_superpixel(raw.ref);
+  INFO("pattern " << pattern[0] << "," << pattern[1] << "," << pattern[2] << "," << pattern[3]
+                  << " bits " << bits << " stride " << s.stride
+                  << (sizeof(T) == 1 ? " uint8" : " uint16"));
   compare(out, want, mode == demosaic_mode::bilinear ? "bilinear" : "superpixel");
 }
 
 }  // namespace
 
-TEST_CASE("float conversions of simd/ops equal their scalar definitions and the generic fallback", "[polarization][simd]") {
+TEST_CASE("float conversions of simd/ops equal their scalar definitions and the generic fallback",
+          "[polarization][simd]") {
   TRISTEREO_REQUIRE_CPU();
   using bf = simd::batch<float, A>;
   constexpr int n = static_cast<int>(simd::lanes<float, A>());
@@ -163,7 +180,8 @@ TEST_CASE("float conversions of simd/ops equal their scalar definitions and the 
     std::uint16_t w16[17];
     std::uint8_t w8[17];
     for (int i = 0; i < 17; ++i) {
-      w16[i] = static_cast<std::uint16_t>(trial % 3 == 0 ? 0xFFFF - r.uniform(0, 3) : r.uniform(0, 0xFFFF));
+      w16[i] = static_cast<std::uint16_t>(trial % 3 == 0 ? 0xFFFF - r.uniform(0, 3)
+                                                         : r.uniform(0, 0xFFFF));
       w8[i] = static_cast<std::uint8_t>(r.next());
     }
     alignas(64) float got[16], gen[16];
@@ -197,15 +215,17 @@ TEST_CASE("float conversions of simd/ops equal their scalar definitions and the 
     simd::store_as_u8<A>(b, v);
     simd::kernel::store_as_u8<A>(bg, v, xsimd::generic{});
     for (int i = 0; i < n; ++i) {
-      const int want = std::isnan(f[i]) || f[i] < 1.0f ? 0 : (f[i] >= 255.0f ? 255 : static_cast<int>(f[i]));
+      const int want =
+          std::isnan(f[i]) || f[i] < 1.0f ? 0 : (f[i] >= 255.0f ? 255 : static_cast<int>(f[i]));
       INFO("lane " << i << " value " << f[i]);
       REQUIRE(b[i] == want);
       REQUIRE(bg[i] == want);
     }
     REQUIRE(b[n] == 0x5A);  // exactly lanes bytes are stored
     REQUIRE(bg[n] == 0x5A);
-    // sqrt, min, max, floor of finite lanes: IEEE results, the same through the generic kernels
-    alignas(64) float g[16], o[4][16], og[4][16];
+    // sqrt, min, max, floor of finite lanes: IEEE results (their generic kernel is xsimd's own,
+    // the public op on sse2..avx2; on AVX-512 the public op is the maskz kernel)
+    alignas(64) float g[16], o[4][16];
     for (int i = 0; i < 16; ++i) {
       f[i] = static_cast<float>(r.uniform(0, 2000000)) / 64.0f - 10000.0f;
       g[i] = static_cast<float>(r.uniform(0, 2000000)) / 64.0f - 10000.0f;
@@ -215,22 +235,19 @@ TEST_CASE("float conversions of simd/ops equal their scalar definitions and the 
     simd::min<A>(x, y).store_aligned(o[1]);
     simd::max<A>(x, y).store_aligned(o[2]);
     simd::floor<A>(x).store_aligned(o[3]);
-    simd::kernel::sqrt_f<A>(ax, xsimd::generic{}).store_aligned(og[0]);
-    simd::kernel::min_f<A>(x, y, xsimd::generic{}).store_aligned(og[1]);
-    simd::kernel::max_f<A>(x, y, xsimd::generic{}).store_aligned(og[2]);
-    simd::kernel::floor_f<A>(x, xsimd::generic{}).store_aligned(og[3]);
     for (int i = 0; i < n; ++i) {
-      const float want[4] = {std::sqrt(std::fabs(f[i])), std::min(f[i], g[i]), std::max(f[i], g[i]), std::floor(f[i])};
+      const float want[4] = {std::sqrt(std::fabs(f[i])), std::min(f[i], g[i]), std::max(f[i], g[i]),
+                             std::floor(f[i])};
       for (int k = 0; k < 4; ++k) {
         INFO("op " << k << " lane " << i);
         REQUIRE(o[k][i] == want[k]);
-        REQUIRE(og[k][i] == want[k]);
       }
     }
   }
 }
 
-TEST_CASE("bilinear demosaicing equals the scalar reference at awkward sizes", "[polarization][demosaic]") {
+TEST_CASE("bilinear demosaicing equals the scalar reference at awkward sizes",
+          "[polarization][demosaic]") {
   TRISTEREO_REQUIRE_CPU();
   std::uint64_t seed = 100;
   for (const auto& s : sizes) {
@@ -274,7 +291,8 @@ TEST_CASE("demosaicing is the same with threads", "[polarization][demosaic]") {
   CHECK(diff == 0);
 }
 
-TEST_CASE("Stokes, DoLP and AoP equal analytic values for synthetic polarizer intensities", "[polarization][stokes]") {
+TEST_CASE("Stokes, DoLP and AoP equal analytic values for synthetic polarizer intensities",
+          "[polarization][stokes]") {
   TRISTEREO_REQUIRE_CPU();
   // I_phi = (S0 + S1 cos 2phi + S2 sin 2phi) / 2 with S1 = S0 DoLP cos 2AoP, S2 = S0 DoLP sin 2AoP
   const double s0s[] = {1000.0, 3000.0};
@@ -298,14 +316,15 @@ TEST_CASE("Stokes, DoLP and AoP equal analytic values for synthetic polarizer in
         const double s1 = s0 * dolp * std::cos(2 * aop), s2 = s0 * dolp * std::sin(2 * aop);
         for (int k = 0; k < 4; ++k) {
           const double phi = k * 45.0 * pi / 180.0;
-          in[k](c, 0) = static_cast<float>((s0 + s1 * std::cos(2 * phi) + s2 * std::sin(2 * phi)) / 2);
+          in[k](c, 0) =
+              static_cast<float>((s0 + s1 * std::cos(2 * phi) + s2 * std::sin(2 * phi)) / 2);
         }
         mosaics.emplace_back(6 * 4);
         for (int y = 0; y < 4; ++y)
           for (int x = 0; x < 6; ++x) {
             const double phi = pattern[(y % 2) * 2 + x % 2] * pi / 180.0;
-            mosaics.back()[static_cast<std::size_t>(y) * 6 + x] =
-                static_cast<std::uint16_t>(std::lround((s0 + s1 * std::cos(2 * phi) + s2 * std::sin(2 * phi)) / 2));
+            mosaics.back()[static_cast<std::size_t>(y) * 6 + x] = static_cast<std::uint16_t>(
+                std::lround((s0 + s1 * std::cos(2 * phi) + s2 * std::sin(2 * phi)) / 2));
           }
         t.push_back({s0, dolp, aop});
       }
@@ -347,13 +366,15 @@ TEST_CASE("Stokes, DoLP and AoP equal analytic values for synthetic polarizer in
       mo.s0 = ms0.view();
       mo.dolp = mdolp.view();
       mo.aop = maop.view();
-      const image_view<const std::uint16_t> raw(mosaics[static_cast<std::size_t>(c)].data(), 6, 4, 6);
+      const image_view<const std::uint16_t> raw(mosaics[static_cast<std::size_t>(c)].data(), 6, 4,
+                                                6);
       REQUIRE(demosaic<A>(raw, f, mode, mo).ok());
       const truth& e = t[static_cast<std::size_t>(c)];
       for (int y = 0; y < oh; ++y)
         for (int x = 0; x < ow; ++x) {
           INFO((mode == demosaic_mode::bilinear ? "bilinear" : "superpixel")
-               << " S0 " << e.s0 << " DoLP " << e.dolp << " AoP " << e.aop << " at " << x << "," << y);
+               << " S0 " << e.s0 << " DoLP " << e.dolp << " AoP " << e.aop << " at " << x << ","
+               << y);
           // rounding the intensities moves S0 by <= 1 and (S1, S2) by <= sqrt(2)
           CHECK(std::fabs(ms0(x, y) - e.s0) <= 1.0);
           CHECK(std::fabs(mdolp(x, y) - e.dolp) <= 2.5 / e.s0);
@@ -373,7 +394,8 @@ TEST_CASE("bad mosaics and bad outputs get a clear status", "[polarization][erro
   const auto mode = demosaic_mode::bilinear;
   REQUIRE(demosaic<A>(raw.view, f, mode, out).ok());
 
-  auto code = [&](image_view<const std::uint16_t> v, const mosaic_format& fm, const polarization_images& o) {
+  auto code = [&](image_view<const std::uint16_t> v, const mosaic_format& fm,
+                  const polarization_images& o) {
     const status s = demosaic<A>(v, fm, mode, o);
     INFO(s.message());
     CHECK(s.message() != nullptr);
@@ -386,8 +408,9 @@ TEST_CASE("bad mosaics and bad outputs get a clear status", "[polarization][erro
   o86.s0 = s86.view();
   CHECK(code({raw.buf.data(), 7, 6, 8}, f, o75) == errc::bad_format);
   CHECK(code({raw.buf.data(), 8, 5, 8}, f, o86) == errc::bad_format);
-  CHECK(demosaic<A>(image_view<const std::uint16_t>(raw.buf.data(), 8, 5, 8), f, demosaic_mode::superpixel, o86).code() ==
-        errc::bad_format);
+  CHECK(demosaic<A>(image_view<const std::uint16_t>(raw.buf.data(), 8, 5, 8), f,
+                    demosaic_mode::superpixel, o86)
+            .code() == errc::bad_format);
   // empty, short stride
   CHECK(code({nullptr, 8, 6, 8}, f, out) == errc::empty_image);
   CHECK(code({raw.buf.data(), 0, 6, 8}, f, out) == errc::empty_image);
@@ -432,7 +455,8 @@ TEST_CASE("bad mosaics and bad outputs get a clear status", "[polarization][erro
   polarization_images wrong;
   wrong.dolp = small.view();
   CHECK(code(raw.view, f, wrong) == errc::size_mismatch);
-  CHECK(demosaic<A>(raw.view, f, demosaic_mode::superpixel, wrong).ok());  // 4x3 is the superpixel size
+  CHECK(demosaic<A>(raw.view, f, demosaic_mode::superpixel, wrong)
+            .ok());  // 4x3 is the superpixel size
   wrong.dolp = {s0.data(), 8, 6, 4};
   CHECK(code(raw.view, f, wrong) == errc::size_mismatch);
   // stokes(): angle outputs are its inputs

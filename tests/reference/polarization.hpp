@@ -31,7 +31,9 @@ struct polar_planes {
 };
 
 // Mirror about the edge pixel, which keeps the mosaic's period: -1 -> 1, n -> n - 2.
-inline int mirror_index(int i, int n) { return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i); }
+inline int mirror_index(int i, int n) {
+  return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i);
+}
 
 inline void stokes_of(polar_planes& p) {
   const std::size_t n = static_cast<std::size_t>(p.w) * p.h;
@@ -67,7 +69,9 @@ inline polar_planes demosaic_bilinear(const mosaic& m) {
   p.w = m.w;
   p.h = m.h;
   for (auto& a : p.angle) a.assign(static_cast<std::size_t>(m.w) * m.h, 0);
-  auto sample = [&](int x, int y) { return static_cast<double>(m.at(mirror_index(x, m.w), mirror_index(y, m.h))); };
+  auto sample = [&](int x, int y) {
+    return static_cast<double>(m.at(mirror_index(x, m.w), mirror_index(y, m.h)));
+  };
   for (int y = 0; y < m.h; ++y)
     for (int x = 0; x < m.w; ++x)
       for (int pos = 0; pos < 4; ++pos) {
@@ -81,7 +85,9 @@ inline polar_planes demosaic_bilinear(const mosaic& m) {
         else if (same_column)
           v = (sample(x, y - 1) + sample(x, y + 1)) / 2;
         else
-          v = (sample(x - 1, y - 1) + sample(x + 1, y - 1) + sample(x - 1, y + 1) + sample(x + 1, y + 1)) / 4;
+          v = (sample(x - 1, y - 1) + sample(x + 1, y - 1) + sample(x - 1, y + 1) +
+               sample(x + 1, y + 1)) /
+              4;
         p.angle[k][p.index(x, y)] = v;
       }
   stokes_of(p);
@@ -97,7 +103,8 @@ inline polar_planes demosaic_superpixel(const mosaic& m) {
   for (auto& a : p.angle) a.assign(static_cast<std::size_t>(p.w) * p.h, 0);
   for (int y = 0; y < p.h; ++y)
     for (int x = 0; x < p.w; ++x)
-      for (int pos = 0; pos < 4; ++pos) p.angle[m.angles[pos] / 45][p.index(x, y)] = m.at(2 * x + pos % 2, 2 * y + pos / 2);
+      for (int pos = 0; pos < 4; ++pos)
+        p.angle[m.angles[pos] / 45][p.index(x, y)] = m.at(2 * x + pos % 2, 2 * y + pos / 2);
   stokes_of(p);
   intensity_of(p, m.bits);
   return p;
@@ -113,7 +120,8 @@ struct labelling {
   std::vector<int> area;  // per label - 1
 };
 
-inline std::vector<std::uint8_t> morph(const std::vector<std::uint8_t>& m, int w, int h, int r, bool erode) {
+inline std::vector<std::uint8_t> morph(const std::vector<std::uint8_t>& m, int w, int h, int r,
+                                       bool erode) {
   std::vector<std::uint8_t> out(m.size());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -131,13 +139,14 @@ inline std::vector<std::uint8_t> morph(const std::vector<std::uint8_t>& m, int w
   return out;
 }
 
-inline labelling specular_labels(tristereo::image_view<const float> dolp, float threshold, int r, int min_area,
-                                 bool eight) {
+inline labelling specular_labels(tristereo::image_view<const float> dolp, float threshold, int r,
+                                 int min_area, bool eight) {
   const int w = dolp.width, h = dolp.height;
   std::vector<std::uint8_t> m(static_cast<std::size_t>(w) * h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) m[static_cast<std::size_t>(y) * w + x] = dolp(x, y) >= threshold;
-  if (r > 0) m = morph(morph(morph(morph(m, w, h, r, true), w, h, r, false), w, h, r, false), w, h, r, true);
+  if (r > 0)
+    m = morph(morph(morph(morph(m, w, h, r, true), w, h, r, false), w, h, r, false), w, h, r, true);
   labelling out;
   out.w = w;
   out.h = h;

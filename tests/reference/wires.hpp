@@ -140,6 +140,53 @@ inline std::vector<double> smooth(const std::vector<double>& in, int w, int h, c
   return out;
 }
 
+// The line response of one scale s on the smoothed image L (see the top of ridge_detector.hpp),
+// with the normal's doubled angle.
+struct scale_response {
+  std::vector<double> r, c2, s2;
+};
+inline scale_response respond(const std::vector<double>& L, int w, int h, double s, tristereo::ridge_polarity polarity) {
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  scale_response out{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+  auto at = [&](int x, int y) { return L[static_cast<std::size_t>(clampi(y, 0, h - 1)) * w + clampi(x, 0, w - 1)]; };
+  const double d = std::max(2.0, 2.0 * s);
+  const int da = static_cast<int>(std::lround(d));
+  const int dd = std::max(1, static_cast<int>(std::lround(d / std::sqrt(2.0))));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double c = at(x, y);
+      const double lxx = at(x - 1, y) + at(x + 1, y) - 2 * c;
+      const double lyy = at(x, y - 1) + at(x, y + 1) - 2 * c;
+      const double lxy = (at(x + 1, y + 1) + at(x - 1, y - 1) - at(x + 1, y - 1) - at(x - 1, y + 1)) / 4;
+      const double m = (lxx + lyy) / 2, q = (lxx - lyy) / 2, r = std::sqrt(q * q + lxy * lxy);
+      // eigenvalues m +- r; the larger in magnitude across the line
+      const double l1 = m >= 0 ? m + r : m - r, l2 = m >= 0 ? m - r : m + r;
+      const double hessian = (s * s + 0.25) * (std::abs(l1) - std::abs(l2));
+      const bool bright = m < 0;
+      const double sign = bright ? -1.0 : 1.0;
+      const double c2 = sign * q / (r + 1e-20), s2 = sign * lxy / (r + 1e-20);
+      double a, b;
+      if (c2 >= std::abs(s2)) {
+        a = at(x - da, y), b = at(x + da, y);
+      } else if (-c2 >= std::abs(s2)) {
+        a = at(x, y - da), b = at(x, y + da);
+      } else if (s2 > 0) {
+        a = at(x - dd, y - dd), b = at(x + dd, y + dd);
+      } else {
+        a = at(x + dd, y - dd), b = at(x - dd, y + dd);
+      }
+      const double bar = bright ? std::min(c - a, c - b) : std::min(a - c, b - c);
+      double resp = std::max(0.0, std::min(hessian, 2 * bar));
+      if (polarity == tristereo::ridge_polarity::bright && !bright) resp = 0;
+      if (polarity == tristereo::ridge_polarity::dark && bright) resp = 0;
+      const std::size_t k = static_cast<std::size_t>(y) * w + x;
+      out.r[k] = resp;
+      out.c2[k] = c2;
+      out.s2[k] = s2;
+    }
+  return out;
+}
+
 inline ridge_result ridge(tristereo::image_view<const std::uint8_t> img, const tristereo::ridge_parameters& p) {
   const int w = img.width, h = img.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -147,59 +194,41 @@ inline ridge_result ridge(tristereo::image_view<const std::uint8_t> img, const t
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) L[static_cast<std::size_t>(y) * w + x] = img(x, y);
   double previous = 0;
-  for (int i = 0; i < p.scale_count; ++i) {
-    const double s = p.scales[i];
+  for (int i = 0; i <= p.scale_count; ++i) {
+    const bool guard = i == p.scale_count;
+    const double s = guard ? p.guard_scale : p.scales[i];
+    if (s <= 0) break;
     L = smooth(L, w, h, gaussian_taps(std::sqrt(s * s - previous * previous)), false);
     previous = s;
-    auto at = [&](int x, int y) { return L[static_cast<std::size_t>(clampi(y, 0, h - 1)) * w + clampi(x, 0, w - 1)]; };
-    const int da = std::max(1, static_cast<int>(std::lround(2.0 * s)));
-    const int dd = std::max(1, static_cast<int>(std::lround(std::sqrt(2.0) * s)));
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const double c = at(x, y);
-        const double lxx = at(x - 1, y) + at(x + 1, y) - 2 * c;
-        const double lyy = at(x, y - 1) + at(x, y + 1) - 2 * c;
-        const double lxy = (at(x + 1, y + 1) + at(x - 1, y - 1) - at(x + 1, y - 1) - at(x - 1, y + 1)) / 4;
-        const double m = (lxx + lyy) / 2, q = (lxx - lyy) / 2, r = std::sqrt(q * q + lxy * lxy);
-        // eigenvalues m +- r; the larger in magnitude across the line
-        const double l1 = m >= 0 ? m + r : m - r, l2 = m >= 0 ? m - r : m + r;
-        const double hessian = s * s * (std::abs(l1) - std::abs(l2));
-        const bool bright = m < 0;
-        const double sign = bright ? -1.0 : 1.0;
-        const double c2 = sign * q / (r + 1e-20), s2 = sign * lxy / (r + 1e-20);
-        double a, b;
-        if (c2 >= std::abs(s2)) {
-          a = at(x - da, y), b = at(x + da, y);
-        } else if (-c2 >= std::abs(s2)) {
-          a = at(x, y - da), b = at(x, y + da);
-        } else if (s2 > 0) {
-          a = at(x - dd, y - dd), b = at(x + dd, y + dd);
-        } else {
-          a = at(x + dd, y - dd), b = at(x - dd, y + dd);
-        }
-        const double bar = bright ? std::min(c - a, c - b) : std::min(a - c, b - c);
-        double resp = std::max(0.0, std::min(hessian, bar));
-        if (p.polarity == tristereo::ridge_polarity::bright && !bright) resp = 0;
-        if (p.polarity == tristereo::ridge_polarity::dark && bright) resp = 0;
-        const std::size_t k = static_cast<std::size_t>(y) * w + x;
-        if (i == 0 || resp > best[k]) {
-          best[k] = resp;
-          bc[k] = resp * c2;
-          bs[k] = resp * s2;
-        }
+    const scale_response r = respond(L, w, h, s, p.polarity);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (guard) {
+        // the width guard: a wider scale that answers better means a structure wider than a wire
+        const double f = std::min(1.0, std::max(0.0, 4 * (1 - r.r[k] / (best[k] + 1e-20))));
+        best[k] *= f;
+      } else if (i == 0 || r.r[k] > best[k]) {
+        best[k] = r.r[k];
+        bc[k] = r.c2[k];
+        bs[k] = r.s2[k];
       }
+    }
   }
   ridge_result out{w, h, best, std::vector<double>(n)};
-  std::vector<double> sw = best, sc = bc, ss = bs;
+  std::vector<double> weight(n), wc(n), ws(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    weight[k] = best[k] * best[k];
+    wc[k] = weight[k] * bc[k];
+    ws[k] = weight[k] * bs[k];
+  }
   if (p.coherence_sigma > 0) {
     const auto taps = gaussian_taps(p.coherence_sigma);
-    sw = smooth(best, w, h, taps, true);
-    sc = smooth(bc, w, h, taps, true);
-    ss = smooth(bs, w, h, taps, true);
+    weight = smooth(weight, w, h, taps, true);
+    wc = smooth(wc, w, h, taps, true);
+    ws = smooth(ws, w, h, taps, true);
   }
   for (std::size_t k = 0; k < n; ++k) {
     double f = best[k];
-    if (p.coherence_sigma > 0) f *= std::min(1.0, (sc[k] * sc[k] + ss[k] * ss[k]) / (sw[k] * sw[k] + 1e-20));
+    if (p.coherence_sigma > 0) f *= std::min(1.0, (wc[k] * wc[k] + ws[k] * ws[k]) / (weight[k] * weight[k] + 1e-20));
     out.probability[k] = 1.0 / (1.0 + std::exp(-(f - p.midpoint) / p.softness));
   }
   return out;

@@ -6,7 +6,20 @@
 // when all calls have returned. Work items never share outputs, so results are bit-identical
 // for every executor and thread count. serial_executor is the default; thread_pool (in
 // thread_pool.hpp) is one std::thread implementation; firmware can pass its own scheduler.
+//
+// An executor may also report `int concurrency() const`: how many items of one parallel_for
+// it runs at the same time. With concurrency n >= 2 the SGM sweeps are split into up to n
+// column strips that wait for each other row by row, so such an executor must really run n
+// items of a parallel_for(n) at once (a pool of n threads does; a queue that runs them one
+// after another must report 1 or nothing).
 #pragma once
+
+#include <atomic>
+#include <type_traits>
+#include <utility>
+#if __has_include(<thread>)
+#include <thread>
+#endif
 
 namespace tristereo {
 
@@ -17,5 +30,34 @@ struct serial_executor {
   }
   int concurrency() const noexcept { return 1; }
 };
+
+namespace detail {
+template <class E, class = void>
+struct has_concurrency : std::false_type {};
+template <class E>
+struct has_concurrency<E, std::void_t<decltype(std::declval<const E&>().concurrency())>> : std::true_type {};
+}  // namespace detail
+
+// concurrency() of an executor that reports it, else 1.
+template <class E>
+int concurrency_of(const E& executor) noexcept {
+  if constexpr (detail::has_concurrency<E>::value) {
+    const int n = executor.concurrency();
+    return n > 1 ? n : 1;
+  } else {
+    (void)executor;
+    return 1;
+  }
+}
+
+// Waits until counter >= value: spins briefly (the partner is usually a few microseconds
+// behind), then yields so that an oversubscribed machine still makes progress.
+inline void wait_for(const std::atomic<int>& counter, int value) noexcept {
+  for (int spin = 0; counter.load(std::memory_order_acquire) < value; ++spin) {
+#if __has_include(<thread>)
+    if (spin > 256) std::this_thread::yield();
+#endif
+  }
+}
 
 }  // namespace tristereo

@@ -81,7 +81,8 @@ class binocular {
   bool layout(workspace& ws) noexcept {
     const bool core = core_.layout(ws);  // both, also when sizing (where each reports false)
     const bool pair = pair_.layout(ws);
-    return core && pair && !ws.overflowed();
+    scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * pair_.row_scratch_bytes());
+    return core && pair && (scratch_ || pair_.row_scratch_bytes() == 0) && !ws.overflowed();
   }
 
  private:
@@ -104,8 +105,12 @@ class binocular {
     pair_.build(left, right, executor);
     timing_.census = detail::ms_since(t0);
     timing_.hierarchy = 0;  // inside census: the coarse levels are built with it
-    core_.run([&](int y, std::uint8_t* row, std::ptrdiff_t stride) { pair_.cost_row(y, row, stride); }, left, out,
-              timing_);
+    const std::size_t scratch = pair_.row_scratch_bytes();
+    core_.run(
+        [&](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) {
+          pair_.cost_row(y, x0, x1, row, stride, scratch_ + strip * scratch);
+        },
+        left, out, timing_, executor);
     timing_.total = detail::ms_since(t0);
     return {};
   }
@@ -115,6 +120,7 @@ class binocular {
   int width_ = 0, height_ = 0;
   detail::matcher_core<Census, paths, level_count, A> core_{};
   stereo_pair<Census, level_count, pair_orientation::horizontal, A> pair_{};
+  std::uint8_t* scratch_ = nullptr;  // the pair's row scratch, one per strip
   aligned_buffer memory_{};
 };
 

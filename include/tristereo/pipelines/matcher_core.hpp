@@ -11,6 +11,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "../core/executor.hpp"
 #include "../core/image.hpp"
 #include "../core/workspace.hpp"
 #include "../stages/consistency_check.hpp"
@@ -60,6 +61,9 @@ struct matcher_parameters {
   trinocular_weighting weighting = trinocular_weighting::structure_tensor;
   float vertical_ratio = 1.0f;
   std::uint16_t weight_regularization = 256;
+  // the most threads compute() will use (the row state is sized for them); an executor with
+  // fewer uses fewer, one with more is held to this
+  int max_threads = 8;
 
   hierarchy_parameters hierarchy() const noexcept {
     hierarchy_parameters h;
@@ -95,7 +99,7 @@ class matcher_core {
     if (p.level_weights[0] < 1) return {errc::bad_parameter, "the full-resolution level weight must be at least 1"};
     if (weight * Census::max_cost > 255)
       return {errc::bad_parameter, "level weights too large: the summed census cost must fit a byte"};
-    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost); !s) return s;
+    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost, p.max_threads); !s) return s;
     width_ = width;
     height_ = height;
     parameters_ = p;
@@ -104,57 +108,79 @@ class matcher_core {
   }
 
   bool layout(workspace& ws) noexcept {
-    cost_row_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width_) * cost_stride_);
     const std::size_t sum_row = static_cast<std::size_t>(width_) * sgm_.sum_stride();
     forward_sum_ = ws.take<std::uint16_t>(sum_row * height_);
     total_row_ = ws.take<std::uint16_t>(sum_row);
-    candidates_ = ws.take<disparity_candidate>(static_cast<std::size_t>(width_));
-    right_ = ws.take<std::uint16_t>(static_cast<std::size_t>(width_));
-    return sgm_.bind(ws) && cost_row_ && forward_sum_ && total_row_ && candidates_ && right_;
+    bool ok = forward_sum_ && total_row_;
+    for (int s = 0; s < sgm_.strips(); ++s) {
+      candidates_[s] = ws.take<disparity_candidate>(static_cast<std::size_t>(width_));
+      right_[s] = ws.take<std::uint16_t>(static_cast<std::size_t>(width_));
+      ok = ok && candidates_[s] && right_[s];
+    }
+    return sgm_.bind(ws, cost_stride_) && ok;
   }
 
   const matcher_parameters& parameters() const noexcept { return parameters_; }
-  std::uint8_t* cost_row() const noexcept { return cost_row_; }
   std::ptrdiff_t cost_stride() const noexcept { return cost_stride_; }
+  // The most strips (threads) a sweep uses: per-strip scratch of the pipelines.
+  int strips() const noexcept { return sgm_.strips(); }
 
-  // Both sweeps and the selection. make_cost_row(y, out, stride) fills the cost row of y;
-  // guide is the base image (for the adaptive P2). Adds the sweep times to timing.
-  template <class CostRow, class T>
+  // Both sweeps and the selection. make_cost_row(y, x0, x1, out, stride, strip) fills the
+  // costs of pixels [x0, x1) of row y; guide is the base image (for the adaptive P2).
+  // One thread: the selection runs on each total row as the backward sweep leaves it. More:
+  // the backward sweep leaves the totals in the forward sums' place, then rows are selected
+  // in parallel.
+  template <class CostRow, class T, class Executor>
   void run(CostRow&& make_cost_row, image_view<const std::uint8_t> guide, const image_view<T>& out,
-           matcher_timing& timing) noexcept {
-    const auto t1 = clock::now();
-    const std::ptrdiff_t sum_row = static_cast<std::ptrdiff_t>(width_) * sgm_.sum_stride();
-    const bool g = parameters_.penalties.adaptive_scale != 0;
-    sgm_.start_sweep();
-    for (int y = 0; y < height_; ++y) {
-      make_cost_row(y, cost_row_, cost_stride_);
-      sgm_.forward_row(cost_row_, cost_stride_, g ? guide.row(y) : nullptr, g && y > 0 ? guide.row(y - 1) : nullptr,
-                       forward_sum_ + y * sum_row);
-    }
-    timing.forward = ms_since(t1);
+           matcher_timing& timing, Executor& executor) noexcept {
+    const int strips = sgm_.strips_for(concurrency_of(executor));
+    struct source {
+      matcher_core& core;
+      CostRow& make;
+      image_view<const std::uint8_t> guide_image;
+      const image_view<T>& out;
+      bool adaptive, backward, fused;
+      void cost(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
+        make(y, x0, x1, row, stride, strip);
+      }
+      const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
+      const std::uint16_t* sum_in(int y) const noexcept { return backward ? core.forward_row(y) : nullptr; }
+      std::uint16_t* sum_out(int y) const noexcept { return backward && fused ? core.total_row_ : core.forward_row(y); }
+      void row_done(int y) noexcept {
+        if (backward && fused) core.select_row(core.total_row_, out.row(y), 0);
+      }
+    } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0, false, strips == 1};
 
+    const auto t1 = clock::now();
+    sgm_.template sweep<+1>(height_, cost_stride_, src, executor, strips);
+    timing.forward = ms_since(t1);
     const auto t2 = clock::now();
-    sgm_.start_sweep();
-    for (int y = height_ - 1; y >= 0; --y) {
-      make_cost_row(y, cost_row_, cost_stride_);
-      sgm_.backward_row(cost_row_, cost_stride_, g ? guide.row(y) : nullptr,
-                        g && y + 1 < height_ ? guide.row(y + 1) : nullptr, forward_sum_ + y * sum_row, total_row_);
-      select_row(out.row(y));
-    }
+    src.backward = true;
+    sgm_.template sweep<-1>(height_, cost_stride_, src, executor, strips);
+    if (strips > 1)
+      executor.parallel_for(strips, [&](int s) {
+        for (int y = s; y < height_; y += strips) select_row(forward_row(y), out.row(y), s);
+      });
     timing.backward = ms_since(t2);
   }
 
  private:
+  std::uint16_t* forward_row(int y) const noexcept {
+    return forward_sum_ + static_cast<std::ptrdiff_t>(y) * width_ * sgm_.sum_stride();
+  }
+
   template <class T>
-  void select_row(T* out) noexcept {
+  void select_row(const std::uint16_t* total, T* out, int strip) noexcept {
     const int n = parameters_.disparities;
-    winner_takes_all_row<A>(total_row_, width_, n, sgm_.sum_stride(), candidates_);
+    disparity_candidate* candidates = candidates_[strip];
+    std::uint16_t* right = right_[strip];
+    winner_takes_all_row<A>(total, width_, n, sgm_.sum_stride(), candidates);
     const bool lr = parameters_.lr_tolerance >= 0;
-    if (lr) right_disparity_row(total_row_, width_, n, sgm_.sum_stride(), right_);
+    if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right);
     for (int x = 0; x < width_; ++x) {
-      const disparity_candidate& c = candidates_[x];
+      const disparity_candidate& c = candidates[x];
       const bool valid = is_unique(c, parameters_.uniqueness) &&
-                         (!lr || is_consistent(x, c.disparity, right_, parameters_.lr_tolerance));
+                         (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance));
       const float d = parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
       if constexpr (std::is_same<T, float>::value) {
         out[x] = valid ? d : invalid_disparity;
@@ -168,11 +194,10 @@ class matcher_core {
   matcher_parameters parameters_{};
   int width_ = 0, height_ = 0, cost_stride_ = 0;
   path_aggregation<Paths, A> sgm_{};
-  std::uint8_t* cost_row_ = nullptr;
   std::uint16_t* forward_sum_ = nullptr;
   std::uint16_t* total_row_ = nullptr;
-  disparity_candidate* candidates_ = nullptr;
-  std::uint16_t* right_ = nullptr;
+  disparity_candidate* candidates_[path_aggregation<Paths, A>::max_strips] = {};
+  std::uint16_t* right_[path_aggregation<Paths, A>::max_strips] = {};
 };
 
 // The checks every compute() makes on its images.

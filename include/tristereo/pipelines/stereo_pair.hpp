@@ -41,7 +41,16 @@ class stereo_pair {
     height_ = height;
     disparities_ = disparities;
     hierarchy_ = h;
+    largest_run_ = 0;
+    for (int l = 1, n = disparities; l < Levels; ++l) {
+      n = coarser_disparities(n);
+      const int run = padded_disparities<std::uint8_t, A>(n);
+      largest_run_ = run > largest_run_ ? run : largest_run_;
+    }
   }
+
+  // Scratch cost_row() needs per concurrent caller.
+  std::size_t row_scratch_bytes() const noexcept { return Levels > 1 ? upsampling_scratch_bytes(largest_run_) : 0; }
 
   bool layout(workspace& ws) noexcept {
     bool ok = true;
@@ -71,14 +80,13 @@ class stereo_pair {
         // one spare vector past the last run: the upsampling reads whole vectors
         v.costs = {ws.take<std::uint8_t>(static_cast<std::size_t>(row) * h + cache_line), w, h, n, run, row};
         ok = ok && v.costs.data;
-        largest_run_ = run > largest_run_ ? run : largest_run_;
       }
     }
     const int iw = vertical() ? height_ : width_, ih = vertical() ? width_ : height_;
     const std::ptrdiff_t scratch_stride = census_scratch_stride<window>(iw);
     scratch_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(scratch_stride) * ih),
                                         iw + 2 * window::radius_x, ih, scratch_stride);
-    upsampling_scratch_ = Levels > 1 ? ws.take<std::uint8_t>(upsampling_scratch_bytes(largest_run_)) : nullptr;
+    upsampling_scratch_ = Levels > 1 ? ws.take<std::uint8_t>(row_scratch_bytes()) : nullptr;
     return ok && scratch_.data && (Levels == 1 || upsampling_scratch_);
   }
 
@@ -114,13 +122,14 @@ class stereo_pair {
       add_upsampled<A>(levels_[l + 1].costs, levels_[l].costs, hierarchy_.upsample, upsampling_scratch_);
   }
 
-  // Row y of the full-resolution summed costs, runs of `stride` bytes (whole vectors).
-  void cost_row(int y, std::uint8_t* out, std::ptrdiff_t stride) noexcept {
-    cost_row_at(0, y, out, stride);
+  // Row y of the full-resolution summed costs for pixels [x0, x1), pixel x at
+  // out + (x - x0) * stride (whole vectors). scratch: row_scratch_bytes() of the caller's own.
+  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, std::uint8_t* scratch) const noexcept {
+    cost_row_at(0, y, out, stride, x0, x1);
     if (hierarchy_.level_weights[0] != 1)
-      scale_bytes<A>(out, static_cast<std::ptrdiff_t>(width_) * stride, hierarchy_.level_weights[0]);
+      scale_bytes<A>(out, static_cast<std::ptrdiff_t>(x1 - x0) * stride, hierarchy_.level_weights[0]);
     if (Levels > 1)
-      add_upsampled_row<A>(levels_[1].costs, y, out, stride, width_, disparities_, hierarchy_.upsample, upsampling_scratch_);
+      add_upsampled_row<A>(levels_[1].costs, y, out, stride, width_, disparities_, hierarchy_.upsample, scratch, x0, x1);
   }
 
   int disparities() const noexcept { return disparities_; }
@@ -141,14 +150,14 @@ class stereo_pair {
 
   static constexpr bool vertical() noexcept { return Orientation == pair_orientation::vertical; }
 
-  void cost_row_at(int l, int y, std::uint8_t* out, std::ptrdiff_t stride = 0) noexcept {
+  void cost_row_at(int l, int y, std::uint8_t* out, std::ptrdiff_t stride = 0, int x0 = 0, int x1 = -1) const noexcept {
     const level& v = levels_[l];
     const int n = l == 0 ? disparities_ : v.costs.disparities;
     if (stride == 0) stride = v.costs.pixel_stride;
     if (vertical())
-      vertical_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride);
+      vertical_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride, x0, x1);
     else
-      horizontal_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride);
+      horizontal_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride, x0, x1);
   }
 
   static image_view<std::uint8_t> make_image(workspace& ws, int w, int h) noexcept {

@@ -72,22 +72,28 @@ class trinocular {
     const bool core = core_.layout(ws);
     const bool h = horizontal_.layout(ws);
     const bool v = vertical_.layout(ws);
-    const std::size_t row = static_cast<std::size_t>(width_) * core_.cost_stride();
-    horizontal_row_ = ws.take<std::uint8_t>(row);
-    vertical_row_ = ws.take<std::uint8_t>(row);
-    raw_vertical_ = resampled() ? ws.take<std::uint8_t>(static_cast<std::size_t>(width_) * raw_stride_) : nullptr;
+    // per strip: both pairs' cost rows, the raw top-camera row, and the pairs' row scratch
+    strip_bytes_ = 2 * row_bytes() + (resampled() ? raw_bytes() : 0) + horizontal_.row_scratch_bytes() +
+                   vertical_.row_scratch_bytes();
+    strip_scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * strip_bytes_);
     const std::ptrdiff_t ws_stride = padded_stride<std::uint8_t>(width_);
     weights_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(ws_stride) * height_), width_,
                                         height_, ws_stride);
     weights_scratch_ = ws.take<std::byte>(weights_scratch_bytes(width_));
-    return core && h && v && horizontal_row_ && vertical_row_ && (!resampled() || raw_vertical_) && weights_.data &&
-           weights_scratch_ && !ws.overflowed();
+    return core && h && v && strip_scratch_ && weights_.data && weights_scratch_ && !ws.overflowed();
   }
 
  private:
   trinocular() noexcept = default;
 
   bool resampled() const noexcept { return ratio64_ != weight_one; }
+  // a strip's share of a cost row (strips are at most this wide), and of the raw top row
+  std::size_t row_bytes() const noexcept {
+    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(core_.cost_stride()), cache_line);
+  }
+  std::size_t raw_bytes() const noexcept {
+    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(raw_stride_), cache_line);
+  }
 
   status configure(int width, int height, const matcher_parameters& p) noexcept {
     if (status s = core_.configure(width, height, p); !s) return s;
@@ -108,10 +114,10 @@ class trinocular {
   }
 
   // Vertical costs at ratio x d, linear between the two nearest top-camera disparities.
-  void resample_row(int n) noexcept {
-    for (int x = 0; x < width_; ++x) {
-      const std::uint8_t* raw = raw_vertical_ + x * raw_stride_;
-      std::uint8_t* out = vertical_row_ + x * core_.cost_stride();
+  void resample_row(const std::uint8_t* raw_row, std::uint8_t* vertical_row, int count, int n) const noexcept {
+    for (int x = 0; x < count; ++x) {
+      const std::uint8_t* raw = raw_row + x * raw_stride_;
+      std::uint8_t* out = vertical_row + x * core_.cost_stride();
       for (int d = 0; d < n; ++d) {
         const int pos = ratio64_ * d, i = pos / weight_one, f = pos % weight_one;
         out[d] = static_cast<std::uint8_t>(((weight_one - f) * raw[i] + f * raw[i + 1] + weight_one / 2) / weight_one);
@@ -119,18 +125,24 @@ class trinocular {
     }
   }
 
-  void cost_row(int y, std::uint8_t* out, std::ptrdiff_t stride) noexcept {
+  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
     const int n = core_.parameters().disparities;
-    horizontal_.cost_row(y, horizontal_row_, stride);
+    std::uint8_t* scratch = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_;
+    std::uint8_t* h_row = scratch;
+    std::uint8_t* v_row = h_row + row_bytes();
+    std::uint8_t* raw = v_row + row_bytes();
+    std::uint8_t* pair_scratch = raw + (resampled() ? raw_bytes() : 0);
+    horizontal_.cost_row(y, x0, x1, h_row, stride, pair_scratch);
+    pair_scratch += horizontal_.row_scratch_bytes();
     if (resampled()) {
-      vertical_.cost_row(y, raw_vertical_, raw_stride_);
-      resample_row(n);
+      vertical_.cost_row(y, x0, x1, raw, raw_stride_, pair_scratch);
+      resample_row(raw, v_row, x1 - x0, n);
     } else {
-      vertical_.cost_row(y, vertical_row_, stride);
+      vertical_.cost_row(y, x0, x1, v_row, stride, pair_scratch);
     }
     // the vertical pair has no partner where ratio x d passes the last row
     const int rows = resampled() ? (height_ - 1 - y) * weight_one / ratio64_ + y + 1 : height_;
-    combine_pair_costs<A>(horizontal_row_, vertical_row_, weights_.row(y), width_, rows, y, n, stride, out);
+    combine_pair_costs<A>(h_row, v_row, weights_.row(y), width_, rows, y, n, stride, out, x0, x1);
   }
 
   template <class T, class Executor>
@@ -151,7 +163,9 @@ class trinocular {
     }
     timing_.census = detail::ms_since(t0);
     timing_.hierarchy = 0;
-    core_.run([&](int y, std::uint8_t* row, std::ptrdiff_t stride) { cost_row(y, row, stride); }, base, out, timing_);
+    core_.run([&](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
+                  int strip) { cost_row(y, x0, x1, row, stride, strip); },
+              base, out, timing_, executor);
     timing_.total = detail::ms_since(t0);
     return {};
   }
@@ -165,9 +179,8 @@ class trinocular {
   detail::matcher_core<Census, paths, level_count, A> core_{};
   stereo_pair<Census, level_count, pair_orientation::horizontal, A> horizontal_{};
   stereo_pair<Census, level_count, pair_orientation::vertical, A> vertical_{};
-  std::uint8_t* horizontal_row_ = nullptr;
-  std::uint8_t* vertical_row_ = nullptr;
-  std::uint8_t* raw_vertical_ = nullptr;
+  std::uint8_t* strip_scratch_ = nullptr;  // per strip: see layout()
+  std::size_t strip_bytes_ = 0;
   image_view<std::uint8_t> weights_{};
   std::byte* weights_scratch_ = nullptr;
   aligned_buffer memory_{};

@@ -80,26 +80,28 @@ inline std::size_t upsampling_scratch_bytes(std::ptrdiff_t coarse_pixel_stride) 
 // Adds the upsampled coarse volume to row y of a finer level (fine_width pixels, runs of
 // fine_stride bytes, of which the first round_up(fine disparities, lanes) are written).
 // The coarse volume must be readable one vector past its last run (cost_volume adds that).
+// x0, x1: the pixels to do ([0, fine_width) by default); pixel x is at fine + (x - x0) * fine_stride.
 template <class A = simd::default_arch>
 inline void add_upsampled_row(const cost_volume_view<const std::uint8_t>& coarse, int y, std::uint8_t* fine,
                               std::ptrdiff_t fine_stride, int fine_width, int fine_disparities, const upsampling& mode,
-                              std::uint8_t* scratch) noexcept {
+                              std::uint8_t* scratch, int x0 = 0, int x1 = -1) noexcept {
   const int fine_padded = padded_disparities<std::uint8_t, A>(fine_disparities);
   const int cy = y / 2;
+  if (x1 < 0) x1 = fine_width;
   if (mode.spatial == spatial_interpolation::nearest) {
-    for (int x = 0; x < fine_width; ++x)
-      detail::add_upsampled_run<A>(coarse.at(x / 2, cy), fine + x * fine_stride, fine_padded, mode.disparity);
+    for (int x = x0; x < x1; ++x)
+      detail::add_upsampled_run<A>(coarse.at(x / 2, cy), fine + (x - x0) * fine_stride, fine_padded, mode.disparity);
     return;
   }
   // bilinear: the fine pixel centre lies a quarter coarse pixel from (x/2, y/2), towards the
   // neighbour on its side
   const int ny = y % 2 == 0 ? (cy > 0 ? cy - 1 : cy) : (cy + 1 < coarse.height ? cy + 1 : cy);
-  for (int x = 0; x < fine_width; ++x) {
+  for (int x = x0; x < x1; ++x) {
     const int cx = x / 2;
     const int nx = x % 2 == 0 ? (cx > 0 ? cx - 1 : cx) : (cx + 1 < coarse.width ? cx + 1 : cx);
     detail::blend_runs<A>(coarse.at(cx, cy), coarse.at(nx, cy), coarse.at(cx, ny), coarse.at(nx, ny),
                           static_cast<int>(coarse.pixel_stride), scratch);
-    detail::add_upsampled_run<A>(scratch, fine + x * fine_stride, fine_padded, mode.disparity);
+    detail::add_upsampled_run<A>(scratch, fine + (x - x0) * fine_stride, fine_padded, mode.disparity);
   }
 }
 

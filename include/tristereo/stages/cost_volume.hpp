@@ -71,9 +71,10 @@ class cost_volume {
 // Costs of row y of `base` against a mirrored census of the partner, for d in [0, disparities).
 // Writes whole vectors: pixel_stride must be a multiple of lanes<uint8_t, A>(), and the partner's
 // rows must be readable round_up(disparities, lanes) bytes past their end (census_stride).
+// x0, x1: the pixels to do ([0, width) by default); pixel x goes to out + (x - x0) * pixel_stride.
 template <class Window, class A>
 inline void horizontal_cost_row(const census_view& base, const census_view& partner, int y, int disparities,
-                                std::uint8_t* out, std::ptrdiff_t pixel_stride) noexcept {
+                                std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base.width;
@@ -85,8 +86,9 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
   }
   const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
   const b8 iota = simd::iota<std::uint8_t, A>();
-  for (int x = 0; x < w; ++x) {
-    std::uint8_t* o = out + x * pixel_stride;
+  if (x1 < 0) x1 = w;
+  for (int x = x0; x < x1; ++x) {
+    std::uint8_t* o = out + (x - x0) * pixel_stride;
     for (int d0 = 0; d0 < disparities; d0 += n) {
       b8 acc(std::uint8_t{0});
       for (int j = 0; j < Window::planes; ++j) {
@@ -109,15 +111,16 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
 // costs; the partner's rows must be readable round_up(disparities, lanes) bytes past their end.
 template <class Window, class A>
 inline void vertical_cost_row(const census_view& base_t, const census_view& partner_t, int y, int disparities,
-                              std::uint8_t* out, std::ptrdiff_t pixel_stride) noexcept {
+                              std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base_t.height, h = base_t.width;  // the base image's width and height
   const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
   const b8 iota = simd::iota<std::uint8_t, A>();
   const int last = h - 1 - y;  // the largest disparity with a partner row
-  for (int x = 0; x < w; ++x) {
-    std::uint8_t* o = out + x * pixel_stride;
+  if (x1 < 0) x1 = w;
+  for (int x = x0; x < x1; ++x) {
+    std::uint8_t* o = out + (x - x0) * pixel_stride;
     for (int d0 = 0; d0 < disparities; d0 += n) {
       b8 acc(std::uint8_t{0});
       for (int j = 0; j < Window::planes; ++j) {

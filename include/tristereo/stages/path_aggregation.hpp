@@ -13,7 +13,12 @@
 // bottom, pixels left to right) runs the paths arriving from the left, top-left, top and
 // top-right and stores their sum S_f, one uint16 per cell; the backward sweep (bottom to top,
 // right to left) runs the other half and adds S_f, leaving the total S one row at a time for
-// selection. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
+// selection.
+//
+// Threads: a sweep can be split into column strips that run as a wavefront, strip s one row
+// behind strip s-1 (it needs that strip's horizontal path at their border, and the previous
+// row's path state on both sides). Row state lives in a ring of strips + 2 rows. The numbers
+// do not depend on the number of strips. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
 // they never win a minimum.
 #pragma once
 
@@ -21,6 +26,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "../core/executor.hpp"
 #include "../core/image.hpp"
 #include "../core/workspace.hpp"
 #include "../simd/ops.hpp"
@@ -53,14 +59,17 @@ class path_aggregation {
   // Paths per sweep: the horizontal one plus those from the previous row.
   static constexpr int sweep_paths = Paths / 2;
   static constexpr int row_paths = sweep_paths - 1;
+  static constexpr int max_strips = 64;
 
   // Checks the parameters and remembers them. max_cost: the largest cost C can hold.
-  status configure(int width, int disparities, const sgm_penalties& penalties, int max_cost) noexcept {
+  // strips: the most column strips a sweep will be split into (one per thread).
+  status configure(int width, int disparities, const sgm_penalties& penalties, int max_cost, int strips = 1) noexcept {
     if (width < 1) return {errc::empty_image, "sgm: width must be positive"};
     if (disparities < 1) return {errc::bad_disparity_range, "sgm: disparities must be at least 1"};
     if (penalties.p2 < penalties.p1) return {errc::bad_parameter, "sgm: P2 must be at least P1"};
     if (!sgm_sum_fits(Paths, max_cost, penalties.p2))
       return {errc::bad_parameter, "sgm: P2 too large, path sums would overflow 16 bits"};
+    if (strips < 1 || strips > max_strips) return {errc::bad_parameter, "sgm: threads must be in [1, 64]"};
     width_ = width;
     disparities_ = disparities;
     bytes_ = max_cost + penalties.p2 < 0xFF;
@@ -72,75 +81,96 @@ class path_aggregation {
         p2 = penalties.p2 * penalties.adaptive_scale / (penalties.adaptive_scale + i);
       p2_[i] = static_cast<std::uint16_t>(p2 < penalties.p1 ? penalties.p1 : p2);
     }
+    // strips narrower than a few dozen pixels would spend more time waiting than working
+    max_strips_ = strips < (width + minimum_strip - 1) / minimum_strip ? strips : (width + minimum_strip - 1) / minimum_strip;
+    if (max_strips_ < 1) max_strips_ = 1;
+    slots_ = max_strips_ == 1 ? 2 : max_strips_ + 2;
     return {};
   }
 
   // Whether the path costs run in bytes (see the top of this file).
   bool byte_paths() const noexcept { return bytes_; }
+  // Elements (uint16) between pixels of a sum row (S_f or S).
+  std::ptrdiff_t sum_stride() const noexcept { return stride_; }
+  // The strips a sweep would use with this many threads, and the most it can use.
+  int strips_for(int threads) const noexcept { return threads < max_strips_ ? (threads < 1 ? 1 : threads) : max_strips_; }
+  int strips() const noexcept { return max_strips_; }
+  // Bytes of cost row a strip needs (the source's cost() writes into it): a whole row, since
+  // a sweep may use fewer strips than configured.
+  std::size_t strip_cost_bytes(std::ptrdiff_t cost_stride) const noexcept {
+    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(cost_stride);
+  }
 
   // Takes the row state from ws (a sizing workspace only counts). Call after configure().
   // A row of path state holds width + 2 blocks (a zero block either side stands for "the path
   // starts here"); each block is followed by a vector of all-ones guard lanes, and a guard
   // vector precedes the first, so that d-1 and d+1 of any block can be loaded directly.
-  bool bind(workspace& ws) noexcept {
+  bool bind(workspace& ws, std::ptrdiff_t cost_stride) noexcept {
     const std::size_t blocks = static_cast<std::size_t>(width_) + 2;
     const std::size_t row = guard_bytes() + blocks * static_cast<std::size_t>(block_bytes());
     bool ok = true;
-    for (int r = 0; r < row_paths; ++r)
-      for (int i = 0; i < 2; ++i) {
-        row_memory_[r][i] = ws.take<std::uint8_t>(row);
-        mins_[r][i] = ws.take<std::uint16_t>(blocks);
-        ok = ok && row_memory_[r][i] != nullptr && mins_[r][i] != nullptr;
+    for (int k = 0; k < slots_; ++k)
+      for (int r = 0; r < row_paths; ++r) {
+        rows_[k][r] = ws.take<std::uint8_t>(row);
+        mins_[k][r] = ws.take<std::uint16_t>(blocks);
+        ok = ok && rows_[k][r] != nullptr && mins_[k][r] != nullptr;
       }
-    horizontal_ = ws.take<std::uint8_t>(3 * static_cast<std::size_t>(block_bytes()));
-    return ok && horizontal_ != nullptr;
+    for (int s = 0; s < max_strips_; ++s) {
+      strip& t = strips_[s];
+      t.horizontal = ws.take<std::uint8_t>(3 * static_cast<std::size_t>(block_bytes()));
+      t.handoff = ws.take<std::uint8_t>(2 * static_cast<std::size_t>(block_bytes()));
+      t.costs = ws.take<std::uint8_t>(strip_cost_bytes(cost_stride));
+      ok = ok && t.horizontal && t.handoff && t.costs;
+    }
+    return ok;
   }
 
-  // Elements (uint16) between pixels of a sum row (S_f or S).
-  std::ptrdiff_t sum_stride() const noexcept { return stride_; }
-
-  // Resets the path state (zero blocks, all-ones guards); call before the first row of each sweep.
-  void start_sweep() noexcept {
-    const int blocks = width_ + 2;
-    const std::size_t data = static_cast<std::size_t>(stride_) * path_bytes();
-    for (int r = 0; r < row_paths; ++r)
-      for (int i = 0; i < 2; ++i) {
-        std::uint8_t* row = row_memory_[r][i];
-        std::memset(row, 0xFF, guard_bytes());
-        for (int b = 0; b < blocks; ++b) {
-          std::uint8_t* block = row + guard_bytes() + static_cast<std::size_t>(b) * block_bytes();
-          std::memset(block, 0, data);
-          std::memset(block + data, 0xFF, guard_bytes());
-        }
-        std::memset(mins_[r][i], 0, static_cast<std::size_t>(blocks) * sizeof(std::uint16_t));
+  // A sweep over all rows. Dir = +1: forward (rows 0 .. height-1, pixels left to right), -1:
+  // backward. The source supplies, for row y:
+  //   void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip)
+  //       costs of pixels [x0, x1), pixel x at out + (x - x0) * stride (whole vectors); strip
+  //       says whose scratch to use (strips run at the same time);
+  //   const std::uint8_t* guide(int y)       the base image row (adaptive P2), or nullptr;
+  //   const std::uint16_t* sum_in(int y)     added to the sweep's sum (nullptr: nothing);
+  //   std::uint16_t* sum_out(int y)          where the row's sum goes (may equal sum_in);
+  //   void row_done(int y)                   the row is complete (only with one strip).
+  // strips > 1 needs an executor that runs that many items at once (see executor.hpp).
+  template <int Dir, class Source, class Executor>
+  void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor, int strips) noexcept {
+    strips = strips_for(strips);
+    reset(strips);
+    if (strips == 1) {
+      for (int i = 0; i < height; ++i) {
+        sweep_strip<Dir>(height, i, 0, 1, cost_stride, source);
+        source.row_done(Dir > 0 ? i : height - 1 - i);
       }
-    std::memset(horizontal_, 0, 3 * static_cast<std::size_t>(block_bytes()));
-  }
-
-  // Forward sweep, row y (rows in increasing order): S_f of the row into sum.
-  // cost: the row's costs, cost_stride bytes per pixel. guide: row y of the base image and the
-  // row above it (nullptr at y = 0); used only by the adaptive P2.
-  void forward_row(const std::uint8_t* cost, std::ptrdiff_t cost_stride, const std::uint8_t* guide,
-                   const std::uint8_t* guide_previous, std::uint16_t* sum) noexcept {
-    if (bytes_)
-      sweep_row<+1, std::uint8_t>(cost, cost_stride, guide, guide_previous, nullptr, sum);
-    else
-      sweep_row<+1, std::uint16_t>(cost, cost_stride, guide, guide_previous, nullptr, sum);
-  }
-  // Backward sweep, row y (rows in decreasing order): sum_out = forward + the other paths.
-  // guide_previous is the row below (nullptr at the last row). sum_out may equal forward.
-  void backward_row(const std::uint8_t* cost, std::ptrdiff_t cost_stride, const std::uint8_t* guide,
-                    const std::uint8_t* guide_previous, const std::uint16_t* forward, std::uint16_t* sum_out) noexcept {
-    if (bytes_)
-      sweep_row<-1, std::uint8_t>(cost, cost_stride, guide, guide_previous, forward, sum_out);
-    else
-      sweep_row<-1, std::uint16_t>(cost, cost_stride, guide, guide_previous, forward, sum_out);
+      return;
+    }
+    for (int s = 0; s < strips; ++s) progress_[s].store(0, std::memory_order_relaxed);
+    executor.parallel_for(strips, [&](int s) {
+      for (int i = 0; i < height; ++i) {
+        // the strip before has done this row (its horizontal path reaches our border), the
+        // strip after has done the previous one (our row paths read across the border)
+        if (s > 0) wait_for(progress_[s - 1], i + 1);
+        if (s + 1 < strips) wait_for(progress_[s + 1], i);
+        sweep_strip<Dir>(height, i, s, strips, cost_stride, source);
+        progress_[s].store(i + 1, std::memory_order_release);
+      }
+    });
   }
 
  private:
   using b16 = simd::batch<std::uint16_t, A>;
   static constexpr int lanes16 = static_cast<int>(simd::lanes<std::uint16_t, A>());
   static constexpr std::size_t vector_bytes = simd::lanes<std::uint8_t, A>();
+  static constexpr int minimum_strip = 48;
+
+  struct strip {
+    std::uint8_t* horizontal = nullptr;  // two alternating blocks and a zero block
+    std::uint8_t* handoff = nullptr;     // the last horizontal block of a row, for the next strip (2 rows)
+    std::uint16_t handoff_min[2] = {0, 0};
+    std::uint8_t* costs = nullptr;
+  };
 
   // Costs of path type P, read from the uint8 cost row.
   template <class P>
@@ -224,61 +254,111 @@ class path_aggregation {
     for (int p = 0; p < NP; ++p) out_min[p] = simd::reduce_min<A>(low[p]);
   }
 
-  template <int Dir, class P>
-  void sweep_row(const std::uint8_t* cost, std::ptrdiff_t cost_stride, const std::uint8_t* guide,
-                 const std::uint8_t* guide_previous, const std::uint16_t* sum_in, std::uint16_t* sum_out) noexcept {
+  int strip_width(int strips) const noexcept { return (width_ + strips - 1) / strips; }
+
+  // Zero blocks and all-ones guards in every row slot, and the previous row of step 0 as "no
+  // predecessor" (all zero).
+  void reset(int strips) noexcept {
+    const int blocks = width_ + 2;
+    const std::size_t data = static_cast<std::size_t>(stride_) * path_bytes();
+    for (int k = 0; k < slots_; ++k)
+      for (int r = 0; r < row_paths; ++r) {
+        std::uint8_t* row = rows_[k][r];
+        std::memset(row, 0xFF, guard_bytes());
+        for (int b = 0; b < blocks; ++b) {
+          std::uint8_t* block = row + guard_bytes() + static_cast<std::size_t>(b) * block_bytes();
+          std::memset(block, 0, data);
+          std::memset(block + data, 0xFF, guard_bytes());
+        }
+        std::memset(mins_[k][r], 0, static_cast<std::size_t>(blocks) * sizeof(std::uint16_t));
+      }
+    for (int s = 0; s < strips; ++s) std::memset(strips_[s].horizontal, 0, 3 * static_cast<std::size_t>(block_bytes()));
+  }
+
+  template <int Dir, class Source>
+  void sweep_strip(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
+    if (bytes_)
+      strip_row<Dir, std::uint8_t>(height, i, s, strips, cost_stride, source);
+    else
+      strip_row<Dir, std::uint16_t>(height, i, s, strips, cost_stride, source);
+  }
+
+  // Step i of the sweep (row y), pixels of strip s.
+  template <int Dir, class P, class Source>
+  void strip_row(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
     constexpr int np = sweep_paths;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
     constexpr std::uint16_t saturated = static_cast<P>(~P{0});
     const int w = width_;
+    const int y = Dir > 0 ? i : height - 1 - i;
+    // strips in sweep order: forward from the left edge, backward from the right edge
+    const int sw = strip_width(strips);
+    const int first = s * sw, last = (s + 1) * sw < w ? (s + 1) * sw : w;  // in sweep order
+    if (first >= last) return;
+    const int x0 = Dir > 0 ? first : w - last, x1 = Dir > 0 ? last : w - first;  // image columns
+    strip& t = strips_[s];
+    source.cost(y, x0, x1, t.costs, cost_stride, s);
+    const std::uint8_t* guide = source.guide(y);
+    const std::uint8_t* guide_previous = i > 0 ? source.guide(y - Dir) : nullptr;
+    const std::uint16_t* sum_in = source.sum_in(y);
+    std::uint16_t* sum_out = source.sum_out(y);
+
     const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const int vectors = static_cast<int>(stride_ / lanes);
     const int tail = disparities_ - (vectors - 1) * lanes;
     const bool adaptive = penalties_.adaptive_scale != 0;
-    P* const horizontal = reinterpret_cast<P*>(horizontal_);
+    P* const horizontal = reinterpret_cast<P*>(t.horizontal);
     P* const zero_block = horizontal + 2 * block;
+    P* const handoff_in = s > 0 ? reinterpret_cast<P*>(strips_[s - 1].handoff) + (i & 1) * block : zero_block;
+    P* const handoff_out = reinterpret_cast<P*>(t.handoff) + (i & 1) * block;
+    const int slot = i % slots_, previous_slot = (i + slots_ - 1) % slots_;
     P* rows[3][2];
-    for (int r = 0; r < row_paths; ++r)
-      for (int i = 0; i < 2; ++i) rows[r][i] = reinterpret_cast<P*>(row_memory_[r][i] + guard_bytes());
+    std::uint16_t* mins[3][2];
+    for (int r = 0; r < row_paths; ++r) {
+      rows[r][0] = reinterpret_cast<P*>(rows_[previous_slot][r] + guard_bytes());
+      rows[r][1] = reinterpret_cast<P*>(rows_[slot][r] + guard_bytes());
+      mins[r][0] = mins_[previous_slot][r];
+      mins[r][1] = mins_[slot][r];
+    }
     std::uint16_t horizontal_min[2] = {0, 0};
     auto limit_of = [&](std::uint16_t prev_min, std::uint16_t p2) {
       const int v = prev_min + p2;
       return static_cast<std::uint16_t>(v < saturated ? v : saturated);
     };
 
-    for (int i = 0; i < w; ++i) {
-      const int x = Dir > 0 ? i : w - 1 - i;
+    const int count = last - first;
+    for (int j = 0; j < count; ++j) {
+      const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
       std::uint16_t prev_min[np];
       std::uint16_t limit[np];
       P* out[np];
       std::uint16_t out_min[np];
-      // the horizontal path: its predecessor is the pixel just done
-      prev[0] = i == 0 ? zero_block : horizontal + ((i - 1) & 1) * block;
-      prev_min[0] = i == 0 ? 0 : horizontal_min[(i - 1) & 1];
-      out[0] = horizontal + (i & 1) * block;
-      limit[0] = limit_of(prev_min[0], adaptive && i > 0 ? p2_[absdiff(guide[x], guide[x - Dir])] : penalties_.p2);
+      // the horizontal path: its predecessor is the pixel just done, or the previous strip's last
+      const bool starts = j == 0;
+      prev[0] = starts ? handoff_in : horizontal + ((j - 1) & 1) * block;
+      prev_min[0] = starts ? (s > 0 ? strips_[s - 1].handoff_min[i & 1] : std::uint16_t{0}) : horizontal_min[(j - 1) & 1];
+      out[0] = j + 1 == count && s + 1 < strips ? handoff_out : horizontal + (j & 1) * block;
+      const bool inside_row = x - Dir >= 0 && x - Dir < w;
+      limit[0] = limit_of(prev_min[0], adaptive && inside_row ? p2_[absdiff(guide[x], guide[x - Dir])] : penalties_.p2);
       for (int r = 0; r < row_paths; ++r) {
         // predecessor column in the previous row (-1 and w are the zero guards): the forward
         // sweep reads x-1, x, x+1 (8 paths) or x (4 paths), the backward sweep the mirror image
         const int xp = x + (row_paths == 3 ? (r - 1) * Dir : 0);
         prev[r + 1] = rows[r][0] + (xp + 1) * block;
-        prev_min[r + 1] = mins_[r][0][xp + 1];
+        prev_min[r + 1] = mins[r][0][xp + 1];
         out[r + 1] = rows[r][1] + (x + 1) * block;
         const bool inside = guide_previous != nullptr && xp >= 0 && xp < w;
         limit[r + 1] = limit_of(prev_min[r + 1], adaptive && inside ? p2_[absdiff(guide[x], guide_previous[xp])] : penalties_.p2);
       }
       // the forward sums go to a volume read again only a whole sweep later: stream them
-      pixel<np, (Dir > 0), P>(cost + x * cost_stride, vectors, tail, prev, prev_min, limit, penalties_.p1, out, out_min,
-                              sum_in != nullptr ? sum_in + x * stride_ : nullptr, sum_out + x * stride_);
-      horizontal_min[i & 1] = out_min[0];
-      for (int r = 0; r < row_paths; ++r) mins_[r][1][x + 1] = out_min[r + 1];
+      pixel<np, (Dir > 0), P>(t.costs + (x - x0) * cost_stride, vectors, tail, prev, prev_min, limit, penalties_.p1, out,
+                              out_min, sum_in != nullptr ? sum_in + x * stride_ : nullptr, sum_out + x * stride_);
+      horizontal_min[j & 1] = out_min[0];
+      for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = out_min[r + 1];
     }
+    if (s + 1 < strips) t.handoff_min[i & 1] = horizontal_min[(count - 1) & 1];
     if (Dir > 0) simd::stream_fence();
-    for (int r = 0; r < row_paths; ++r) {
-      std::swap(row_memory_[r][0], row_memory_[r][1]);
-      std::swap(mins_[r][0], mins_[r][1]);
-    }
   }
 
   static int absdiff(std::uint8_t a, std::uint8_t b) noexcept { return a > b ? a - b : b - a; }
@@ -295,44 +375,59 @@ class path_aggregation {
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
   std::uint16_t p2_[256] = {};
-  std::uint8_t* row_memory_[3][2] = {};  // [row path][previous, current], from the leading guard
-  std::uint16_t* mins_[3][2] = {};
-  std::uint8_t* horizontal_ = nullptr;  // two alternating blocks and a zero block
+  int max_strips_ = 1;
+  int slots_ = 2;
+  std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard
+  std::uint16_t* mins_[max_strips + 2][3] = {};
+  strip strips_[max_strips]{};
+  std::atomic<int> progress_[max_strips]{};
 };
+
+// Bytes of workspace aggregate_paths needs for these arguments.
+template <int Paths, class A = simd::default_arch>
+inline std::size_t aggregation_workspace_bytes(int width, int disparities, const sgm_penalties& penalties,
+                                               int max_cost, int threads = 1) noexcept {
+  path_aggregation<Paths, A> sgm;
+  if (!sgm.configure(width, disparities, penalties, max_cost, threads)) return 0;
+  workspace sizing;
+  sgm.bind(sizing, padded_disparities<std::uint8_t, A>(disparities));
+  return sizing.used();
+}
 
 // Aggregates a whole cost volume (pixel_stride: whole uint8 vectors of A) into S (pixel_stride
 // path_aggregation::sum_stride()). ws must hold aggregation_workspace_bytes() for the same
 // arguments; guide is the base image.
-template <int Paths, class A = simd::default_arch>
-inline std::size_t aggregation_workspace_bytes(int width, int disparities, const sgm_penalties& penalties,
-                                               int max_cost) noexcept {
-  path_aggregation<Paths, A> sgm;
-  if (!sgm.configure(width, disparities, penalties, max_cost)) return 0;
-  workspace sizing;
-  sgm.bind(sizing);
-  return sizing.used();
-}
-
-template <int Paths, class A = simd::default_arch>
+template <int Paths, class A = simd::default_arch, class Executor = serial_executor>
 inline status aggregate_paths(const cost_volume_view<const std::uint8_t>& cost, image_view<const std::uint8_t> guide,
-                              const sgm_penalties& penalties, int max_cost,
-                              const cost_volume_view<std::uint16_t>& sum, workspace& ws) noexcept {
+                              const sgm_penalties& penalties, int max_cost, const cost_volume_view<std::uint16_t>& sum,
+                              workspace& ws, Executor&& executor = Executor{}, int threads = 1) noexcept {
   if (cost.width != sum.width || cost.height != sum.height || cost.disparities != sum.disparities ||
       (penalties.adaptive_scale != 0 && !guide.same_size(cost.width, cost.height)))
     return {errc::size_mismatch, "sgm: cost, guide and sum volumes differ in size"};
   path_aggregation<Paths, A> sgm;
-  if (status s = sgm.configure(cost.width, cost.disparities, penalties, max_cost); !s) return s;
+  if (status s = sgm.configure(cost.width, cost.disparities, penalties, max_cost, threads); !s) return s;
   if (sum.pixel_stride != sgm.sum_stride()) return {errc::bad_stride, "sgm: sum pixel stride must be sum_stride()"};
-  if (!sgm.bind(ws)) return {errc::out_of_memory, "sgm: workspace too small"};
-  const bool g = penalties.adaptive_scale != 0;
-  sgm.start_sweep();
-  for (int y = 0; y < cost.height; ++y)
-    sgm.forward_row(cost.row(y), cost.pixel_stride, g ? guide.row(y) : nullptr,
-                    g && y > 0 ? guide.row(y - 1) : nullptr, sum.row(y));
-  sgm.start_sweep();
-  for (int y = cost.height - 1; y >= 0; --y)
-    sgm.backward_row(cost.row(y), cost.pixel_stride, g ? guide.row(y) : nullptr,
-                     g && y + 1 < cost.height ? guide.row(y + 1) : nullptr, sum.row(y), sum.row(y));
+  if (!sgm.bind(ws, cost.pixel_stride)) return {errc::out_of_memory, "sgm: workspace too small"};
+  struct source_type {
+    const cost_volume_view<const std::uint8_t>& cost;
+    image_view<const std::uint8_t> guide;
+    const cost_volume_view<std::uint16_t>& sum;
+    bool adaptive, backward;
+    void cost_fn(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride) const noexcept {
+      std::memcpy(out, cost.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
+    }
+  } src{cost, guide, sum, penalties.adaptive_scale != 0, false};
+  struct adapter {
+    source_type& s;
+    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int) noexcept { s.cost_fn(y, x0, x1, out, stride); }
+    const std::uint8_t* guide(int y) const noexcept { return s.adaptive ? s.guide.row(y) : nullptr; }
+    const std::uint16_t* sum_in(int y) const noexcept { return s.backward ? s.sum.row(y) : nullptr; }
+    std::uint16_t* sum_out(int y) const noexcept { return s.sum.row(y); }
+    void row_done(int) const noexcept {}
+  } a{src};
+  sgm.template sweep<+1>(cost.height, cost.pixel_stride, a, executor, threads);
+  src.backward = true;
+  sgm.template sweep<-1>(cost.height, cost.pixel_stride, a, executor, threads);
   return {};
 }
 

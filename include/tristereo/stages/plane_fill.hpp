@@ -5,11 +5,11 @@
 //
 // Per region:
 //   ring     the band of width ring_width just outside the region (the region dilated by a
-//            (2w+1)^2 square, minus the region), keeping pixels of no specular region, with
-//            DoLP < ring_max_dolp and a finite disparity. Too sparse (fewer than min_ring_pixels,
-//            or fewer than min_ring_per_perimeter times the region's perimeter: its pixels with a
-//            4-neighbour outside it, inside the image) -> left alone. Rings larger than
-//            max_ring_points are thinned evenly (every k-th pixel in raster order).
+//            (2 ring_width + 1)^2 square, minus the region), keeping pixels of no specular region,
+//            with DoLP < ring_max_dolp and a finite disparity. Too sparse (fewer than
+//            min_ring_pixels, or fewer than min_ring_per_perimeter times the region's perimeter:
+//            its pixels with a 4-neighbour outside it, inside the image) -> left alone. Rings
+//            larger than max_ring_points are thinned evenly (every k-th pixel in raster order).
 //   fit      RANSAC over triples of ring pixels (splitmix64 seeded with seed and the label, so
 //            the result does not depend on the order of the regions or on the machine), inliers
 //            within inlier_threshold px; then least squares (Eigen) on the inliers of the best
@@ -48,23 +48,23 @@ struct disparity_plane {
 struct ransac_parameters {
   int iterations = 200;           // triples tried; 1..1000000
   float inlier_threshold = 1.0f;  // px of disparity, > 0
-  float min_spread = 1.0f;        // px: the inliers' standard deviation across their thinnest direction
+  float min_spread = 1.0f;  // px: the inliers' standard deviation across their thinnest direction
   std::uint64_t seed = 0x5eed;
 };
 
 struct plane_fit {
   bool ok = false;  // false: fewer than 3 points, no usable triple, or inliers (nearly) on a line
   disparity_plane plane;
-  int inliers = 0;    // points within the threshold of the final plane
-  float rms = 0.0f;   // RMS residual of those inliers, px
+  int inliers = 0;   // points within the threshold of the final plane
+  float rms = 0.0f;  // RMS residual of those inliers, px
 };
 
 namespace detail {
 
 // splitmix64: small, fast, and the same sequence on every machine.
-class splitmix64 {
+class plane_rng {
  public:
-  explicit splitmix64(std::uint64_t seed) noexcept : state_(seed) {}
+  explicit plane_rng(std::uint64_t seed) noexcept : state_(seed) {}
   std::uint64_t next() noexcept {
     std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -77,20 +77,22 @@ class splitmix64 {
   std::uint64_t state_;
 };
 
-inline bool is_inlier(const disparity_plane& m, float x, float y, float d, double threshold) noexcept {
+inline bool is_inlier(const disparity_plane& m, float x, float y, float d,
+                      double threshold) noexcept {
   return std::fabs(m.at(x, y) - d) <= threshold;  // NaN is never an inlier
 }
 
-inline int count_inliers(const float* xs, const float* ys, const float* ds, int n, const disparity_plane& m,
-                         double threshold) noexcept {
+inline int count_inliers(const float* xs, const float* ys, const float* ds, int n,
+                         const disparity_plane& m, double threshold) noexcept {
   int count = 0;
   for (int i = 0; i < n; ++i) count += is_inlier(m, xs[i], ys[i], ds[i], threshold);
   return count;
 }
 
 // Least squares plane through the inliers of `model`; false when they do not span a plane.
-inline bool refit_plane(const float* xs, const float* ys, const float* ds, int n, const disparity_plane& model,
-                        double threshold, double min_spread, disparity_plane& out) noexcept {
+inline bool refit_plane(const float* xs, const float* ys, const float* ds, int n,
+                        const disparity_plane& model, double threshold, double min_spread,
+                        disparity_plane& out) noexcept {
   // centred coordinates keep the normal equations well conditioned
   double sx = 0, sy = 0;
   int k = 0;
@@ -128,11 +130,12 @@ inline bool refit_plane(const float* xs, const float* ys, const float* ds, int n
 }  // namespace detail
 
 // Robust plane fit of d over (x, y): RANSAC, then least squares on the inliers (twice).
-inline plane_fit fit_plane(const float* xs, const float* ys, const float* ds, int n, const ransac_parameters& p) noexcept {
+inline plane_fit fit_plane(const float* xs, const float* ys, const float* ds, int n,
+                           const ransac_parameters& p) noexcept {
   plane_fit fit;
   if (n < 3 || p.iterations < 1 || !(p.inlier_threshold > 0.0f)) return fit;
   const double threshold = p.inlier_threshold;
-  detail::splitmix64 rng(p.seed);
+  detail::plane_rng rng(p.seed);
   disparity_plane best;
   int best_count = 0;
   for (int it = 0; it < p.iterations; ++it) {
@@ -200,10 +203,14 @@ enum class fill_outcome : std::uint8_t {
 
 inline constexpr const char* to_string(fill_outcome o) noexcept {
   switch (o) {
-    case fill_outcome::filled: return "filled";
-    case fill_outcome::sparse_ring: return "ring too sparse";
-    case fill_outcome::poor_fit: return "poor fit";
-    case fill_outcome::negative_disparity: return "negative disparity";
+    case fill_outcome::filled:
+      return "filled";
+    case fill_outcome::sparse_ring:
+      return "ring too sparse";
+    case fill_outcome::poor_fit:
+      return "poor fit";
+    case fill_outcome::negative_disparity:
+      return "negative disparity";
   }
   return "unknown";
 }
@@ -211,9 +218,9 @@ inline constexpr const char* to_string(fill_outcome o) noexcept {
 struct plane_fill_result {
   std::int32_t label = 0;
   fill_outcome outcome = fill_outcome::sparse_ring;
-  int perimeter = 0;      // region pixels with a 4-neighbour outside it
-  int ring_pixels = 0;    // usable ring pixels found
-  int fit_points = 0;     // of them, given to the fit (after thinning)
+  int perimeter = 0;    // region pixels with a 4-neighbour outside it
+  int ring_pixels = 0;  // usable ring pixels found
+  int fit_points = 0;   // of them, given to the fit (after thinning)
   int inliers = 0;
   float inlier_share = 0.0f;
   float rms = 0.0f;
@@ -230,24 +237,33 @@ class plane_fill {
   plane_fill& operator=(plane_fill&&) noexcept = default;
 
   static status check(int width, int height, const plane_fill_parameters& p) noexcept {
-    if (width < 1 || height < 1) return {errc::empty_image, "plane fill: image size must be positive"};
-    if (p.ring_width < 1 || p.ring_width > 32) return {errc::bad_parameter, "plane fill: ring width must be 1 to 32"};
-    if (!(p.ring_max_dolp > 0.0f)) return {errc::bad_parameter, "plane fill: ring DoLP limit must be positive"};
-    if (p.min_ring_pixels < 3) return {errc::bad_parameter, "plane fill: a ring needs at least 3 pixels"};
-    if (!(p.min_ring_per_perimeter >= 0.0f)) return {errc::bad_parameter, "plane fill: ring per perimeter must be >= 0"};
-    if (p.max_ring_points < 3) return {errc::bad_parameter, "plane fill: at least 3 ring points must be kept"};
+    if (width < 1 || height < 1)
+      return {errc::empty_image, "plane fill: image size must be positive"};
+    if (p.ring_width < 1 || p.ring_width > 32)
+      return {errc::bad_parameter, "plane fill: ring width must be 1 to 32"};
+    if (!(p.ring_max_dolp > 0.0f))
+      return {errc::bad_parameter, "plane fill: ring DoLP limit must be positive"};
+    if (p.min_ring_pixels < 3)
+      return {errc::bad_parameter, "plane fill: a ring needs at least 3 pixels"};
+    if (!(p.min_ring_per_perimeter >= 0.0f))
+      return {errc::bad_parameter, "plane fill: ring per perimeter must be >= 0"};
+    if (p.max_ring_points < 3)
+      return {errc::bad_parameter, "plane fill: at least 3 ring points must be kept"};
     if (!(p.min_inlier_share >= 0.0f && p.min_inlier_share <= 1.0f))
       return {errc::bad_parameter, "plane fill: inlier share must be in [0, 1]"};
     if (!(p.max_rms >= 0.0f)) return {errc::bad_parameter, "plane fill: RMS limit must be >= 0"};
     if (p.ransac.iterations < 1 || p.ransac.iterations > 1000000)
       return {errc::bad_parameter, "plane fill: RANSAC iterations must be 1 to 1000000"};
-    if (!(p.ransac.inlier_threshold > 0.0f)) return {errc::bad_parameter, "plane fill: inlier threshold must be positive"};
-    if (!(p.ransac.min_spread >= 0.0f)) return {errc::bad_parameter, "plane fill: minimum spread must be >= 0"};
+    if (!(p.ransac.inlier_threshold > 0.0f))
+      return {errc::bad_parameter, "plane fill: inlier threshold must be positive"};
+    if (!(p.ransac.min_spread >= 0.0f))
+      return {errc::bad_parameter, "plane fill: minimum spread must be >= 0"};
     return {};
   }
 
   // Bytes of workspace configure(..., ws) takes (0 when the arguments are invalid).
-  static std::size_t workspace_bytes(int width, int height, const plane_fill_parameters& p) noexcept {
+  static std::size_t workspace_bytes(int width, int height,
+                                     const plane_fill_parameters& p) noexcept {
     if (!check(width, height, p)) return 0;
     plane_fill probe;
     workspace sizing;
@@ -259,14 +275,16 @@ class plane_fill {
     state_ = check(width, height, p);
     if (!state_) return state_;
     memory_.release();
-    if (!memory_.reset(workspace_bytes(width, height, p))) return state_ = {errc::out_of_memory, "plane fill: cannot allocate"};
+    if (!memory_.reset(workspace_bytes(width, height, p)))
+      return state_ = {errc::out_of_memory, "plane fill: cannot allocate"};
     workspace ws(memory_.data(), memory_.size());
     return configure(width, height, p, ws);
   }
   status configure(int width, int height, const plane_fill_parameters& p, workspace& ws) noexcept {
     state_ = check(width, height, p);
     if (!state_) return state_;
-    if (!layout(width, height, p, ws) || ws.overflowed()) return state_ = {errc::out_of_memory, "plane fill: workspace too small"};
+    if (!layout(width, height, p, ws) || ws.overflowed())
+      return state_ = {errc::out_of_memory, "plane fill: workspace too small"};
     return state_;
   }
   const status& state() const noexcept { return state_; }
@@ -275,32 +293,44 @@ class plane_fill {
   // Fills the regions (as found by specular_regions on the same image) in `disparity`.
   // results: `count` entries, one per region in the given order. filled, when not empty, is set
   // to 255 at every filled pixel and 0 elsewhere.
-  status compute(image_view<float> disparity, image_view<const float> dolp, image_view<const std::int32_t> labels,
-                 const specular_region* regions, int count, plane_fill_result* results,
-                 image_view<std::uint8_t> filled = {}) noexcept {
+  status compute(image_view<float> disparity, image_view<const float> dolp,
+                 image_view<const std::int32_t> labels, const specular_region* regions, int count,
+                 plane_fill_result* results, image_view<std::uint8_t> filled = {}) noexcept {
     if (!state_) return {errc::not_initialized, "plane fill: not configured"};
     const int w = width_, h = height_;
-    if (status s = check_view(disparity, "plane fill: empty disparity image", "plane fill: disparity stride smaller than width"); !s)
+    if (status s = check_view(disparity, "plane fill: empty disparity image",
+                              "plane fill: disparity stride smaller than width");
+        !s)
       return s;
-    if (status s = check_view(dolp, "plane fill: empty DoLP image", "plane fill: DoLP stride smaller than width"); !s) return s;
-    if (status s = check_view(labels, "plane fill: empty label image", "plane fill: label stride smaller than width"); !s) return s;
+    if (status s = check_view(dolp, "plane fill: empty DoLP image",
+                              "plane fill: DoLP stride smaller than width");
+        !s)
+      return s;
+    if (status s = check_view(labels, "plane fill: empty label image",
+                              "plane fill: label stride smaller than width");
+        !s)
+      return s;
     if (!disparity.same_size(w, h) || !dolp.same_size(w, h) || !labels.same_size(w, h))
       return {errc::size_mismatch, "plane fill: images differ from the configured size"};
     if (filled.data != nullptr) {
-      if (!filled.same_size(w, h)) return {errc::size_mismatch, "plane fill: filled mask differs from the configured size"};
-      if (filled.stride < filled.width) return {errc::bad_stride, "plane fill: filled mask stride smaller than width"};
+      if (!filled.same_size(w, h))
+        return {errc::size_mismatch, "plane fill: filled mask differs from the configured size"};
+      if (filled.stride < filled.width)
+        return {errc::bad_stride, "plane fill: filled mask stride smaller than width"};
     }
     if (count < 0 || (count > 0 && (regions == nullptr || results == nullptr)))
       return {errc::bad_parameter, "plane fill: regions and results must hold count entries"};
     for (int i = 0; i < count; ++i) {
       const pixel_box& b = regions[i].box;
-      if (regions[i].label < 1 || b.x0 < 0 || b.y0 < 0 || b.x1 >= w || b.y1 >= h || b.x0 > b.x1 || b.y0 > b.y1)
+      if (regions[i].label < 1 || b.x0 < 0 || b.y0 < 0 || b.x1 >= w || b.y1 >= h || b.x0 > b.x1 ||
+          b.y0 > b.y1)
         return {errc::bad_parameter, "plane fill: a region's label or box is outside the image"};
     }
     if (filled.data != nullptr)
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) filled(x, y) = 0;
-    for (int i = 0; i < count; ++i) results[i] = fill_region(disparity, dolp, labels, regions[i], filled);
+    for (int i = 0; i < count; ++i)
+      results[i] = fill_region(disparity, dolp, labels, regions[i], filled);
     return {};
   }
 
@@ -313,15 +343,16 @@ class plane_fill {
     const std::size_t points = static_cast<std::size_t>(p.max_ring_points);
     band_ = ws.take<std::uint8_t>(pixels);
     tmp_ = ws.take<std::uint8_t>(pixels);
-    counts_ = ws.take<int>(static_cast<std::size_t>(width));
+    pad_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width + 2 * p.ring_width));
     xs_ = ws.take<float>(points);
     ys_ = ws.take<float>(points);
     ds_ = ws.take<float>(points);
-    return band_ && tmp_ && counts_ && xs_ && ys_ && ds_;
+    return band_ && tmp_ && pad_ && xs_ && ys_ && ds_;
   }
 
   plane_fill_result fill_region(image_view<float> disparity, image_view<const float> dolp,
-                                image_view<const std::int32_t> labels, const specular_region& region,
+                                image_view<const std::int32_t> labels,
+                                const specular_region& region,
                                 image_view<std::uint8_t> filled) noexcept {
     const plane_fill_parameters& p = params_;
     const int w = width_, h = height_, r = p.ring_width;
@@ -344,16 +375,18 @@ class plane_fill {
           ++perimeter;
       }
     out.perimeter = perimeter;
-    detail::morph_square(band, band, tmp, r, false, counts_);
+    detail::binary_morph_square(band, band, tmp, r, false, pad_);
     // usable ring pixels: in the band, in no region, matte, with a disparity
     auto usable = [&](int x, int y) {
-      return band(x - x0, y - y0) && labels(x, y) == 0 && dolp(x, y) < p.ring_max_dolp && std::isfinite(disparity(x, y));
+      return band(x - x0, y - y0) && labels(x, y) == 0 && dolp(x, y) < p.ring_max_dolp &&
+             std::isfinite(disparity(x, y));
     };
     int ring = 0;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) ring += usable(x, y);
     out.ring_pixels = ring;
-    if (ring < p.min_ring_pixels || static_cast<double>(ring) < static_cast<double>(p.min_ring_per_perimeter) * perimeter) {
+    if (ring < p.min_ring_pixels ||
+        static_cast<double>(ring) < static_cast<double>(p.min_ring_per_perimeter) * perimeter) {
       out.outcome = fill_outcome::sparse_ring;
       return out;
     }
@@ -403,7 +436,7 @@ class plane_fill {
   int width_ = 0, height_ = 0;
   std::uint8_t* band_ = nullptr;
   std::uint8_t* tmp_ = nullptr;
-  int* counts_ = nullptr;
+  std::uint8_t* pad_ = nullptr;
   float* xs_ = nullptr;
   float* ys_ = nullptr;
   float* ds_ = nullptr;

@@ -64,10 +64,10 @@ enum class demosaic_mode : std::uint8_t {
 // must have the output size (see demosaiced_width/height). Angle i is 45 i degrees.
 struct polarization_images {
   image_view<float> s0, s1, s2;
-  image_view<float> dolp;               // [0, 1]
-  image_view<float> aop;                // radians, (-pi/2, pi/2]
-  image_view<std::uint8_t> intensity;   // S0 scaled to 8 bits (see the top of this file)
-  image_view<float> angle[4];           // I0, I45, I90, I135
+  image_view<float> dolp;              // [0, 1]
+  image_view<float> aop;               // radians, (-pi/2, pi/2]
+  image_view<std::uint8_t> intensity;  // S0 scaled to 8 bits (see the top of this file)
+  image_view<float> angle[4];          // I0, I45, I90, I135
 };
 
 // The four intensities of a scene, e.g. from another demosaicer (for stokes()).
@@ -88,7 +88,8 @@ inline status check_mosaic_format(const mosaic_format& format) noexcept {
   for (int a : format.pattern.angles) {
     if (a != 0 && a != 45 && a != 90 && a != 135)
       return {errc::bad_parameter, "polarization: pattern angles must be 0, 45, 90 or 135 degrees"};
-    if (seen[a / 45]) return {errc::bad_parameter, "polarization: pattern must hold each of 0, 45, 90, 135 once"};
+    if (seen[a / 45])
+      return {errc::bad_parameter, "polarization: pattern must hold each of 0, 45, 90, 135 once"};
     seen[a / 45] = true;
   }
   if (format.bits < 8 || format.bits > 16)
@@ -103,11 +104,15 @@ inline status check_mosaic(image_view<const T> raw, const mosaic_format& format)
                 "mosaic samples are uint8 or uint16");
   if (status s = check_mosaic_format(format); !s) return s;
   if (std::is_same<T, std::uint8_t>::value && format.bits != 8)
-    return {errc::bad_parameter, "polarization: an 8-bit mosaic has bits = 8 (widen it to uint16 otherwise)"};
-  if (status s = check_view(raw, "polarization: empty mosaic", "polarization: mosaic stride smaller than width"); !s)
+    return {errc::bad_parameter,
+            "polarization: an 8-bit mosaic has bits = 8 (widen it to uint16 otherwise)"};
+  if (status s = check_view(raw, "polarization: empty mosaic",
+                            "polarization: mosaic stride smaller than width");
+      !s)
     return s;
   if (raw.width % 2 != 0 || raw.height % 2 != 0)
-    return {errc::bad_format, "polarization: mosaic width and height must be even (whole 2x2 superpixels)"};
+    return {errc::bad_format,
+            "polarization: mosaic width and height must be even (whole 2x2 superpixels)"};
   if (format.bits < 16 && sizeof(T) > 1) {
     // OR of every sample: one pass the compiler vectorises, before anything is written
     unsigned all = 0;
@@ -117,7 +122,8 @@ inline status check_mosaic(image_view<const T> raw, const mosaic_format& format)
       for (int x = 0; x < raw.width; ++x) m = static_cast<T>(m | r[x]);
       all |= m;
     }
-    if ((all >> format.bits) != 0) return {errc::bad_format, "polarization: a sample exceeds the mosaic's bit depth"};
+    if ((all >> format.bits) != 0)
+      return {errc::bad_format, "polarization: a sample exceeds the mosaic's bit depth"};
   }
   return {};
 }
@@ -131,24 +137,29 @@ struct polarization_plan {
   float intensity_scale = 1.0f;  // 2^(7 - bits)
 };
 
-inline bool check_output(const image_view<float>& v, int w, int h) noexcept {
+inline bool check_polar_output(const image_view<float>& v, int w, int h) noexcept {
   return v.data == nullptr || (v.same_size(w, h) && v.stride >= v.width);
 }
-inline bool check_output(const image_view<std::uint8_t>& v, int w, int h) noexcept {
+inline bool check_polar_output(const image_view<std::uint8_t>& v, int w, int h) noexcept {
   return v.data == nullptr || (v.same_size(w, h) && v.stride >= v.width);
 }
 
-inline status make_plan(const polarization_images& out, int w, int h, int bits, polarization_plan& plan) noexcept {
-  bool any = out.s0.data || out.s1.data || out.s2.data || out.dolp.data || out.aop.data || out.intensity.data;
-  bool ok = check_output(out.s0, w, h) && check_output(out.s1, w, h) && check_output(out.s2, w, h) &&
-            check_output(out.dolp, w, h) && check_output(out.aop, w, h) && check_output(out.intensity, w, h);
+inline status make_polarization_plan(const polarization_images& out, int w, int h, int bits,
+                                     polarization_plan& plan) noexcept {
+  bool any = out.s0.data || out.s1.data || out.s2.data || out.dolp.data || out.aop.data ||
+             out.intensity.data;
+  bool ok = check_polar_output(out.s0, w, h) && check_polar_output(out.s1, w, h) &&
+            check_polar_output(out.s2, w, h) && check_polar_output(out.dolp, w, h) &&
+            check_polar_output(out.aop, w, h) && check_polar_output(out.intensity, w, h);
   plan.any_angle = false;
   for (const auto& a : out.angle) {
-    ok = ok && check_output(a, w, h);
+    ok = ok && check_polar_output(a, w, h);
     plan.any_angle = plan.any_angle || a.data != nullptr;
   }
   if (!any && !plan.any_angle) return {errc::bad_parameter, "polarization: no output requested"};
-  if (!ok) return {errc::size_mismatch, "polarization: an output differs from the demosaiced size or has a short stride"};
+  if (!ok)
+    return {errc::size_mismatch,
+            "polarization: an output differs from the demosaiced size or has a short stride"};
   plan.out = out;
   plan.intensity_scale = std::ldexp(1.0f, 7 - bits);
   return {};
@@ -156,7 +167,7 @@ inline status make_plan(const polarization_images& out, int w, int h, int bits, 
 
 // Stores count (<= lanes) lanes of v at p: a whole vector, or through a buffer at a row's end.
 template <class A, class T>
-TRISTEREO_ALWAYS_INLINE void put(T* p, const simd::batch<T, A>& v, int count) noexcept {
+TRISTEREO_ALWAYS_INLINE void polar_put(T* p, const simd::batch<T, A>& v, int count) noexcept {
   constexpr int n = static_cast<int>(simd::lanes<T, A>());
   if (count == n) {
     v.store_unaligned(p);
@@ -169,23 +180,25 @@ TRISTEREO_ALWAYS_INLINE void put(T* p, const simd::batch<T, A>& v, int count) no
 
 // S0, S1, S2 of `count` pixels from (x, y) on: everything else follows from them.
 template <class A>
-TRISTEREO_ALWAYS_INLINE void put_stokes(const polarization_plan& plan, int x, int y, int count,
-                                        const simd::batch<float, A>& s0, const simd::batch<float, A>& s1,
-                                        const simd::batch<float, A>& s2) noexcept {
+TRISTEREO_ALWAYS_INLINE void polar_put_stokes(const polarization_plan& plan, int x, int y,
+                                              int count, const simd::batch<float, A>& s0,
+                                              const simd::batch<float, A>& s1,
+                                              const simd::batch<float, A>& s2) noexcept {
   using bf = simd::batch<float, A>;
   const polarization_images& o = plan.out;
-  if (o.s0.data) put<A>(o.s0.row(y) + x, s0, count);
-  if (o.s1.data) put<A>(o.s1.row(y) + x, s1, count);
-  if (o.s2.data) put<A>(o.s2.row(y) + x, s2, count);
+  if (o.s0.data) polar_put<A>(o.s0.row(y) + x, s0, count);
+  if (o.s1.data) polar_put<A>(o.s1.row(y) + x, s1, count);
+  if (o.s2.data) polar_put<A>(o.s2.row(y) + x, s2, count);
   if (o.dolp.data) {
     const bf zero(0.0f), one(1.0f);
     const bf ratio = simd::sqrt<A>(s1 * s1 + s2 * s2) / s0;  // 0/0 lanes are selected away
-    put<A>(o.dolp.row(y) + x, xsimd::select(s0 > zero, simd::min<A>(ratio, one), zero), count);
+    polar_put<A>(o.dolp.row(y) + x, xsimd::select(s0 > zero, simd::min<A>(ratio, one), zero),
+                 count);
   }
   if (o.aop.data) {
     const bf zero(0.0f);
     const bf angle = xsimd::atan2(s2, s1) * bf(0.5f);  // xsimd's atan2(y, x), like std::atan2
-    put<A>(o.aop.row(y) + x, xsimd::select((s1 != zero) | (s2 != zero), angle, zero), count);
+    polar_put<A>(o.aop.row(y) + x, xsimd::select((s1 != zero) | (s2 != zero), angle, zero), count);
   }
   if (o.intensity.data) {
     // S0 * 2^(7 - bits) is exact, so a fused multiply-add cannot change the rounding
@@ -204,7 +217,8 @@ TRISTEREO_ALWAYS_INLINE void put_stokes(const polarization_plan& plan, int x, in
 }
 
 // Lane i holds i % 2 (lanes of float: at most 16).
-alignas(64) inline constexpr float lane_parity[16] = {0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1};
+alignas(64) inline constexpr float polar_lane_parity[16] = {0, 1, 0, 1, 0, 1, 0, 1,
+                                                            0, 1, 0, 1, 0, 1, 0, 1};
 
 // For one row parity: the angles of the four slots (own row x even, own row x odd, other row
 // x even, other row x odd), as per-lane weights of the interpolation terms C (own sample),
@@ -227,7 +241,8 @@ inline row_weights<A> make_row_weights(const mosaic_pattern& pattern, int row_pa
   }
   // weight of angle k in S1 and S2
   const float in_s1[4] = {1, 0, -1, 0}, in_s2[4] = {0, 1, 0, -1};
-  // term t (C, H, V, D) of a lane with parity p holds slot: C -> p, H -> 1 - p, V -> 2 + p, D -> 3 - p
+  // term t (C, H, V, D) of a lane with parity p holds slot: C -> p, H -> 1 - p, V -> 2 + p, D -> 3
+  // - p
   for (int t = 0; t < 4; ++t) {
     alignas(64) float a1[16], a2[16];
     for (int i = 0; i < n; ++i) {
@@ -245,8 +260,9 @@ inline row_weights<A> make_row_weights(const mosaic_pattern& pattern, int row_pa
 // One vector of bilinear output at (x, y): u, c, d point at column x - 1 of the rows above,
 // at and below (mirrored rows already chosen), readable for lanes + 2 samples.
 template <class A, class T>
-TRISTEREO_ALWAYS_INLINE void bilinear_block(const T* u, const T* c, const T* d, int x, int y, int count,
-                                            const row_weights<A>& w, const polarization_plan& plan) noexcept {
+TRISTEREO_ALWAYS_INLINE void bilinear_block(const T* u, const T* c, const T* d, int x, int y,
+                                            int count, const row_weights<A>& w,
+                                            const polarization_plan& plan) noexcept {
   using bf = simd::batch<float, A>;
   const bf half(0.5f), quarter(0.25f);
   const bf C = simd::load_as_float<A>(c + 1);
@@ -259,19 +275,19 @@ TRISTEREO_ALWAYS_INLINE void bilinear_block(const T* u, const T* c, const T* d, 
   const bf s0 = ((C + H) + (V + D)) * half;
   const bf s1 = C * w.s1[0] + H * w.s1[1] + V * w.s1[2] + D * w.s1[3];
   const bf s2 = C * w.s2[0] + H * w.s2[1] + V * w.s2[2] + D * w.s2[3];
-  put_stokes<A>(plan, x, y, count, s0, s1, s2);
+  polar_put_stokes<A>(plan, x, y, count, s0, s1, s2);
   if (plan.any_angle) {
-    const auto odd = bf::load_aligned(lane_parity) != bf(0.0f);
-    const bf slot[4] = {xsimd::select(odd, H, C), xsimd::select(odd, C, H), xsimd::select(odd, D, V),
-                        xsimd::select(odd, V, D)};
+    const auto odd = bf::load_aligned(polar_lane_parity) != bf(0.0f);
+    const bf slot[4] = {xsimd::select(odd, H, C), xsimd::select(odd, C, H),
+                        xsimd::select(odd, D, V), xsimd::select(odd, V, D)};
     for (int j = 0; j < 4; ++j) {
       const image_view<float>& a = plan.out.angle[w.slot_angle[j]];
-      if (a.data) put<A>(a.row(y) + x, slot[j], count);
+      if (a.data) polar_put<A>(a.row(y) + x, slot[j], count);
     }
   }
 }
 
-inline int mirror(int i, int n) noexcept {
+inline int mosaic_mirror(int i, int n) noexcept {
   // period-2 mirror about the edge pixels: -1 -> 1, n -> n - 2 (n >= 2 even); lanes past the
   // row's end, whose results are dropped, read the last pixel
   if (i < 0) return -i;
@@ -284,9 +300,9 @@ inline void bilinear_row(image_view<const T> raw, int y, const row_weights<A>& w
                          const polarization_plan& plan) noexcept {
   constexpr int n = static_cast<int>(simd::lanes<float, A>());
   const int width = raw.width;
-  const T* up = raw.row(mirror(y - 1, raw.height));
+  const T* up = raw.row(mosaic_mirror(y - 1, raw.height));
   const T* cur = raw.row(y);
-  const T* down = raw.row(mirror(y + 1, raw.height));
+  const T* down = raw.row(mosaic_mirror(y + 1, raw.height));
   for (int x = 0; x < width; x += n) {
     const int count = width - x < n ? width - x : n;
     if (x >= 1 && x + n + 1 <= width) {
@@ -295,7 +311,7 @@ inline void bilinear_row(image_view<const T> raw, int y, const row_weights<A>& w
       // the first and the last vectors: the mirrored neighbourhood, gathered
       T bu[n + 2], bc[n + 2], bd[n + 2];
       for (int i = 0; i < n + 2; ++i) {
-        const int xx = mirror(x - 1 + i, width);
+        const int xx = mosaic_mirror(x - 1 + i, width);
         bu[i] = up[xx];
         bc[i] = cur[xx];
         bd[i] = down[xx];
@@ -324,9 +340,9 @@ inline void superpixel_row(image_view<const T> raw, int y, const mosaic_pattern&
     bf in[4];
     for (int k = 0; k < 4; ++k) in[k] = simd::load_as_float<A>(q[position[k]]);
     const bf s0 = ((in[0] + in[1]) + (in[2] + in[3])) * bf(0.5f);
-    put_stokes<A>(plan, x, y, count, s0, in[0] - in[2], in[1] - in[3]);
+    polar_put_stokes<A>(plan, x, y, count, s0, in[0] - in[2], in[1] - in[3]);
     for (int k = 0; k < 4; ++k)
-      if (plan.out.angle[k].data) put<A>(plan.out.angle[k].row(y) + x, in[k], count);
+      if (plan.out.angle[k].data) polar_put<A>(plan.out.angle[k].row(y) + x, in[k], count);
   }
 }
 
@@ -343,19 +359,24 @@ inline status demosaic(image_view<const T> raw, const mosaic_format& format, dem
   if (status s = check_mosaic(raw, format); !s) return s;
   const int w = demosaiced_width(raw.width, mode), h = demosaiced_height(raw.height, mode);
   detail::polarization_plan plan;
-  if (status s = detail::make_plan(out, w, h, format.bits, plan); !s) return s;
-  const int tasks = (h + detail::polarization_rows_per_task - 1) / detail::polarization_rows_per_task;
+  if (status s = detail::make_polarization_plan(out, w, h, format.bits, plan); !s) return s;
+  const int tasks =
+      (h + detail::polarization_rows_per_task - 1) / detail::polarization_rows_per_task;
   if (mode == demosaic_mode::bilinear) {
     const detail::row_weights<A> weights[2] = {detail::make_row_weights<A>(format.pattern, 0),
                                                detail::make_row_weights<A>(format.pattern, 1)};
     executor.parallel_for(tasks, [&](int t) {
-      const int end = (t + 1) * detail::polarization_rows_per_task < h ? (t + 1) * detail::polarization_rows_per_task : h;
+      const int end = (t + 1) * detail::polarization_rows_per_task < h
+                          ? (t + 1) * detail::polarization_rows_per_task
+                          : h;
       for (int y = t * detail::polarization_rows_per_task; y < end; ++y)
         detail::bilinear_row<A, T>(raw, y, weights[y % 2], plan);
     });
   } else {
     executor.parallel_for(tasks, [&](int t) {
-      const int end = (t + 1) * detail::polarization_rows_per_task < h ? (t + 1) * detail::polarization_rows_per_task : h;
+      const int end = (t + 1) * detail::polarization_rows_per_task < h
+                          ? (t + 1) * detail::polarization_rows_per_task
+                          : h;
       for (int y = t * detail::polarization_rows_per_task; y < end; ++y)
         detail::superpixel_row<A, T>(raw, y, format.pattern, plan);
     });
@@ -376,15 +397,20 @@ inline status stokes(const angle_images& in, int bits, const polarization_images
   using bf = simd::batch<float, A>;
   constexpr int n = static_cast<int>(simd::lanes<float, A>());
   for (const auto& a : in.angle) {
-    if (status s = check_view(a, "stokes: empty intensity image", "stokes: stride smaller than width"); !s) return s;
-    if (!a.same_size(in.angle[0])) return {errc::size_mismatch, "stokes: intensity images differ in size"};
+    if (status s =
+            check_view(a, "stokes: empty intensity image", "stokes: stride smaller than width");
+        !s)
+      return s;
+    if (!a.same_size(in.angle[0]))
+      return {errc::size_mismatch, "stokes: intensity images differ in size"};
   }
-  if (bits < 8 || bits > 16) return {errc::bad_parameter, "stokes: significant bits must be 8 to 16"};
+  if (bits < 8 || bits > 16)
+    return {errc::bad_parameter, "stokes: significant bits must be 8 to 16"};
   for (const auto& a : out.angle)
     if (a.data) return {errc::bad_parameter, "stokes: angle outputs are the inputs"};
   const int w = in.angle[0].width, h = in.angle[0].height;
   detail::polarization_plan plan;
-  if (status s = detail::make_plan(out, w, h, bits, plan); !s) return s;
+  if (status s = detail::make_polarization_plan(out, w, h, bits, plan); !s) return s;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; x += n) {
       const int count = w - x < n ? w - x : n;
@@ -399,7 +425,8 @@ inline status stokes(const angle_images& in, int bits, const polarization_images
           v[k] = bf::load_aligned(t);
         }
       }
-      detail::put_stokes<A>(plan, x, y, count, ((v[0] + v[1]) + (v[2] + v[3])) * bf(0.5f), v[0] - v[2], v[1] - v[3]);
+      detail::polar_put_stokes<A>(plan, x, y, count, ((v[0] + v[1]) + (v[2] + v[3])) * bf(0.5f),
+                                  v[0] - v[2], v[1] - v[3]);
     }
   return {};
 }

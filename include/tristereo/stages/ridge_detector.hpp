@@ -3,40 +3,50 @@
 //
 // Per scale s (default 0.7, 1, 1.5, 2, 3 px: lines about 0.5 to 6 px wide), on the image
 // smoothed by a Gaussian of that s (separable, each scale from the previous one by
-// sqrt(s^2 - s_prev^2), borders replicated):
+// sqrt(s^2 - s_prev^2); taps exp(-k^2 / 2 s^2), |k| <= ceil(3 s), normalised; borders
+// replicated):
 //
 //   Hessian      Lxx, Lyy, Lxy by central differences; m = (Lxx + Lyy)/2 and
 //                r = sqrt(((Lxx - Lyy)/2)^2 + Lxy^2), so the eigenvalues are m +- r. The one of
 //                larger magnitude, l1 = m + sign(m) r, is the curvature across the line, its
 //                sign the polarity (l1 < 0: bright line, l1 > 0: dark line), and
 //                |l1| - |l2| = 2 min(|m|, r) is large on lines and 0 on round blobs.
-//                hessian = s^2 (|l1| - |l2|): the s^2 makes scales comparable (a line of
-//                contrast c and width w peaks at s = w/2 with about 0.48 c).
-//   two-sided    a line is brighter (darker) than the image on *both* sides of it: with the
-//   check        normal quantised to 0, 45, 90 or 135 degrees, the samples a and b at about
-//                2 s on either side (rounded to pixels, at least 1) give
-//                bar = min(L - a, L - b) for a bright line (max(...) with signs swapped for a
-//                dark one). A step edge, whose Hessian response is half a line's, has one side
-//                brighter and one darker: bar <= 0, so edges give nothing.
-//   response     R_s = max(0, min(hessian, bar)), in grey levels.
+//                hessian = (s^2 + s0^2) (|l1| - |l2|), s0 = 0.5 px: the scale normalisation
+//                makes scales comparable (a line of contrast c peaks near 0.5 c at s = width / 2,
+//                whatever its width); s0, the blur a sampled image already carries, keeps the
+//                smallest scale from being undervalued (a 1 px line gives 0.35 c, not 0.25 c).
+//   two-sided    a line is brighter (darker) than the image on *both* sides: with the normal
+//   check        quantised to 0, 45, 90 or 135 degrees, the samples a and b at D = max(2, 2 s)
+//                px on either side (rounded; D / sqrt 2 per axis on a diagonal, at least 1) give
+//                bar = min(L - a, L - b) for a bright line (min(a - L, b - L) for a dark one).
+//                A step edge, whose Hessian response is half a line's, has one side brighter
+//                and one darker: bar <= 0.
+//   response     R_s = max(0, min(hessian, 2 bar)), in grey levels.
 //
-// R is the largest R_s over the scales; the line normal's doubled angle (cos 2t, sin 2t) at
-// that scale is kept with it. Orientation coherence: the tensor (R, R cos 2t, R sin 2t)
-// smoothed by a Gaussian of coherence_sigma (zero outside the image) gives
-// C = |(R cos 2t, R sin 2t)| / R in [0, 1]: 1 where the responses around a pixel agree in
-// direction (a wire, straight or sagging), lower in textures whose ridges point every way.
-// The line strength is F = R C^2, and the probability
+// R is the largest R_s over the scales, with the line normal's doubled angle
+// (cos 2t, sin 2t) at that scale.
+//
+// Width guard: the same response at guard_scale (default 5 px, beyond the wire scales), Rg,
+// scales R by clamp(4 (1 - Rg / R), 0, 1): a structure that answers a wider scale better than
+// every wire scale (a brick course, a broad fold of texture) is wider than a wire. A 4 px line
+// keeps all of R (Rg / R is about 0.6), a 6 px line most of it.
+//
+// Orientation coherence: the tensor (R^2, R^2 cos 2t, R^2 sin 2t) smoothed by a Gaussian of
+// coherence_sigma (zero outside the image) gives C^2 = |(R^2 cos, R^2 sin)|^2 / (R^2)^2, in
+// [0, 1]: 1 where the strong responses around a pixel agree in direction (a wire, straight or
+// sagging), lower in textures whose ridges point every way. Weighting by R^2 lets a wire
+// dominate the weaker texture around it. The line strength is F = R C^2, and
 //
 //   p = 1 / (1 + exp(-(F - midpoint) / softness))
 //
-// (defaults 8 and 2 grey levels: a clean line of contrast about 20 reaches p = 0.5, of
-// contrast 30 or more p > 0.95; background texture with F of a few grey levels stays low).
-// Float output, or uint8 with 255 = 1.0 (rounded).
+// (defaults 6 and 1 grey levels: a 1 px wire of contrast 50 or a 2 px wire of contrast 35 over
+// moderate texture reaches p > 0.9, smooth texture of standard deviation 10 stays below 0.2 on
+// about 98% of its pixels). Float output, or uint8 with 255 = 1.0 (rounded).
 //
-// Everything runs in float lanes of A: one conversion pass, per scale one vertical and one
-// horizontal smoothing pass and one response pass, then one coherence pass (three channels
-// smoothed) that writes the output. One allocation at construction (or caller memory): two
-// smoothed images, the three tensor channels, a few rows.
+// Everything runs in float lanes of A: one conversion pass, per scale (the guard included) one
+// vertical and one horizontal smoothing pass and one response pass, then one coherence pass
+// (three channels smoothed) that writes the output. One allocation at construction (or
+// caller memory): two smoothed images, the three tensor channels, a few rows.
 #pragma once
 
 #include <cmath>
@@ -54,10 +64,11 @@ struct ridge_parameters {
   static constexpr int max_scales = 8;
   float scales[max_scales] = {0.7f, 1.0f, 1.5f, 2.0f, 3.0f, 0.0f, 0.0f, 0.0f};  // px, increasing, 0.5 ... 8
   int scale_count = 5;
+  float guard_scale = 5.0f;      // px, 0 (no width guard) or above the last scale, at most 8
   ridge_polarity polarity = ridge_polarity::both;
-  float coherence_sigma = 2.0f;  // px, 0 (no coherence term) or 0.5 ... 8
-  float midpoint = 8.0f;         // line strength F at p = 0.5, grey levels
-  float softness = 2.0f;         // logistic scale, grey levels, > 0
+  float coherence_sigma = 3.0f;  // px, 0 (no coherence term) or 0.5 ... 8
+  float midpoint = 6.0f;         // line strength F at p = 0.5, grey levels
+  float softness = 1.0f;         // logistic scale, grey levels, > 0
 };
 
 template <class A = simd::default_arch>
@@ -117,7 +128,7 @@ class ridge_detector {
 
   // The line response R (before coherence and the probability mapping) of the last compute(),
   // grey levels; for tuning and tests.
-  image_view<const float> response() const noexcept { return {channel(0), width_, height_, stride_}; }
+  image_view<const float> response() const noexcept { return {row_of(channel(0), 0), width_, height_, stride_}; }
 
   // For detail::allocate_stage / place_stage.
   bool layout(workspace& ws) noexcept {
@@ -196,6 +207,8 @@ class ridge_detector {
       if (!(s >= 0.5f && s <= 8.0f)) return {errc::bad_parameter, "ridge detector: scales must lie in [0.5, 8] px"};
       if (i > 0 && !(s > p.scales[i - 1])) return {errc::bad_parameter, "ridge detector: scales must increase"};
     }
+    if (!(p.guard_scale == 0.0f || (p.guard_scale > p.scales[p.scale_count - 1] && p.guard_scale <= 8.0f)))
+      return {errc::bad_parameter, "ridge detector: guard scale must be 0 or above the last scale, at most 8 px"};
     if (!(p.coherence_sigma == 0.0f || (p.coherence_sigma >= 0.5f && p.coherence_sigma <= 8.0f)))
       return {errc::bad_parameter, "ridge detector: coherence sigma must be 0 or in [0.5, 8] px"};
     if (!std::isfinite(p.midpoint) || !(p.softness > 0.0f) || !std::isfinite(p.softness))
@@ -205,14 +218,17 @@ class ridge_detector {
     parameters_ = p;
     stride_ = static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width) + 2 * pad + 16, 16));
     float previous = 0.0f;
-    for (int i = 0; i < p.scale_count; ++i) {
-      const float s = p.scales[i];
+    for (int i = 0; i <= p.scale_count; ++i) {
+      // index scale_count is the guard
+      const float s = i < p.scale_count ? p.scales[i] : p.guard_scale;
+      if (s <= 0.0f) break;
+      sigma_[i] = s;
       increments_[i] = gaussian(std::sqrt(s * s - previous * previous));
       previous = s;
-      // the two-sided samples: 2 s along an axis, 2 s / sqrt 2 per axis along a diagonal
-      axis_[i] = static_cast<int>(std::lround(2.0f * s));
-      diagonal_[i] = static_cast<int>(std::lround(1.41421356f * s));
-      axis_[i] = axis_[i] < 1 ? 1 : axis_[i];
+      // the two-sided samples: D = max(2, 2 s) along an axis, D / sqrt 2 per axis on a diagonal
+      const float d = 2.0f * s > 2.0f ? 2.0f * s : 2.0f;
+      axis_[i] = static_cast<int>(std::lround(d));
+      diagonal_[i] = static_cast<int>(std::lround(d / 1.41421356f));
       diagonal_[i] = diagonal_[i] < 1 ? 1 : diagonal_[i];
     }
     if (p.coherence_sigma > 0.0f) coherence_ = gaussian(p.coherence_sigma);
@@ -265,7 +281,12 @@ class ridge_detector {
     for (int i = 0; i < parameters_.scale_count; ++i) {
       smooth(smooth_[current], smooth_[1 - current], increments_[i]);
       current = 1 - current;
-      respond(smooth_[current], i);
+      respond(smooth_[current], i, i == 0 ? pass::first : pass::better);
+    }
+    if (parameters_.guard_scale > 0.0f) {
+      const int i = parameters_.scale_count;
+      smooth(smooth_[current], smooth_[1 - current], increments_[i]);
+      respond(smooth_[1 - current], i, pass::guard);
     }
   }
 
@@ -295,13 +316,16 @@ class ridge_detector {
     }
   }
 
-  // The response of scale i on the smoothed image L; keeps the best over scales so far.
-  void respond(float* L, int i) noexcept {
-    const float s = parameters_.scales[i];
+  enum class pass : std::uint8_t { first, better, guard };
+
+  // The response of scale i on the smoothed image L. first: sets the channels; better: keeps
+  // the best over the scales so far; guard: scales the best by the width guard.
+  void respond(float* L, int i, pass mode) noexcept {
+    const float s = sigma_[i];
     const int da = axis_[i], dd = diagonal_[i];
     const int reach = da > dd ? da : dd;
     const float** rows = row_ptrs_ + max_reach;  // rows[j]: row y + j, clamped
-    const bf s2x2(2.0f * s * s), half(0.5f), quarter(0.25f), zero(0.0f), one(1.0f), two(2.0f), tiny(1e-20f);
+    const bf s2x2(2.0f * (s * s + 0.25f)), half(0.5f), quarter(0.25f), zero(0.0f), one(1.0f), two(2.0f), tiny(1e-20f);
     const ridge_polarity pol = parameters_.polarity;
     float* w_ch = channel(0);
     float* c_ch = channel(1);
@@ -325,14 +349,15 @@ class ridge_detector {
         const bf r = simd::sqrt_f32<A>(q * q + lxy * lxy);
         const bf hessian = s2x2 * simd::min_f32<A>(xsimd::abs(m), r);
         const auto bright = m < zero;
-        // the normal's doubled angle: (q, lxy) / r is that of the eigenvalue m + r
+        // the normal's doubled angle (c2, s2) = sign (q, lxy) / r: (q, lxy) / r is that of the
+        // eigenvalue m + r. Its bins need no division (r > 0 scales both), the stores do.
         const bf sign = xsimd::select(bright, -one, one);
-        const bf inv = sign / (r + tiny);
-        const bf c2 = q * inv, s2 = lxy * inv;
+        const bf sq = sign * q, sl = sign * lxy;
+        auto weighted = [&](const bf& weight, const bf& v) { return weight * v / (r + tiny); };
         // the samples on either side along the quantised normal
-        const auto along_x = c2 >= xsimd::abs(s2);
-        const auto along_y = -c2 >= xsimd::abs(s2);
-        const auto down_right = s2 > zero;  // normal (1, 1), else (1, -1)
+        const auto along_x = sq >= xsimd::abs(sl);
+        const auto along_y = -sq >= xsimd::abs(sl);
+        const auto down_right = sl > zero;  // normal (1, 1), else (1, -1)
         const bf a = xsimd::select(
             along_x, simd::load<float, A>(mid + x - da),
             xsimd::select(along_y, simd::load<float, A>(rows[-da] + x),
@@ -343,22 +368,31 @@ class ridge_detector {
                           xsimd::select(down_right, simd::load<float, A>(rows[dd] + x + dd), simd::load<float, A>(rows[dd] + x - dd))));
         // bright: min(c - a, c - b); dark: min(a - c, b - c)
         const bf bar = sign * (xsimd::select(bright, simd::max_f32<A>(a, b), simd::min_f32<A>(a, b)) - c);
-        bf response = simd::max_f32<A>(zero, simd::min_f32<A>(hessian, bar));
+        bf response = simd::max_f32<A>(zero, simd::min_f32<A>(hessian, two * bar));
         if (pol == ridge_polarity::bright) response = xsimd::select(bright, response, zero);
         if (pol == ridge_polarity::dark) response = xsimd::select(bright, zero, response);
         const int count = width_ - x;
-        if (i == 0) {
+        // the tensor weights are R^2
+        const bf weight = response * response;
+        if (mode == pass::first) {
           detail::store_part<float, A>(wr + x, response, count);
-          detail::store_part<float, A>(cr + x, response * c2, count);
-          detail::store_part<float, A>(sr + x, response * s2, count);
-        } else {
+          detail::store_part<float, A>(cr + x, weighted(weight, sq), count);
+          detail::store_part<float, A>(sr + x, weighted(weight, sl), count);
+        } else if (mode == pass::better) {
           const bf best = simd::load<float, A>(wr + x);
           const auto better = response > best;
           if (xsimd::any(better)) {
             detail::store_part<float, A>(wr + x, xsimd::select(better, response, best), count);
-            detail::store_part<float, A>(cr + x, xsimd::select(better, response * c2, simd::load<float, A>(cr + x)), count);
-            detail::store_part<float, A>(sr + x, xsimd::select(better, response * s2, simd::load<float, A>(sr + x)), count);
+            detail::store_part<float, A>(cr + x, xsimd::select(better, weighted(weight, sq), simd::load<float, A>(cr + x)), count);
+            detail::store_part<float, A>(sr + x, xsimd::select(better, weighted(weight, sl), simd::load<float, A>(sr + x)), count);
           }
+        } else {
+          const bf best = simd::load<float, A>(wr + x);
+          const bf f = simd::min_f32<A>(one, simd::max_f32<A>(zero, bf(4.0f) * (one - response / (best + tiny))));
+          const bf f2 = f * f;
+          detail::store_part<float, A>(wr + x, best * f, count);
+          detail::store_part<float, A>(cr + x, simd::load<float, A>(cr + x) * f2, count);
+          detail::store_part<float, A>(sr + x, simd::load<float, A>(sr + x) * f2, count);
         }
       }
     }
@@ -385,6 +419,19 @@ class ridge_detector {
       // outside the image there is no response
       for (int j = -r; j <= r; ++j)
         rows[j + r] = (y + j < 0 || y + j >= height_) ? zero_row : row_of(base, y + j);
+      if (c == 0) {
+        // R^2, the weight the other two channels carry
+        for (int x = -pad; x < width_ + pad; x += n) {
+          const bf v0 = simd::load<float, A>(rows[r] + x);
+          bf acc = bf(k.taps[0]) * v0 * v0;
+          for (int j = 1; j <= r; ++j) {
+            const bf a = simd::load<float, A>(rows[r - j] + x), b = simd::load<float, A>(rows[r + j] + x);
+            acc = xsimd::fma(bf(k.taps[j]), xsimd::fma(a, a, b * b), acc);
+          }
+          simd::store(sums[c] + x, acc);
+        }
+        continue;
+      }
       for (int x = -pad; x < width_ + pad; x += n) {
         bf acc = bf(k.taps[0]) * simd::load<float, A>(rows[r] + x);
         for (int j = 1; j <= r; ++j)
@@ -401,7 +448,7 @@ class ridge_detector {
           acc = xsimd::fma(bf(k.taps[j]), simd::load<float, A>(t + x - j) + simd::load<float, A>(t + x + j), acc);
         s[c] = acc;
       }
-      // C^2 = |(R cos, R sin)|^2 / R^2, no square root needed
+      // C^2 = |(R^2 cos, R^2 sin)|^2 / (R^2)^2, no square root needed
       const bf coherence2 = simd::min_f32<A>(one, (s[1] * s[1] + s[2] * s[2]) / (s[0] * s[0] + tiny));
       const bf f = simd::load<float, A>(w_row + x) * coherence2;
       detail::store_part<float, A>(out + x, logistic((f - mid) * inv_soft), width_ - x);
@@ -412,10 +459,12 @@ class ridge_detector {
   ridge_parameters parameters_{};
   int width_ = 0, height_ = 0;
   std::ptrdiff_t stride_ = 0;
-  kernel increments_[ridge_parameters::max_scales]{};
+  // per scale, and at index scale_count the guard
+  float sigma_[ridge_parameters::max_scales + 1]{};
+  kernel increments_[ridge_parameters::max_scales + 1]{};
   kernel coherence_{};
-  int axis_[ridge_parameters::max_scales]{};
-  int diagonal_[ridge_parameters::max_scales]{};
+  int axis_[ridge_parameters::max_scales + 1]{};
+  int diagonal_[ridge_parameters::max_scales + 1]{};
   float* smooth_[2] = {nullptr, nullptr};
   float* channels_ = nullptr;
   float* rows_ = nullptr;

@@ -48,60 +48,64 @@ struct specular_region {
 
 namespace detail {
 
-// 1-D box erosion (all of the clipped window set) or dilation (any set) of 0/1 bytes along a row.
-inline void morph_row(const std::uint8_t* src, std::uint8_t* dst, int n, int r, bool erode) noexcept {
-  int count = 0;
-  for (int i = 0; i <= r && i < n; ++i) count += src[i];
-  for (int x = 0; x < n; ++x) {
-    const int lo = x - r < 0 ? 0 : x - r, hi = x + r >= n ? n - 1 : x + r;
-    dst[x] = static_cast<std::uint8_t>(erode ? count == hi - lo + 1 : count > 0);
-    if (x + r + 1 < n) count += src[x + r + 1];
-    if (x - r >= 0) count -= src[x - r];
+// Erosion (AND) or dilation (OR) of 0/1 bytes over the window [x - r, x + r] of a row, clipped
+// at the ends: outside counts as set for an erosion and as unset for a dilation, so it never
+// decides. pad: n + 2r bytes of scratch. Whole-row AND/OR loops, which the compiler vectorises.
+inline void binary_morph_row(const std::uint8_t* src, std::uint8_t* dst, int n, int r, bool erode,
+                             std::uint8_t* pad) noexcept {
+  const std::size_t rs = static_cast<std::size_t>(r), ns = static_cast<std::size_t>(n);
+  std::memset(pad, erode ? 1 : 0, rs);
+  std::memcpy(pad + rs, src, ns);
+  std::memset(pad + rs + ns, erode ? 1 : 0, rs);
+  std::memcpy(dst, pad, ns);
+  for (int k = 1; k <= 2 * r; ++k) {
+    const std::uint8_t* p = pad + k;
+    if (erode)
+      for (int x = 0; x < n; ++x) dst[x] = static_cast<std::uint8_t>(dst[x] & p[x]);
+    else
+      for (int x = 0; x < n; ++x) dst[x] = static_cast<std::uint8_t>(dst[x] | p[x]);
   }
 }
 
-// The same along columns, all columns at once (counts: width ints).
-inline void morph_columns(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst, int r, bool erode,
-                          int* counts) noexcept {
+// The same along columns: row y of dst combines rows y - r .. y + r of src (clipped).
+inline void binary_morph_columns(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst,
+                                 int r, bool erode) noexcept {
   const int w = src.width, h = src.height;
-  for (int x = 0; x < w; ++x) counts[x] = 0;
-  for (int y = 0; y <= r && y < h; ++y)
-    for (int x = 0; x < w; ++x) counts[x] += src(x, y);
   for (int y = 0; y < h; ++y) {
     const int lo = y - r < 0 ? 0 : y - r, hi = y + r >= h ? h - 1 : y + r;
-    const int full = hi - lo + 1;
     std::uint8_t* d = dst.row(y);
-    for (int x = 0; x < w; ++x) d[x] = static_cast<std::uint8_t>(erode ? counts[x] == full : counts[x] > 0);
-    if (y + r + 1 < h) {
-      const std::uint8_t* a = src.row(y + r + 1);
-      for (int x = 0; x < w; ++x) counts[x] += a[x];
-    }
-    if (y - r >= 0) {
-      const std::uint8_t* s = src.row(y - r);
-      for (int x = 0; x < w; ++x) counts[x] -= s[x];
+    std::memcpy(d, src.row(lo), static_cast<std::size_t>(w));
+    for (int yy = lo + 1; yy <= hi; ++yy) {
+      const std::uint8_t* a = src.row(yy);
+      if (erode)
+        for (int x = 0; x < w; ++x) d[x] = static_cast<std::uint8_t>(d[x] & a[x]);
+      else
+        for (int x = 0; x < w; ++x) d[x] = static_cast<std::uint8_t>(d[x] | a[x]);
     }
   }
 }
 
-// Square (2r+1)^2 erosion or dilation of a 0/1 image, clipped at the border; tmp: same size.
-// src and dst may be the same image.
-inline void morph_square(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst, image_view<std::uint8_t> tmp,
-                         int r, bool erode, int* counts) noexcept {
-  for (int y = 0; y < src.height; ++y) morph_row(src.row(y), tmp.row(y), src.width, r, erode);
-  morph_columns(tmp, dst, r, erode, counts);
+// Square (2r+1)^2 erosion or dilation of a 0/1 image, clipped at the border; tmp: same size,
+// pad: width + 2r bytes. src and dst may be the same image.
+inline void binary_morph_square(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst,
+                                image_view<std::uint8_t> tmp, int r, bool erode,
+                                std::uint8_t* pad) noexcept {
+  for (int y = 0; y < src.height; ++y)
+    binary_morph_row(src.row(y), tmp.row(y), src.width, r, erode, pad);
+  binary_morph_columns(tmp, dst, r, erode);
 }
 
 // Union-find over provisional labels: parent[i] <= i, so a forward pass resolves every root.
-inline std::int32_t find_root(std::int32_t* parent, std::int32_t i) noexcept {
+inline std::int32_t region_find_root(std::int32_t* parent, std::int32_t i) noexcept {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
     i = parent[i];
   }
   return i;
 }
-inline std::int32_t unite(std::int32_t* parent, std::int32_t a, std::int32_t b) noexcept {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
+inline std::int32_t region_unite(std::int32_t* parent, std::int32_t a, std::int32_t b) noexcept {
+  a = region_find_root(parent, a);
+  b = region_find_root(parent, b);
   if (a < b) {
     parent[b] = a;
     return a;
@@ -121,12 +125,14 @@ class specular_regions {
   specular_regions& operator=(specular_regions&&) noexcept = default;
 
   static status check(int width, int height, const specular_parameters& p) noexcept {
-    if (width < 1 || height < 1) return {errc::empty_image, "specular regions: image size must be positive"};
+    if (width < 1 || height < 1)
+      return {errc::empty_image, "specular regions: image size must be positive"};
     if (!(p.dolp_threshold > 0.0f && p.dolp_threshold <= 1.0f))
       return {errc::bad_parameter, "specular regions: DoLP threshold must be in (0, 1]"};
     if (p.cleanup_radius < 0 || p.cleanup_radius > 16)
       return {errc::bad_parameter, "specular regions: cleanup radius must be 0 to 16"};
-    if (p.min_area < 1) return {errc::bad_parameter, "specular regions: minimum area must be at least 1"};
+    if (p.min_area < 1)
+      return {errc::bad_parameter, "specular regions: minimum area must be at least 1"};
     if (p.neighbours != connectivity::four && p.neighbours != connectivity::eight)
       return {errc::bad_parameter, "specular regions: connectivity must be 4 or 8"};
     return {};
@@ -166,7 +172,9 @@ class specular_regions {
   status compute(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
     if (!state_) return {errc::not_initialized, "specular regions: not configured"};
     count_ = 0;
-    if (status s = check_view(dolp, "specular regions: empty DoLP image", "specular regions: DoLP stride smaller than width"); !s)
+    if (status s = check_view(dolp, "specular regions: empty DoLP image",
+                              "specular regions: DoLP stride smaller than width");
+        !s)
       return s;
     if (!dolp.same_size(width_, height_) || !labels.same_size(width_, height_))
       return {errc::size_mismatch, "specular regions: images differ from the configured size"};
@@ -180,10 +188,10 @@ class specular_regions {
       for (int x = 0; x < w; ++x) m[x] = static_cast<std::uint8_t>(d[x] >= t);
     }
     if (const int r = params_.cleanup_radius; r > 0) {
-      detail::morph_square(mask_, mask_, tmp_, r, true, counts_);   // opening: speckles go
-      detail::morph_square(mask_, mask_, tmp_, r, false, counts_);
-      detail::morph_square(mask_, mask_, tmp_, r, false, counts_);  // closing: holes fill
-      detail::morph_square(mask_, mask_, tmp_, r, true, counts_);
+      detail::binary_morph_square(mask_, mask_, tmp_, r, true, pad_);  // opening: speckles go
+      detail::binary_morph_square(mask_, mask_, tmp_, r, false, pad_);
+      detail::binary_morph_square(mask_, mask_, tmp_, r, false, pad_);  // closing: holes fill
+      detail::binary_morph_square(mask_, mask_, tmp_, r, true, pad_);
     }
     label_components(labels);
     return {};
@@ -203,17 +211,18 @@ class specular_regions {
     params_ = p;
     const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
     // a new provisional label needs a background pixel on its left: at most ceil(w / 2) per row
-    labels_capacity_ = static_cast<std::size_t>(height) * static_cast<std::size_t>((width + 1) / 2) + 1;
+    labels_capacity_ =
+        static_cast<std::size_t>(height) * static_cast<std::size_t>((width + 1) / 2) + 1;
     region_capacity_ = pixels / static_cast<std::size_t>(p.min_area) + 1;
     std::uint8_t* m = ws.take<std::uint8_t>(pixels);
     std::uint8_t* t = ws.take<std::uint8_t>(pixels);
-    counts_ = ws.take<int>(static_cast<std::size_t>(width));
+    pad_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width + 2 * p.cleanup_radius));
     parent_ = ws.take<std::int32_t>(labels_capacity_);
     area_ = ws.take<std::int32_t>(labels_capacity_);
     regions_ = ws.take<specular_region>(region_capacity_);
     mask_ = {m, width, height, width};
     tmp_ = {t, width, height, width};
-    return m && t && counts_ && parent_ && area_ && regions_;
+    return m && t && pad_ && parent_ && area_ && regions_;
   }
 
   void label_components(image_view<std::int32_t> labels) noexcept {
@@ -234,7 +243,8 @@ class specular_regions {
         std::int32_t id = 0;
         auto join = [&](std::int32_t other) {
           if (other == 0) return;
-          id = id == 0 ? detail::find_root(parent_, other) : detail::unite(parent_, id, other);
+          id = id == 0 ? detail::region_find_root(parent_, other)
+                       : detail::region_unite(parent_, id, other);
         };
         if (x > 0) join(l[x - 1]);
         if (up) {
@@ -298,7 +308,7 @@ class specular_regions {
   int width_ = 0, height_ = 0;
   std::size_t labels_capacity_ = 0, region_capacity_ = 0;
   image_view<std::uint8_t> mask_, tmp_;
-  int* counts_ = nullptr;
+  std::uint8_t* pad_ = nullptr;
   std::int32_t* parent_ = nullptr;
   std::int32_t* area_ = nullptr;
   specular_region* regions_ = nullptr;

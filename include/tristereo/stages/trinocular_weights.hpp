@@ -98,17 +98,20 @@ inline status structure_tensor_weights(image_view<const std::uint8_t> base, imag
 
 // Combines the horizontal and vertical cost rows of base row y (image height h) into out.
 // weights: the row's horizontal weights in 64ths. Runs of `stride` bytes, whole vectors.
+// x0, x1: the pixels to do ([0, width) by default); pixel x of the three cost rows is at
+// (x - x0) * stride, weights[x] is its weight.
 template <class A = simd::default_arch>
 inline void combine_pair_costs(const std::uint8_t* horizontal, const std::uint8_t* vertical,
                                const std::uint8_t* weights, int width, int height, int y, int disparities,
-                               std::ptrdiff_t stride, std::uint8_t* out) noexcept {
+                               std::ptrdiff_t stride, std::uint8_t* out, int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const b8 iota = simd::iota<std::uint8_t, A>();
   const b8 one(static_cast<std::uint8_t>(weight_one)), none(std::uint8_t{0});
   const int vertical_last = height - 1 - y;  // the largest d with a partner row
-  for (int x = 0; x < width; ++x) {
-    const std::ptrdiff_t o = x * stride;
+  if (x1 < 0) x1 = width;
+  for (int x = x0; x < x1; ++x) {
+    const std::ptrdiff_t o = (x - x0) * stride;
     const b8 w(weights[x]);
     for (int d0 = 0; d0 < disparities; d0 += n) {
       b8 lane_weight = w;
