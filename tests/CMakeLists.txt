@@ -83,3 +83,8 @@ add_test(NAME consumer_add_subdirectory COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR
 
 # The trinocular kernels and pipeline, per arch.
 tristereo_add_arch_test(trinocular SOURCES trinocular_test.cpp)
+
+# The polarization-aware pipeline on a rendered window scene (needs the renderer).
+if(TRISTEREO_WITH_RENDER)
+  tristereo_add_test(polarized_test SOURCES polarized_test.cpp LIBS tristereo_tool_support)
+endif()

@@ -107,7 +107,10 @@ int usage() {
                "                  [--adaptive-p2 S] [--uniqueness R] [--lr-check N] [--no-subpixel]\n"
                "                  [--threads N] [--repeat N] [--timing]\n"
                "                  [--top T.png [--weighting structure|sum] [--vertical-ratio R]]\n"
-               "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [match options] [--json FILE] [--baseline opencv]\n"
+               "                  [--polar-raw P.png (instead of --left) [--polar-pattern A,B,C,D] [--polar-bits N]\n"
+               "                   [--dolp dolp.png] [--dolp-threshold T] [--no-plane-fill]]\n"
+               "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [--polarized] [match options] [--json FILE]\n"
+               "                  [--baseline opencv]\n"
                "  tristereo scene --preset NAME --seed S --out DIR | --all --out DIR | --list\n"
                "  tristereo demo  [--scene DIR]\n");
   return 0;
@@ -115,17 +118,23 @@ int usage() {
 
 int cmd_match(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
-  valued.insert({"--left", "--right", "--top", "--polar-raw", "--output", "--color", "--repeat"});
+  valued.insert({"--left", "--right", "--top", "--polar-raw", "--output", "--color", "--repeat", "--dolp",
+                 "--polar-pattern", "--polar-bits", "--dolp-threshold"});
   std::set<std::string> flags = match_flag_options();
-  flags.insert({"--timing", "--wires"});
+  flags.insert({"--timing", "--wires", "--no-plane-fill"});
   arguments a;
   std::string error;
   if (!a.parse(args, valued, flags, error)) return fail(error);
   match_config c;
   if (!read_match_config(a, true, c, error)) return fail(error);
-  if (a.has("--polar-raw")) return fail("--polar-raw (polarization camera) is not available in this build");
   if (a.has("--wires")) return fail("--wires (wire triangulation) is not available in this build");
-  if (!a.has("--left")) return fail("missing --left B.png");
+  const bool polar = a.has("--polar-raw");
+  if (polar && a.has("--left")) return fail("--polar-raw replaces --left: give one of them");
+  if (!polar && !a.has("--left")) return fail("missing --left B.png (or --polar-raw P.png)");
+  if (!polar && (a.has("--dolp") || a.has("--polar-pattern") || a.has("--polar-bits") || a.has("--no-plane-fill")))
+    return fail("--dolp, --polar-pattern, --polar-bits and --no-plane-fill need --polar-raw");
+  if (a.has("--dolp") && !ends_with(a.get("--dolp"), ".png")) return fail("--dolp must name a .png file, got '" + a.get("--dolp") + "'");
+  if (polar && !read_polar_config(a, c, error)) return fail(error);
   if (!a.has("--right")) return fail("missing --right R.png");
   if (!a.has("--output")) return fail("missing --output disp.pfm");
   const std::string output = a.get("--output"), colour = a.get("--color");
@@ -135,31 +144,70 @@ int cmd_match(const std::vector<std::string>& args) {
   if (!a.get_int("--repeat", 1, 100000, repeat, error)) return fail(error);
 
   image<std::uint8_t> left, right;
-  if (status s = load_grey8(a.get("--left"), left); !s) return fail("cannot read '" + a.get("--left") + "': " + s.message());
+  decoded raw;
+  const std::string base_option = polar ? "--polar-raw" : "--left";
+  if (polar) {
+    if (status s = load_image(a.get("--polar-raw"), raw); !s)
+      return fail("cannot read '" + a.get("--polar-raw") + "': " + s.message());
+    if (c.mosaic.bits == 0) c.mosaic.bits = raw.bits == 8 ? 8 : 12;  // 16-bit PNGs carry 12-bit sensors by default
+    if (raw.significant_bits > c.mosaic.bits)
+      return fail("--polar-raw has samples of " + std::to_string(raw.significant_bits) + " bits but --polar-bits is " +
+                  std::to_string(c.mosaic.bits));
+    if (raw.grey.width() % 2 != 0 || raw.grey.height() % 2 != 0)
+      return fail("--polar-raw mosaic must have an even width and height, got " + std::to_string(raw.grey.width()) + "x" +
+                  std::to_string(raw.grey.height()));
+  } else if (status s = load_grey8(a.get("--left"), left); !s) {
+    return fail("cannot read '" + a.get("--left") + "': " + s.message());
+  }
+  const int bw = polar ? raw.grey.width() : left.width(), bh = polar ? raw.grey.height() : left.height();
   if (status s = load_grey8(a.get("--right"), right); !s)
     return fail("cannot read '" + a.get("--right") + "': " + s.message());
-  if (left.width() != right.width() || left.height() != right.height())
-    return fail("--left is " + std::to_string(left.width()) + "x" + std::to_string(left.height()) + " but --right is " +
-                std::to_string(right.width()) + "x" + std::to_string(right.height()));
+  auto size_text = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
+  if (right.width() != bw || right.height() != bh)
+    return fail(base_option + " is " + size_text(bw, bh) + " but --right is " + size_text(right.width(), right.height()));
   image<std::uint8_t> top;
   if (a.has("--top")) {
     if (status s = load_grey8(a.get("--top"), top); !s) return fail("cannot read '" + a.get("--top") + "': " + s.message());
-    if (top.width() != left.width() || top.height() != left.height())
-      return fail("--left is " + std::to_string(left.width()) + "x" + std::to_string(left.height()) + " but --top is " +
-                  std::to_string(top.width()) + "x" + std::to_string(top.height()));
+    if (top.width() != bw || top.height() != bh)
+      return fail(base_option + " is " + size_text(bw, bh) + " but --top is " + size_text(top.width(), top.height()));
     c.cameras = 3;
   }
   status st;
-  auto matcher = make_matcher(c, left.width(), left.height(), st);
-  if (!matcher) return fail(st.message());
-  image<float> disparity(left.width(), left.height());
-  for (long run = 1; run <= repeat; ++run) {
-    if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
-    if (a.has("--timing")) print_timing(static_cast<int>(run), left.width(), left.height(), c, matcher->timing());
+  image<float> disparity(bw, bh);
+  std::string dolp_png;
+  if (polar) {
+    auto matcher = make_polarized(c, bw, bh, st);
+    if (!matcher) return fail(st.message());
+    for (long run = 1; run <= repeat; ++run) {
+      if (status s = matcher->compute(raw.grey.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
+      if (a.has("--timing")) {
+        const polarized_timing& t = matcher->timing();
+        std::printf("{\"run\": %ld, \"width\": %d, \"height\": %d, \"disparities\": %d, \"cameras\": %d, "
+                    "\"demosaic_ms\": %.3f, \"match_ms\": %.3f, \"plane_fill_ms\": %.3f, \"total_ms\": %.3f, "
+                    "\"specular_regions\": %d, \"filled_regions\": %d}\n",
+                    run, bw, bh, c.parameters.disparities, c.cameras, t.demosaic, t.match, t.fill, t.total,
+                    matcher->regions(), matcher->filled_regions());
+      }
+    }
+    if (a.has("--dolp")) {
+      const image_view<const float> d = matcher->dolp();
+      std::vector<std::uint8_t> grey(static_cast<std::size_t>(bw) * bh);
+      for (int y = 0; y < bh; ++y)
+        for (int x = 0; x < bw; ++x) grey[static_cast<std::size_t>(y) * bw + x] = static_cast<std::uint8_t>(std::lround(255.0f * d(x, y)));
+      dolp_png = encode_png(grey.data(), bw, bh, 1);
+    }
+  } else {
+    auto matcher = make_matcher(c, bw, bh, st);
+    if (!matcher) return fail(st.message());
+    for (long run = 1; run <= repeat; ++run) {
+      if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
+      if (a.has("--timing")) print_timing(static_cast<int>(run), bw, bh, c, matcher->timing());
+    }
   }
   outputs out;
   out.add(output, io::encode_pfm(disparity.view()));
   if (a.has("--color")) out.add(colour, colour_png(disparity, c.parameters.disparities));
+  if (a.has("--dolp")) out.add(a.get("--dolp"), dolp_png);
   if (!out.commit(error)) return fail(error);
   return 0;
 }
@@ -238,16 +286,20 @@ std::string json_rows(const std::vector<scene_row>& rows) {
 
 int cmd_eval(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
-  valued.insert({"--dataset", "--json", "--baseline", "--cameras"});
+  valued.insert({"--dataset", "--json", "--baseline", "--cameras", "--dolp-threshold"});
+  std::set<std::string> flags = match_flag_options();
+  flags.insert({"--polarized", "--no-plane-fill"});
   arguments a;
   std::string error;
-  if (!a.parse(args, valued, match_flag_options(), error)) return fail(error);
+  if (!a.parse(args, valued, flags, error)) return fail(error);
   if (!a.has("--dataset")) return fail("missing --dataset DIR");
   match_config base;
   if (!read_match_config(a, false, base, error)) return fail(error);
   long cameras = 2;
   if (!a.get_int("--cameras", 2, 3, cameras, error)) return fail(error);
   base.cameras = static_cast<int>(cameras);
+  const bool polar = a.has("--polarized");
+  if (polar && !read_polar_config(a, base, error)) return fail(error);
   const bool opencv = a.has("--baseline");
   if (opencv && a.get("--baseline") != "opencv") return fail("--baseline must be 'opencv'");
   if (opencv && !opencv_available()) return fail("--baseline opencv: this tristereo was built without OpenCV");
@@ -261,6 +313,7 @@ int cmd_eval(const std::vector<std::string>& args) {
     if (!load_scene(folder, s, error)) return fail(error);
     if (s.truth.empty()) return fail("scene '" + folder + "' has no gt.pfm");
     if (base.cameras == 3 && s.top.empty()) return fail("scene '" + folder + "' has no top.png (needed by --cameras 3)");
+    if (polar && s.polar_raw.empty()) return fail("scene '" + folder + "' has no polar_raw.png (needed by --polarized)");
     match_config c = base;
     if (!a.has("--vertical-ratio")) c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
     if (!a.has("-d")) {
@@ -271,11 +324,23 @@ int cmd_eval(const std::vector<std::string>& args) {
     for (const auto& m : s.masks)
       if (std::find(labels.begin(), labels.end(), m.first) == labels.end()) labels.push_back(m.first);
     status st;
-    auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
-    if (!matcher) return fail("scene '" + s.name + "': " + st.message());
     image<float> disparity(s.left.width(), s.left.height());
-    if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r)
-      return fail("scene '" + s.name + "': " + r.message());
+    double elapsed = 0;
+    if (polar) {
+      if (s.polar_bits != 0) c.mosaic.bits = s.polar_bits;
+      for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = s.polar_pattern[i];
+      auto matcher = make_polarized(c, s.left.width(), s.left.height(), st);
+      if (!matcher) return fail("scene '" + s.name + "': " + st.message());
+      if (status r = matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view()); !r)
+        return fail("scene '" + s.name + "': " + r.message());
+      elapsed = matcher->timing().total;
+    } else {
+      auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
+      if (!matcher) return fail("scene '" + s.name + "': " + st.message());
+      if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r)
+        return fail("scene '" + s.name + "': " + r.message());
+      elapsed = matcher->timing().total;
+    }
     auto score = [&](const image<float>& d, double ms, const std::string& name) {
       scene_row row;
       row.name = name;
@@ -286,7 +351,7 @@ int cmd_eval(const std::vector<std::string>& args) {
       row.ms = ms;
       return row;
     };
-    ours.push_back(score(disparity, matcher->timing().total, s.name));
+    ours.push_back(score(disparity, elapsed, s.name));
     std::fprintf(stderr, "tristereo eval: %s  %dx%d N=%d  bad-2 %.2f %%  %.1f ms\n", s.name.c_str(), s.left.width(),
                  s.left.height(), c.parameters.disparities, ours.back().all.bad2(), ours.back().ms);
     if (opencv) {

@@ -173,6 +173,101 @@ std::unique_ptr<any_matcher> build_paths(const match_config& c, int width, int h
 
 }  // namespace
 
+namespace {
+
+template <class Dense>
+class polarized_matcher final : public any_polarized {
+ public:
+  polarized_matcher(int w, int h, const polarized_parameters& p, int threads) : m_(w, h, p), pool_(threads) {}
+  status state() const { return m_.state(); }
+  status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<float> disparity) override {
+    if constexpr (Dense::cameras == 3)
+      return m_.compute(raw, right, top, disparity, pool_);
+    else
+      return m_.compute(raw, right, disparity, pool_);
+  }
+  image_view<const float> dolp() const override { return m_.dolp(); }
+  image_view<const std::uint8_t> intensity() const override { return m_.intensity(); }
+  image_view<const std::uint8_t> filled() const override { return m_.filled(); }
+  int regions() const override { return m_.region_count(); }
+  int filled_regions() const override {
+    int n = 0;
+    for (int i = 0; i < m_.region_count(); ++i) n += m_.fill_results()[i].outcome == fill_outcome::filled;
+    return n;
+  }
+  const polarized_timing& timing() const override { return m_.timing(); }
+
+ private:
+  polarized<Dense> m_;
+  thread_pool pool_;
+};
+
+template <class Dense>
+std::unique_ptr<any_polarized> build_polarized(const match_config& c, int w, int h, status& error) {
+  polarized_parameters p;
+  p.matcher = c.parameters;
+  p.mosaic = c.mosaic;
+  p.fill_planes = c.fill_planes;
+  p.specular.dolp_threshold = c.dolp_threshold;
+  auto m = std::make_unique<polarized_matcher<Dense>>(w, h, p, c.threads);
+  if (!m->state()) {
+    error = m->state();
+    return nullptr;
+  }
+  return m;
+}
+
+template <template <class, class, class, class> class Pipeline, int Levels>
+std::unique_ptr<any_polarized> build_polarized_levels(const match_config& c, int w, int h, status& error) {
+  // the tool offers the 9x7 census with 8 or 4 paths here
+  return c.paths == 4 ? build_polarized<Pipeline<census_9x7, sgm<4>, levels<Levels>, simd::default_arch>>(c, w, h, error)
+                      : build_polarized<Pipeline<census_9x7, sgm<8>, levels<Levels>, simd::default_arch>>(c, w, h, error);
+}
+
+template <template <class, class, class, class> class Pipeline>
+std::unique_ptr<any_polarized> build_polarized_pipeline(const match_config& c, int w, int h, status& error) {
+  if (c.scales == 1) return build_polarized_levels<Pipeline, 1>(c, w, h, error);
+  if (c.scales == 2) return build_polarized_levels<Pipeline, 2>(c, w, h, error);
+  return build_polarized_levels<Pipeline, 3>(c, w, h, error);
+}
+
+}  // namespace
+
+std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height, status& error) {
+  if (c.census != "9x7") {
+    error = {errc::bad_parameter, "the polarized pipeline in the tool uses the 9x7 census"};
+    return nullptr;
+  }
+  return c.cameras == 3 ? build_polarized_pipeline<trinocular>(c, raw_width, raw_height, error)
+                        : build_polarized_pipeline<binocular>(c, raw_width, raw_height, error);
+}
+
+bool read_polar_config(const arguments& args, match_config& c, std::string& error) {
+  if (args.has("--polar-pattern")) {
+    const std::string v = args.get("--polar-pattern");
+    int a[4];
+    char extra = 0;
+    if (std::sscanf(v.c_str(), "%d,%d,%d,%d%c", &a[0], &a[1], &a[2], &a[3], &extra) != 4) {
+      error = "--polar-pattern must be four angles A,B,C,D for (x%2, y%2) = (0,0), (1,0), (0,1), (1,1), got '" + v + "'";
+      return false;
+    }
+    for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = a[i];
+  }
+  long bits = 0;
+  if (!args.get_int("--polar-bits", 8, 16, bits, error)) return false;
+  c.mosaic.bits = static_cast<int>(bits);  // 0: the caller takes it from the file
+  double t = c.dolp_threshold;
+  if (!args.get_double("--dolp-threshold", 0.01, 1.0, t, error)) return false;
+  c.dolp_threshold = static_cast<float>(t);
+  if (args.has("--no-plane-fill")) c.fill_planes = false;
+  if (status s = check_mosaic_format(c.mosaic); !s && c.mosaic.bits != 0) {
+    error = std::string("--polar-pattern: ") + s.message();
+    return false;
+  }
+  return true;
+}
+
 std::unique_ptr<any_matcher> make_matcher(const match_config& c, int width, int height, status& error) {
   if (c.census == "5x5") return build_paths<census_5x5>(c, width, height, error);
   if (c.census == "7x7") return build_paths<census_7x7>(c, width, height, error);

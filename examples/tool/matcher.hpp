@@ -7,6 +7,7 @@
 
 #include <tristereo/core/image.hpp>
 #include <tristereo/pipelines/binocular.hpp>
+#include <tristereo/pipelines/polarized.hpp>
 #include <tristereo/pipelines/trinocular.hpp>
 
 #include "options.hpp"
@@ -20,6 +21,10 @@ struct match_config {
   int scales = 1;              // pyramid levels (the paper's hierarchy), 1 to 3; see README
   int threads = 1;
   int cameras = 2;             // 2: binocular, 3: trinocular (base, right, top)
+  // the polarization camera as base (--polar-raw): mosaic format, and whether to plane-fill
+  mosaic_format mosaic{};
+  bool fill_planes = true;
+  float dolp_threshold = polarized_parameters{}.specular.dolp_threshold;
   matcher_parameters parameters = default_parameters(64);
 
   // The defaults of the tool; see README ("Choosing parameters") for how they were measured.
@@ -45,6 +50,23 @@ class any_matcher {
 
 // Builds the pipeline for this size; on failure returns null and sets error.
 std::unique_ptr<any_matcher> make_matcher(const match_config& config, int width, int height, status& error);
+
+// A polarization-aware pipeline chosen at run time (base = the micropolarizer mosaic).
+class any_polarized {
+ public:
+  virtual ~any_polarized() = default;
+  virtual status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
+                         image_view<const std::uint8_t> top, image_view<float> disparity) = 0;
+  virtual image_view<const float> dolp() const = 0;
+  virtual image_view<const std::uint8_t> intensity() const = 0;
+  virtual image_view<const std::uint8_t> filled() const = 0;
+  virtual int regions() const = 0;
+  virtual int filled_regions() const = 0;
+  virtual const polarized_timing& timing() const = 0;
+};
+std::unique_ptr<any_polarized> make_polarized(const match_config& config, int raw_width, int raw_height, status& error);
+// --polar-pattern / --polar-bits / --no-plane-fill / --dolp-threshold (bits: 0 = from the file)
+bool read_polar_config(const arguments& args, match_config& config, std::string& error);
 
 }  // namespace tool
 }  // namespace tristereo

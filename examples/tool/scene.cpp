@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <dirent.h>
 #include <fstream>
@@ -73,6 +74,15 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
       return false;
     }
   }
+  if (exists(folder + "/polar_raw.png")) {
+    decoded raw;
+    if (status st = load_image(folder + "/polar_raw.png", raw); !st) return fail("polar_raw.png", st);
+    if (raw.grey.width() != s.left.width() || raw.grey.height() != s.left.height()) {
+      error = "'" + folder + "/polar_raw.png' differs in size from left.png";
+      return false;
+    }
+    s.polar_raw = std::move(raw.grey);
+  }
   if (exists(folder + "/gt.pfm")) {
     if (status st = io::read_pfm(folder + "/gt.pfm", s.truth); !st) return fail("gt.pfm", st);
     if (s.truth.width() != s.left.width() || s.truth.height() != s.left.height()) {
@@ -109,6 +119,18 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
     ss << json.rdbuf();
     s.disparities = json_int(ss.str(), "num_disparities");
     const std::string text = ss.str();
+    const auto pol = text.find("\"polarization\"");
+    if (pol != std::string::npos) {
+      const std::string tail = text.substr(pol);
+      s.polar_bits = json_int(tail, "bits");
+      const auto pk = tail.find("\"pattern\"");
+      if (pk != std::string::npos) {
+        const auto open = tail.find('[', pk);
+        if (open != std::string::npos)
+          std::sscanf(tail.c_str() + open, "[%d,%d,%d,%d", &s.polar_pattern[0], &s.polar_pattern[1], &s.polar_pattern[2],
+                      &s.polar_pattern[3]);
+      }
+    }
     const auto k = text.find("\"baseline_ratio\"");
     if (k != std::string::npos) {
       const auto colon = text.find(':', k);

@@ -15,6 +15,9 @@ struct scene {
   std::string name;
   std::string folder;
   image<std::uint8_t> left, right, top;  // top: empty when the folder has no top.png
+  image<std::uint16_t> polar_raw;        // empty when the folder has no polar_raw.png
+  int polar_bits = 0;                    // scene.json "polarization": "bits" (0: unknown)
+  int polar_pattern[4] = {90, 45, 135, 0};
   image<float> truth;  // empty when the folder has no gt.pfm
   std::vector<std::pair<std::string, image<std::uint8_t>>> masks;  // "nonocc", "wire", ...
   int disparities = 0;  // from scene.json ("num_disparities") or the dataset's scenes.tsv; 0 if unknown

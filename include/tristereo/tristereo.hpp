@@ -26,4 +26,5 @@
 #include "stages/trinocular_weights.hpp"
 #include "stages/winner_takes_all.hpp"
 #include "pipelines/binocular.hpp"
+#include "pipelines/polarized.hpp"
 #include "pipelines/trinocular.hpp"

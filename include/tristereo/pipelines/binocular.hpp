@@ -31,6 +31,7 @@ class binocular {
   using arch_type = A;
   static constexpr int paths = Aggregation::paths;
   static constexpr int level_count = Hierarchy::count;
+  static constexpr int cameras = 2;
   // The summed cost of all levels is a byte (with unit weights: 3 x 62 = 186 for 9x7).
   static_assert(level_count * Census::max_cost <= 255, "summed census costs must fit uint8");
 

@@ -31,6 +31,7 @@ class trinocular {
   using arch_type = A;
   static constexpr int paths = Aggregation::paths;
   static constexpr int level_count = Hierarchy::count;
+  static constexpr int cameras = 3;
   static_assert(level_count * Census::max_cost <= 255, "summed census costs must fit uint8");
 
   trinocular(int width, int height, const matcher_parameters& parameters) noexcept {

@@ -1,0 +1,200 @@
+// The polarization-aware pipeline (DESIGN.md step 8): the base camera is a micropolarizer
+// camera. Its mosaic is demosaiced into the intensity S0 (matched by any dense pipeline of the
+// library, with the ordinary right camera and optionally the top one) and the degree of linear
+// polarization. Connected regions of high DoLP are specular (glass, water): a dense matcher
+// finds the depth of what they reflect there, so each region is refitted as the plane through
+// the valid disparities of the low-DoLP ring around it.
+//
+//     tristereo::polarized<tristereo::binocular<>> m(raw_width, raw_height, params);
+//     m.compute(raw_mosaic, right, disparity);                 // trinocular<>: raw, right, top
+//
+// The dense matcher keeps its own workspace; this pipeline's buffers are one more block, both
+// allocated at construction. Output is float disparity (+inf invalid) at the demosaiced size.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+
+#include "../core/executor.hpp"
+#include "../core/image.hpp"
+#include "../core/workspace.hpp"
+#include "../stages/plane_fill.hpp"
+#include "../stages/polarization.hpp"
+#include "../stages/specular_regions.hpp"
+#include "matcher_core.hpp"
+
+namespace tristereo {
+
+struct polarized_parameters {
+  matcher_parameters matcher{};  // the dense matcher's
+  mosaic_format mosaic{};        // filter pattern and significant bits
+  demosaic_mode demosaic = demosaic_mode::bilinear;
+  // DoLP threshold 0.10 measured on the synthetic window scenes (README): glass seen nearly
+  // face-on polarizes little (Fresnel), so the stage's generic 0.25 misses shop windows
+  specular_parameters specular = [] {
+    specular_parameters s;
+    s.dolp_threshold = 0.10f;
+    return s;
+  }();
+  plane_fill_parameters fill{};
+  bool fill_planes = true;  // false: only demosaic and match (DoLP and regions still computed)
+};
+
+struct polarized_timing {
+  double demosaic = 0, match = 0, fill = 0, total = 0;
+};
+
+template <class Dense>
+class polarized {
+ public:
+  static constexpr int cameras = Dense::cameras;
+
+  // raw_width x raw_height: the mosaic's size (even); the other images have the demosaiced size.
+  polarized(int raw_width, int raw_height, const polarized_parameters& p) noexcept
+      : params_(p),
+        width_(demosaiced_width(raw_width, p.demosaic)),
+        height_(demosaiced_height(raw_height, p.demosaic)),
+        dense_(width_ > 0 ? width_ : 1, height_ > 0 ? height_ : 1, p.matcher) {
+    state_ = configure(raw_width, raw_height);
+  }
+
+  const status& state() const noexcept { return state_; }
+  const polarized_parameters& parameters() const noexcept { return params_; }
+  const polarized_timing& timing() const noexcept { return timing_; }
+  const Dense& dense() const noexcept { return dense_; }
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+
+  // The last frame's products.
+  image_view<const std::uint8_t> intensity() const noexcept { return intensity_; }
+  image_view<const float> dolp() const noexcept { return dolp_; }
+  image_view<const std::int32_t> labels() const noexcept { return labels_; }  // 0: not specular
+  image_view<const std::uint8_t> filled() const noexcept { return filled_; }  // 255: plane-filled
+  const specular_region* regions() const noexcept { return specular_.regions(); }
+  const plane_fill_result* fill_results() const noexcept { return results_; }
+  int region_count() const noexcept { return specular_.count(); }
+
+  // Binocular: the mosaic (16-bit samples, or 8-bit ones with an 8-bit format) and the right image.
+  template <class Executor = serial_executor>
+  status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right, image_view<float> disparity,
+                 Executor&& executor = Executor{}) noexcept {
+    static_assert(cameras == 2, "a trinocular matcher needs the top image too");
+    return run(raw, right, {}, disparity, executor);
+  }
+  template <class Executor = serial_executor>
+  status compute(image_view<const std::uint8_t> raw, image_view<const std::uint8_t> right, image_view<float> disparity,
+                 Executor&& executor = Executor{}) noexcept {
+    static_assert(cameras == 2, "a trinocular matcher needs the top image too");
+    return run(raw, right, {}, disparity, executor);
+  }
+  // Trinocular: the mosaic, the right and the top image.
+  template <class Executor = serial_executor>
+  status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
+    static_assert(cameras == 3, "a binocular matcher takes no top image");
+    return run(raw, right, top, disparity, executor);
+  }
+  template <class Executor = serial_executor>
+  status compute(image_view<const std::uint8_t> raw, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
+    static_assert(cameras == 3, "a binocular matcher takes no top image");
+    return run(raw, right, top, disparity, executor);
+  }
+
+ private:
+  status configure(int raw_width, int raw_height) noexcept {
+    if (raw_width <= 0 || raw_height <= 0) return {errc::empty_image, "mosaic size must be positive"};
+    if (raw_width % 2 != 0 || raw_height % 2 != 0) return {errc::bad_format, "mosaic width and height must be even"};
+    if (status s = check_mosaic_format(params_.mosaic); !s) return s;
+    if (status s = specular_regions::check(width_, height_, params_.specular); !s) return s;
+    if (status s = plane_fill::check(width_, height_, params_.fill); !s) return s;
+    if (!dense_.state()) return dense_.state();
+    raw_width_ = raw_width;
+    raw_height_ = raw_height;
+    region_capacity_ = static_cast<std::size_t>(width_) * height_ / static_cast<std::size_t>(params_.specular.min_area) + 1;
+    workspace sizing;
+    layout(sizing);
+    if (!memory_.reset(sizing.used())) return {errc::out_of_memory, "cannot allocate the polarized pipeline"};
+    workspace ws(memory_.data(), memory_.size());
+    if (!layout(ws)) return {errc::out_of_memory, "cannot lay out the polarized pipeline"};
+    return {};
+  }
+
+  template <class T>
+  static image_view<T> take_image(workspace& ws, int w, int h) noexcept {
+    const std::ptrdiff_t stride = padded_stride<T>(w);
+    return {ws.take<T>(static_cast<std::size_t>(stride) * h), w, h, stride};
+  }
+
+  bool layout(workspace& ws) noexcept {
+    intensity_ = take_image<std::uint8_t>(ws, width_, height_);
+    dolp_ = take_image<float>(ws, width_, height_);
+    labels_ = take_image<std::int32_t>(ws, width_, height_);
+    filled_ = take_image<std::uint8_t>(ws, width_, height_);
+    results_ = ws.take<plane_fill_result>(region_capacity_);
+    const std::size_t sb = specular_regions::workspace_bytes(width_, height_, params_.specular);
+    const std::size_t fb = plane_fill::workspace_bytes(width_, height_, params_.fill);
+    std::byte* sm = ws.take<std::byte>(sb);
+    std::byte* fm = ws.take<std::byte>(fb);
+    if (ws.sizing() || ws.overflowed() || !intensity_.data || !dolp_.data || !labels_.data || !filled_.data ||
+        !results_ || !sm || !fm)
+      return false;
+    workspace s(sm, sb), f(fm, fb);
+    return specular_.configure(width_, height_, params_.specular, s).ok() &&
+           fill_.configure(width_, height_, params_.fill, f).ok();
+  }
+
+  template <class T, class Executor>
+  status run(image_view<const T> raw, image_view<const std::uint8_t> right, image_view<const std::uint8_t> top,
+             image_view<float> disparity, Executor& executor) noexcept {
+    if (!state_) return {errc::not_initialized, state_.message()};
+    if (!raw.same_size(raw_width_, raw_height_)) return {errc::size_mismatch, "mosaic differs from the size the pipeline was built for"};
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    polarization_images out;
+    out.intensity = intensity_;
+    out.dolp = dolp_;
+    if (status s = demosaic<typename Dense::arch_type>(raw, params_.mosaic, params_.demosaic, out, executor); !s) return s;
+    const auto t1 = clock::now();
+    status s;
+    if constexpr (cameras == 3)
+      s = dense_.compute(intensity_, right, top, disparity, executor);
+    else
+      s = dense_.compute(intensity_, right, disparity, executor);
+    if (!s) return s;
+    const auto t2 = clock::now();
+    if (status r = specular_.compute(dolp_, labels_); !r) return r;
+    if (params_.fill_planes) {
+      if (status r = fill_.compute(disparity, dolp_, labels_, specular_.regions(), specular_.count(), results_, filled_); !r)
+        return r;
+    } else {
+      for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) filled_(x, y) = 0;
+    }
+    const auto t3 = clock::now();
+    auto ms = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    timing_.demosaic = ms(t0, t1);
+    timing_.match = ms(t1, t2);
+    timing_.fill = ms(t2, t3);
+    timing_.total = ms(t0, t3);
+    return {};
+  }
+
+  polarized_parameters params_;
+  int width_ = 0, height_ = 0, raw_width_ = 0, raw_height_ = 0;
+  Dense dense_;
+  status state_{errc::not_initialized, "pipeline not constructed"};
+  polarized_timing timing_{};
+  aligned_buffer memory_{};
+  std::size_t region_capacity_ = 0;
+  image_view<std::uint8_t> intensity_{};
+  image_view<float> dolp_{};
+  image_view<std::int32_t> labels_{};
+  image_view<std::uint8_t> filled_{};
+  plane_fill_result* results_ = nullptr;
+  specular_regions specular_{};
+  plane_fill fill_{};
+};
+
+}  // namespace tristereo
