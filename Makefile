@@ -13,6 +13,7 @@ BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-de
 BENCH_PACKAGES := $(BASE_PACKAGES) libopencv-dev
 
 .PHONY: all build demo test bench deps deps-bench configure clean
+.PHONY: check-sanitize fuzz check-aarch64 deps-fuzz deps-aarch64
 
 all: build
 
@@ -53,3 +54,58 @@ bench: deps-bench configure
 
 clean:
 	rm -rf $(BUILD)
+
+# ---------------------------------------------------------------- hardening (issue 9)
+#   make check-sanitize   the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make fuzz             libFuzzer harnesses (tests/fuzz), FUZZ_SECONDS each (clang)
+#   make check-aarch64    the portable tests cross-compiled for AArch64 (NEON), run under qemu-user
+# Each in its own build folder, with the packages it needs installed like `deps` does.
+SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD     ?= build-fuzz
+AARCH64_BUILD  ?= build-aarch64
+FUZZ_SECONDS   ?= 20
+FUZZ_RSS_MB    ?= 2048
+SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+SANITIZE_ENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
+                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+FUZZ_PACKAGES    := $(BASE_PACKAGES) clang-14 libclang-rt-14-dev
+AARCH64_PACKAGES := $(BASE_PACKAGES) g++-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user
+FUZZ_HARNESSES   := fuzz_binocular fuzz_trinocular fuzz_polarized fuzz_image fuzz_pfm fuzz_pgm
+
+deps-fuzz:
+	$(call ensure_packages,$(FUZZ_PACKAGES))
+
+deps-aarch64:
+	$(call ensure_packages,$(AARCH64_PACKAGES))
+
+# -O1: the sanitizers' own checks dominate, and the per-arch test programs build twice as fast.
+check-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+
+# Each harness runs FUZZ_SECONDS from its committed seeds (tests/fuzz/corpus/<harness>, read
+# only); what it finds goes to $(FUZZ_BUILD)/corpus/<harness>, crashes to $(FUZZ_BUILD)/crashes.
+# A crash fails the target; copy the input to tests/fuzz/regressions/<harness>/ (replayed by
+# the fuzz_replay tests of every build) and fix it.
+fuzz: deps-fuzz
+	cmake -S tests/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	@mkdir -p $(FUZZ_BUILD)/crashes; status=0; \
+	for h in $(FUZZ_HARNESSES); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$h; \
+	  echo "fuzz: $$h for $(FUZZ_SECONDS) s"; \
+	  $(SANITIZE_ENV) $(FUZZ_BUILD)/$$h -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=$(FUZZ_RSS_MB) -timeout=25 \
+	    -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$h- \
+	    $(FUZZ_BUILD)/corpus/$$h tests/fuzz/corpus/$$h >$(FUZZ_BUILD)/$$h.log 2>&1 || { status=1; echo "fuzz: $$h FAILED"; tail -40 $(FUZZ_BUILD)/$$h.log; }; \
+	  grep -E "^stat::number_of_executed_units|^stat::new_units_added" $(FUZZ_BUILD)/$$h.log | tr '\n' ' '; \
+	  echo "corpus: $$(ls $(FUZZ_BUILD)/corpus/$$h tests/fuzz/corpus/$$h | grep -vc ':$$')"; \
+	done; exit $$status
+
+check-aarch64: deps-aarch64
+	cmake -S . -B $(AARCH64_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
+	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_BUILD_EXAMPLES=OFF -DTRISTEREO_INSTALL=OFF $(CMAKE_FLAGS)
+	cmake --build $(AARCH64_BUILD) -j $(JOBS)
+	cd $(AARCH64_BUILD) && ctest --output-on-failure -j $(JOBS)
