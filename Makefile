@@ -78,10 +78,12 @@ deps-fuzz:
 deps-aarch64:
 	$(call ensure_packages,$(AARCH64_PACKAGES))
 
-# -O1: the sanitizers' own checks dominate, and the per-arch test programs build twice as fast.
+# -Og: builds three times faster than -O1 with the sanitizers (the per-arch test programs
+# dominate) and runs the suite fast enough. GCC's -Wmaybe-uninitialized gives false positives in
+# sanitized code at low optimization (in Eigen's and GCC's own AVX-512 headers): off here only.
 check-sanitize: deps
-	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS) -Wno-maybe-uninitialized" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
 	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)

@@ -88,3 +88,8 @@ tristereo_add_arch_test(trinocular SOURCES trinocular_test.cpp)
 if(TRISTEREO_WITH_RENDER)
   tristereo_add_test(polarized_test SOURCES polarized_test.cpp LIBS tristereo_tool_support)
 endif()
+
+# Semantic wire triangulation on analytic wires.
+tristereo_add_test(wire_triangulation_test SOURCES wire_triangulation_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+
+include("${CMAKE_CURRENT_SOURCE_DIR}/hardening.cmake" OPTIONAL)

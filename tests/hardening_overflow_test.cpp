@@ -144,8 +144,10 @@ void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3]) {
 
 TEST_CASE("the 3-level pipeline at the worst case does not overflow 16 bits", "[overflow][pipeline]") {
   TRISTEREO_REQUIRE_CPU();
-  // 48 rows: the vertical paths climb to the bound in P2 / max cost (about 33) rows
-  const int w = 300, h = 48;
+  // A path climbs to the bound in P2 / max cost (about 33) steps over costs at the maximum, so
+  // the pixels where all 8 do lie 33 pixels from the top and bottom (72 rows), at least 33 from
+  // the left and 33 below d (x - d < 0 all the way for the path from the right).
+  const int w = 260, h = 72;
   const std::uint8_t fine_heavy[3] = {2, 1, 1}, coarse_heavy[3] = {1, 1, 2}, middle_heavy[3] = {1, 2, 1};
   check_binocular<census_9x7>(scene::free_disparity, w, h, fine_heavy);  // 4 x 62 = 248
   check_binocular<census_9x7>(scene::free_disparity, w, h, coarse_heavy);

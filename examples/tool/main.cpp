@@ -4,6 +4,7 @@
 //   tristereo demo  [--scene DIR]
 // Errors: one line on stderr, exit status 2, and no output file.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -109,7 +110,8 @@ int usage() {
                "                  [--top T.png [--weighting structure|sum] [--vertical-ratio R]]\n"
                "                  [--polar-raw P.png (instead of --left) [--polar-pattern A,B,C,D] [--polar-bits N]\n"
                "                   [--dolp dolp.png] [--dolp-threshold T] [--no-plane-fill]]\n"
-               "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [--polarized] [match options] [--json FILE]\n"
+               "                  [--wires [--wire-prob-left L.png] [--wire-prob-right R.png] [--wire-prob-top T.png]]\n"
+               "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [--polarized] [--wires] [match options] [--json FILE]\n"
                "                  [--baseline opencv]\n"
                "  tristereo scene --preset NAME --seed S --out DIR | --all --out DIR | --list\n"
                "  tristereo demo  [--scene DIR]\n");
@@ -119,7 +121,8 @@ int usage() {
 int cmd_match(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
   valued.insert({"--left", "--right", "--top", "--polar-raw", "--output", "--color", "--repeat", "--dolp",
-                 "--polar-pattern", "--polar-bits", "--dolp-threshold"});
+                 "--polar-pattern", "--polar-bits", "--dolp-threshold", "--wire-prob-left", "--wire-prob-right",
+                 "--wire-prob-top"});
   std::set<std::string> flags = match_flag_options();
   flags.insert({"--timing", "--wires", "--no-plane-fill"});
   arguments a;
@@ -127,7 +130,10 @@ int cmd_match(const std::vector<std::string>& args) {
   if (!a.parse(args, valued, flags, error)) return fail(error);
   match_config c;
   if (!read_match_config(a, true, c, error)) return fail(error);
-  if (a.has("--wires")) return fail("--wires (wire triangulation) is not available in this build");
+  const bool wires = a.has("--wires");
+  if (!wires && (a.has("--wire-prob-left") || a.has("--wire-prob-right") || a.has("--wire-prob-top")))
+    return fail("--wire-prob-left/-right/-top need --wires");
+  if (a.has("--wire-prob-top") && !a.has("--top")) return fail("--wire-prob-top needs --top");
   const bool polar = a.has("--polar-raw");
   if (polar && a.has("--left")) return fail("--polar-raw replaces --left: give one of them");
   if (!polar && !a.has("--left")) return fail("missing --left B.png (or --polar-raw P.png)");
@@ -175,6 +181,7 @@ int cmd_match(const std::vector<std::string>& args) {
   status st;
   image<float> disparity(bw, bh);
   std::string dolp_png;
+  image<std::uint8_t> polar_intensity;
   if (polar) {
     auto matcher = make_polarized(c, bw, bh, st);
     if (!matcher) return fail(st.message());
@@ -189,6 +196,9 @@ int cmd_match(const std::vector<std::string>& args) {
                     matcher->regions(), matcher->filled_regions());
       }
     }
+    polar_intensity.resize(bw, bh);
+    for (int y = 0; y < bh; ++y)
+      for (int x = 0; x < bw; ++x) polar_intensity(x, y) = matcher->intensity()(x, y);
     if (a.has("--dolp")) {
       const image_view<const float> d = matcher->dolp();
       std::vector<std::uint8_t> grey(static_cast<std::size_t>(bw) * bh);
@@ -203,6 +213,24 @@ int cmd_match(const std::vector<std::string>& args) {
       if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
       if (a.has("--timing")) print_timing(static_cast<int>(run), bw, bh, c, matcher->timing());
     }
+  }
+  if (wires) {
+    image<std::uint8_t> maps[3];
+    image_view<const std::uint8_t> probabilities[3];
+    const char* names[3] = {"--wire-prob-left", "--wire-prob-right", "--wire-prob-top"};
+    for (int k = 0; k < 3; ++k) {
+      if (!a.has(names[k])) continue;
+      if (status s = load_grey8(a.get(names[k]), maps[k]); !s) return fail("cannot read '" + a.get(names[k]) + "': " + s.message());
+      if (maps[k].width() != bw || maps[k].height() != bh)
+        return fail(std::string(names[k]) + " is " + size_text(maps[k].width(), maps[k].height()) + " but the images are " +
+                    size_text(bw, bh));
+      probabilities[k] = maps[k].view();
+    }
+    long wire_pixels = 0;
+    const image_view<const std::uint8_t> base = polar ? polar_intensity.view() : left.view();
+    if (status s = apply_wires(c, base, right.view(), top.view(), probabilities, disparity.view(), wire_pixels); !s)
+      return fail(std::string("wires: ") + s.message());
+    if (a.has("--timing")) std::printf("{\"wire_pixels\": %ld}\n", wire_pixels);
   }
   outputs out;
   out.add(output, io::encode_pfm(disparity.view()));
@@ -288,7 +316,7 @@ int cmd_eval(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
   valued.insert({"--dataset", "--json", "--baseline", "--cameras", "--dolp-threshold"});
   std::set<std::string> flags = match_flag_options();
-  flags.insert({"--polarized", "--no-plane-fill"});
+  flags.insert({"--polarized", "--no-plane-fill", "--wires"});
   arguments a;
   std::string error;
   if (!a.parse(args, valued, flags, error)) return fail(error);
@@ -334,12 +362,35 @@ int cmd_eval(const std::vector<std::string>& args) {
       if (status r = matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view()); !r)
         return fail("scene '" + s.name + "': " + r.message());
       elapsed = matcher->timing().total;
+      if (a.has("--wires")) {
+        image<std::uint8_t> intensity(s.left.width(), s.left.height());
+        for (int y = 0; y < intensity.height(); ++y)
+          for (int x = 0; x < intensity.width(); ++x) intensity(x, y) = matcher->intensity()(x, y);
+        const image_view<const std::uint8_t> none[3] = {};
+        long n = 0;
+        const auto tw = std::chrono::steady_clock::now();
+        if (status r = apply_wires(c, intensity.view(), s.right.view(), c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{},
+                                   none, disparity.view(), n);
+            !r)
+          return fail("scene '" + s.name + "': wires: " + r.message());
+        elapsed += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
+      }
     } else {
       auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
       if (!matcher) return fail("scene '" + s.name + "': " + st.message());
       if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r)
         return fail("scene '" + s.name + "': " + r.message());
       elapsed = matcher->timing().total;
+      if (a.has("--wires")) {
+        const image_view<const std::uint8_t> none[3] = {};
+        long n = 0;
+        const auto tw = std::chrono::steady_clock::now();
+        if (status r = apply_wires(c, s.left.view(), s.right.view(), c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{},
+                                   none, disparity.view(), n);
+            !r)
+          return fail("scene '" + s.name + "': wires: " + r.message());
+        elapsed += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
+      }
     }
     auto score = [&](const image<float>& d, double ms, const std::string& name) {
       scene_row row;

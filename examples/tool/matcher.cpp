@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include <tristereo/core/thread_pool.hpp>
+#include <tristereo/stages/wire_triangulation.hpp>
 
 namespace tristereo {
 namespace tool {
@@ -241,6 +242,26 @@ std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_wid
   }
   return c.cameras == 3 ? build_polarized_pipeline<trinocular>(c, raw_width, raw_height, error)
                         : build_polarized_pipeline<binocular>(c, raw_width, raw_height, error);
+}
+
+status apply_wires(const match_config& c, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                   image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
+                   image_view<float> disparity, long& wire_pixels) {
+  const int cameras = top.empty() ? 2 : 3;
+  wire_triangulation<> wires(base.width, base.height, c.parameters.disparities, cameras, wire_parameters{});
+  if (!wires.state()) return wires.state();
+  wire_inputs in;
+  in.base = base;
+  in.right = right;
+  if (cameras == 3) in.top = top;
+  for (int k = 0; k < cameras; ++k) in.probability[k] = probabilities[k];
+  image<std::uint8_t> flags(base.width, base.height);
+  thread_pool pool(c.threads);
+  if (status s = wires.compute(in, disparity, flags.view(), pool); !s) return s;
+  wire_pixels = 0;
+  for (int y = 0; y < flags.height(); ++y)
+    for (int x = 0; x < flags.width(); ++x) wire_pixels += flags(x, y) != 0;
+  return {};
 }
 
 bool read_polar_config(const arguments& args, match_config& c, std::string& error) {

@@ -65,6 +65,12 @@ class any_polarized {
   virtual const polarized_timing& timing() const = 0;
 };
 std::unique_ptr<any_polarized> make_polarized(const match_config& config, int raw_width, int raw_height, status& error);
+// Semantic wire triangulation merged into a dense result (base, right, top: the matched images;
+// probabilities: optional 8-bit maps per image). Returns the wire-flag image's count of pixels.
+status apply_wires(const match_config& config, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                   image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
+                   image_view<float> disparity, long& wire_pixels);
+
 // --polar-pattern / --polar-bits / --no-plane-fill / --dolp-threshold (bits: 0 = from the file)
 bool read_polar_config(const arguments& args, match_config& config, std::string& error);
 

@@ -30,6 +30,7 @@
 #include "stages/trinocular_weights.hpp"
 #include "stages/winner_takes_all.hpp"
 #include "stages/wire_regions.hpp"
+#include "stages/wire_triangulation.hpp"
 #include "pipelines/binocular.hpp"
 #include "pipelines/polarized.hpp"
 #include "pipelines/trinocular.hpp"

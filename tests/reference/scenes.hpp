@@ -105,4 +105,37 @@ inline void stripes_triple(tristereo::image<std::uint8_t>& base, tristereo::imag
     }
 }
 
+// A dark wire (disparity fg) in front of a textured plane (disparity bg), seen by the base, right
+// and top cameras. The wire is the band of `thickness` pixels around the line through (x0, y0)
+// with direction angle `degrees` (0 = horizontal). wire(x, y) says whether a base pixel is on it.
+struct wire_scene {
+  tristereo::image<std::uint8_t> base, right, top;
+  double x0, y0, nx, ny, half;  // line point, unit normal, half thickness
+  bool wire(double x, double y) const { return std::fabs((x - x0) * nx + (y - y0) * ny) <= half; }
+};
+
+inline void wire_triple(wire_scene& s, int w, int h, double degrees, double thickness, double fg, double bg,
+                        std::uint64_t seed) {
+  texture back(seed);
+  const double a = degrees * 3.14159265358979 / 180.0;
+  s.x0 = w / 2.0;
+  s.y0 = h / 2.0;
+  s.nx = -std::sin(a);
+  s.ny = std::cos(a);
+  s.half = thickness / 2.0;
+  s.base.resize(w, h);
+  s.right.resize(w, h);
+  s.top.resize(w, h);
+  // a moderately textured background (a facade, foliage at a distance) and a dark wire
+  const double dark = 30.0;
+  auto background = [&](double u, double v) { return 140.0 + 0.35 * (back(u, v) - 128.0); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      s.base(x, y) = to_pixel(s.wire(x, y) ? dark : background(x, y));
+      // right(xr) shows base(xr + d); top(yt) shows base(yt - d)
+      s.right(x, y) = to_pixel(s.wire(x + fg, y) ? dark : background(x + bg, y));
+      s.top(x, y) = to_pixel(s.wire(x, y - fg) ? dark : background(x, y - bg));
+    }
+}
+
 }  // namespace reference
