@@ -24,7 +24,6 @@ tristereo_add_arch_test(hardening_overflow SOURCES hardening_overflow_test.cpp)
 tristereo_add_arch_test(hardening_checksum SOURCES hardening_checksum_test.cpp)
 
 # Replays: the harness sources with a main of their own instead of libFuzzer (any compiler).
-# -O1: they run a few hundred small inputs; building them is what takes the time.
 find_path(TRISTEREO_STB_INCLUDE_DIR stb/stb_image.h)
 set(tristereo_fuzz_harnesses fuzz_binocular fuzz_trinocular fuzz_polarized fuzz_pfm fuzz_pgm)
 if(TRISTEREO_STB_INCLUDE_DIR)
@@ -35,7 +34,7 @@ foreach(harness IN LISTS tristereo_fuzz_harnesses)
   add_executable(${replay} "${TRISTEREO_FUZZ_DIR}/${harness}.cpp" "${TRISTEREO_FUZZ_DIR}/replay_main.cpp")
   target_link_libraries(${replay} PRIVATE tristereo::tristereo)
   target_include_directories(${replay} PRIVATE "${TRISTEREO_FUZZ_DIR}")
-  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} -O1)
+  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS})
   add_test(NAME ${replay} COMMAND ${replay} "${TRISTEREO_FUZZ_DIR}/corpus/${harness}" "${TRISTEREO_FUZZ_DIR}/regressions/${harness}")
 endforeach()
 if(TRISTEREO_STB_INCLUDE_DIR)
@@ -43,7 +42,9 @@ if(TRISTEREO_STB_INCLUDE_DIR)
   set(tristereo_image_io "${PROJECT_SOURCE_DIR}/examples/tool/image_io.cpp")
   target_sources(fuzz_replay_image PRIVATE "${tristereo_image_io}")
   target_include_directories(fuzz_replay_image PRIVATE "${PROJECT_SOURCE_DIR}/examples/tool" SYSTEM PRIVATE "${TRISTEREO_STB_INCLUDE_DIR}")
-  set_source_files_properties("${tristereo_image_io}" PROPERTIES COMPILE_OPTIONS "-Wno-missing-field-initializers;-Wno-shadow;-Wno-unused-function")
+  # (the nonnull check: see tests/fuzz/CMakeLists.txt; a no-op without -fsanitize)
+  set_source_files_properties("${tristereo_image_io}" PROPERTIES
+    COMPILE_OPTIONS "-Wno-missing-field-initializers;-Wno-shadow;-Wno-unused-function;-fno-sanitize=nonnull-attribute")
 endif()
 
 # The portable tests and their programs.

@@ -1,12 +1,18 @@
 #include "image_io.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include <tristereo/io/file.hpp>
 
 #define STB_IMAGE_IMPLEMENTATION
+// Only the formats the tool documents: stb 2.27's other decoders are a needless risk on
+// untrusted files (fuzz_image: an 18-byte GIF that claims 11521 x 17486 pixels made the GIF
+// decoder allocate and clear 1.8 GB before it found the file was short).
+#define STBI_ONLY_PNG
+#define STBI_ONLY_PNM
 #define STBI_NO_HDR
 #define STBI_NO_LINEAR
 #define STBI_FAILURE_USERMSG
@@ -17,11 +23,61 @@
 namespace tristereo {
 namespace tool {
 
+namespace {
+// Checks made before stb_image 2.27 (Debian 12) sees a file; each found by tests/fuzz/fuzz_image.
+//  - PGM/PPM: stb reads the header's three numbers into an int with no overflow check (a long
+//    digit string is undefined behaviour), then allocates width x height x channels before it
+//    reads a sample. A number past INT_MAX, or a header claiming more samples than the file
+//    holds, is refused here. Same syntax as stb: after "P5" or "P6", whitespace and '#'
+//    comments (to the end of the line) between the numbers.
+//  - PNG: stb grows its buffer to a chunk's claimed length before it reads the chunk (a 160-byte
+//    file made it allocate 2 GB); a chunk longer than the rest of the file is refused here.
+enum class precheck { fine, overflow, truncated };
+
+precheck check_pnm(const unsigned char* p, std::size_t n) {
+  if (n < 2 || p[0] != 'P' || (p[1] != '5' && p[1] != '6')) return precheck::fine;
+  auto space = [](unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; };
+  std::size_t i = 2;
+  long long number[3] = {0, 0, 0};
+  for (long long& value : number) {
+    for (;;) {
+      while (i < n && space(p[i])) ++i;
+      if (i >= n || p[i] != '#') break;
+      while (i < n && p[i] != '\n' && p[i] != '\r') ++i;
+    }
+    for (; i < n && p[i] >= '0' && p[i] <= '9'; ++i)
+      if ((value = value * 10 + (p[i] - '0')) > 0x7fffffff) return precheck::overflow;
+  }
+  const long long channels = p[1] == '6' ? 3 : 1, bytes = number[2] > 255 ? 2 : 1;
+  // (a product of two numbers below 2^31 and 6 fits 64 bits)
+  if (number[0] > 0 && number[1] > 0 && number[0] * number[1] > static_cast<long long>(n) / (channels * bytes))
+    return precheck::truncated;
+  return precheck::fine;
+}
+
+precheck check_png(const unsigned char* p, std::size_t n) {
+  static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (n < 8 || std::memcmp(p, signature, 8) != 0) return precheck::fine;
+  for (std::size_t i = 8; i + 8 <= n;) {  // length, type, data, CRC
+    const std::size_t length = static_cast<std::size_t>(p[i]) << 24 | static_cast<std::size_t>(p[i + 1]) << 16 |
+                               static_cast<std::size_t>(p[i + 2]) << 8 | p[i + 3];
+    if (length > n - i - 8) return precheck::truncated;
+    if (std::memcmp(p + i + 4, "IEND", 4) == 0) break;
+    i += 12 + length;
+  }
+  return precheck::fine;
+}
+}  // namespace
+
 status load_image(const std::string& path, decoded& out) {
   std::string bytes;
   if (status s = io::read_file(path, bytes); !s) return s;
+  if (bytes.size() > 0x7fffffff) return {errc::bad_format, "image file too large"};  // stb takes an int size
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int size = static_cast<int>(bytes.size());
+  if (check_pnm(data, bytes.size()) == precheck::overflow) return {errc::bad_format, "PGM/PPM header number out of range"};
+  if (check_pnm(data, bytes.size()) == precheck::truncated || check_png(data, bytes.size()) == precheck::truncated)
+    return {errc::bad_format, "corrupt or truncated image"};
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(data, size, &w, &h, &channels)) return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
   if (w <= 0 || h <= 0) return {errc::empty_image, "image has no pixels"};

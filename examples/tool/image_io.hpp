@@ -1,5 +1,5 @@
-// Image files for the tool, tests and benchmarks: PNG, PGM, PPM (and whatever else stb reads),
-// 8 or 16 bit, colour converted to grey. Output PNGs are written whole or not at all.
+// Image files for the tool, tests and benchmarks: PNG, PGM, PPM (binary), 8 or 16 bit, colour
+// converted to grey. Output PNGs are written whole or not at all.
 #pragma once
 
 #include <cstdint>

@@ -14,7 +14,7 @@ template <class Census, int Paths, int Levels>
 void run(fuzz::input& in) {
   using matcher = binocular<Census, sgm<Paths>, levels<Levels>>;
   const int w = in.range(-1, 72), h = in.range(-1, 40);
-  const matcher_parameters p = fuzz::make_parameters(in, w, Paths, Levels * Census::max_cost);
+  const matcher_parameters p = fuzz::make_parameters(in, w, Paths, Census::max_cost, Levels);
   const status valid = matcher::validate(w, h, p);
   const std::size_t need = matcher::required_bytes(w, h, p);
   FUZZ_CHECK(valid.ok() == (need > 0));
@@ -46,6 +46,7 @@ void run(fuzz::input& in) {
       break;
   }
   FUZZ_CHECK(m->state().code() == expected);
+  fuzz::note("construct", m->state());
 
   fuzz::buffer_image<std::uint8_t> left, right;
   fuzz::buffer_image<float> out;
@@ -57,6 +58,7 @@ void run(fuzz::input& in) {
   const bool fit = fuzz::fits(left, w, h) && fuzz::fits(right, w, h) && fuzz::fits(out, w, h);
   const status s = m->compute(left.cview(), right.cview(), out.view);
   FUZZ_CHECK(s.message() != nullptr);
+  fuzz::note("compute", s);
   if (!m->state()) {
     FUZZ_CHECK(s.code() == errc::not_initialized);
     return;

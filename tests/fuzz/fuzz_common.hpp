@@ -26,6 +26,12 @@ namespace fuzz {
 }
 #define FUZZ_CHECK(condition) ((condition) ? (void)0 : ::fuzz::fail(#condition, __LINE__))
 
+// FUZZ_VERBOSE=1 in the environment: one line per input with what became of it.
+inline void note(const char* what, const tristereo::status& s) {
+  static const bool verbose = std::getenv("FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "  %s: %s\n", what, s.message());
+}
+
 class input {
  public:
   input(const std::uint8_t* data, std::size_t size) noexcept : p_(data), n_(size) {}
@@ -103,12 +109,12 @@ struct buffer_image {
 
 // The stride of an image of width w: usually a valid one; sometimes too small, zero or negative.
 inline std::ptrdiff_t pick_stride(input& in, int w) {
-  switch (in.byte() % 16) {
-    case 0: return w + 1 + in.range(0, 70);
-    case 1: return w + 64;
-    case 2: return w - 1;  // invalid
-    case 3: return 0;      // invalid unless w <= 0
-    case 4: return -w;     // invalid
+  switch (in.byte() % 32) {
+    case 0: case 1: case 2: case 3: return w + 1 + in.range(0, 70);
+    case 4: return w + 64;
+    case 5: return w - 1;  // invalid
+    case 6: return 0;      // invalid unless w <= 0
+    case 7: return -w;     // invalid
     default: return w;
   }
 }
@@ -162,23 +168,41 @@ void fill_partner(input& in, buffer_image<T>& img, const buffer_image<T>& base, 
 template <class T>
 void make_image(input& in, buffer_image<T>& img, int w, int h) {
   int iw = w, ih = h;
-  if (in.byte() % 24 == 0) {
+  if (in.byte() % 48 == 0) {
     iw = w + in.range(-2, 2);
     ih = h + in.range(-2, 2);
   }
-  const bool null_data = in.byte() % 64 == 0;
+  const bool null_data = in.byte() % 96 == 0;
   img.make(iw, ih, pick_stride(in, iw), null_data);
 }
 
-inline tristereo::matcher_parameters make_parameters(input& in, int width, int paths, int max_level_cost) {
+// census_bits: the census window's bits; levels: the pyramid levels of the matcher.
+inline tristereo::matcher_parameters make_parameters(input& in, int width, int paths, int census_bits, int levels) {
   tristereo::matcher_parameters p;
-  switch (in.byte() % 8) {
+  // level weights: usually ones whose sum fits a byte, sometimes any
+  if (in.byte() % 2) {
+    const int most = 255 / census_bits;  // the largest sum of the used weights
+    int left = most - (levels - 1);
+    for (int l = 0; l < 3; ++l) {
+      const int w = l < levels ? in.range(1, left > 1 ? left : 1) : in.range(0, 9);
+      p.level_weights[l] = static_cast<std::uint8_t>(w);
+      if (l < levels) left -= w - 1;
+    }
+  }
+  if (in.byte() % 16 == 0)
+    for (auto& w : p.level_weights) w = in.byte();
+  const int max_level_cost = [&] {
+    int sum = 0;
+    for (int l = 0; l < levels; ++l) sum += p.level_weights[l];
+    return sum * census_bits;
+  }();
+  switch (in.byte() % 16) {
     case 0: p.disparities = in.range(-2, width + 2); break;
     case 1: p.disparities = width; break;
     case 2: p.disparities = in.range(1, 4); break;
     default: p.disparities = in.range(1, width > 48 ? 48 : (width > 1 ? width : 1)); break;
   }
-  switch (in.byte() % 6) {
+  switch (in.byte() % 12) {
     case 0:  // anything
       p.penalties.p1 = in.u16();
       p.penalties.p2 = in.u16();
@@ -190,30 +214,31 @@ inline tristereo::matcher_parameters make_parameters(input& in, int width, int p
       p.penalties.p2 = static_cast<std::uint16_t>(p2 < 0 ? 0 : p2);
       break;
     }
-    case 2:  // the byte-path edge: max cost + P2 around 255
+    case 2: {  // the byte-path edge: max cost + P2 around 255
       p.penalties.p1 = static_cast<std::uint16_t>(in.range(0, 8));
-      p.penalties.p2 = static_cast<std::uint16_t>(in.range(250 - max_level_cost, 258 - max_level_cost) > 0
-                                                      ? 255 - max_level_cost + in.range(-3, 3)
-                                                      : in.range(0, 8));
+      const int p2 = 255 - max_level_cost + in.range(-3, 3);
+      p.penalties.p2 = static_cast<std::uint16_t>(p2 < 0 ? 0 : p2);
       break;
+    }
     default:
       p.penalties.p1 = static_cast<std::uint16_t>(in.range(0, 60));
       p.penalties.p2 = static_cast<std::uint16_t>(p.penalties.p1 + in.range(-2, 400));
       break;
   }
   p.penalties.adaptive_scale = in.byte() % 4 == 0 ? in.u16() : static_cast<std::uint16_t>(in.range(0, 64));
-  p.uniqueness = in.byte() % 2 ? 0.0f : in.any_float({0.0f, 0.05f, 0.3f, 0.999f, 1.0f, -0.1f, nan, inf, 1e-30f});
+  switch (in.byte() % 8) {
+    case 0: p.uniqueness = in.any_float({0.0f, 0.05f, 0.3f, 0.999f, 1.0f, -0.1f, nan, inf, 1e-30f}); break;
+    case 1: case 2: p.uniqueness = in.fraction(0.0f, 0.5f); break;
+    default: p.uniqueness = 0.0f; break;
+  }
   p.lr_tolerance = in.range(-2, 4);
   p.subpixel = in.byte() % 4 != 0;
   p.upsample.disparity = static_cast<tristereo::disparity_interpolation>(in.byte() % 3);
   p.upsample.spatial = static_cast<tristereo::spatial_interpolation>(in.byte() % 3);
-  if (in.byte() % 2) {
-    for (auto& w : p.level_weights) w = static_cast<std::uint8_t>(in.byte() % 8 == 0 ? in.byte() : in.range(0, 4));
-  }
   p.weighting = static_cast<tristereo::trinocular_weighting>(in.byte() % 3);
   p.vertical_ratio = in.byte() % 2 ? 1.0f : in.any_float({1.0f, 0.5f, 1.5f, 2.0f, 0.125f, 8.0f, 0.1f, 9.0f, 0.7f, nan, inf, 0.0f, -1.0f});
-  p.weight_regularization = in.byte() % 4 == 0 ? in.u16() : 256;
-  p.max_threads = in.byte() % 4 == 0 ? in.range(-2, 70) : in.range(1, 4);
+  p.weight_regularization = in.byte() % 8 == 0 ? in.u16() : 256;
+  p.max_threads = in.byte() % 16 == 0 ? in.range(-2, 70) : in.range(1, 4);
   return p;
 }
 

@@ -29,9 +29,9 @@ mosaic_pattern make_pattern(fuzz::input& in) {
   return m;
 }
 
-polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int max_cost, bool eight_bit) {
+polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int census_bits, int levels, bool eight_bit) {
   polarized_parameters p;
-  p.matcher = fuzz::make_parameters(in, width, paths, max_cost);
+  p.matcher = fuzz::make_parameters(in, width, paths, census_bits, levels);
   p.mosaic.pattern = make_pattern(in);
   p.mosaic.bits = in.byte() % 8 == 0 ? in.range(6, 17) : (eight_bit ? 8 : in.range(8, 16));
   p.demosaic = static_cast<demosaic_mode>(in.byte() % 5 == 0 ? 2 : in.byte() % 2);
@@ -94,10 +94,14 @@ bool samples_within(const fuzz::buffer_image<T>& raw, int bits) {
 template <class Dense, class T>
 void run(fuzz::input& in) {
   constexpr bool eight_bit = sizeof(T) == 1;
-  const int rw = in.range(-1, 80), rh = in.range(-1, 56);
-  const polarized_parameters p = make_parameters(in, rw, Dense::paths, Dense::level_count * Dense::census_type::max_cost, eight_bit);
+  // even sizes, mostly (a mosaic is whole 2x2 superpixels)
+  const bool odd = in.byte() % 16 == 0;
+  const int rw = 2 * in.range(0, 40) - (odd ? in.range(0, 1) : 0), rh = 2 * in.range(0, 28) - (odd ? in.range(0, 1) : 0);
+  const polarized_parameters p =
+      make_parameters(in, rw, Dense::paths, Dense::census_type::max_cost, Dense::level_count, eight_bit);
   polarized<Dense> m(rw, rh, p);
   FUZZ_CHECK(m.state().message() != nullptr);
+  fuzz::note("construct", m.state());
   const int w = m.width(), h = m.height();
 
   fuzz::buffer_image<T> raw;
@@ -119,6 +123,7 @@ void run(fuzz::input& in) {
   else
     s = m.compute(raw.cview(), right.cview(), out.view);
   FUZZ_CHECK(s.message() != nullptr);
+  fuzz::note("compute", s);
   if (!m.state()) {
     FUZZ_CHECK(s.code() == errc::not_initialized);
     return;

@@ -12,7 +12,7 @@ template <class Census, int Paths, int Levels>
 void run(fuzz::input& in) {
   using matcher = trinocular<Census, sgm<Paths>, levels<Levels>>;
   const int w = in.range(-1, 64), h = in.range(-1, 48);
-  const matcher_parameters p = fuzz::make_parameters(in, w < h ? w : h, Paths, Levels * Census::max_cost);
+  const matcher_parameters p = fuzz::make_parameters(in, w < h ? w : h, Paths, Census::max_cost, Levels);
   const std::size_t need = matcher::required_bytes(w, h, p);
   const matcher probe(w, h, p);
   FUZZ_CHECK(probe.state().ok() == (need > 0));
@@ -43,6 +43,7 @@ void run(fuzz::input& in) {
       break;
   }
   FUZZ_CHECK(m->state().code() == expected);
+  fuzz::note("construct", m->state());
 
   fuzz::buffer_image<std::uint8_t> base, right, top;
   fuzz::buffer_image<float> out;
@@ -56,6 +57,7 @@ void run(fuzz::input& in) {
   const bool fit = fuzz::fits(base, w, h) && fuzz::fits(right, w, h) && fuzz::fits(top, w, h) && fuzz::fits(out, w, h);
   const status s = m->compute(base.cview(), right.cview(), top.cview(), out.view);
   FUZZ_CHECK(s.message() != nullptr);
+  fuzz::note("compute", s);
   if (!m->state()) {
     FUZZ_CHECK(s.code() == errc::not_initialized);
     return;

@@ -104,11 +104,15 @@ inline bool refit_plane(const float* xs, const float* ys, const float* ds, int n
     }
   if (k < 3) return false;
   const double mx = sx / k, my = sy / k;
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  // DontAlign: 3x3 systems gain nothing from packets, and Eigen's AVX-512 reductions trip
+  // GCC 12's -Wmaybe-uninitialized when inlined here
+  using matrix3 = Eigen::Matrix<double, 3, 3, Eigen::DontAlign>;
+  using vector3 = Eigen::Matrix<double, 3, 1, Eigen::DontAlign>;
+  matrix3 ata = matrix3::Zero();
+  vector3 atb = vector3::Zero();
   for (int i = 0; i < n; ++i)
     if (is_inlier(model, xs[i], ys[i], ds[i], threshold)) {
-      const Eigen::Vector3d r(xs[i] - mx, ys[i] - my, 1.0);
+      const vector3 r(xs[i] - mx, ys[i] - my, 1.0);
       ata.noalias() += r * r.transpose();
       atb.noalias() += r * static_cast<double>(ds[i]);
     }
@@ -117,9 +121,9 @@ inline bool refit_plane(const float* xs, const float* ys, const float* ds, int n
   const double half = 0.5 * (cxx - cyy);
   const double smallest = 0.5 * (cxx + cyy) - std::sqrt(half * half + cxy * cxy);
   if (!(smallest >= min_spread * min_spread)) return false;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+  const Eigen::LDLT<matrix3> ldlt(ata);
   if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::Vector3d s = ldlt.solve(atb);
+  const vector3 s = ldlt.solve(atb);
   if (!s.allFinite()) return false;
   out.a = s(0);
   out.b = s(1);
