@@ -106,8 +106,11 @@ fuzz: deps-fuzz
 	  echo "corpus: $$(ls $(FUZZ_BUILD)/corpus/$$h tests/fuzz/corpus/$$h | grep -vc ':$$')"; \
 	done; exit $$status
 
+# The tests labelled `portable` (tests/hardening.cmake: the per-arch stage, trinocular and
+# polarization tests built for neon64, pipeline_test, io_test, the hardening tests and the fuzz
+# replays), cross-compiled and run under qemu-aarch64 (the toolchain's CMAKE_CROSSCOMPILING_EMULATOR).
 check-aarch64: deps-aarch64
 	cmake -S . -B $(AARCH64_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
-	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_BUILD_EXAMPLES=OFF -DTRISTEREO_INSTALL=OFF $(CMAKE_FLAGS)
-	cmake --build $(AARCH64_BUILD) -j $(JOBS)
-	cd $(AARCH64_BUILD) && ctest --output-on-failure -j $(JOBS)
+	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_INSTALL=OFF -DTRISTEREO_NATIVE=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
+	cmake --build $(AARCH64_BUILD) -j $(JOBS) --target tristereo_portable_tests
+	cd $(AARCH64_BUILD) && ctest --output-on-failure -j $(JOBS) -L portable

@@ -5,6 +5,8 @@
 #include <map>
 #include <utility>
 
+#include <tristereo/core/image.hpp>
+
 #include "image_io.hpp"
 
 namespace bench {
@@ -27,20 +29,26 @@ tristereo::image<std::uint8_t> resample(const tristereo::image<std::uint8_t>& a,
 }
 }  // namespace
 
+struct stored_pair {
+  tristereo::image<std::uint8_t> left, right;
+  stereo_pair view;
+};
+
 const stereo_pair& pair_of_size(int width, int height) {
-  static std::map<std::pair<int, int>, stereo_pair> cache;
+  static std::map<std::pair<int, int>, stored_pair> cache;
   auto it = cache.find({width, height});
-  if (it != cache.end()) return it->second;
+  if (it != cache.end()) return it->second.view;
   tristereo::image<std::uint8_t> l, r;
   const std::string dir = TRISTEREO_BENCH_DATA "/middlebury/cones";
   if (!tristereo::tool::load_grey8(dir + "/left.png", l) || !tristereo::tool::load_grey8(dir + "/right.png", r)) {
     std::fprintf(stderr, "benchmark data missing under %s\n", dir.c_str());
     std::exit(2);
   }
-  stereo_pair& p = cache[{width, height}];
+  stored_pair& p = cache[{width, height}];
   p.left = resample(l, width, height);
   p.right = resample(r, width, height);
-  return p;
+  p.view = {{p.left.data(), width, height, p.left.stride()}, {p.right.data(), width, height, p.right.stride()}};
+  return p.view;
 }
 
 }  // namespace bench

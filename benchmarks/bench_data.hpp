@@ -2,14 +2,21 @@
 // that the kernels see real image content at any resolution.
 #pragma once
 
-#include <string>
+#include <cstddef>
+#include <cstdint>
 
-#include <tristereo/core/image.hpp>
-
+// Plain types only: the per-arch benchmark translation units have tristereo types of their own
+// (see include/tristereo/core/config.hpp).
 namespace bench {
 
+struct grey {
+  const std::uint8_t* data;
+  int width, height;
+  std::ptrdiff_t stride;
+  const std::uint8_t* row(int y) const { return data + y * stride; }
+};
 struct stereo_pair {
-  tristereo::image<std::uint8_t> left, right;
+  grey left, right;
 };
 
 // Cached per size; aborts with a message when the data folder is missing.

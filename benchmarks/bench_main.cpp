@@ -50,8 +50,9 @@ void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threa
     return;
   }
   image<float> out(s.w, s.h);
-  m->compute(p.left.view(), p.right.view(), {}, out.view());  // first touch of the workspace
-  for (auto _ : state) m->compute(p.left.view(), p.right.view(), {}, out.view());
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
+  m->compute(l, r, {}, out.view());  // first touch of the workspace
+  for (auto _ : state) m->compute(l, r, {}, out.view());
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["bytes/cell"] = double(m->memory_bytes()) / (double(s.w) * s.h * n);
 }
@@ -60,7 +61,8 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
   const auto& p = bench::pair_of_size(s.w, s.h);
   image<float> out(s.w, s.h);
   tool::opencv_result r;
-  for (auto _ : state) tool::opencv_sgbm(p.left.view(), p.right.view(), n, out.view(), r, mode, threads);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), rr(p.right.data, s.w, s.h, p.right.stride);
+  for (auto _ : state) tool::opencv_sgbm(l, rr, n, out.view(), r, mode, threads);
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
 

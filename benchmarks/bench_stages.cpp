@@ -24,6 +24,8 @@ using A = TRISTEREO_ARCH;
 using W = census_9x7;
 constexpr int width = 640, height = 480, disparities = 128;
 
+image_view<const std::uint8_t> view(const bench::grey& g) { return {g.data, g.width, g.height, g.stride}; }
+
 struct fixture {
   census_image base, partner;
   image<std::uint8_t> scratch{width + 2 * W::radius_x, height};
@@ -33,8 +35,8 @@ struct fixture {
     base.resize<W>(width, height, 0, false);
     partner.resize<W>(width, height, n8, true);
     const auto& p = bench::pair_of_size(width, height);
-    census_transform<W, A>(p.left.view(), base.view(), scratch.view());
-    census_transform<W, A>(p.right.view(), partner.view(), scratch.view());
+    census_transform<W, A>(view(p.left), base.view(), scratch.view());
+    census_transform<W, A>(view(p.right), partner.view(), scratch.view());
   }
 };
 
@@ -48,7 +50,7 @@ void census_bench(benchmark::State& state) {
   fixture f;
   const auto& p = bench::pair_of_size(width, height);
   for (auto _ : state) {
-    census_transform<W, A>(p.left.view(), f.base.view(), f.scratch.view());
+    census_transform<W, A>(view(p.left), f.base.view(), f.scratch.view());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * width * height);

@@ -3,8 +3,12 @@
 #   tristereo_arch_flags(<arch> <out-var>)    flags that enable xsimd's <arch>
 #   tristereo_cpu_supports(<arch> <out-var>)  whether the configuring machine can run <arch>
 #   tristereo_add_arch_objects(<target> ARCHS <arch>... SOURCES <file>...)
-#       compiles every source once per arch (with -DTRISTEREO_ARCH=xsimd::<arch>) into <target>,
+#       compiles every source once per arch (with -DTRISTEREO_ARCH=xsimd::<arch>,
+#       -DTRISTEREO_ARCH_NAME=<arch> and -DTRISTEREO_ARCH_NAMESPACE=arch_<arch>, which puts the
+#       library into an inline namespace of its own there, see core/config.hpp) into <target>,
 #       an OBJECT library to link into a program that picks the arch at run time (xsimd::dispatch).
+#       Across such a translation unit's boundary pass only plain types (pointers, ints): its
+#       tristereo types are its own.
 #
 # Arches: sse2 (the x86-64 baseline: every tristereo operation through its generic fallback),
 # sse4_2, avx2, avx512bw, avx512_icelake (avx512bw plus VPOPCNTDQ and BITALG), neon64.
@@ -98,7 +102,7 @@ function(tristereo_add_arch_objects target)
       configure_file("${copy}.in" "${copy}" COPYONLY)
       set_source_files_properties("${copy}" PROPERTIES
         COMPILE_OPTIONS "${flags}"
-        COMPILE_DEFINITIONS "TRISTEREO_ARCH=${type};TRISTEREO_ARCH_NAME=${arch}")
+        COMPILE_DEFINITIONS "TRISTEREO_ARCH=${type};TRISTEREO_ARCH_NAME=${arch};TRISTEREO_ARCH_NAMESPACE=arch_${arch}")
       target_sources(${target} PRIVATE "${copy}")
     endforeach()
   endforeach()

@@ -31,3 +31,13 @@ target_compile_definitions(tristereo_cli PRIVATE TRISTEREO_DEMO_SCENE="${PROJECT
 if(TRISTEREO_INSTALL)
   install(TARGETS tristereo_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()
+
+# Runtime dispatch: the matcher compiled once per arch, picked at run time by xsimd::dispatch in
+# a program built for the x86-64 baseline (no -march=native here).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  tristereo_add_arch_objects(tristereo_dispatch_arch ARCHS sse2 sse4_2 avx2 avx512bw SOURCES dispatch/match_arch.cpp)
+  target_compile_options(tristereo_dispatch_arch PRIVATE ${TRISTEREO_WARNINGS})
+  add_executable(dispatch_example dispatch/main.cpp)
+  target_link_libraries(dispatch_example PRIVATE tristereo_dispatch_arch tristereo::tristereo)
+  target_compile_options(dispatch_example PRIVATE ${TRISTEREO_WARNINGS})
+endif()

@@ -93,3 +93,8 @@ endif()
 tristereo_add_test(wire_triangulation_test SOURCES wire_triangulation_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/hardening.cmake" OPTIONAL)
+
+# The runtime-dispatch example picks an arch this CPU runs and gets the right answer.
+if(TARGET dispatch_example)
+  add_test(NAME dispatch_example COMMAND dispatch_example)
+endif()

@@ -58,6 +58,50 @@ expect_error "no command" "missing command"
 expect_error "output folder missing" "cannot write '$work/no/such/dir/out.png'" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/out.pfm" --color "$work/no/such/dir/out.png"
 expect_error "eval without scenes" "no scene folders" eval --dataset "$work"
 
+# malformed files that fuzzing suggested (tests/fuzz; the regressions are fuzz_image's crash inputs)
+seeds=$data/../fuzz/corpus/fuzz_image regressions=$data/../fuzz/regressions/fuzz_image
+small=(--right "$cones/right.png" -d 64 --output "$work/out.pfm")
+expect_error "PNG claiming 100000x100000 pixels" "image too large" match --left "$seeds/huge_header.png" "${small[@]}"
+# 16384 x 16384 (within the reader's limit) without pixel data (stb does not check CRCs)
+printf '\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x40\0\0\0\x40\0\x08\0\0\0\0\0\0\0\0\0\0\0\0IEND\xaeB`\x82' >"$work/big_empty.png"
+expect_error "PNG of 16384x16384 with no pixels" "corrupt or truncated" match --left "$work/big_empty.png" "${small[@]}"
+expect_error "PNG chunk longer than the file" "corrupt or truncated" match --left "$regressions/png_chunk_longer_than_file.png" "${small[@]}"
+expect_error "PGM header number past INT_MAX" "header number out of range" match --left "$cones/left.png" --right "$regressions/pnm_header_int_overflow.pgm" -d 64 --output "$work/out.pfm"
+printf 'P5\n99999999999 2\n255\n' >"$work/long_width.pgm"
+expect_error "PGM width of 11 digits" "header number out of range" match --left "$work/long_width.pgm" "${small[@]}"
+printf 'P5\n4000 4000\n255\n\1\2\3' >"$work/short.pgm"
+expect_error "PGM shorter than its header says" "corrupt or truncated" match --left "$work/short.pgm" "${small[@]}"
+expect_error "GIF (not PNG, PGM or PPM)" "not a readable image" match --left "$regressions/gif_huge_dimensions.gif" "${small[@]}"
+expect_error "BMP (not PNG, PGM or PPM)" "not a readable image" match --left "$seeds/rgb.bmp" "${small[@]}"
+expect_error "truncated --polar-raw" "cannot read '$work/truncated.png': corrupt or truncated" match --polar-raw "$work/truncated.png" "${small[@]}"
+expect_error "truncated --top" "cannot read '$work/truncated.png'" match --left "$cones/left.png" --top "$work/truncated.png" "${small[@]}"
+# tiny scenes from PGM bytes (the reader goes by content, not by name)
+mkdir -p "$work/tiny/a"
+pgm8() { printf 'P5\n6 4\n255\n'; for i in $(seq 0 23); do printf "\\$(printf %o $(( (i * 37 + 11) % 200 + 20 )))"; done; }
+pgm16() { printf 'P5\n6 4\n65535\n'; for i in $(seq 0 23); do printf "\\$(printf %o $(( (i * 37 + 11) % 200 + 20 )))\\0"; done; }
+pgm8 >"$work/tiny/a/left.png"
+pgm16 >"$work/tiny/a/right.png"
+# a 16-bit --right is read as documented (shifted to its top 8 bits), not refused
+rm -f "$work"/out.*
+if "$tool" match --left "$work/tiny/a/left.png" --right "$work/tiny/a/right.png" -d 4 --output "$work/out.pfm" 2>"$work/stderr"; then
+  [ -s "$work/out.pfm" ] && echo "ok: 16-bit --right with an 8-bit --left is read" || fail "16-bit --right: no output"
+else
+  fail "16-bit --right: $(cat "$work/stderr")"
+fi
+rm -f "$work"/out.*
+printf '{"num_disparities": 4}\n' >"$work/tiny/a/scene.json"
+nan_pfm() { printf 'Pf\n6 4\n-1\n'; for i in $(seq 1 24); do printf '\0\0\300\177'; done; }  # NaN, little-endian
+nan_pfm >"$work/tiny/a/gt.pfm"
+if "$tool" eval --dataset "$work/tiny" >"$work/stdout" 2>"$work/stderr"; then
+  grep -q "| a | 4 | - |" "$work/stdout" && echo "ok: gt.pfm of NaN counts as unknown ground truth" || fail "NaN gt: $(cat "$work/stdout")"
+else
+  fail "NaN gt: $(cat "$work/stderr")"
+fi
+head -c 30 "$work/tiny/a/gt.pfm" >"$work/short.pfm" && mv "$work/short.pfm" "$work/tiny/a/gt.pfm"
+expect_error "truncated gt.pfm" "truncated PFM data" eval --dataset "$work/tiny"
+printf 'Pf\n99999999999 4\n-1\n' >"$work/tiny/a/gt.pfm"
+expect_error "PFM width of 11 digits" "bad PFM size" eval --dataset "$work/tiny"
+
 # a good run: both files, whole, and the timing line
 rm -f "$work"/out.*
 if "$tool" "${match[@]}" --timing --repeat 2 >"$work/stdout" 2>"$work/stderr"; then

@@ -3,6 +3,7 @@
 #                               -fno-rtti, run in static memory
 #   hardening_allocations       compute() makes no heap allocation after construction (a counting
 #                               global operator new), serial and on a thread_pool
+#   hardening_regressions       one test case per library bug the hardening found
 #   hardening_overflow.<arch>   worst-case costs through the 3-level pipeline against the 32-bit
 #                               scalar references
 #   hardening_checksum.<arch>   disparities of a fixed analytic scene, hashed, equal to the x86
@@ -20,6 +21,7 @@ target_compile_options(hardening_firmware PRIVATE ${TRISTEREO_WARNINGS} ${TRISTE
 add_test(NAME hardening_firmware COMMAND hardening_firmware)
 
 tristereo_add_test(hardening_allocations SOURCES hardening_allocations_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+tristereo_add_test(hardening_regressions SOURCES hardening_regressions_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
 tristereo_add_arch_test(hardening_overflow SOURCES hardening_overflow_test.cpp)
 tristereo_add_arch_test(hardening_checksum SOURCES hardening_checksum_test.cpp)
 
@@ -48,8 +50,8 @@ if(TRISTEREO_STB_INCLUDE_DIR)
 endif()
 
 # The portable tests and their programs.
-set(tristereo_portable_tests pipeline_test io_test hardening_firmware hardening_allocations)
-set(tristereo_portable_programs pipeline_test io_test hardening_firmware hardening_allocations)
+set(tristereo_portable_tests pipeline_test io_test hardening_firmware hardening_allocations hardening_regressions)
+set(tristereo_portable_programs pipeline_test io_test hardening_firmware hardening_allocations hardening_regressions)
 foreach(harness IN LISTS tristereo_fuzz_harnesses)
   string(REPLACE "fuzz_" "fuzz_replay_" replay ${harness})
   list(APPEND tristereo_portable_tests ${replay})

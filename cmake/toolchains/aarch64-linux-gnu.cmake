@@ -5,7 +5,9 @@
 #
 # Libraries come from the cross sysroot (/usr/aarch64-linux-gnu). The dependencies tristereo
 # needs are header-only (xsimd, Eigen, Catch2, stb), so the host's headers and CMake package
-# files serve the target too; nothing of the host is linked.
+# files serve the target too; nothing of the host is linked. Debian's cross compiler searches the
+# host's /usr/include after its own (so glibc's headers are the target's), and CMake never adds
+# /usr/include itself (an implicit folder), so no host system header comes first.
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 

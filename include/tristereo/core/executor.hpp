@@ -14,6 +14,8 @@
 // after another must report 1 or nothing).
 #pragma once
 
+#include "config.hpp"
+
 #include <atomic>
 #include <type_traits>
 #include <utility>
@@ -21,7 +23,7 @@
 #include <thread>
 #endif
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 struct serial_executor {
   template <class F>
@@ -60,4 +62,4 @@ inline void wait_for(const std::atomic<int>& counter, int value) noexcept {
   }
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

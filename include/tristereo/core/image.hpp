@@ -2,6 +2,8 @@
 // image: an owning image whose rows start on a cache line and are padded to one.
 #pragma once
 
+#include "config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -10,7 +12,7 @@
 #include "memory.hpp"
 #include "status.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 template <class T>
 struct image_view {
@@ -109,4 +111,4 @@ class image {
   std::ptrdiff_t stride_ = 0;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

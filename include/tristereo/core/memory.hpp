@@ -1,12 +1,14 @@
 // Aligned allocation without exceptions, and the arithmetic of padded layouts.
 #pragma once
 
+#include "config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <new>
 #include <utility>
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // Every buffer the library allocates starts on a cache line and is padded to one, so that a
 // full vector of the widest arch (64 bytes, AVX-512) may be loaded at any row's end.
@@ -59,4 +61,4 @@ class aligned_buffer {
   std::size_t size_ = 0;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

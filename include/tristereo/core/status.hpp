@@ -1,9 +1,11 @@
 // Errors without exceptions: every check returns a status a caller can read.
 #pragma once
 
+#include "config.hpp"
+
 #include <cstdint>
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 enum class errc : std::uint8_t {
   ok = 0,
@@ -50,4 +52,4 @@ inline constexpr const char* to_string(errc code) noexcept {
   return "unknown error";
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -2,13 +2,15 @@
 // The calling thread takes part in the work; items are handed out through one atomic counter.
 #pragma once
 
+#include "config.hpp"
+
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
 #include <vector>
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 class thread_pool {
  public:
@@ -100,4 +102,4 @@ class thread_pool {
   bool stopping_ = false;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

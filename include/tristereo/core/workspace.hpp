@@ -5,12 +5,14 @@
 // drift from the layout, and compute() never allocates.
 #pragma once
 
+#include "config.hpp"
+
 #include <cstddef>
 
 #include "memory.hpp"
 #include "status.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 class workspace {
  public:
@@ -38,4 +40,4 @@ class workspace {
   std::size_t used_ = 0;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -3,13 +3,15 @@
 // no partial file behind. Reads go through a FILE* without exceptions.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "../core/status.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 namespace io {
 
 class atomic_file {
@@ -76,4 +78,4 @@ inline status read_file(const std::string& path, std::string& bytes) {
 }
 
 }  // namespace io
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -3,6 +3,8 @@
 // little-endian with scale -1 and +inf for invalid pixels, as DESIGN.md specifies.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -11,7 +13,7 @@
 #include "../core/image.hpp"
 #include "file.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 namespace io {
 
 namespace detail {
@@ -97,4 +99,4 @@ inline status read_pfm(const std::string& path, image<float>& out) {
 }
 
 }  // namespace io
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

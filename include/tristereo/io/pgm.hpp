@@ -2,6 +2,8 @@
 // Dependency-free, for embedders; the command-line tool reads PNG and friends through stb.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstdint>
 #include <string>
 
@@ -9,7 +11,7 @@
 #include "file.hpp"
 #include "pfm.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 namespace io {
 
 namespace detail {
@@ -56,4 +58,4 @@ inline status write_pgm(const std::string& path, image_view<const std::uint8_t> 
 }
 
 }  // namespace io
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

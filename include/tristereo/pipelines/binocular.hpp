@@ -14,6 +14,8 @@
 // being stored.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -21,7 +23,7 @@
 #include "matcher_core.hpp"
 #include "stereo_pair.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<1>,
           class A = simd::default_arch>
@@ -125,4 +127,4 @@ class binocular {
   aligned_buffer memory_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

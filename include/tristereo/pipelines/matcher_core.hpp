@@ -3,6 +3,8 @@
 // several combined) and the guide image for the adaptive P2.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -22,7 +24,7 @@
 #include "../stages/winner_takes_all.hpp"
 #include "stereo_pair.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // Aggregation tag: semi-global matching over 4 or 8 paths.
 template <int Paths>
@@ -235,4 +237,4 @@ status place(Pipeline& p, std::byte* memory, std::size_t bytes) noexcept {
 }
 
 }  // namespace detail
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

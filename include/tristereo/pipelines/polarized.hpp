@@ -12,6 +12,8 @@
 // allocated at construction. Output is float disparity (+inf invalid) at the demosaiced size.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +26,7 @@
 #include "../stages/specular_regions.hpp"
 #include "matcher_core.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 struct polarized_parameters {
   matcher_parameters matcher{};  // the dense matcher's
@@ -106,6 +108,7 @@ class polarized {
   status configure(int raw_width, int raw_height) noexcept {
     if (raw_width <= 0 || raw_height <= 0) return {errc::empty_image, "mosaic size must be positive"};
     if (raw_width % 2 != 0 || raw_height % 2 != 0) return {errc::bad_format, "mosaic width and height must be even"};
+    if (status s = check_demosaic_mode(params_.demosaic); !s) return s;
     if (status s = check_mosaic_format(params_.mosaic); !s) return s;
     if (status s = specular_regions::check(width_, height_, params_.specular); !s) return s;
     if (status s = plane_fill::check(width_, height_, params_.fill); !s) return s;
@@ -197,4 +200,4 @@ class polarized {
   plane_fill fill_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

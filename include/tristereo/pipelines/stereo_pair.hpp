@@ -5,6 +5,8 @@
 // along memory too (see vertical_cost_row).
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -17,7 +19,7 @@
 #include "../stages/pyramid.hpp"
 #include "../stages/transpose.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 enum class pair_orientation : std::uint8_t { horizontal, vertical };
 
@@ -184,4 +186,4 @@ class stereo_pair {
   int largest_run_ = 0;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -12,6 +12,8 @@
 // in 64ths); that path is scalar and slower than ratio 1.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,7 +23,7 @@
 #include "matcher_core.hpp"
 #include "stereo_pair.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 template <class Census = census_9x7, class Aggregation = sgm<8>, class Hierarchy = levels<1>,
           class A = simd::default_arch>
@@ -187,4 +189,4 @@ class trinocular {
   aligned_buffer memory_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

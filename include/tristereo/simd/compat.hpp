@@ -6,6 +6,8 @@
 // xsimd::aligned_allocator.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -21,7 +23,7 @@
 #define TRISTEREO_ALWAYS_INLINE inline
 #endif
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 namespace simd {
 
 template <class T, class A>
@@ -63,4 +65,4 @@ inline bool cpu_supports() noexcept {
 }
 
 }  // namespace simd
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -4,6 +4,8 @@
 // avx/avx2 do not inherit from the SSE tags, so each family has its own overloads.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -17,7 +19,7 @@
 #include <arm_neon.h>
 #endif
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 namespace simd {
 
 namespace kernel {
@@ -840,4 +842,4 @@ inline batch<T, A> iota() noexcept {
 }
 
 }  // namespace simd
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

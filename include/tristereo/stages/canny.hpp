@@ -18,13 +18,15 @@
 // states with a zero border, and the stack.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 #include "gradients.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 struct canny_parameters {
   int low = 40;    // weak edges: magnitude > low
@@ -275,4 +277,4 @@ class canny {
   aligned_buffer memory_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -9,6 +9,8 @@
 // descending run right(x-d), d = 0, 1, ... into an ascending run of memory.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -18,7 +20,7 @@
 #include "../core/image.hpp"
 #include "../simd/ops.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 template <int Width, int Height>
 struct census_window {
@@ -196,4 +198,4 @@ inline status census_transform(image_view<const std::uint8_t> src, const census_
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

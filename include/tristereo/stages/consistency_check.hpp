@@ -4,10 +4,12 @@
 // |d - D_R(x - d)| <= tolerance.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 inline void right_disparity_row(const std::uint16_t* sum, int width, int disparities, std::ptrdiff_t stride,
                                 std::uint16_t* right) noexcept {
@@ -33,4 +35,4 @@ inline bool is_consistent(int x, int disparity, const std::uint16_t* right, int 
   return (diff < 0 ? -diff : diff) <= tolerance;
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -12,6 +12,8 @@
 // Means round half up, (a + b + 1) / 2, in integers: the result is exact on every arch.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -19,7 +21,7 @@
 #include "cost_volume.hpp"
 #include "pyramid.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 enum class disparity_interpolation : std::uint8_t { unbiased, paper };
 enum class spatial_interpolation : std::uint8_t { nearest, bilinear };
@@ -142,4 +144,4 @@ inline status add_upsampled(const cost_volume_view<const std::uint8_t>& coarse, 
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

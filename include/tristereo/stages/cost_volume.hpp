@@ -3,6 +3,8 @@
 // x - d < 0 there is no partner pixel and the cost is the largest possible (every bit differs).
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -12,7 +14,7 @@
 #include "../simd/ops.hpp"
 #include "census_transform.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // A cost volume: the costs of pixel (x, y) start at data + y * row_stride + x * pixel_stride;
 // disparities [0, disparities) hold costs, the rest of each pixel's run is padding.
@@ -176,4 +178,4 @@ inline status vertical_cost(const census_view& base_t, const census_view& partne
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

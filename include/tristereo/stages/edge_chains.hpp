@@ -19,13 +19,15 @@
 // room for every pixel as a point, and for width x height / min_length + 1 chains.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 #include "gradients.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 struct chain_point {
   std::int32_t x = 0, y = 0;
@@ -225,4 +227,4 @@ class edge_chains {
   aligned_buffer memory_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

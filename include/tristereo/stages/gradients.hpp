@@ -19,6 +19,8 @@
 // degrees.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -29,7 +31,7 @@
 #include "../core/workspace.hpp"
 #include "../simd/ops.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 inline constexpr std::uint8_t gradient_horizontal = 0;
 inline constexpr std::uint8_t gradient_diagonal = 1;
@@ -251,4 +253,4 @@ status place_stage(Stage& stage, std::byte* memory, std::size_t bytes, const cha
 }
 
 }  // namespace detail
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -22,6 +22,8 @@
 // they never win a minimum.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -32,7 +34,7 @@
 #include "../simd/ops.hpp"
 #include "cost_volume.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // Defaults measured on the four Middlebury scenes with the 9x7 census (README, "Choosing
 // parameters"); penalties are in units of census bits.
@@ -431,4 +433,4 @@ inline status aggregate_paths(const cost_volume_view<const std::uint8_t>& cost, 
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -25,6 +25,8 @@
 // for an image size and takes all its memory then; compute() never allocates.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -37,7 +39,7 @@
 #include "../core/workspace.hpp"
 #include "specular_regions.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // d = a x + b y + c, x and y in pixels of the disparity image.
 struct disparity_plane {
@@ -446,4 +448,4 @@ class plane_fill {
   float* ds_ = nullptr;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -32,6 +32,8 @@
 // both frames of a sequence, and both modes, map alike; census only needs the ordering.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -43,7 +45,7 @@
 #include "../core/image.hpp"
 #include "../simd/ops.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // The four polarizer angles in degrees, at (x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1).
 struct mosaic_pattern {
@@ -80,6 +82,14 @@ constexpr int demosaiced_width(int raw_width, demosaic_mode mode) noexcept {
 }
 constexpr int demosaiced_height(int raw_height, demosaic_mode mode) noexcept {
   return mode == demosaic_mode::superpixel ? raw_height / 2 : raw_height;
+}
+
+// Checks a demosaic mode (errc::bad_parameter): a value outside the enumeration would size the
+// outputs as one mode and fill them as the other.
+inline status check_demosaic_mode(demosaic_mode mode) noexcept {
+  if (mode != demosaic_mode::bilinear && mode != demosaic_mode::superpixel)
+    return {errc::bad_parameter, "polarization: demosaic mode must be bilinear or superpixel"};
+  return {};
 }
 
 // Checks a pattern and bit depth (errc::bad_parameter).
@@ -356,6 +366,7 @@ inline constexpr int polarization_rows_per_task = 16;
 template <class A = simd::default_arch, class T, class Executor = serial_executor>
 inline status demosaic(image_view<const T> raw, const mosaic_format& format, demosaic_mode mode,
                        const polarization_images& out, Executor&& executor = Executor{}) noexcept {
+  if (status s = check_demosaic_mode(mode); !s) return s;
   if (status s = check_mosaic(raw, format); !s) return s;
   const int w = demosaiced_width(raw.width, mode), h = demosaiced_height(raw.height, mode);
   detail::polarization_plan plan;
@@ -431,4 +442,4 @@ inline status stokes(const angle_images& in, int bits, const polarization_images
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

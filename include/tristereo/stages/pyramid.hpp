@@ -2,11 +2,13 @@
 // the one below, rounded up; an odd last row or column is paired with itself.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstdint>
 
 #include "../core/image.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 constexpr int coarser_size(int size) noexcept { return (size + 1) / 2; }
 
@@ -28,4 +30,4 @@ inline status downsample_box(image_view<const std::uint8_t> src, image_view<std:
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -54,6 +54,8 @@
 // 32 on either side: about 5 x 4 x (width + 80) x height bytes) and four rows per band.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -62,7 +64,7 @@
 #include "../core/executor.hpp"
 #include "gradients.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 enum class ridge_polarity : std::uint8_t { both, bright, dark };
 
@@ -560,4 +562,4 @@ class ridge_detector {
   aligned_buffer memory_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -15,6 +15,8 @@
 // (its own, or carved from a caller's workspace) and compute() never allocates.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -24,7 +26,7 @@
 #include "../core/status.hpp"
 #include "../core/workspace.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 enum class connectivity : std::uint8_t { four = 4, eight = 8 };
 
@@ -315,4 +317,4 @@ class specular_regions {
   int count_ = 0;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

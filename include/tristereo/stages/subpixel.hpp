@@ -4,9 +4,11 @@
 // offset lies in [-0.5, 0.5]. At the ends of the range the integer disparity is kept.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include "winner_takes_all.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 inline float subpixel_disparity(const disparity_candidate& c) noexcept {
   if (c.minus == no_cost || c.plus == no_cost) return static_cast<float>(c.disparity);
@@ -16,4 +18,4 @@ inline float subpixel_disparity(const disparity_candidate& c) noexcept {
   return static_cast<float>(c.disparity) + static_cast<float>(cm - cp) / static_cast<float>(denominator);
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -2,11 +2,13 @@
 // runs along rows). 8x8 blocks keep both sides' accesses within a few cache lines.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstdint>
 
 #include "../core/image.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 // dst(y, x) = src(x, y); dst is src.height wide and src.width high.
 template <class T>
@@ -24,4 +26,4 @@ inline status transpose(image_view<const T> src, image_view<T> dst) noexcept {
   return {};
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

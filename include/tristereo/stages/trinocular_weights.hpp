@@ -11,6 +11,8 @@
 // one) the other pair's cost is used alone. Plain summation is the special case w = 32.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -18,7 +20,7 @@
 #include "../core/image.hpp"
 #include "../simd/ops.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 inline constexpr int weight_one = 64;  // weights are in 64ths
 
@@ -128,4 +130,4 @@ inline void combine_pair_costs(const std::uint8_t* horizontal, const std::uint8_
   }
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -3,12 +3,14 @@
 // away (for the uniqueness test), and the costs on either side (for the sub-pixel fit).
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
 #include "../simd/ops.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 inline constexpr std::uint16_t no_cost = 0xFFFF;  // "there is no such disparity"
 
@@ -70,4 +72,4 @@ inline void winner_takes_all_row(const std::uint16_t* sum, int width, int dispar
   }
 }
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

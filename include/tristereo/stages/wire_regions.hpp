@@ -14,6 +14,8 @@
 //                the regions and 0 elsewhere, so an edge outside a region is never returned.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +24,7 @@
 
 #include "gradients.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 struct wire_region_parameters {
   float threshold = 0.5f;   // in (0, 1]
@@ -260,4 +262,4 @@ class wire_regions {
   aligned_buffer memory_{};
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END

@@ -19,6 +19,8 @@
 // Binocular use leaves out the top image and Cost_v.
 #pragma once
 
+#include "../core/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -34,7 +36,7 @@
 #include "ridge_detector.hpp"
 #include "wire_regions.hpp"
 
-namespace tristereo {
+TRISTEREO_NAMESPACE_BEGIN
 
 struct wire_parameters {
   ridge_parameters ridge{};           // the built-in detector, when no maps are given
@@ -336,4 +338,4 @@ class wire_triangulation {
   int matched_ = 0;
 };
 
-}  // namespace tristereo
+TRISTEREO_NAMESPACE_END
