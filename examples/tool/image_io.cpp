@@ -79,7 +79,12 @@ status load_image(const std::string& path, decoded& out) {
   if (check_pnm(data, bytes.size()) == precheck::truncated || check_png(data, bytes.size()) == precheck::truncated)
     return {errc::bad_format, "corrupt or truncated image"};
   int w = 0, h = 0, channels = 0;
-  if (!stbi_info_from_memory(data, size, &w, &h, &channels)) return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
+  if (!stbi_info_from_memory(data, size, &w, &h, &channels)) {
+    const char* why = stbi_failure_reason();  // stb refuses a side above 2^24 as "very large"
+    if (why != nullptr && (std::strstr(why, "large") != nullptr || std::strstr(why, "Large") != nullptr))
+      return {errc::bad_format, "image too large"};
+    return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
+  }
   if (w <= 0 || h <= 0) return {errc::empty_image, "image has no pixels"};
   if (static_cast<long long>(w) * h > (1LL << 28)) return {errc::bad_format, "image too large"};
   const bool sixteen = stbi_is_16_bit_from_memory(data, size) != 0;

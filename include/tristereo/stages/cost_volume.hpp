@@ -138,6 +138,23 @@ inline void vertical_cost_row(const census_view& base_t, const census_view& part
   }
 }
 
+namespace detail {
+// The checks both volume functions share: the disparity run of the volume and the partner's
+// readable row length (the census is `matched_width` pixels along the matching direction).
+template <class A>
+inline status check_cost_volume(const census_view& partner, int matched_width,
+                                const cost_volume_view<std::uint8_t>& out) noexcept {
+  if (out.disparities < 1) return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
+  if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
+      out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
+    return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
+  if (partner.stride < census_stride(matched_width, padded_disparities<std::uint8_t, A>(out.disparities)) -
+                           static_cast<std::ptrdiff_t>(cache_line))
+    return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
+  return {};
+}
+}  // namespace detail
+
 // The whole volume, row by row.
 template <class Window, class A = simd::default_arch>
 inline status horizontal_cost(const census_view& base, const census_view& partner,
@@ -146,13 +163,7 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
       out.height != base.height)
     return {errc::size_mismatch, "cost volume: census images and volume differ in size"};
   if (!partner.mirrored || base.mirrored) return {errc::bad_parameter, "cost volume: partner census must be mirrored"};
-  if (out.disparities < 1) return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
-  if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
-      out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
-    return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
-  if (partner.stride < census_stride(base.width, padded_disparities<std::uint8_t, A>(out.disparities)) -
-                           static_cast<std::ptrdiff_t>(cache_line))
-    return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
+  if (status s = detail::check_cost_volume<A>(partner, base.width, out); !s) return s;
   for (int y = 0; y < base.height; ++y)
     horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride);
   return {};
@@ -166,13 +177,7 @@ inline status vertical_cost(const census_view& base_t, const census_view& partne
       out.height != base_t.width)
     return {errc::size_mismatch, "cost volume: transposed census images and volume differ in size"};
   if (base_t.mirrored || partner_t.mirrored) return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
-  if (out.disparities < 1) return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
-  if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
-      out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
-    return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
-  if (partner_t.stride < census_stride(base_t.width, padded_disparities<std::uint8_t, A>(out.disparities)) -
-                             static_cast<std::ptrdiff_t>(cache_line))
-    return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
+  if (status s = detail::check_cost_volume<A>(partner_t, base_t.width, out); !s) return s;
   for (int y = 0; y < out.height; ++y)
     vertical_cost_row<Window, A>(base_t, partner_t, y, out.disparities, out.row(y), out.pixel_stride);
   return {};
