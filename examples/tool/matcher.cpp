@@ -211,6 +211,7 @@ std::unique_ptr<any_polarized> build_polarized(const match_config& c, int w, int
   p.mosaic = c.mosaic;
   p.fill_planes = c.fill_planes;
   p.specular.dolp_threshold = c.dolp_threshold;
+  p.specular.cleanup_radius = c.cleanup_radius;
   auto m = std::make_unique<polarized_matcher<Dense>>(w, h, p, c.threads);
   if (!m->state()) {
     error = m->state();
@@ -281,6 +282,9 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
   double t = c.dolp_threshold;
   if (!args.get_double("--dolp-threshold", 0.01, 1.0, t, error)) return false;
   c.dolp_threshold = static_cast<float>(t);
+  long radius = c.cleanup_radius;
+  if (!args.get_int("--specular-cleanup", 0, 16, radius, error)) return false;
+  c.cleanup_radius = static_cast<int>(radius);
   if (args.has("--no-plane-fill")) c.fill_planes = false;
   if (status s = check_mosaic_format(c.mosaic); !s && c.mosaic.bits != 0) {
     error = std::string("--polar-pattern: ") + s.message();

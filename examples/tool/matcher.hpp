@@ -25,6 +25,7 @@ struct match_config {
   mosaic_format mosaic{};
   bool fill_planes = true;
   float dolp_threshold = polarized_parameters{}.specular.dolp_threshold;
+  int cleanup_radius = polarized_parameters{}.specular.cleanup_radius;
   matcher_parameters parameters = default_parameters(64);
 
   // The defaults of the tool; see README ("Choosing parameters") for how they were measured.
