@@ -65,6 +65,7 @@ FUZZ_BUILD     ?= build-fuzz
 AARCH64_BUILD  ?= build-aarch64
 FUZZ_SECONDS   ?= 20
 FUZZ_RSS_MB    ?= 2048
+FUZZ_FLAGS     ?=
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 SANITIZE_ENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
                   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -90,6 +91,7 @@ check-sanitize: deps
 
 # Each harness runs FUZZ_SECONDS from its committed seeds (tests/fuzz/corpus/<harness>, read
 # only); what it finds goes to $(FUZZ_BUILD)/corpus/<harness>, crashes to $(FUZZ_BUILD)/crashes.
+# FUZZ_FLAGS: more libFuzzer options (CI passes -seed=1, so that its run is repeatable).
 # A crash fails the target; copy the input to tests/fuzz/regressions/<harness>/ (replayed by
 # the fuzz_replay tests of every build) and fix it.
 fuzz: deps-fuzz
@@ -98,12 +100,13 @@ fuzz: deps-fuzz
 	@mkdir -p $(FUZZ_BUILD)/crashes; status=0; \
 	for h in $(FUZZ_HARNESSES); do \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$h; \
-	  echo "fuzz: $$h for $(FUZZ_SECONDS) s"; \
+	  seeds="tests/fuzz/corpus/$$h"; [ -d tests/fuzz/regressions/$$h ] && seeds="$$seeds tests/fuzz/regressions/$$h"; \
+	  start=$$(date +%s); \
 	  $(SANITIZE_ENV) $(FUZZ_BUILD)/$$h -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=$(FUZZ_RSS_MB) -timeout=25 \
-	    -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$h- \
-	    $(FUZZ_BUILD)/corpus/$$h tests/fuzz/corpus/$$h >$(FUZZ_BUILD)/$$h.log 2>&1 || { status=1; echo "fuzz: $$h FAILED"; tail -40 $(FUZZ_BUILD)/$$h.log; }; \
-	  grep -E "^stat::number_of_executed_units|^stat::new_units_added" $(FUZZ_BUILD)/$$h.log | tr '\n' ' '; \
-	  echo "corpus: $$(ls $(FUZZ_BUILD)/corpus/$$h tests/fuzz/corpus/$$h | grep -vc ':$$')"; \
+	    -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$h- $(FUZZ_FLAGS) \
+	    $(FUZZ_BUILD)/corpus/$$h $$seeds >$(FUZZ_BUILD)/$$h.log 2>&1 || { status=1; echo "fuzz: $$h FAILED"; tail -40 $(FUZZ_BUILD)/$$h.log; }; \
+	  echo "fuzz: $$h: $$(($$(date +%s) - start)) s, $$(sed -n 's/^stat::number_of_executed_units: *//p' $(FUZZ_BUILD)/$$h.log) executions," \
+	    "$$(sed -n 's/^stat::new_units_added: *//p' $(FUZZ_BUILD)/$$h.log) new inputs, corpus $$(find $(FUZZ_BUILD)/corpus/$$h $$seeds -type f | wc -l) files"; \
 	done; exit $$status
 
 # The tests labelled `portable` (tests/hardening.cmake: the per-arch stage, trinocular and

@@ -32,7 +32,11 @@ namespace {
 //    comments (to the end of the line) between the numbers.
 //  - PNG: stb grows its buffer to a chunk's claimed length before it reads the chunk (a 160-byte
 //    file made it allocate 2 GB); a chunk longer than the rest of the file is refused here.
-enum class precheck { fine, overflow, truncated };
+enum class precheck { fine, overflow, too_large, truncated };
+
+// The most pixels the tool reads (stb 2.27 refuses some larger images only after the header scan
+// of every format has run, which leaves "unknown image type" as its reason).
+constexpr long long max_pixels = 1LL << 28;
 
 precheck check_pnm(const unsigned char* p, std::size_t n) {
   if (n < 2 || p[0] != 'P' || (p[1] != '5' && p[1] != '6')) return precheck::fine;
@@ -50,6 +54,7 @@ precheck check_pnm(const unsigned char* p, std::size_t n) {
   }
   const long long channels = p[1] == '6' ? 3 : 1, bytes = number[2] > 255 ? 2 : 1;
   // (a product of two numbers below 2^31 and 6 fits 64 bits)
+  if (number[0] * number[1] > max_pixels) return precheck::too_large;
   if (number[0] > 0 && number[1] > 0 && number[0] * number[1] > static_cast<long long>(n) / (channels * bytes))
     return precheck::truncated;
   return precheck::fine;
@@ -62,6 +67,14 @@ precheck check_png(const unsigned char* p, std::size_t n) {
     const std::size_t length = static_cast<std::size_t>(p[i]) << 24 | static_cast<std::size_t>(p[i + 1]) << 16 |
                                static_cast<std::size_t>(p[i + 2]) << 8 | p[i + 3];
     if (length > n - i - 8) return precheck::truncated;
+    if (std::memcmp(p + i + 4, "IHDR", 4) == 0 && length >= 8) {
+      auto be32 = [&](std::size_t at) {
+        return static_cast<long long>(p[at]) << 24 | static_cast<long long>(p[at + 1]) << 16 |
+               static_cast<long long>(p[at + 2]) << 8 | p[at + 3];
+      };
+      const long long w = be32(i + 8), h = be32(i + 12);  // each below 2^32: test them first
+      if (w > max_pixels || h > max_pixels || w * h > max_pixels) return precheck::too_large;
+    }
     if (std::memcmp(p + i + 4, "IEND", 4) == 0) break;
     i += 12 + length;
   }
@@ -75,18 +88,14 @@ status load_image(const std::string& path, decoded& out) {
   if (bytes.size() > 0x7fffffff) return {errc::bad_format, "image file too large"};  // stb takes an int size
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int size = static_cast<int>(bytes.size());
-  if (check_pnm(data, bytes.size()) == precheck::overflow) return {errc::bad_format, "PGM/PPM header number out of range"};
-  if (check_pnm(data, bytes.size()) == precheck::truncated || check_png(data, bytes.size()) == precheck::truncated)
-    return {errc::bad_format, "corrupt or truncated image"};
+  const precheck pnm = check_pnm(data, bytes.size()), png = check_png(data, bytes.size());
+  if (pnm == precheck::overflow) return {errc::bad_format, "PGM/PPM header number out of range"};
+  if (pnm == precheck::too_large || png == precheck::too_large) return {errc::bad_format, "image too large"};
+  if (pnm == precheck::truncated || png == precheck::truncated) return {errc::bad_format, "corrupt or truncated image"};
   int w = 0, h = 0, channels = 0;
-  if (!stbi_info_from_memory(data, size, &w, &h, &channels)) {
-    const char* why = stbi_failure_reason();  // stb refuses a side above 2^24 as "very large"
-    if (why != nullptr && (std::strstr(why, "large") != nullptr || std::strstr(why, "Large") != nullptr))
-      return {errc::bad_format, "image too large"};
-    return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
-  }
+  if (!stbi_info_from_memory(data, size, &w, &h, &channels)) return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
   if (w <= 0 || h <= 0) return {errc::empty_image, "image has no pixels"};
-  if (static_cast<long long>(w) * h > (1LL << 28)) return {errc::bad_format, "image too large"};
+  if (static_cast<long long>(w) * h > max_pixels) return {errc::bad_format, "image too large"};
   const bool sixteen = stbi_is_16_bit_from_memory(data, size) != 0;
   int got = 0;
   std::vector<std::uint16_t> samples;

@@ -72,7 +72,7 @@ void run(fuzz::input& in) {
 
   fuzz::buffer_image<float> again;
   again.make(w, h, w, false);
-  const int threads = in.range(1, 4);
+  const int threads = in.flag() ? 1 : in.range(2, 4);  // (pools are slow where cores are few)
   const status t = threads == 1 ? m->compute(base.cview(), right.cview(), top.cview(), again.view, serial_executor{})
                                 : m->compute(base.cview(), right.cview(), top.cview(), again.view, fuzz::pool(threads));
   FUZZ_CHECK(t.ok());

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """Writes the seed corpora of the fuzz harnesses (tests/fuzz/corpus/<harness>/), deterministically.
 
-    python3 tests/fuzz/make_corpus.py        # rewrites the seeds; inputs the fuzzer found are not kept here
+    python3 tests/fuzz/make_corpus.py        # (re)writes the hand-made seeds below
+
+The corpus folders also hold inputs the fuzzer found (named by their SHA-1), added with
+    build-fuzz/<harness> -merge=1 tests/fuzz/corpus/<harness> build-fuzz/corpus/<harness>
+which keeps only those that reach code the folder's inputs do not.
 
 Pipeline harnesses read their bytes as a stream of choices (fuzz_common.hpp): the first byte picks
 the template instantiation, the rest sizes, strides, parameters and pixels, so the seeds are one

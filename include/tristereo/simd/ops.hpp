@@ -35,6 +35,27 @@ alignas(64) inline constexpr std::uint16_t iota_u16[32] = {
     0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15,
     16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
 
+// Float square root and division, correctly rounded (IEEE) on every arch: xsimd's own, except
+// on neon64, where xsimd 8.1 uses ARMv7's reciprocal estimates refined by two Newton steps (an
+// ulp off for about a third of the inputs; found under qemu by the polarization and wire tests)
+// and AArch64 has the exact instructions. The generic fallbacks below use these too, so they
+// are exact on every arch. (xsimd's kernels cannot be overloaded from outside: its operators
+// bind them where they are defined.)
+template <class A>
+inline batch<float, A> exact_sqrt(const batch<float, A>& x) noexcept {
+#if XSIMD_WITH_NEON64
+  if constexpr (std::is_base_of<xsimd::neon64, A>::value) return vsqrtq_f32(x);
+#endif
+  return xsimd::sqrt(x);
+}
+template <class A>
+inline batch<float, A> exact_div(const batch<float, A>& a, const batch<float, A>& b) noexcept {
+#if XSIMD_WITH_NEON64
+  if constexpr (std::is_base_of<xsimd::neon64, A>::value) return vdivq_f32(a, b);
+#endif
+  return a / b;
+}
+
 // ---------------------------------------------------------------- generic fallbacks
 template <class A>
 inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
@@ -182,7 +203,7 @@ inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& 
 }
 template <class A>
 inline batch<float, A> sqrt_f32(const batch<float, A>& x, requires_arch<generic>) noexcept {
-  return xsimd::sqrt(x);
+  return exact_sqrt<A>(x);
 }
 
 // ---------------------------------------------------------------- SSE4.1 / SSE4.2
@@ -633,11 +654,11 @@ inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch
   _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm512_maskz_cvtusepi32_epi8(0xffff, i));
 }
 #endif
-// sqrt, min, max and floor of float lanes: xsimd's own, except on AVX-512, where xsimd's
-// intrinsics pass _mm512_undefined_ps and GCC 12 warns (-Wmaybe-uninitialized): maskz forms there.
+// sqrt, min, max and floor of float lanes: xsimd's own (sqrt: exact_sqrt), except on AVX-512, where
+// xsimd's intrinsics pass _mm512_undefined_ps and GCC 12 warns (-Wmaybe-uninitialized): maskz forms there.
 template <class A>
 inline batch<float, A> sqrt_f(const batch<float, A>& x, requires_arch<generic>) noexcept {
-  return xsimd::sqrt(x);
+  return exact_sqrt<A>(x);
 }
 template <class A>
 inline batch<float, A> min_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
@@ -814,10 +835,15 @@ inline batch<float, A> sqrt_f32(const batch<float, A>& x) noexcept {
   return kernel::sqrt_f32<A>(x, A{});
 }
 // Square root, minimum, maximum and floor of float lanes, as xsimd computes them (NaN lanes of
-// min and max: whatever the arch's instruction gives).
+// min and max: whatever the arch's instruction gives); the square root correctly rounded.
 template <class A>
 inline batch<float, A> sqrt(const batch<float, A>& x) noexcept {
   return kernel::sqrt_f<A>(x, A{});
+}
+// a / b, correctly rounded on every arch (xsimd's operator/ is not on neon64: see exact_div).
+template <class A>
+inline batch<float, A> div(const batch<float, A>& a, const batch<float, A>& b) noexcept {
+  return kernel::exact_div<A>(a, b);
 }
 template <class A>
 inline batch<float, A> min(const batch<float, A>& a, const batch<float, A>& b) noexcept {

@@ -201,7 +201,7 @@ TRISTEREO_ALWAYS_INLINE void polar_put_stokes(const polarization_plan& plan, int
   if (o.s2.data) polar_put<A>(o.s2.row(y) + x, s2, count);
   if (o.dolp.data) {
     const bf zero(0.0f), one(1.0f);
-    const bf ratio = simd::sqrt<A>(s1 * s1 + s2 * s2) / s0;  // 0/0 lanes are selected away
+    const bf ratio = simd::div<A>(simd::sqrt<A>(s1 * s1 + s2 * s2), s0);  // 0/0 lanes are selected away
     polar_put<A>(o.dolp.row(y) + x, xsimd::select(s0 > zero, simd::min<A>(ratio, one), zero),
                  count);
   }
