@@ -93,7 +93,7 @@ void sgm_sweep_bench(benchmark::State& state) {
     const std::uint8_t* guide(int y) const noexcept { return p.left.row(y); }
     const std::uint16_t* sum_in(int) const noexcept { return nullptr; }
     std::uint16_t* sum_out(int y) const noexcept { return s.row(y); }
-    void row_done(int) const noexcept {}
+    void row_done(int, int, int, int) const noexcept {}
   } src{costs.view(), p, sums.view()};
   serial_executor serial;
   for (auto _ : state) {

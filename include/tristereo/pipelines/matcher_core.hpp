@@ -129,9 +129,10 @@ class matcher_core {
 
   // Both sweeps and the selection. make_cost_row(y, x0, x1, out, stride, strip) fills the
   // costs of pixels [x0, x1) of row y; guide is the base image (for the adaptive P2).
-  // One thread: the selection runs on each total row as the backward sweep leaves it. More:
-  // the backward sweep leaves the totals in the forward sums' place, then rows are selected
-  // in parallel.
+  // The selection runs on the totals as the backward sweep leaves them, each strip on its own
+  // pixels (the totals of a row never reach memory). With the left-right check, which needs
+  // whole rows, and more than one strip, the backward sweep leaves the totals in the forward
+  // sums' place instead, and rows are selected in parallel afterwards.
   template <class CostRow, class T, class Executor>
   void run(CostRow&& make_cost_row, image_view<const std::uint8_t> guide, const image_view<T>& out,
            matcher_timing& timing, Executor& executor) noexcept {
@@ -148,10 +149,11 @@ class matcher_core {
       const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
       const std::uint16_t* sum_in(int y) const noexcept { return backward ? core.forward_row(y) : nullptr; }
       std::uint16_t* sum_out(int y) const noexcept { return backward && fused ? core.total_row_ : core.forward_row(y); }
-      void row_done(int y) noexcept {
-        if (backward && fused) core.select_row(core.total_row_, out.row(y), 0);
+      void row_done(int y, int x0, int x1, int strip) noexcept {
+        if (backward && fused) core.select_row(core.total_row_, out.row(y), strip, x0, x1);
       }
-    } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0, false, strips == 1};
+    } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0, false,
+          strips == 1 || parameters_.lr_tolerance < 0};
 
     const auto t1 = clock::now();
     sgm_.template sweep<+1>(height_, cost_stride_, src, executor, strips);
@@ -159,9 +161,9 @@ class matcher_core {
     const auto t2 = clock::now();
     src.backward = true;
     sgm_.template sweep<-1>(height_, cost_stride_, src, executor, strips);
-    if (strips > 1)
+    if (!src.fused)
       executor.parallel_for(strips, [&](int s) {
-        for (int y = s; y < height_; y += strips) select_row(forward_row(y), out.row(y), s);
+        for (int y = s; y < height_; y += strips) select_row(forward_row(y), out.row(y), s, 0, width_);
       });
     timing.backward = ms_since(t2);
   }
@@ -171,16 +173,17 @@ class matcher_core {
     return forward_sum_ + static_cast<std::ptrdiff_t>(y) * width_ * sgm_.sum_stride();
   }
 
+  // Selects pixels [x0, x1) of a row of totals (the whole row with the left-right check).
   template <class T>
-  void select_row(const std::uint16_t* total, T* out, int strip) noexcept {
+  void select_row(const std::uint16_t* total, T* out, int strip, int x0, int x1) noexcept {
     const int n = parameters_.disparities;
     disparity_candidate* candidates = candidates_[strip];
     std::uint16_t* right = right_[strip];
-    winner_takes_all_row<A>(total, width_, n, sgm_.sum_stride(), candidates);
+    winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(), candidates);
     const bool lr = parameters_.lr_tolerance >= 0;
     if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right);
-    for (int x = 0; x < width_; ++x) {
-      const disparity_candidate& c = candidates[x];
+    for (int x = x0; x < x1; ++x) {
+      const disparity_candidate& c = candidates[x - x0];
       const bool valid = is_unique(c, parameters_.uniqueness) &&
                          (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance));
       const float d = parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);

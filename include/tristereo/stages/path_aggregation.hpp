@@ -16,9 +16,11 @@
 // selection.
 //
 // Threads: a sweep can be split into column strips that run as a wavefront, strip s one row
-// behind strip s-1 (it needs that strip's horizontal path at their border, and the previous
-// row's path state on both sides). Row state lives in a ring of strips + 2 rows. The numbers
-// do not depend on the number of strips. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
+// behind strip s-1: a row of strip s starts from strip s-1's horizontal path at their border
+// (that row of s-1 done), and its last pixel reads the previous row's state of strip s+1's
+// first pixel (only that pixel of s+1 done, so that neighbours overlap by almost a whole row
+// instead of taking turns). Row state lives in a ring of strips + 2 rows. The numbers do not
+// depend on the number of strips. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
 // they never win a minimum.
 #pragma once
 
@@ -135,26 +137,27 @@ class path_aggregation {
   //   const std::uint8_t* guide(int y)       the base image row (adaptive P2), or nullptr;
   //   const std::uint16_t* sum_in(int y)     added to the sweep's sum (nullptr: nothing);
   //   std::uint16_t* sum_out(int y)          where the row's sum goes (may equal sum_in);
-  //   void row_done(int y)                   the row is complete (only with one strip).
+  //   void row_done(int y, int x0, int x1, int strip)
+  //                                          pixels [x0, x1) of row y are complete (called by
+  //                                          the strip that did them, right after).
   // strips > 1 needs an executor that runs that many items at once (see executor.hpp).
   template <int Dir, class Source, class Executor>
   void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor, int strips) noexcept {
     strips = strips_for(strips);
     reset(strips);
     if (strips == 1) {
-      for (int i = 0; i < height; ++i) {
-        sweep_strip<Dir>(height, i, 0, 1, cost_stride, source);
-        source.row_done(Dir > 0 ? i : height - 1 - i);
-      }
+      for (int i = 0; i < height; ++i) sweep_strip<Dir>(height, i, 0, 1, cost_stride, source);
       return;
     }
-    for (int s = 0; s < strips; ++s) progress_[s].store(0, std::memory_order_relaxed);
+    for (int s = 0; s < strips; ++s) {
+      progress_[s].store(0, std::memory_order_relaxed);
+      head_[s].store(0, std::memory_order_relaxed);
+    }
     executor.parallel_for(strips, [&](int s) {
       for (int i = 0; i < height; ++i) {
-        // the strip before has done this row (its horizontal path reaches our border), the
-        // strip after has done the previous one (our row paths read across the border)
+        // the strip before has done this row (its horizontal path reaches our border); the
+        // strip after is waited for inside the row (see strip_row)
         if (s > 0) wait_for(progress_[s - 1], i + 1);
-        if (s + 1 < strips) wait_for(progress_[s + 1], i);
         sweep_strip<Dir>(height, i, s, strips, cost_stride, source);
         progress_[s].store(i + 1, std::memory_order_release);
       }
@@ -296,7 +299,10 @@ class path_aggregation {
     // strips in sweep order: forward from the left edge, backward from the right edge
     const int sw = strip_width(strips);
     const int first = s * sw, last = (s + 1) * sw < w ? (s + 1) * sw : w;  // in sweep order
-    if (first >= last) return;
+    if (first >= last) {
+      head_[s].store(i + 1, std::memory_order_release);
+      return;
+    }
     const int x0 = Dir > 0 ? first : w - last, x1 = Dir > 0 ? last : w - first;  // image columns
     strip& t = strips_[s];
     source.cost(y, x0, x1, t.costs, cost_stride, s);
@@ -330,6 +336,8 @@ class path_aggregation {
 
     const int count = last - first;
     for (int j = 0; j < count; ++j) {
+      // the last pixel's row paths read the previous row at the next strip's first pixel
+      if (j + 1 == count && s + 1 < strips) wait_for(head_[s + 1], i);
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
       std::uint16_t prev_min[np];
@@ -358,9 +366,11 @@ class path_aggregation {
                               out_min, sum_in != nullptr ? sum_in + x * stride_ : nullptr, sum_out + x * stride_);
       horizontal_min[j & 1] = out_min[0];
       for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = out_min[r + 1];
+      if (j == 0 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
     }
     if (s + 1 < strips) t.handoff_min[i & 1] = horizontal_min[(count - 1) & 1];
     if (Dir > 0) simd::stream_fence();
+    source.row_done(y, x0, x1, s);
   }
 
   static int absdiff(std::uint8_t a, std::uint8_t b) noexcept { return a > b ? a - b : b - a; }
@@ -382,7 +392,8 @@ class path_aggregation {
   std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard
   std::uint16_t* mins_[max_strips + 2][3] = {};
   strip strips_[max_strips]{};
-  std::atomic<int> progress_[max_strips]{};
+  std::atomic<int> progress_[max_strips]{};  // rows done, per strip
+  std::atomic<int> head_[max_strips]{};      // rows whose first pixel (in sweep order) is done
 };
 
 // Bytes of workspace aggregate_paths needs for these arguments.
@@ -425,7 +436,7 @@ inline status aggregate_paths(const cost_volume_view<const std::uint8_t>& cost, 
     const std::uint8_t* guide(int y) const noexcept { return s.adaptive ? s.guide.row(y) : nullptr; }
     const std::uint16_t* sum_in(int y) const noexcept { return s.backward ? s.sum.row(y) : nullptr; }
     std::uint16_t* sum_out(int y) const noexcept { return s.sum.row(y); }
-    void row_done(int) const noexcept {}
+    void row_done(int, int, int, int) const noexcept {}
   } a{src};
   sgm.template sweep<+1>(cost.height, cost.pixel_stride, a, executor, threads);
   src.backward = true;
