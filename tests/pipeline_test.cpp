@@ -277,12 +277,19 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
 TEST_CASE("thread counts give bit-identical results", "[threads]") {
   image<std::uint8_t> left, right;
   reference::step_pair(left, right, 150, 70, 60, 120, 12, 3, 9);
-  binocular<> m(150, 70, params(32));
-  image<float> one(150, 70), many(150, 70);
-  REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
-  for (int threads : {2, 3, 8}) {
-    thread_pool pool(threads);
-    REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
-    CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+  // with and without the left-right check (each strip selects its own pixels; the check
+  // selects whole rows after the sweep)
+  for (int lr : {-1, 1}) {
+    matcher_parameters p = params(32);
+    p.lr_tolerance = lr;
+    binocular<> m(150, 70, p);
+    image<float> one(150, 70), many(150, 70);
+    REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
+    for (int threads : {2, 3, 8}) {
+      INFO("lr " << lr << ", threads " << threads);
+      thread_pool pool(threads);
+      REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
+      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+    }
   }
 }
