@@ -36,13 +36,16 @@ std::string key(const char* method, size2 s, int n, int threads) {
          "/threads:" + std::to_string(threads);
 }
 
-void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales) {
+// cameras 3: the trinocular pipeline, with the right image standing in for the top one (the
+// time of census and SGM does not depend on the content).
+void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales, int cameras) {
   const auto& p = bench::pair_of_size(s.w, s.h);
   tool::match_config c;
   c.parameters = tool::match_config::default_parameters(n);
   c.paths = paths;
   c.threads = threads;
   c.scales = scales;
+  c.cameras = cameras;
   status error;
   auto m = tool::make_matcher(c, s.w, s.h, error);
   if (!m) {
@@ -51,8 +54,9 @@ void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threa
   }
   image<float> out(s.w, s.h);
   const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
-  m->compute(l, r, {}, out.view());  // first touch of the workspace
-  for (auto _ : state) m->compute(l, r, {}, out.view());
+  const image_view<const std::uint8_t> top = cameras == 3 ? r : image_view<const std::uint8_t>{};
+  m->compute(l, r, top, out.view());  // first touch of the workspace
+  for (auto _ : state) m->compute(l, r, top, out.view());
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["bytes/cell"] = double(m->memory_bytes()) / (double(s.w) * s.h * n);
 }
@@ -90,7 +94,7 @@ class table_reporter : public benchmark::ConsoleReporter {
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
                 "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "3 levels / 1 level | trinocular / binocular |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -98,10 +102,12 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t81 = get(key("e2e/tristereo_8_paths_1_levels", s, n, t));
           const double t83 = get(key("e2e/tristereo_8_paths_3_levels", s, n, t));
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
+          const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f (%.1f) | %.2f |\n", s.w,
-                      s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv, get(key("e2e/opencv_hh", s, n, t)) / cv,
-                      t81 / cv, t81, t83 / cv, t83, t41 / cv, t41, t83 / t81);
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f |\n",
+                      s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
+                      get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, t83 / cv, t83, t41 / cv, t41, t83 / t81,
+                      tri / t81);
         }
   }
 
@@ -118,10 +124,14 @@ int main(int argc, char** argv) {
         for (int levels : {1, 2, 3})
           for (int paths : {4, 8}) {
             const std::string name = "e2e/tristereo_" + std::to_string(paths) + "_paths_" + std::to_string(levels) + "_levels";
-            benchmark::RegisterBenchmark(key(name.c_str(), s, n, t).c_str(), tristereo_e2e, s, n, paths, t, levels)
+            benchmark::RegisterBenchmark(key(name.c_str(), s, n, t).c_str(), tristereo_e2e, s, n, paths, t, levels, 2)
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime();
           }
+        benchmark::RegisterBenchmark(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t).c_str(), tristereo_e2e, s,
+                                     n, 8, t, 1, 3)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
         if (tool::opencv_available()) {
           benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::sgbm, t)
               ->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -51,16 +51,17 @@ TEST_CASE("vertical-pair costs equal the scalar reference", "[trinocular][cost]"
       std::vector<std::uint8_t> bs, ts;
       const auto base = reference::random_image(bs, w, h, w + 3, seed++);
       const auto top = reference::random_image(ts, w, h, w + 3, seed++);
+      // the top image transposed, the base as it is, both codes in the transposed window's order
       using W = census_9x7::transposed;
-      image<std::uint8_t> bt(h, w), tt(h, w);
-      REQUIRE(transpose<std::uint8_t>(base, bt.view()).ok());
+      using B = column_major_window<census_9x7>;
+      image<std::uint8_t> tt(h, w);
       REQUIRE(transpose<std::uint8_t>(top, tt.view()).ok());
       const int n8 = padded_disparities<std::uint8_t, A>(n);
       census_image cb, ct;
-      REQUIRE(cb.resize<W>(h, w, 0, false).ok());
+      REQUIRE(cb.resize<B>(w, h, 0, false).ok());
       REQUIRE(ct.resize<W>(h, w, n8, false).ok());
-      image<std::uint8_t> scratch(h + 2 * W::radius_x, w);
-      REQUIRE(census_transform<W, A>(bt.view(), cb.view(), scratch.view()).ok());
+      image<std::uint8_t> scratch(w + h + 128, w + h);
+      REQUIRE(census_transform<B, A>(base, cb.view(), scratch.view()).ok());
       REQUIRE(census_transform<W, A>(tt.view(), ct.view(), scratch.view()).ok());
       cost_volume<std::uint8_t> v;
       REQUIRE(v.resize(w, h, n, n8).ok());

@@ -1,8 +1,8 @@
 // One camera pair of a pipeline: the census codes of the base and the partner image at every
 // pyramid level, the coarse levels' summed cost volumes, and the full-resolution cost row on
 // demand. A horizontal pair matches base(x, y) with partner(x - d, y); a vertical pair matches
-// base(x, y) with partner(x, y + d) and works on transposed images, so that its disparity runs
-// along memory too (see vertical_cost_row).
+// base(x, y) with partner(x, y + d) on the transposed partner image, so that its disparity runs
+// along memory too, and on base codes in the image's layout (see vertical_cost_row).
 #pragma once
 
 #include "../core/config.hpp"
@@ -36,6 +36,8 @@ class stereo_pair {
   // The census window in the orientation of the images it runs on (transposed for the
   // vertical pair: the same window on the scene, in the bit order both its codes share).
   using window = std::conditional_t<Orientation == pair_orientation::vertical, typename Census::transposed, Census>;
+  // The base image's window: the same bit order, on the image as it is.
+  using base_window = std::conditional_t<Orientation == pair_orientation::vertical, column_major_window<Census>, Census>;
 
   // Sizes only; checks are the pipeline's. disparities: of the full-resolution level.
   void configure(int width, int height, int disparities, const hierarchy_parameters& h) noexcept {
@@ -67,15 +69,18 @@ class stereo_pair {
       v.width = w;
       v.height = h;
       const int run = padded_disparities<std::uint8_t, A>(n);
-      // images in matching orientation: transposed for the vertical pair
+      // the partner in matching orientation: transposed for the vertical pair
       const int iw = vertical() ? h : w, ih = vertical() ? w : h;
-      if (vertical() || l > 0) {
-        v.base = make_image(ws, iw, ih);
-        v.partner = make_image(ws, iw, ih);
-        ok = ok && v.base.data && v.partner.data;
+      if (l > 0) {
+        v.base = make_image(ws, w, h);
+        ok = ok && v.base.data;
       }
-      v.base_census = make_census(ws, iw, ih, 0, false);
-      v.partner_census = make_census(ws, iw, ih, run, !vertical());
+      if (vertical() || l > 0) {
+        v.partner = make_image(ws, iw, ih);
+        ok = ok && v.partner.data;
+      }
+      v.base_census = make_census(ws, w, h, 0, false, false);
+      v.partner_census = make_census(ws, iw, ih, run, !vertical(), vertical());
       ok = ok && v.base_census.data && v.partner_census.data;
       if (l > 0) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(w) * run;
@@ -84,10 +89,14 @@ class stereo_pair {
         ok = ok && v.costs.data;
       }
     }
+    // census scratch for the base image and the (transposed) partner
     const int iw = vertical() ? height_ : width_, ih = vertical() ? width_ : height_;
-    const std::ptrdiff_t scratch_stride = census_scratch_stride<window>(iw);
-    scratch_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(scratch_stride) * ih),
-                                        iw + 2 * window::radius_x, ih, scratch_stride);
+    const std::ptrdiff_t base_stride = census_scratch_stride<base_window>(width_);
+    const std::ptrdiff_t partner_stride = census_scratch_stride<window>(iw);
+    const std::ptrdiff_t scratch_stride = base_stride > partner_stride ? base_stride : partner_stride;
+    const int scratch_rows = ih > height_ ? ih : height_;
+    scratch_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(scratch_stride) * scratch_rows),
+                                        static_cast<int>(scratch_stride), scratch_rows, scratch_stride);
     upsampling_scratch_ = Levels > 1 ? ws.take<std::uint8_t>(row_scratch_bytes()) : nullptr;
     return ok && scratch_.data && (Levels == 1 || upsampling_scratch_);
   }
@@ -104,12 +113,10 @@ class stereo_pair {
         b = v.base;
         p = v.partner;
       } else if (vertical()) {
-        transpose(base, v.base);
         transpose(partner, v.partner);
-        b = v.base;
         p = v.partner;
       }
-      census_transform<window, A>(b, v.base_census, scratch_, executor);
+      census_transform<base_window, A>(b, v.base_census, scratch_, executor);
       census_transform<window, A>(p, v.partner_census, scratch_, executor);
     }
     for (int l = 1; l < Levels; ++l) {
@@ -139,7 +146,7 @@ class stereo_pair {
  private:
   struct level {
     int width = 0, height = 0;                    // in base-image orientation
-    image_view<std::uint8_t> base{}, partner{};  // level > 0, or transposed (vertical)
+    image_view<std::uint8_t> base{}, partner{};  // level > 0; the partner also when transposed (vertical)
     census_view base_census{}, partner_census{};
     cost_volume_view<std::uint8_t> costs{};       // level > 0
     image_view<const std::uint8_t> matching_base(image_view<const std::uint8_t> original) const noexcept {
@@ -166,15 +173,18 @@ class stereo_pair {
     const std::ptrdiff_t stride = padded_stride<std::uint8_t>(w);
     return {ws.take<std::uint8_t>(static_cast<std::size_t>(stride) * h), w, h, stride};
   }
-  static census_view make_census(workspace& ws, int w, int h, int overread, bool mirrored) noexcept {
+  // interleaved: the planes of a row side by side (the vertical partner: a cost row reads all
+  // planes of one row at a time, for every pixel of the base row)
+  static census_view make_census(workspace& ws, int w, int h, int overread, bool mirrored, bool interleaved) noexcept {
     census_view c;
     c.width = w;
     c.height = h;
     c.planes = window::planes;
-    c.stride = census_stride(w, overread);
-    c.plane_stride = c.stride * h;
+    const std::ptrdiff_t row = census_stride(w, overread);
+    c.stride = interleaved ? row * window::planes : row;
+    c.plane_stride = interleaved ? row : row * h;
     c.mirrored = mirrored;
-    c.data = ws.take<std::uint8_t>(static_cast<std::size_t>(c.plane_stride) * window::planes);
+    c.data = ws.take<std::uint8_t>(static_cast<std::size_t>(row) * h * window::planes);
     return c;
   }
 

@@ -75,8 +75,8 @@ class trinocular {
     const bool core = core_.layout(ws);
     const bool h = horizontal_.layout(ws);
     const bool v = vertical_.layout(ws);
-    // per strip: both pairs' cost rows, the raw top-camera row, and the pairs' row scratch
-    strip_bytes_ = 2 * row_bytes() + (resampled() ? raw_bytes() : 0) + horizontal_.row_scratch_bytes() +
+    // per strip: both pairs' costs of a chunk, the raw top-camera chunk, and the pairs' row scratch
+    strip_bytes_ = 2 * chunk_bytes() + (resampled() ? raw_bytes() : 0) + horizontal_.row_scratch_bytes() +
                    vertical_.row_scratch_bytes();
     strip_scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * strip_bytes_);
     const std::ptrdiff_t ws_stride = padded_stride<std::uint8_t>(width_);
@@ -90,12 +90,12 @@ class trinocular {
   trinocular() noexcept = default;
 
   bool resampled() const noexcept { return ratio64_ != weight_one; }
-  // a strip's share of a cost row (strips are at most this wide), and of the raw top row
-  std::size_t row_bytes() const noexcept {
-    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(core_.cost_stride()), cache_line);
+  // the costs of a chunk of pixels, and the raw top-camera costs of a chunk
+  std::size_t chunk_bytes() const noexcept {
+    return round_up(static_cast<std::size_t>(chunk) * static_cast<std::size_t>(core_.cost_stride()), cache_line);
   }
   std::size_t raw_bytes() const noexcept {
-    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(raw_stride_), cache_line);
+    return round_up(static_cast<std::size_t>(chunk) * static_cast<std::size_t>(raw_stride_), cache_line);
   }
 
   status configure(int width, int height, const matcher_parameters& p) noexcept {
@@ -128,24 +128,32 @@ class trinocular {
     }
   }
 
+  // Both pairs' costs are made and combined a chunk of pixels at a time: whole rows of them
+  // would crowd the row's path state and the partner's census out of the cache.
+  static constexpr int chunk = 32;
+
   void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
     const int n = core_.parameters().disparities;
     std::uint8_t* scratch = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_;
     std::uint8_t* h_row = scratch;
-    std::uint8_t* v_row = h_row + row_bytes();
-    std::uint8_t* raw = v_row + row_bytes();
+    std::uint8_t* v_row = h_row + chunk_bytes();
+    std::uint8_t* raw = v_row + chunk_bytes();
     std::uint8_t* pair_scratch = raw + (resampled() ? raw_bytes() : 0);
-    horizontal_.cost_row(y, x0, x1, h_row, stride, pair_scratch);
-    pair_scratch += horizontal_.row_scratch_bytes();
-    if (resampled()) {
-      vertical_.cost_row(y, x0, x1, raw, raw_stride_, pair_scratch);
-      resample_row(raw, v_row, x1 - x0, n);
-    } else {
-      vertical_.cost_row(y, x0, x1, v_row, stride, pair_scratch);
-    }
+    std::uint8_t* vertical_scratch = pair_scratch + horizontal_.row_scratch_bytes();
     // the vertical pair has no partner where ratio x d passes the last row
     const int rows = resampled() ? (height_ - 1 - y) * weight_one / ratio64_ + y + 1 : height_;
-    combine_pair_costs<A>(h_row, v_row, weights_.row(y), width_, rows, y, n, stride, out, x0, x1);
+    for (int c0 = x0; c0 < x1; c0 += chunk) {
+      const int c1 = c0 + chunk < x1 ? c0 + chunk : x1;
+      horizontal_.cost_row(y, c0, c1, h_row, stride, pair_scratch);
+      if (resampled()) {
+        vertical_.cost_row(y, c0, c1, raw, raw_stride_, vertical_scratch);
+        resample_row(raw, v_row, c1 - c0, n);
+      } else {
+        vertical_.cost_row(y, c0, c1, v_row, stride, vertical_scratch);
+      }
+      combine_pair_costs<A>(h_row, v_row, weights_.row(y), width_, rows, y, n, stride,
+                            out + (c0 - x0) * stride, c0, c1);
+    }
   }
 
   template <class T, class Executor>

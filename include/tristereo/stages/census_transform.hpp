@@ -46,6 +46,23 @@ struct census_window {
   static constexpr int position(int b) noexcept { return b < bits / 2 ? b : b + 1; }
 };
 
+// Window's positions taken in the bit order of Window::transposed (column by column): on an
+// image, the codes Window::transposed gives on the transposed image, in the image's own
+// layout. The vertical pair's base codes use it, so that a cost row reads them along memory.
+template <class Window>
+struct column_major_window {
+  static constexpr int width = Window::width;
+  static constexpr int height = Window::height;
+  static constexpr int radius_x = Window::radius_x;
+  static constexpr int radius_y = Window::radius_y;
+  static constexpr int bits = Window::bits;
+  static constexpr int planes = Window::planes;
+  static constexpr int max_cost = Window::max_cost;
+  using code_type = typename Window::code_type;
+  static constexpr int dx(int b) noexcept { return Window::transposed::dy(b); }
+  static constexpr int dy(int b) noexcept { return Window::transposed::dx(b); }
+};
+
 using census_5x5 = census_window<5, 5>;
 using census_7x7 = census_window<7, 7>;
 using census_9x7 = census_window<9, 7>;

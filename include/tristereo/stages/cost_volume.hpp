@@ -107,26 +107,30 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
 }
 
 // Vertical pair: base(x, y) matches partner(x, y + d); the largest cost where y + d is past the
-// last row. Both census images are of the *transposed* images (pixel (x, y) at row x, column y,
-// computed with Window::transposed so that both codes share one bit order), which makes the
-// run partner(x, y + d), d = 0, 1, ... ascending in memory. Writes row y of the base image's
-// costs; the partner's rows must be readable round_up(disparities, lanes) bytes past their end.
+// last row. The partner's census is of the *transposed* image (pixel (x, y) at row x, column y,
+// computed with Window::transposed), which makes the run partner(x, y + d), d = 0, 1, ...
+// ascending in memory; the base codes are in the image's own layout, in the same bit order
+// (census_transform with column_major_window<Window>), so that a row of them is read along
+// memory too. Writes row y of the base image's costs; the partner's rows must be readable
+// round_up(disparities, lanes) bytes past their end.
 template <class Window, class A>
-inline void vertical_cost_row(const census_view& base_t, const census_view& partner_t, int y, int disparities,
+inline void vertical_cost_row(const census_view& base, const census_view& partner_t, int y, int disparities,
                               std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
-  const int w = base_t.height, h = base_t.width;  // the base image's width and height
+  const int w = base.width, h = base.height;
   const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
   const b8 iota = simd::iota<std::uint8_t, A>();
   const int last = h - 1 - y;  // the largest disparity with a partner row
+  const std::uint8_t* brow[Window::planes];
+  for (int j = 0; j < Window::planes; ++j) brow[j] = base.row(j, y);
   if (x1 < 0) x1 = w;
   for (int x = x0; x < x1; ++x) {
     std::uint8_t* o = out + (x - x0) * pixel_stride;
     for (int d0 = 0; d0 < disparities; d0 += n) {
       b8 acc(std::uint8_t{0});
       for (int j = 0; j < Window::planes; ++j) {
-        const b8 code(base_t.row(j, x)[y]);
+        const b8 code(brow[j][x]);
         acc = acc + simd::popcount8<A>(code ^ simd::load<std::uint8_t, A>(partner_t.row(j, x) + y + d0));
       }
       if (d0 + n - 1 > last) {
@@ -169,17 +173,17 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
   return {};
 }
 
-// The whole vertical volume (out is in base-image order: width = base_t.height).
+// The whole vertical volume (base and out in the base image's layout, partner_t transposed).
 template <class Window, class A = simd::default_arch>
-inline status vertical_cost(const census_view& base_t, const census_view& partner_t,
+inline status vertical_cost(const census_view& base, const census_view& partner_t,
                             const cost_volume_view<std::uint8_t>& out) noexcept {
-  if (base_t.width != partner_t.width || base_t.height != partner_t.height || out.width != base_t.height ||
-      out.height != base_t.width)
-    return {errc::size_mismatch, "cost volume: transposed census images and volume differ in size"};
-  if (base_t.mirrored || partner_t.mirrored) return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
-  if (status s = detail::check_cost_volume<A>(partner_t, base_t.width, out); !s) return s;
+  if (base.width != partner_t.height || base.height != partner_t.width || out.width != base.width ||
+      out.height != base.height)
+    return {errc::size_mismatch, "cost volume: census images (the partner's transposed) and volume differ in size"};
+  if (base.mirrored || partner_t.mirrored) return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
+  if (status s = detail::check_cost_volume<A>(partner_t, base.height, out); !s) return s;
   for (int y = 0; y < out.height; ++y)
-    vertical_cost_row<Window, A>(base_t, partner_t, y, out.disparities, out.row(y), out.pixel_stride);
+    vertical_cost_row<Window, A>(base, partner_t, y, out.disparities, out.row(y), out.pixel_stride);
   return {};
 }
 
