@@ -134,11 +134,24 @@ class stereo_pair {
   // Row y of the full-resolution summed costs for pixels [x0, x1), pixel x at
   // out + (x - x0) * stride (whole vectors). scratch: row_scratch_bytes() of the caller's own.
   void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, std::uint8_t* scratch) const noexcept {
-    cost_row_at(0, y, out, stride, x0, x1);
-    if (hierarchy_.level_weights[0] != 1)
-      scale_bytes<A>(out, static_cast<std::ptrdiff_t>(x1 - x0) * stride, hierarchy_.level_weights[0]);
-    if (Levels > 1)
-      add_upsampled_row<A>(levels_[1].costs, y, out, stride, width_, disparities_, hierarchy_.upsample, scratch, x0, x1);
+    cost_rows(y, 1, x0, x1, out, 0, stride, scratch);
+  }
+  // Rows y0 .. y0 + rows - 1 of cost_row(), row r at out + r * row_stride (the vertical pair
+  // makes them in one pass over the pixels: see vertical_cost_rows).
+  void cost_rows(int y0, int rows, int x0, int x1, std::uint8_t* out, std::ptrdiff_t row_stride, std::ptrdiff_t stride,
+                 std::uint8_t* scratch) const noexcept {
+    if (vertical())
+      vertical_cost_rows<window, A>(levels_[0].base_census, levels_[0].partner_census, y0, rows, disparities_, out,
+                                    row_stride, stride, x0, x1);
+    for (int r = 0; r < rows; ++r) {
+      std::uint8_t* o = out + r * row_stride;
+      if (!vertical()) cost_row_at(0, y0 + r, o, stride, x0, x1);
+      if (hierarchy_.level_weights[0] != 1)
+        scale_bytes<A>(o, static_cast<std::ptrdiff_t>(x1 - x0) * stride, hierarchy_.level_weights[0]);
+      if (Levels > 1)
+        add_upsampled_row<A>(levels_[1].costs, y0 + r, o, stride, width_, disparities_, hierarchy_.upsample, scratch, x0,
+                             x1);
+    }
   }
 
   int disparities() const noexcept { return disparities_; }

@@ -75,27 +75,30 @@ class trinocular {
     const bool core = core_.layout(ws);
     const bool h = horizontal_.layout(ws);
     const bool v = vertical_.layout(ws);
-    // per strip: both pairs' costs of a chunk, the raw top-camera chunk, and the pairs' row scratch
-    strip_bytes_ = 2 * chunk_bytes() + (resampled() ? raw_bytes() : 0) + horizontal_.row_scratch_bytes() +
-                   vertical_.row_scratch_bytes();
+    // per strip: both pairs' costs of a chunk and the pairs' row scratch; shared: the block of
+    // vertical cost rows (each strip fills its own pixels)
+    strip_bytes_ = 2 * chunk_bytes() + horizontal_.row_scratch_bytes() + vertical_.row_scratch_bytes();
     strip_scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * strip_bytes_);
+    block_ = ws.take<std::uint8_t>(static_cast<std::size_t>(block_rows) * block_row_bytes());
     const std::ptrdiff_t ws_stride = padded_stride<std::uint8_t>(width_);
     weights_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(ws_stride) * height_), width_,
                                         height_, ws_stride);
     weights_scratch_ = ws.take<std::byte>(weights_scratch_bytes(width_));
-    return core && h && v && strip_scratch_ && weights_.data && weights_scratch_ && !ws.overflowed();
+    return core && h && v && strip_scratch_ && block_ && weights_.data && weights_scratch_ && !ws.overflowed();
   }
 
  private:
   trinocular() noexcept = default;
 
   bool resampled() const noexcept { return ratio64_ != weight_one; }
-  // the costs of a chunk of pixels, and the raw top-camera costs of a chunk
+  // the costs of a chunk of pixels
   std::size_t chunk_bytes() const noexcept {
     return round_up(static_cast<std::size_t>(chunk) * static_cast<std::size_t>(core_.cost_stride()), cache_line);
   }
-  std::size_t raw_bytes() const noexcept {
-    return round_up(static_cast<std::size_t>(chunk) * static_cast<std::size_t>(raw_stride_), cache_line);
+  // a row of the vertical cost block (raw top-camera costs when resampled)
+  std::ptrdiff_t block_stride() const noexcept { return resampled() ? raw_stride_ : core_.cost_stride(); }
+  std::size_t block_row_bytes() const noexcept {
+    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(block_stride()), cache_line);
   }
 
   status configure(int width, int height, const matcher_parameters& p) noexcept {
@@ -128,30 +131,49 @@ class trinocular {
     }
   }
 
-  // Both pairs' costs are made and combined a chunk of pixels at a time: whole rows of them
-  // would crowd the row's path state and the partner's census out of the cache.
+  // One thread (a strip of whole rows): the vertical costs are made block_rows rows at a time
+  // (aligned blocks, so both sweeps fill each block once). With more strips each has half the
+  // partner runs or less to keep in its core's cache, and a strip filling a block would hold
+  // up its neighbours: they make one row at a time. Every strip fills its own pixels of the
+  // shared block. Both pairs' costs are then combined a chunk of pixels at a time, in L1.
+  static constexpr int block_rows = 8;
   static constexpr int chunk = 32;
+  struct vertical_block {
+    int first = -1, x0 = 0, x1 = 0;  // rows from `first` of pixels [x0, x1)
+  };
 
-  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
+  // Row y of the vertical costs of pixels [x0, x1): pixel x at the result + (x - x0) * block_stride().
+  const std::uint8_t* vertical_costs(int y, int x0, int x1, int strip) noexcept {
+    vertical_block& b = blocks_[strip];
+    const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(block_row_bytes());
+    std::uint8_t* at = block_ + x0 * block_stride();
+    const int block = x0 == 0 && x1 == width_ ? block_rows : 1;
+    if (b.x0 != x0 || b.x1 != x1 || y < b.first || y >= b.first + block) {
+      const int first = y / block * block;
+      const int rows = first + block < height_ ? block : height_ - first;
+      std::uint8_t* scratch = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_ + 2 * chunk_bytes() +
+                              horizontal_.row_scratch_bytes();
+      vertical_.cost_rows(first, rows, x0, x1, at, row, block_stride(), scratch);
+      b = {first, x0, x1};
+    }
+    return at + (y - b.first) * row;
+  }
+
+  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) noexcept {
     const int n = core_.parameters().disparities;
     std::uint8_t* scratch = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_;
     std::uint8_t* h_row = scratch;
     std::uint8_t* v_row = h_row + chunk_bytes();
-    std::uint8_t* raw = v_row + chunk_bytes();
-    std::uint8_t* pair_scratch = raw + (resampled() ? raw_bytes() : 0);
-    std::uint8_t* vertical_scratch = pair_scratch + horizontal_.row_scratch_bytes();
+    std::uint8_t* pair_scratch = v_row + chunk_bytes();
+    const std::uint8_t* vertical = vertical_costs(y, x0, x1, strip);
     // the vertical pair has no partner where ratio x d passes the last row
     const int rows = resampled() ? (height_ - 1 - y) * weight_one / ratio64_ + y + 1 : height_;
     for (int c0 = x0; c0 < x1; c0 += chunk) {
       const int c1 = c0 + chunk < x1 ? c0 + chunk : x1;
       horizontal_.cost_row(y, c0, c1, h_row, stride, pair_scratch);
-      if (resampled()) {
-        vertical_.cost_row(y, c0, c1, raw, raw_stride_, vertical_scratch);
-        resample_row(raw, v_row, c1 - c0, n);
-      } else {
-        vertical_.cost_row(y, c0, c1, v_row, stride, vertical_scratch);
-      }
-      combine_pair_costs<A>(h_row, v_row, weights_.row(y), width_, rows, y, n, stride,
+      const std::uint8_t* v = vertical + (c0 - x0) * block_stride();
+      if (resampled()) resample_row(v, v_row, c1 - c0, n);
+      combine_pair_costs<A>(h_row, resampled() ? v_row : v, weights_.row(y), width_, rows, y, n, stride,
                             out + (c0 - x0) * stride, c0, c1);
     }
   }
@@ -174,6 +196,7 @@ class trinocular {
     }
     timing_.census = detail::ms_since(t0);
     timing_.hierarchy = 0;
+    for (auto& b : blocks_) b = vertical_block{};  // new images
     core_.run([&](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
                   int strip) { cost_row(y, x0, x1, row, stride, strip); },
               base, out, timing_, executor);
@@ -192,6 +215,8 @@ class trinocular {
   stereo_pair<Census, level_count, pair_orientation::vertical, A> vertical_{};
   std::uint8_t* strip_scratch_ = nullptr;  // per strip: see layout()
   std::size_t strip_bytes_ = 0;
+  std::uint8_t* block_ = nullptr;  // block_rows rows of vertical costs
+  vertical_block blocks_[path_aggregation<paths, A>::max_strips]{};  // per strip
   image_view<std::uint8_t> weights_{};
   std::byte* weights_scratch_ = nullptr;
   aligned_buffer memory_{};

@@ -111,35 +111,51 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
 // computed with Window::transposed), which makes the run partner(x, y + d), d = 0, 1, ...
 // ascending in memory; the base codes are in the image's own layout, in the same bit order
 // (census_transform with column_major_window<Window>), so that a row of them is read along
-// memory too. Writes row y of the base image's costs; the partner's rows must be readable
-// round_up(disparities, lanes) bytes past their end.
+// memory too. The partner's rows must be readable round_up(disparities, lanes) bytes past
+// their end.
+//
+// Rows y0 .. y0 + rows - 1 for pixels [x0, x1): pixel x of row y0 + r at
+// out + r * row_stride + (x - x0) * pixel_stride. The pixels are the outer loop: the partner
+// runs of neighbouring rows overlap, so a block of rows fetches each run once (a run per pixel
+// and plane is more than the caches keep from one row to the next at VGA size).
 template <class Window, class A>
-inline void vertical_cost_row(const census_view& base, const census_view& partner_t, int y, int disparities,
-                              std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
+inline void vertical_cost_rows(const census_view& base, const census_view& partner_t, int y0, int rows,
+                               int disparities, std::uint8_t* out, std::ptrdiff_t row_stride,
+                               std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base.width, h = base.height;
   const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
   const b8 iota = simd::iota<std::uint8_t, A>();
-  const int last = h - 1 - y;  // the largest disparity with a partner row
-  const std::uint8_t* brow[Window::planes];
-  for (int j = 0; j < Window::planes; ++j) brow[j] = base.row(j, y);
   if (x1 < 0) x1 = w;
   for (int x = x0; x < x1; ++x) {
-    std::uint8_t* o = out + (x - x0) * pixel_stride;
-    for (int d0 = 0; d0 < disparities; d0 += n) {
-      b8 acc(std::uint8_t{0});
-      for (int j = 0; j < Window::planes; ++j) {
-        const b8 code(brow[j][x]);
-        acc = acc + simd::popcount8<A>(code ^ simd::load<std::uint8_t, A>(partner_t.row(j, x) + y + d0));
+    const std::uint8_t* prow[Window::planes];
+    for (int j = 0; j < Window::planes; ++j) prow[j] = partner_t.row(j, x);
+    for (int r = 0; r < rows; ++r) {
+      const int y = y0 + r;
+      const int last = h - 1 - y;  // the largest disparity with a partner row
+      std::uint8_t* o = out + r * row_stride + (x - x0) * pixel_stride;
+      b8 code[Window::planes];
+      for (int j = 0; j < Window::planes; ++j) code[j] = b8(base.row(j, y)[x]);
+      for (int d0 = 0; d0 < disparities; d0 += n) {
+        b8 acc(std::uint8_t{0});
+        for (int j = 0; j < Window::planes; ++j)
+          acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + y + d0));
+        if (d0 + n - 1 > last) {
+          const int t = last - d0;
+          acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+        }
+        simd::store(o + d0, acc);
       }
-      if (d0 + n - 1 > last) {
-        const int t = last - d0;
-        acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
-      }
-      simd::store(o + d0, acc);
     }
   }
+}
+
+// Row y of the vertical costs (see vertical_cost_rows), pixel x at out + (x - x0) * pixel_stride.
+template <class Window, class A>
+inline void vertical_cost_row(const census_view& base, const census_view& partner_t, int y, int disparities,
+                              std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
+  vertical_cost_rows<Window, A>(base, partner_t, y, 1, disparities, out, 0, pixel_stride, x0, x1);
 }
 
 namespace detail {
