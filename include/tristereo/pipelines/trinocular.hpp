@@ -75,16 +75,17 @@ class trinocular {
     const bool core = core_.layout(ws);
     const bool h = horizontal_.layout(ws);
     const bool v = vertical_.layout(ws);
-    // per strip: both pairs' costs of a chunk and the pairs' row scratch; shared: the block of
+    // per strip: both pairs' costs of a chunk and the pairs' row scratch; shared: two blocks of
     // vertical cost rows (each strip fills its own pixels)
     strip_bytes_ = 2 * chunk_bytes() + horizontal_.row_scratch_bytes() + vertical_.row_scratch_bytes();
     strip_scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * strip_bytes_);
-    block_ = ws.take<std::uint8_t>(static_cast<std::size_t>(block_rows) * block_row_bytes());
+    for (auto& b : block_) b = ws.take<std::uint8_t>(static_cast<std::size_t>(block_rows) * block_row_bytes());
     const std::ptrdiff_t ws_stride = padded_stride<std::uint8_t>(width_);
     weights_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(ws_stride) * height_), width_,
                                         height_, ws_stride);
     weights_scratch_ = ws.take<std::byte>(weights_scratch_bytes(width_));
-    return core && h && v && strip_scratch_ && block_ && weights_.data && weights_scratch_ && !ws.overflowed();
+    return core && h && v && strip_scratch_ && block_[0] && block_[1] && weights_.data && weights_scratch_ &&
+           !ws.overflowed();
   }
 
  private:
@@ -131,32 +132,62 @@ class trinocular {
     }
   }
 
-  // One thread (a strip of whole rows): the vertical costs are made block_rows rows at a time
-  // (aligned blocks, so both sweeps fill each block once). With more strips each has half the
-  // partner runs or less to keep in its core's cache, and a strip filling a block would hold
-  // up its neighbours: they make one row at a time. Every strip fills its own pixels of the
-  // shared block. Both pairs' costs are then combined a chunk of pixels at a time, in L1.
+  // The vertical costs are made block_rows rows at a time, in one pass over the pixels (the
+  // partner's census runs of a row outgrow the cache otherwise, see vertical_cost_rows). Each
+  // strip keeps two blocks of its pixels, in two shared buffers: the block its sweep is in, and
+  // the next one, which it makes a slice of pixels per row served, so that every row costs the
+  // same and no strip holds up its neighbours with a burst. Blocks are aligned to multiples of
+  // block_rows. Both pairs' costs are then combined a chunk of pixels at a time, in L1.
   static constexpr int block_rows = 8;
   static constexpr int chunk = 32;
-  struct vertical_block {
-    int first = -1, x0 = 0, x1 = 0;  // rows from `first` of pixels [x0, x1)
+  struct vertical_blocks {
+    int x0 = 0, x1 = -1;   // the strip's pixels
+    int dir = 0;           // +1: rows top to bottom, -1: bottom to top
+    int last_y = 0;        // the row served last
+    int first[2] = {0, 0}, rows[2] = {0, 0};  // buffer b holds rows [first, first + rows)
+    int current = 0;       // the buffer of the block the sweep is in
+    int served = 0;        // rows of it served so far
   };
 
+  void aim(vertical_blocks& v, int b, int first) const noexcept {
+    v.first[b] = first;
+    v.rows[b] = first < 0 || first >= height_ ? 0 : (first + block_rows < height_ ? block_rows : height_ - first);
+  }
+  // Pixels [x0, x1) of buffer b's block.
+  void fill(const vertical_blocks& v, int b, int x0, int x1, int strip) noexcept {
+    std::uint8_t* scratch =
+        strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_ + 2 * chunk_bytes() + horizontal_.row_scratch_bytes();
+    vertical_.cost_rows(v.first[b], v.rows[b], x0, x1, block_[b] + x0 * block_stride(),
+                        static_cast<std::ptrdiff_t>(block_row_bytes()), block_stride(), scratch);
+  }
+
   // Row y of the vertical costs of pixels [x0, x1): pixel x at the result + (x - x0) * block_stride().
+  // Rows come in sweep order, each once; a sweep starts at the top or the bottom row.
   const std::uint8_t* vertical_costs(int y, int x0, int x1, int strip) noexcept {
-    vertical_block& b = blocks_[strip];
-    const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(block_row_bytes());
-    std::uint8_t* at = block_ + x0 * block_stride();
-    const int block = x0 == 0 && x1 == width_ ? block_rows : 1;
-    if (b.x0 != x0 || b.x1 != x1 || y < b.first || y >= b.first + block) {
-      const int first = y / block * block;
-      const int rows = first + block < height_ ? block : height_ - first;
-      std::uint8_t* scratch = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_ + 2 * chunk_bytes() +
-                              horizontal_.row_scratch_bytes();
-      vertical_.cost_rows(first, rows, x0, x1, at, row, block_stride(), scratch);
-      b = {first, x0, x1};
+    vertical_blocks& v = blocks_[strip];
+    if (v.x0 != x0 || v.x1 != x1 || v.dir == 0 || y != v.last_y + v.dir) {  // a new sweep
+      v = vertical_blocks{};
+      v.x0 = x0;
+      v.x1 = x1;
+      v.dir = y == 0 ? 1 : -1;
+      aim(v, 0, y / block_rows * block_rows);
+      fill(v, 0, x0, x1, strip);
+      aim(v, 1, v.first[0] + v.dir * block_rows);
+    } else if (y < v.first[v.current] || y >= v.first[v.current] + v.rows[v.current]) {
+      v.current ^= 1;  // into the next block, complete by now
+      v.served = 0;
+      aim(v, v.current ^ 1, v.first[v.current] + v.dir * block_rows);
     }
-    return at + (y - b.first) * row;
+    v.last_y = y;
+    const int next = v.current ^ 1;
+    if (v.rows[next] > 0) {  // this row's slice of the next block
+      const int slice = (x1 - x0 + v.rows[v.current] - 1) / v.rows[v.current];
+      const int a = x0 + v.served * slice, b = a + slice < x1 ? a + slice : x1;
+      if (a < b) fill(v, next, a, b, strip);
+    }
+    ++v.served;
+    return block_[v.current] + (y - v.first[v.current]) * static_cast<std::ptrdiff_t>(block_row_bytes()) +
+           x0 * block_stride();
   }
 
   void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) noexcept {
@@ -196,7 +227,7 @@ class trinocular {
     }
     timing_.census = detail::ms_since(t0);
     timing_.hierarchy = 0;
-    for (auto& b : blocks_) b = vertical_block{};  // new images
+    for (auto& b : blocks_) b = vertical_blocks{};  // new images
     core_.run([&](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
                   int strip) { cost_row(y, x0, x1, row, stride, strip); },
               base, out, timing_, executor);
@@ -215,8 +246,8 @@ class trinocular {
   stereo_pair<Census, level_count, pair_orientation::vertical, A> vertical_{};
   std::uint8_t* strip_scratch_ = nullptr;  // per strip: see layout()
   std::size_t strip_bytes_ = 0;
-  std::uint8_t* block_ = nullptr;  // block_rows rows of vertical costs
-  vertical_block blocks_[path_aggregation<paths, A>::max_strips]{};  // per strip
+  std::uint8_t* block_[2] = {};  // block_rows rows of vertical costs each
+  vertical_blocks blocks_[path_aggregation<paths, A>::max_strips]{};  // per strip
   image_view<std::uint8_t> weights_{};
   std::byte* weights_scratch_ = nullptr;
   aligned_buffer memory_{};
