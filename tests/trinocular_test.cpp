@@ -5,6 +5,7 @@
 #include <cstring>
 #include <vector>
 
+#include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
@@ -196,4 +197,29 @@ TEST_CASE("trinocular pipeline equals the composed scalar references", "[trinocu
   check_trinocular<1>(64, 40, p, 5);
   p.vertical_ratio = 1.5f;
   check_trinocular<3>(64, 40, p, 6);
+}
+
+TEST_CASE("trinocular thread counts give bit-identical results", "[trinocular][threads]") {
+  // wide enough for four strips; 45 rows end in a partial block of vertical cost rows
+  TRISTEREO_REQUIRE_CPU();
+  const int w = 200, h = 45;
+  std::vector<std::uint8_t> bs, rs, ts;
+  const auto base = reference::random_image(bs, w, h, w, 901);
+  const auto right = reference::random_image(rs, w, h, w, 902);
+  const auto top = reference::random_image(ts, w, h, w, 903);
+  matcher_parameters p;
+  p.disparities = 24;
+  for (float ratio : {1.0f, 1.5f}) {
+    p.vertical_ratio = ratio;
+    trinocular<census_9x7, sgm<8>, levels<2>, A> m(w, h, p);
+    REQUIRE(m.state().ok());
+    image<float> one(w, h), many(w, h);
+    REQUIRE(m.compute(base, right, top, one.view()).ok());
+    for (int threads : {2, 3, 8}) {
+      INFO("ratio " << ratio << ", threads " << threads);
+      thread_pool pool(threads);
+      REQUIRE(m.compute(base, right, top, many.view(), pool).ok());
+      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
+    }
+  }
 }
