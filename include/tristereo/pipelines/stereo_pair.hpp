@@ -2,7 +2,7 @@
 // pyramid level, the coarse levels' summed cost volumes, and the full-resolution cost row on
 // demand. A horizontal pair matches base(x, y) with partner(x - d, y); a vertical pair matches
 // base(x, y) with partner(x, y + d) on the transposed partner image, so that its disparity runs
-// along memory too, and on base codes in the image's layout (see vertical_cost_row).
+// along memory too, and on base codes in the image's layout (see vertical_cost_rows).
 #pragma once
 
 #include "../core/config.hpp"
@@ -79,8 +79,8 @@ class stereo_pair {
         v.partner = make_image(ws, iw, ih);
         ok = ok && v.partner.data;
       }
-      v.base_census = make_census(ws, w, h, 0, false, false);
-      v.partner_census = make_census(ws, iw, ih, run, !vertical(), vertical());
+      v.base_census = make_census(ws, w, h, 0, false);
+      v.partner_census = make_census(ws, iw, ih, run, !vertical());
       ok = ok && v.base_census.data && v.partner_census.data;
       if (l > 0) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(w) * run;
@@ -123,7 +123,8 @@ class stereo_pair {
       const level& v = levels_[l];
       constexpr int rows_per_task = 8;
       executor.parallel_for((v.height + rows_per_task - 1) / rows_per_task, [&](int t) {
-        for (int y = t * rows_per_task; y < v.height && y < (t + 1) * rows_per_task; ++y) cost_row_at(l, y, v.costs.row(y));
+        const int y0 = t * rows_per_task, rows = y0 + rows_per_task < v.height ? rows_per_task : v.height - y0;
+        level_cost_rows(l, y0, rows, v.costs.row(y0), v.costs.row_stride, v.costs.pixel_stride, 0, v.width);
       });
       scale_costs<A>(v.costs, hierarchy_.level_weights[l]);
     }
@@ -140,12 +141,9 @@ class stereo_pair {
   // makes them in one pass over the pixels: see vertical_cost_rows).
   void cost_rows(int y0, int rows, int x0, int x1, std::uint8_t* out, std::ptrdiff_t row_stride, std::ptrdiff_t stride,
                  std::uint8_t* scratch) const noexcept {
-    if (vertical())
-      vertical_cost_rows<window, A>(levels_[0].base_census, levels_[0].partner_census, y0, rows, disparities_, out,
-                                    row_stride, stride, x0, x1);
+    level_cost_rows(0, y0, rows, out, row_stride, stride, x0, x1);
     for (int r = 0; r < rows; ++r) {
       std::uint8_t* o = out + r * row_stride;
-      if (!vertical()) cost_row_at(0, y0 + r, o, stride, x0, x1);
       if (hierarchy_.level_weights[0] != 1)
         scale_bytes<A>(o, static_cast<std::ptrdiff_t>(x1 - x0) * stride, hierarchy_.level_weights[0]);
       if (Levels > 1)
@@ -172,32 +170,32 @@ class stereo_pair {
 
   static constexpr bool vertical() noexcept { return Orientation == pair_orientation::vertical; }
 
-  void cost_row_at(int l, int y, std::uint8_t* out, std::ptrdiff_t stride = 0, int x0 = 0, int x1 = -1) const noexcept {
+  // Level l's own costs of rows y0 .. y0 + rows - 1, pixels [x0, x1) (see cost_rows()).
+  void level_cost_rows(int l, int y0, int rows, std::uint8_t* out, std::ptrdiff_t row_stride, std::ptrdiff_t stride,
+                       int x0, int x1) const noexcept {
     const level& v = levels_[l];
     const int n = l == 0 ? disparities_ : v.costs.disparities;
-    if (stride == 0) stride = v.costs.pixel_stride;
-    if (vertical())
-      vertical_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride, x0, x1);
-    else
-      horizontal_cost_row<window, A>(v.base_census, v.partner_census, y, n, out, stride, x0, x1);
+    if (vertical()) {
+      vertical_cost_rows<window, A>(v.base_census, v.partner_census, y0, rows, n, out, row_stride, stride, x0, x1);
+    } else {
+      for (int r = 0; r < rows; ++r)
+        horizontal_cost_row<window, A>(v.base_census, v.partner_census, y0 + r, n, out + r * row_stride, stride, x0, x1);
+    }
   }
 
   static image_view<std::uint8_t> make_image(workspace& ws, int w, int h) noexcept {
     const std::ptrdiff_t stride = padded_stride<std::uint8_t>(w);
     return {ws.take<std::uint8_t>(static_cast<std::size_t>(stride) * h), w, h, stride};
   }
-  // interleaved: the planes of a row side by side (the vertical partner: a cost row reads all
-  // planes of one row at a time, for every pixel of the base row)
-  static census_view make_census(workspace& ws, int w, int h, int overread, bool mirrored, bool interleaved) noexcept {
+  static census_view make_census(workspace& ws, int w, int h, int overread, bool mirrored) noexcept {
     census_view c;
     c.width = w;
     c.height = h;
     c.planes = window::planes;
-    const std::ptrdiff_t row = census_stride(w, overread);
-    c.stride = interleaved ? row * window::planes : row;
-    c.plane_stride = interleaved ? row : row * h;
+    c.stride = census_stride(w, overread);
+    c.plane_stride = c.stride * h;
     c.mirrored = mirrored;
-    c.data = ws.take<std::uint8_t>(static_cast<std::size_t>(row) * h * window::planes);
+    c.data = ws.take<std::uint8_t>(static_cast<std::size_t>(c.plane_stride) * window::planes);
     return c;
   }
 

@@ -146,19 +146,24 @@ class trinocular {
     int last_y = 0;        // the row served last
     int first[2] = {0, 0}, rows[2] = {0, 0};  // buffer b holds rows [first, first + rows)
     int current = 0;       // the buffer of the block the sweep is in
-    int served = 0;        // rows of it served so far
   };
 
   void aim(vertical_blocks& v, int b, int first) const noexcept {
     v.first[b] = first;
     v.rows[b] = first < 0 || first >= height_ ? 0 : (first + block_rows < height_ ? block_rows : height_ - first);
   }
+  // A strip's scratch (see layout()).
+  struct strip_scratch {
+    std::uint8_t *horizontal, *vertical, *horizontal_pair, *vertical_pair;
+  };
+  strip_scratch scratch_of(int strip) const noexcept {
+    std::uint8_t* p = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_;
+    return {p, p + chunk_bytes(), p + 2 * chunk_bytes(), p + 2 * chunk_bytes() + horizontal_.row_scratch_bytes()};
+  }
   // Pixels [x0, x1) of buffer b's block.
   void fill(const vertical_blocks& v, int b, int x0, int x1, int strip) noexcept {
-    std::uint8_t* scratch =
-        strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_ + 2 * chunk_bytes() + horizontal_.row_scratch_bytes();
     vertical_.cost_rows(v.first[b], v.rows[b], x0, x1, block_[b] + x0 * block_stride(),
-                        static_cast<std::ptrdiff_t>(block_row_bytes()), block_stride(), scratch);
+                        static_cast<std::ptrdiff_t>(block_row_bytes()), block_stride(), scratch_of(strip).vertical_pair);
   }
 
   // Row y of the vertical costs of pixels [x0, x1): pixel x at the result + (x - x0) * block_stride().
@@ -175,37 +180,33 @@ class trinocular {
       aim(v, 1, v.first[0] + v.dir * block_rows);
     } else if (y < v.first[v.current] || y >= v.first[v.current] + v.rows[v.current]) {
       v.current ^= 1;  // into the next block, complete by now
-      v.served = 0;
       aim(v, v.current ^ 1, v.first[v.current] + v.dir * block_rows);
     }
     v.last_y = y;
-    const int next = v.current ^ 1;
-    if (v.rows[next] > 0) {  // this row's slice of the next block
-      const int slice = (x1 - x0 + v.rows[v.current] - 1) / v.rows[v.current];
-      const int a = x0 + v.served * slice, b = a + slice < x1 ? a + slice : x1;
+    const int next = v.current ^ 1, rows = v.rows[v.current];
+    if (v.rows[next] > 0) {  // this row's slice of the next block: the block's k-th row in sweep order, slice k
+      const int k = v.dir > 0 ? y - v.first[v.current] : v.first[v.current] + rows - 1 - y;
+      const int slice = (x1 - x0 + rows - 1) / rows;
+      const int a = x0 + k * slice, b = a + slice < x1 ? a + slice : x1;
       if (a < b) fill(v, next, a, b, strip);
     }
-    ++v.served;
     return block_[v.current] + (y - v.first[v.current]) * static_cast<std::ptrdiff_t>(block_row_bytes()) +
            x0 * block_stride();
   }
 
   void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) noexcept {
     const int n = core_.parameters().disparities;
-    std::uint8_t* scratch = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_;
-    std::uint8_t* h_row = scratch;
-    std::uint8_t* v_row = h_row + chunk_bytes();
-    std::uint8_t* pair_scratch = v_row + chunk_bytes();
+    const strip_scratch scratch = scratch_of(strip);
     const std::uint8_t* vertical = vertical_costs(y, x0, x1, strip);
     // the vertical pair has no partner where ratio x d passes the last row
     const int rows = resampled() ? (height_ - 1 - y) * weight_one / ratio64_ + y + 1 : height_;
     for (int c0 = x0; c0 < x1; c0 += chunk) {
       const int c1 = c0 + chunk < x1 ? c0 + chunk : x1;
-      horizontal_.cost_row(y, c0, c1, h_row, stride, pair_scratch);
+      horizontal_.cost_row(y, c0, c1, scratch.horizontal, stride, scratch.horizontal_pair);
       const std::uint8_t* v = vertical + (c0 - x0) * block_stride();
-      if (resampled()) resample_row(v, v_row, c1 - c0, n);
-      combine_pair_costs<A>(h_row, resampled() ? v_row : v, weights_.row(y), width_, rows, y, n, stride,
-                            out + (c0 - x0) * stride, c0, c1);
+      if (resampled()) resample_row(v, scratch.vertical, c1 - c0, n);
+      combine_pair_costs<A>(scratch.horizontal, resampled() ? scratch.vertical : v, weights_.row(y), width_, rows, y, n,
+                            stride, out + (c0 - x0) * stride, c0, c1);
     }
   }
 

@@ -151,13 +151,6 @@ inline void vertical_cost_rows(const census_view& base, const census_view& partn
   }
 }
 
-// Row y of the vertical costs (see vertical_cost_rows), pixel x at out + (x - x0) * pixel_stride.
-template <class Window, class A>
-inline void vertical_cost_row(const census_view& base, const census_view& partner_t, int y, int disparities,
-                              std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
-  vertical_cost_rows<Window, A>(base, partner_t, y, 1, disparities, out, 0, pixel_stride, x0, x1);
-}
-
 namespace detail {
 // The checks both volume functions share: the disparity run of the volume and the partner's
 // readable row length (the census is `matched_width` pixels along the matching direction).
@@ -198,8 +191,8 @@ inline status vertical_cost(const census_view& base, const census_view& partner_
     return {errc::size_mismatch, "cost volume: census images (the partner's transposed) and volume differ in size"};
   if (base.mirrored || partner_t.mirrored) return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
   if (status s = detail::check_cost_volume<A>(partner_t, base.height, out); !s) return s;
-  for (int y = 0; y < out.height; ++y)
-    vertical_cost_row<Window, A>(base, partner_t, y, out.disparities, out.row(y), out.pixel_stride);
+  vertical_cost_rows<Window, A>(base, partner_t, 0, out.height, out.disparities, out.data, out.row_stride,
+                                out.pixel_stride);
   return {};
 }
 
