@@ -69,7 +69,7 @@ void cost_bench(benchmark::State& state) {
 }
 
 void sgm_sweep_bench(benchmark::State& state) {
-  // the forward sweep (4 of the 8 paths) over a stored cost volume
+  // the forward sweep (4 of the 8 paths) over a stored cost volume; Arg 1: compact S_f
   fixture f;
   cost_volume<std::uint8_t> costs;
   costs.resize(width, height, disparities, f.n8);
@@ -77,7 +77,8 @@ void sgm_sweep_bench(benchmark::State& state) {
   const auto& p = bench::pair_of_size(width, height);
   const sgm_penalties pen{};
   path_aggregation<8, A> sgm;
-  sgm.configure(width, disparities, pen, W::max_cost);
+  const bool compact = state.range(0) != 0;
+  sgm.configure(width, disparities, pen, W::max_cost, 1, compact);
   aligned_buffer memory(aggregation_workspace_bytes<8, A>(width, disparities, pen, W::max_cost));
   workspace ws(memory.data(), memory.size());
   sgm.bind(ws, f.n8);
@@ -91,8 +92,8 @@ void sgm_sweep_bench(benchmark::State& state) {
       std::memcpy(out, c.at(x0, y), static_cast<std::size_t>((x1 - x0) * stride));
     }
     const std::uint8_t* guide(int y) const noexcept { return p.left.row(y); }
-    const std::uint16_t* sum_in(int) const noexcept { return nullptr; }
-    std::uint16_t* sum_out(int y) const noexcept { return s.row(y); }
+    std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(s.row(y)); }
+    std::uint16_t* total(int y) const noexcept { return s.row(y); }
     void row_done(int, int, int, int) const noexcept {}
   } src{costs.view(), p, sums.view()};
   serial_executor serial;
@@ -141,7 +142,8 @@ void TRISTEREO_PASTE(register_stage_benchmarks_, TRISTEREO_ARCH_NAME)() {
   const std::string a = A::name();
   benchmark::RegisterBenchmark(("stage/census_9x7/" + a).c_str(), census_bench)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/cost_row/" + a).c_str(), cost_bench)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths/" + a).c_str(), sgm_sweep_bench)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths/" + a).c_str(), sgm_sweep_bench)->Arg(0)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths_compact/" + a).c_str(), sgm_sweep_bench)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/winner_takes_all/" + a).c_str(), wta_bench)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/upsample_add_nearest/" + a).c_str(), upsampling_bench)->Arg(0)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/upsample_add_bilinear/" + a).c_str(), upsampling_bench)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -127,8 +127,12 @@ TEST_CASE("disparities of a fixed scene are the same bits on every arch", "[chec
   p.disparities = 32;
   long right_answers = 0;
   report("binocular 9x7 8 paths 1 level", binocular_hash<binocular<census_9x7, sgm<8>, levels<1>, A>>(s, p, right_answers),
-         0x8b6bd534352263c6ull);
+         0xf445a5f2ad7d7616ull);
   CHECK(right_answers > (width - 38) * (height - 16) * 9 / 10);  // the scene is matched, not noise
+  matcher_parameters e = p;
+  e.exact_sums = true;
+  report("binocular 9x7 8 paths 1 level exact sums",
+         binocular_hash<binocular<census_9x7, sgm<8>, levels<1>, A>>(s, e, right_answers), 0x8b6bd534352263c6ull);
 
   matcher_parameters q = p;
   q.penalties = {10, 120, 0};
@@ -137,23 +141,24 @@ TEST_CASE("disparities of a fixed scene are the same bits on every arch", "[chec
   q.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
   q.level_weights[0] = 2;
   report("binocular 5x5 4 paths 3 levels", binocular_hash<binocular<census_5x5, sgm<4>, levels<3>, A>>(s, q, right_answers),
-         0xc4e1161e63bba051ull);
+         0x9f16a1facc060b05ull);
   matcher_parameters r = p;
   r.subpixel = false;
-  r.penalties = {24, 300, 32};  // uint16 path costs (max cost + P2 >= 255)
+  r.penalties = {24, 300, 32};  // uint16 path costs (exact sums, max cost + P2 >= 255)
+  r.exact_sums = true;
   report("binocular 7x7 8 paths 2 levels", binocular_hash<binocular<census_7x7, sgm<8>, levels<2>, A>>(s, r, right_answers),
          0x245a35ec00689febull);
 
-  report("trinocular 9x7 8 paths 1 level", trinocular_hash<trinocular<census_9x7, sgm<8>, levels<1>, A>>(s, p), 0x7fe2879530b52775ull);
+  report("trinocular 9x7 8 paths 1 level", trinocular_hash<trinocular<census_9x7, sgm<8>, levels<1>, A>>(s, p), 0xf3b17f013a649b69ull);
   matcher_parameters t = p;
   t.vertical_ratio = 1.5f;  // resampled vertical costs
   t.upsample.spatial = spatial_interpolation::bilinear;
   report("trinocular 7x7 4 paths 2 levels ratio 1.5", trinocular_hash<trinocular<census_7x7, sgm<4>, levels<2>, A>>(s, t),
-         0x84d383ea70460808ull);
+         0x85d6e0836925dfc3ull);
   matcher_parameters u = p;
   u.weighting = trinocular_weighting::sum;
   report("trinocular 9x7 8 paths 3 levels summed", trinocular_hash<trinocular<census_9x7, sgm<8>, levels<3>, A>>(s, u),
-         0x628f082e56accc63ull);
+         0xd9fb6aec6f571bebull);
 }
 
 TEST_CASE("the polarized pipeline's intensity, regions and dense disparities are the same bits on every arch",
@@ -186,5 +191,5 @@ TEST_CASE("the polarized pipeline's intensity, regions and dense disparities are
   h.add<std::uint8_t>(m.intensity());
   h.add<std::int32_t>(m.labels());
   h.add<float>(out.view());
-  report("polarized binocular 9x7", h.value(), 0x7de5869c3c7bb1ccull);
+  report("polarized binocular 9x7", h.value(), 0x7e743ed78e62f0d2ull);
 }

@@ -2,7 +2,8 @@
 // the SGM stage alone reaches its bound 8 (max cost + P2) without overflowing 16 bits; here the
 // costs come from the census pipeline itself: 3 pyramid levels with the largest level weights
 // (census bits x the sum of the weights at most 255), 8 paths, N = 256 and the largest P2 that
-// construction accepts, on scenes where every census bit differs:
+// construction accepts (exact sums; compact sums take P2 <= 254 and saturate their bytes
+// instead), on scenes where every census bit differs:
 //   - "free disparity": right = left, so d = 0 costs nothing while every d > x has no partner
 //     pixel and costs the maximum at every level: the path costs climb to max cost + P2 and the
 //     total to its bound, 8 (max cost + P2) < 65535;
@@ -97,15 +98,17 @@ outcome compare(const std::vector<long>& sum, int w, int h, const matcher_parame
   return o;
 }
 
+// exact: uint16 sums with the largest P2 they take; compact: saturating bytes with P2 = 254
 template <class Window>
-void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3]) {
+void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3], bool exact) {
   constexpr int paths = 8, levels_used = 3;
   matcher_parameters p;
   p.disparities = 256;
+  p.exact_sums = exact;
   for (int l = 0; l < 3; ++l) p.level_weights[l] = weights[l];
   const int max_cost = (weights[0] + weights[1] + weights[2]) * Window::max_cost;
   REQUIRE(max_cost <= 255);
-  const int p2 = largest_p2(paths, max_cost);
+  const int p2 = exact ? largest_p2(paths, max_cost) : 254;
   p.penalties = {static_cast<std::uint16_t>(Window::max_cost / 4), static_cast<std::uint16_t>(p2), 0};
   p.uniqueness = 0.01f;
   p.lr_tolerance = 1;
@@ -127,15 +130,16 @@ void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3]) {
   const auto cost = pair_costs(left, right, false, Window::width, Window::height, Window::bits, p.disparities, levels_used, p);
   int largest_cost = 0;
   for (int c : cost.c) largest_cost = c > largest_cost ? c : largest_cost;
-  const auto sum = reference::sgm(cost.c, w, h, p.disparities, paths, p.penalties.p1, p.penalties.p2);
+  const auto sum = reference::sgm(cost.c, w, h, p.disparities, paths, p.penalties.p1, p.penalties.p2, 0, {}, !exact);
   const outcome o = compare<Window>(sum, w, h, p, out, fixed);
-  INFO(Window::width << "x" << Window::height << " census, weights " << int(weights[0]) << "," << int(weights[1]) << ","
+  INFO((exact ? "exact" : "compact") << " sums, " << Window::width << "x" << Window::height << " census, weights " << int(weights[0]) << "," << int(weights[1]) << ","
                      << int(weights[2]) << ", max cost " << max_cost << ", P2 " << p2 << ", "
                      << (s == scene::complement ? "complement" : "free disparity") << ": largest cost " << largest_cost
                      << ", largest sum " << o.largest_sum);
   CHECK(largest_cost == max_cost);  // every census bit differs at every level somewhere
   CHECK(o.largest_sum < 0xFFFF);
-  if (s == scene::free_disparity) CHECK(o.largest_sum == paths * (max_cost + p2));  // the bound is reached
+  // the bound is reached (compact: every path saturated)
+  if (s == scene::free_disparity) CHECK(o.largest_sum == (exact ? paths * (max_cost + p2) : paths * 255));
   CHECK(o.mismatches == 0);
   CHECK(o.valid > 0);
 }
@@ -149,45 +153,50 @@ TEST_CASE("the 3-level pipeline at the worst case does not overflow 16 bits", "[
   // the left and 33 below d (x - d < 0 all the way for the path from the right).
   const int w = 260, h = 72;
   const std::uint8_t fine_heavy[3] = {2, 1, 1}, coarse_heavy[3] = {1, 1, 2}, middle_heavy[3] = {1, 2, 1};
-  check_binocular<census_9x7>(scene::free_disparity, w, h, fine_heavy);  // 4 x 62 = 248
-  check_binocular<census_9x7>(scene::free_disparity, w, h, coarse_heavy);
-  check_binocular<census_9x7>(scene::complement, w, h, middle_heavy);
-  const std::uint8_t ten[3] = {8, 1, 1};  // 10 x 24 = 240
-  check_binocular<census_5x5>(scene::complement, w, h, ten);
+  for (bool exact : {true, false}) {
+    check_binocular<census_9x7>(scene::free_disparity, w, h, fine_heavy, exact);  // 4 x 62 = 248
+    check_binocular<census_9x7>(scene::free_disparity, w, h, coarse_heavy, exact);
+    check_binocular<census_9x7>(scene::complement, w, h, middle_heavy, exact);
+    const std::uint8_t ten[3] = {8, 1, 1};  // 10 x 24 = 240
+    check_binocular<census_5x5>(scene::complement, w, h, ten, exact);
+  }
 }
 
 TEST_CASE("the 3-level trinocular pipeline at the worst case equals the references", "[overflow][trinocular]") {
   TRISTEREO_REQUIRE_CPU();
   // N is bounded by the height for the top camera: 64 disparities on 96 rows
   const int w = 90, h = 96;
-  matcher_parameters p;
-  p.disparities = 64;
-  p.level_weights[0] = 2;
-  p.level_weights[1] = 1;
-  p.level_weights[2] = 1;
-  const int max_cost = 4 * census_9x7::max_cost, p2 = largest_p2(8, max_cost);
-  p.penalties = {15, static_cast<std::uint16_t>(p2), 0};
-  using matcher = trinocular<census_9x7, sgm<8>, levels<3>, A>;
-  matcher m(w, h, p);
-  REQUIRE(m.state().ok());
-  matcher_parameters over = p;
-  over.penalties.p2 = static_cast<std::uint16_t>(p2 + 1);
-  CHECK(matcher(w, h, over).state().code() == errc::bad_parameter);
-  // base without ties; right and top its complement: every census bit differs at d = 0
-  const reference::grey base = make_left(w, h), right = make_partner(base, scene::complement);
-  reference::grey top = right;
-  image<float> out(w, h);
-  image<std::int16_t> fixed(w, h);
-  REQUIRE(m.compute(base.view(), right.view(), top.view(), out.view()).ok());
-  REQUIRE(m.compute(base.view(), right.view(), top.view(), fixed.view()).ok());
-  const auto ch = pair_costs(base, right, false, 9, 7, 62, p.disparities, 3, p);
-  const auto cv = pair_costs(base, top, true, 9, 7, 62, p.disparities, 3, p);
-  const auto wh = reference::weights(base, 9, 7, p.weight_regularization);
-  const auto cost = reference::combine(ch, cv, wh, 64);
-  const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2);
-  const outcome o = compare<census_9x7>(sum, w, h, p, out, fixed);
-  INFO("largest sum " << o.largest_sum);
-  CHECK(o.largest_sum < 0xFFFF);
-  CHECK(o.mismatches == 0);
-  CHECK(o.valid > 0);
+  for (bool exact : {true, false}) {
+    matcher_parameters p;
+    p.disparities = 64;
+    p.exact_sums = exact;
+    p.level_weights[0] = 2;
+    p.level_weights[1] = 1;
+    p.level_weights[2] = 1;
+    const int max_cost = 4 * census_9x7::max_cost, p2 = exact ? largest_p2(8, max_cost) : 254;
+    p.penalties = {15, static_cast<std::uint16_t>(p2), 0};
+    using matcher = trinocular<census_9x7, sgm<8>, levels<3>, A>;
+    matcher m(w, h, p);
+    REQUIRE(m.state().ok());
+    matcher_parameters over = p;
+    over.penalties.p2 = static_cast<std::uint16_t>(p2 + 1);
+    CHECK(matcher(w, h, over).state().code() == errc::bad_parameter);
+    // base without ties; right and top its complement: every census bit differs at d = 0
+    const reference::grey base = make_left(w, h), right = make_partner(base, scene::complement);
+    reference::grey top = right;
+    image<float> out(w, h);
+    image<std::int16_t> fixed(w, h);
+    REQUIRE(m.compute(base.view(), right.view(), top.view(), out.view()).ok());
+    REQUIRE(m.compute(base.view(), right.view(), top.view(), fixed.view()).ok());
+    const auto ch = pair_costs(base, right, false, 9, 7, 62, p.disparities, 3, p);
+    const auto cv = pair_costs(base, top, true, 9, 7, 62, p.disparities, 3, p);
+    const auto wh = reference::weights(base, 9, 7, p.weight_regularization);
+    const auto cost = reference::combine(ch, cv, wh, 64);
+    const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2, 0, {}, !exact);
+    const outcome o = compare<census_9x7>(sum, w, h, p, out, fixed);
+    INFO((exact ? "exact" : "compact") << " sums, largest sum " << o.largest_sum);
+    CHECK(o.largest_sum < 0xFFFF);
+    CHECK(o.mismatches == 0);
+    CHECK(o.valid > 0);
+  }
 }

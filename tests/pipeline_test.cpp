@@ -190,6 +190,10 @@ TEST_CASE("invalid parameters are rejected at construction", "[errors]") {
   p = params(8);
   p.penalties = {50, 20, 0};
   CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.penalties = {10, 255, 0};  // compact sums: saturating byte paths need P2 < 255
+  CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.exact_sums = true;
+  CHECK(binocular<>(10, 10, p).state().ok());
   p.penalties = {10, 8200, 0};  // 8 paths x (62 + 8200) > 65535
   CHECK(binocular<>(10, 10, p).state().code() == errc::bad_parameter);
   CHECK(binocular<census_9x7, sgm<4>>(10, 10, p).state().ok());  // 4 x (62 + 8200) fits
@@ -263,30 +267,35 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
   CHECK(std::memcmp(own.row(0), theirs.row(0), static_cast<std::size_t>(own.stride()) * 50 * sizeof(float)) == 0);
   CHECK(binocular<>(120, 50, p, block.data(), bytes - 1).state().code() == errc::out_of_memory);
   CHECK(binocular<>(120, 50, p, block.data() + 8, bytes).state().code() == errc::bad_parameter);
-  // at VGA size the workspace is about two bytes per (pixel, disparity) cell, the forward sum,
-  // and the coarse levels add a third (their runs are padded to whole vectors: N/2 + 2 -> N)
-  // (planned for one thread; each more thread adds a row of path state and a cost row)
+  // at VGA size the workspace is about a byte per (pixel, disparity) cell, the compact forward
+  // sums, two with exact sums, and the coarse levels add a quarter to a third (their runs are
+  // padded to whole vectors: N/2 + 2 -> N), planned for one thread; each more thread adds a row
+  // of path state and a cost row
   const double cells = 640.0 * 480 * 128;
   matcher_parameters one = params(128);
   one.max_threads = 1;
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) / cells < 1.25);
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) / cells < 1.6);
+  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) / cells < 1.35);
+  one.exact_sums = true;
   CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) / cells < 2.25);
   CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) / cells < 2.6);
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) / cells < 2.35);
 }
 
 TEST_CASE("thread counts give bit-identical results", "[threads]") {
   image<std::uint8_t> left, right;
   reference::step_pair(left, right, 150, 70, 60, 120, 12, 3, 9);
-  // with and without the left-right check (each strip selects its own pixels; the check
-  // selects whole rows after the sweep)
-  for (int lr : {-1, 1}) {
+  // with and without the left-right check (each strip selects its own pixels; with the check
+  // the strip that completes a row selects it from a ring of rows), compact and exact sums
+  for (int lr : {-1, 1}) for (bool exact : {false, true}) {
     matcher_parameters p = params(32);
     p.lr_tolerance = lr;
+    p.exact_sums = exact;
     binocular<> m(150, 70, p);
     image<float> one(150, 70), many(150, 70);
     REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
     for (int threads : {2, 3, 8}) {
-      INFO("lr " << lr << ", threads " << threads);
+      INFO("lr " << lr << ", exact " << exact << ", threads " << threads);
       thread_pool pool(threads);
       REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);

@@ -401,7 +401,7 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   const auto cost = hierarchical_cost(reference::to_grey(left), reference::to_grey(right), Window::width,
                                       Window::height, Window::bits, p.disparities, Levels, p);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
-                                  p.penalties.adaptive_scale, left);
+                                  p.penalties.adaptive_scale, left, !p.exact_sums);
   const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
   long mismatches = 0, fixed_mismatches = 0, valid = 0;
   for (int y = 0; y < h; ++y)
@@ -479,26 +479,31 @@ TEST_CASE("box pyramid equals the scalar reference", "[hierarchy]") {
 
 TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline]") {
   TRISTEREO_REQUIRE_CPU();
-  matcher_parameters p;
-  p.disparities = 16;
-  check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 1);
-  check_pipeline<census_9x7, 8, 3>(61, 29, 64, p, 11);
-  p.disparities = 1;
-  check_pipeline<census_5x5, 4, 1>(7, 3, 7, p, 2);
-  check_pipeline<census_5x5, 4, 3>(7, 3, 7, p, 12);
-  p.disparities = 17;
-  p.penalties = {7, 90, 16};
-  p.uniqueness = 0.1f;
-  p.lr_tolerance = 1;
-  check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 3);
-  p.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
-  p.level_weights[1] = 2;
-  check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 13);
-  p.disparities = 33;
-  p.subpixel = false;
-  p.lr_tolerance = 0;
-  p.upsample = {disparity_interpolation::unbiased, spatial_interpolation::bilinear};
-  p.level_weights[0] = 2;
-  p.level_weights[1] = 1;
-  check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
+  // compact sums (the default: saturating byte paths, averaged forward sums) and exact ones
+  for (bool exact : {false, true}) {
+    INFO((exact ? "exact" : "compact") << " sums");
+    matcher_parameters p;
+    p.exact_sums = exact;
+    p.disparities = 16;
+    check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 1);
+    check_pipeline<census_9x7, 8, 3>(61, 29, 64, p, 11);
+    p.disparities = 1;
+    check_pipeline<census_5x5, 4, 1>(7, 3, 7, p, 2);
+    check_pipeline<census_5x5, 4, 3>(7, 3, 7, p, 12);
+    p.disparities = 17;
+    p.penalties = {7, 90, 16};
+    p.uniqueness = 0.1f;
+    p.lr_tolerance = 1;
+    check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 3);
+    p.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
+    p.level_weights[1] = 2;
+    check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 13);
+    p.disparities = 33;
+    p.subpixel = false;
+    p.lr_tolerance = 0;
+    p.upsample = {disparity_interpolation::unbiased, spatial_interpolation::bilinear};
+    p.level_weights[0] = 2;
+    p.level_weights[1] = 1;
+    check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
+  }
 }

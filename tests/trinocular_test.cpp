@@ -166,7 +166,7 @@ void check_trinocular(int w, int h, const matcher_parameters& p, std::uint64_t s
                                                             : reference::weights(gb, 9, 7, p.weight_regularization);
   const auto cost = reference::combine(ch, cv, wh, ratio64);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2,
-                                  p.penalties.adaptive_scale, base);
+                                  p.penalties.adaptive_scale, base, !p.exact_sums);
   const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
   long mismatches = 0;
   for (int y = 0; y < h; ++y)

@@ -106,7 +106,7 @@ int usage() {
                "                  [--census 5x5|7x7|9x7] [--scales 1|2|3] [--paths 4|8] [--p1 N] [--p2 N]\n"
                "                  [--upsample unbiased|paper] [--spatial nearest|bilinear] [--level-weights W0,W1,W2]\n"
                "                  [--adaptive-p2 S] [--uniqueness R] [--lr-check N] [--no-subpixel]\n"
-               "                  [--threads N] [--repeat N] [--timing]\n"
+               "                  [--exact-sums] [--threads N] [--repeat N] [--timing]\n"
                "                  [--top T.png [--weighting structure|sum] [--vertical-ratio R]]\n"
                "                  [--polar-raw P.png (instead of --left) [--polar-pattern A,B,C,D] [--polar-bits N]\n"
                "                   [--dolp dolp.png] [--dolp-threshold T] [--specular-cleanup R] [--no-plane-fill]]\n"

@@ -25,7 +25,7 @@ const std::set<std::string>& match_valued_options() {
   return s;
 }
 const std::set<std::string>& match_flag_options() {
-  static const std::set<std::string> s = {"--no-subpixel"};
+  static const std::set<std::string> s = {"--no-subpixel", "--exact-sums"};
   return s;
 }
 
@@ -100,6 +100,7 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
   if (!args.get_int("--threads", 1, 256, v, error)) return false;
   c.threads = static_cast<int>(v);
   if (args.has("--no-subpixel")) p.subpixel = false;
+  if (args.has("--exact-sums")) p.exact_sums = true;
   const std::string weighting = args.get("--weighting", "structure");
   if (weighting != "structure" && weighting != "sum") {
     error = "--weighting must be 'structure' or 'sum', got '" + weighting + "'";

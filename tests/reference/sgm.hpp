@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 #include <tristereo/core/image.hpp>
@@ -22,12 +23,17 @@ inline std::vector<direction> sgm_directions(int paths) {
   return {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
 }
 
-// cost[(y*w+x)*n+d]; returns S in the same layout.
+// cost[(y*w+x)*n+d]; returns S in the same layout. compact: path_aggregation's compact storage
+// (every L saturates at 255, and the forward paths enter S as k times their average rounded up
+// at each halving, k = 4 or 2), spelled out here in plain integers.
 inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, int paths, int p1, int p2,
-                             int adaptive_scale = 0, tristereo::image_view<const std::uint8_t> guide = {}) {
-  std::vector<long> sum(cost.size(), 0);
-  std::vector<long> l(cost.size(), 0);
-  for (const direction r : sgm_directions(paths)) {
+                             int adaptive_scale = 0, tristereo::image_view<const std::uint8_t> guide = {},
+                             bool compact = false) {
+  const std::vector<direction> directions = sgm_directions(paths);
+  const long top = compact ? 255 : std::numeric_limits<long>::max();
+  std::vector<std::vector<long>> each;
+  for (const direction r : directions) {
+    std::vector<long> l(cost.size(), 0);
     const int y0 = r.dy >= 0 ? 0 : h - 1, y1 = r.dy >= 0 ? h : -1, sy = r.dy >= 0 ? 1 : -1;
     const int x0 = r.dx >= 0 ? 0 : w - 1, x1 = r.dx >= 0 ? w : -1, sx = r.dx >= 0 ? 1 : -1;
     for (int y = y0; y != y1; y += sy)
@@ -48,13 +54,35 @@ inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, 
         }
         for (int d = 0; d < n; ++d) {
           long best = l[q + d];
-          if (d > 0) best = std::min(best, l[q + d - 1] + p1);
-          if (d + 1 < n) best = std::min(best, l[q + d + 1] + p1);
-          best = std::min(best, pmin + penalty2);
-          l[p + d] = cost[p + d] + best - pmin;
+          if (d > 0) best = std::min(best, std::min(top, l[q + d - 1] + p1));
+          if (d + 1 < n) best = std::min(best, std::min(top, l[q + d + 1] + p1));
+          best = std::min(best, std::min(top, pmin + penalty2));
+          l[p + d] = std::min(top, cost[p + d] + best - pmin);
         }
       }
-    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += l[i];
+    each.push_back(std::move(l));
+  }
+  auto find = [&](int dx, int dy) -> const std::vector<long>& {
+    for (std::size_t i = 0; i < directions.size(); ++i)
+      if (directions[i].dx == dx && directions[i].dy == dy) return each[i];
+    return each[0];
+  };
+  std::vector<long> sum(cost.size(), 0);
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    const bool forward = directions[i].dy > 0 || (directions[i].dy == 0 && directions[i].dx > 0);
+    if (compact && forward) continue;
+    for (std::size_t c = 0; c < sum.size(); ++c) sum[c] += each[i][c];
+  }
+  if (compact) {
+    // the forward sweep's paths in its order: from the left, then the row above at x-1, x, x+1
+    auto up = [](long a, long b) { return (a + b + 1) / 2; };
+    const auto& left = find(1, 0);
+    const auto& above = find(0, 1);
+    const auto& above_left = paths == 8 ? find(1, 1) : left;
+    const auto& above_right = paths == 8 ? find(-1, 1) : left;
+    for (std::size_t c = 0; c < sum.size(); ++c)
+      sum[c] += paths == 4 ? 2 * up(left[c], above[c])
+                           : 4 * up(up(left[c], above_left[c]), up(above[c], above_right[c]));
   }
   return sum;
 }

@@ -5,6 +5,7 @@
 
 #include "../core/config.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -66,6 +67,10 @@ struct matcher_parameters {
   // the most threads compute() will use (the row state is sized for them); an executor with
   // fewer uses fewer, one with more is held to this
   int max_threads = 8;
+  // SGM storage (path_aggregation.hpp): false keeps the forward path sums compact, a byte per
+  // (pixel, disparity) cell, with saturating byte path costs (needs P2 < 255); true keeps them
+  // exact in uint16, twice the memory, and the hierarchy's path costs in uint16
+  bool exact_sums = false;
 
   hierarchy_parameters hierarchy() const noexcept {
     hierarchy_parameters h;
@@ -101,7 +106,10 @@ class matcher_core {
     if (p.level_weights[0] < 1) return {errc::bad_parameter, "the full-resolution level weight must be at least 1"};
     if (weight * Census::max_cost > 255)
       return {errc::bad_parameter, "level weights too large: the summed census cost must fit a byte"};
-    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost, p.max_threads); !s) return s;
+    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost, p.max_threads,
+                                  !p.exact_sums);
+        !s)
+      return s;
     width_ = width;
     height_ = height;
     parameters_ = p;
@@ -111,9 +119,11 @@ class matcher_core {
 
   bool layout(workspace& ws) noexcept {
     const std::size_t sum_row = static_cast<std::size_t>(width_) * sgm_.sum_stride();
-    forward_sum_ = ws.take<std::uint16_t>(sum_row * height_);
-    total_row_ = ws.take<std::uint16_t>(sum_row);
-    bool ok = forward_sum_ && total_row_;
+    forward_ = ws.take<std::uint8_t>(sgm_.forward_row_bytes() * height_);
+    // the left-right check with several strips selects whole rows from a ring of totals
+    ring_ = parameters_.lr_tolerance >= 0 && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : 1;
+    total_ = ws.take<std::uint16_t>(sum_row * ring_);
+    bool ok = forward_ && total_;
     for (int s = 0; s < sgm_.strips(); ++s) {
       candidates_[s] = ws.take<disparity_candidate>(static_cast<std::size_t>(width_));
       right_[s] = ws.take<std::uint16_t>(static_cast<std::size_t>(width_));
@@ -130,9 +140,9 @@ class matcher_core {
   // Both sweeps and the selection. make_cost_row(y, x0, x1, out, stride, strip) fills the
   // costs of pixels [x0, x1) of row y; guide is the base image (for the adaptive P2).
   // The selection runs on the totals as the backward sweep leaves them, each strip on its own
-  // pixels (the totals of a row never reach memory). With the left-right check, which needs
-  // whole rows, and more than one strip, the backward sweep leaves the totals in the forward
-  // sums' place instead, and rows are selected in parallel afterwards.
+  // pixels (the totals of a row never reach memory). The left-right check needs whole rows:
+  // with more than one strip the backward sweep leaves them in a ring, and the strip that
+  // completes a row selects it.
   template <class CostRow, class T, class Executor>
   void run(CostRow&& make_cost_row, image_view<const std::uint8_t> guide, const image_view<T>& out,
            matcher_timing& timing, Executor& executor) noexcept {
@@ -142,35 +152,50 @@ class matcher_core {
       CostRow& make;
       image_view<const std::uint8_t> guide_image;
       const image_view<T>& out;
-      bool adaptive, backward, fused;
+      bool adaptive;
+      int busy;  // strips that complete a row; 0: each selects its own pixels
       void cost(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
         make(y, x0, x1, row, stride, strip);
       }
       const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
-      const std::uint16_t* sum_in(int y) const noexcept { return backward ? core.forward_row(y) : nullptr; }
-      std::uint16_t* sum_out(int y) const noexcept { return backward && fused ? core.total_row_ : core.forward_row(y); }
-      void row_done(int y, int x0, int x1, int strip) noexcept {
-        if (backward && fused) core.select_row(core.total_row_, out.row(y), strip, x0, x1);
+      std::uint8_t* forward(int y) const noexcept { return core.forward_ + static_cast<std::size_t>(y) * core.sgm_.forward_row_bytes(); }
+      std::uint16_t* total(int y) noexcept {
+        if (busy == 0) return core.total_;
+        // the ring slot's previous row must have been selected
+        const int step = core.height_ - 1 - y, slot = step % core.ring_;
+        wait_for(core.selected_[slot], step - core.ring_);
+        return core.total_row(slot);
       }
-    } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0, false,
-          strips == 1 || parameters_.lr_tolerance < 0};
+      void row_done(int y, int x0, int x1, int strip) noexcept {
+        if (busy == 0) {
+          core.select_row(core.total_, out.row(y), strip, x0, x1);
+          return;
+        }
+        const int step = core.height_ - 1 - y, slot = step % core.ring_;
+        if (core.finished_[slot].fetch_add(1, std::memory_order_acq_rel) + 1 < busy) return;
+        core.finished_[slot].store(0, std::memory_order_relaxed);
+        core.select_row(core.total_row(slot), out.row(y), strip, 0, core.width_);
+        core.selected_[slot].store(step, std::memory_order_release);
+      }
+    } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0,
+          strips == 1 || parameters_.lr_tolerance < 0 ? 0 : sgm_.busy_strips(strips)};
+    for (int k = 0; k < ring_; ++k) {
+      finished_[k].store(0, std::memory_order_relaxed);
+      selected_[k].store(k - ring_, std::memory_order_relaxed);
+    }
 
     const auto t1 = clock::now();
     sgm_.template sweep<+1>(height_, cost_stride_, src, executor, strips);
     timing.forward = ms_since(t1);
     const auto t2 = clock::now();
-    src.backward = true;
     sgm_.template sweep<-1>(height_, cost_stride_, src, executor, strips);
-    if (!src.fused)
-      executor.parallel_for(strips, [&](int s) {
-        for (int y = s; y < height_; y += strips) select_row(forward_row(y), out.row(y), s, 0, width_);
-      });
     timing.backward = ms_since(t2);
   }
 
  private:
-  std::uint16_t* forward_row(int y) const noexcept {
-    return forward_sum_ + static_cast<std::ptrdiff_t>(y) * width_ * sgm_.sum_stride();
+  static constexpr int max_ring = 2 * path_aggregation<Paths, A>::max_strips + 2;
+  std::uint16_t* total_row(int slot) const noexcept {
+    return total_ + static_cast<std::ptrdiff_t>(slot) * width_ * sgm_.sum_stride();
   }
 
   // Selects pixels [x0, x1) of a row of totals (the whole row with the left-right check).
@@ -199,8 +224,11 @@ class matcher_core {
   matcher_parameters parameters_{};
   int width_ = 0, height_ = 0, cost_stride_ = 0;
   path_aggregation<Paths, A> sgm_{};
-  std::uint16_t* forward_sum_ = nullptr;
-  std::uint16_t* total_row_ = nullptr;
+  std::uint8_t* forward_ = nullptr;    // S_f, forward_row_bytes() per row
+  std::uint16_t* total_ = nullptr;     // ring_ rows of S
+  int ring_ = 1;
+  std::atomic<int> finished_[max_ring]{};  // strips done with the ring slot's row
+  std::atomic<int> selected_[max_ring]{};  // the step last selected from the slot
   disparity_candidate* candidates_[path_aggregation<Paths, A>::max_strips] = {};
   std::uint16_t* right_[path_aggregation<Paths, A>::max_strips] = {};
 };

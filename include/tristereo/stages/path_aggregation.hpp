@@ -6,14 +6,25 @@
 //
 // Subtracting the predecessor's minimum keeps L_r <= C + P2, so uint16 holds S for 8 paths as
 // long as 8 * (max cost + P2) < 65535 (checked by configure()). A path starts with L_r = C.
-// When max cost + P2 < 255 (one census level: 62 + 160) the path costs themselves are bytes,
-// twice the lanes per instruction; S stays uint16. Both widths give the same numbers.
 //
 // Two sweeps cover all paths with only a few rows of path state: the forward sweep (rows top to
 // bottom, pixels left to right) runs the paths arriving from the left, top-left, top and
-// top-right and stores their sum S_f, one uint16 per cell; the backward sweep (bottom to top,
-// right to left) runs the other half and adds S_f, leaving the total S one row at a time for
+// top-right and stores their sum S_f for every cell; the backward sweep (bottom to top, right
+// to left) runs the other half and adds S_f, leaving the total S one row at a time for
 // selection.
+//
+// Two storage modes:
+//   exact    S_f in uint16 (2 bytes per cell); the path costs in bytes when max cost + P2 < 255
+//            (one census level: 62 + 160), else in uint16. The textbook recurrence, exactly.
+//   compact  the path costs always in saturating bytes (needs P2 < 255), and S_f as a byte per
+//            cell: the average of the sweep's k = 4 (or 2) paths, rounded up at each halving
+//            (avg(avg(L0, L1), avg(L2, L3))), so k times it lies within k - 1 above S_f. The
+//            path costs are exact wherever max cost + P2 < 255 (one census level: 62 + 160),
+//            and elsewhere exact around each path's minimum (a saturated 255 never wins a
+//            minimum while the predecessor's minimum + P2 < 255). On Middlebury no error
+//            figure changes. Half the memory and half the traffic of the largest array, and
+//            byte lanes for the hierarchy's summed costs.
+// Both are what tests/reference/sgm.hpp computes, bit for bit.
 //
 // Threads: a sweep can be split into column strips that run as a wavefront, strip s one row
 // behind strip s-1: a row of strip s starts from strip s-1's horizontal path at their border
@@ -66,17 +77,22 @@ class path_aggregation {
   static constexpr int max_strips = 64;
 
   // Checks the parameters and remembers them. max_cost: the largest cost C can hold.
-  // strips: the most column strips a sweep will be split into (one per thread).
-  status configure(int width, int disparities, const sgm_penalties& penalties, int max_cost, int strips = 1) noexcept {
+  // strips: the most column strips a sweep will be split into (one per thread). compact: the
+  // storage mode (see the top of this file).
+  status configure(int width, int disparities, const sgm_penalties& penalties, int max_cost, int strips = 1,
+                   bool compact = false) noexcept {
     if (width < 1) return {errc::empty_image, "sgm: width must be positive"};
     if (disparities < 1) return {errc::bad_disparity_range, "sgm: disparities must be at least 1"};
     if (penalties.p2 < penalties.p1) return {errc::bad_parameter, "sgm: P2 must be at least P1"};
     if (!sgm_sum_fits(Paths, max_cost, penalties.p2))
       return {errc::bad_parameter, "sgm: P2 too large, path sums would overflow 16 bits"};
+    if (compact && penalties.p2 >= 0xFF)
+      return {errc::bad_parameter, "sgm: compact path sums need P2 < 255 (use exact sums)"};
     if (strips < 1 || strips > max_strips) return {errc::bad_parameter, "sgm: threads must be in [1, 64]"};
     width_ = width;
     disparities_ = disparities;
-    bytes_ = max_cost + penalties.p2 < 0xFF;
+    compact_ = compact;
+    bytes_ = compact || max_cost + penalties.p2 < 0xFF;
     stride_ = bytes_ ? padded_disparities<std::uint8_t, A>(disparities) : padded_disparities<std::uint16_t, A>(disparities);
     penalties_ = penalties;
     for (int i = 0; i < 256; ++i) {
@@ -92,10 +108,20 @@ class path_aggregation {
     return {};
   }
 
-  // Whether the path costs run in bytes (see the top of this file).
+  // Whether the path costs run in bytes, and whether S_f is stored compact (see the top).
   bool byte_paths() const noexcept { return bytes_; }
-  // Elements (uint16) between pixels of a sum row (S_f or S).
+  bool compact() const noexcept { return compact_; }
+  // Elements between pixels of a sum row (S_f: uint16, or uint8 when compact; S: uint16).
   std::ptrdiff_t sum_stride() const noexcept { return stride_; }
+  // Bytes of one row of S_f.
+  std::size_t forward_row_bytes() const noexcept {
+    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(stride_) * (compact_ ? 1 : 2);
+  }
+  // The strips that get pixels when a sweep runs with `strips` of them.
+  int busy_strips(int strips) const noexcept {
+    const int sw = strip_width(strips_for(strips));
+    return (width_ + sw - 1) / sw;
+  }
   // The strips a sweep would use with this many threads, and the most it can use.
   int strips_for(int threads) const noexcept { return threads < max_strips_ ? (threads < 1 ? 1 : threads) : max_strips_; }
   int strips() const noexcept { return max_strips_; }
@@ -135,8 +161,10 @@ class path_aggregation {
   //       costs of pixels [x0, x1), pixel x at out + (x - x0) * stride (whole vectors); strip
   //       says whose scratch to use (strips run at the same time);
   //   const std::uint8_t* guide(int y)       the base image row (adaptive P2), or nullptr;
-  //   const std::uint16_t* sum_in(int y)     added to the sweep's sum (nullptr: nothing);
-  //   std::uint16_t* sum_out(int y)          where the row's sum goes (may equal sum_in);
+  //   std::uint8_t* forward(int y)           the row of S_f (forward_row_bytes()), written by
+  //                                          the forward sweep and read by the backward one;
+  //   std::uint16_t* total(int y)            where the backward sweep leaves the row of S (may
+  //                                          be forward(y) itself in exact mode);
   //   void row_done(int y, int x0, int x1, int strip)
   //                                          pixels [x0, x1) of row y are complete (called by
   //                                          the strip that did them, right after).
@@ -169,6 +197,8 @@ class path_aggregation {
   static constexpr int lanes16 = static_cast<int>(simd::lanes<std::uint16_t, A>());
   static constexpr std::size_t vector_bytes = simd::lanes<std::uint8_t, A>();
   static constexpr int minimum_strip = 48;
+  // compact S_f is the average of the sweep's paths: S_f / 4 (or / 2)
+  static constexpr int compact_shift = sweep_paths == 4 ? 2 : 1;
 
   struct strip {
     std::uint8_t* horizontal = nullptr;  // two alternating blocks and a zero block
@@ -190,27 +220,29 @@ class path_aggregation {
     s[0] = xsimd::sadd(s[0], l);
   }
   static TRISTEREO_ALWAYS_INLINE void accumulate(b16* s, const simd::batch<std::uint8_t, A>& l) noexcept {
-    // no overflow: at most 8 x 254 (padded lanes are set afterwards)
+    // no overflow: at most 8 x 255 (padded lanes are set afterwards)
     s[0] = s[0] + simd::widen_low<A>(l);
     s[1] = s[1] + simd::widen_high<A>(l);
   }
 
-  // One pixel of one sweep: every path of the sweep, and their sum (plus sum_in when given).
+  // One pixel of one sweep: every path of the sweep, and their sum. The forward sweep stores
+  // S_f (F: uint16, or uint8 when compact); the backward sweep adds it to its own paths and
+  // stores S in total.
   // Path 0 is the horizontal one: its predecessor was stored a moment ago, so its d-1 / d+1
   // neighbours come from register shifts (an overlapping load would miss store forwarding).
   // The row paths read a row written long before; their blocks carry guard lanes, so the
   // neighbours are plain unaligned loads, which keeps the shuffle port free. limit[p] is the
-  // predecessor's minimum plus P2, saturated to the type (the saturation never decides a min:
-  // every real L is smaller).
-  template <int NP, bool Stream, class P>
+  // predecessor's minimum plus P2, saturated to the type.
+  template <int NP, int Dir, class P, class F>
   TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors, int tail,
                                             const P* const (&prev)[NP], const std::uint16_t (&prev_min)[NP],
                                             const std::uint16_t (&limit)[NP], std::uint16_t p1, P* const (&out)[NP],
-                                            std::uint16_t (&out_min)[NP], const std::uint16_t* sum_in,
-                                            std::uint16_t* sum_out) noexcept {
+                                            std::uint16_t (&out_min)[NP], F* forward, std::uint16_t* total) noexcept {
     using bp = simd::batch<P, A>;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
     constexpr int sums = lanes / lanes16;  // uint16 vectors per path vector
+    constexpr bool compact = sizeof(F) == 1;
+    static_assert(!compact || sizeof(P) == 1, "compact sums come from byte paths");
     const bp guard(static_cast<P>(~P{0}));
     const bp vp1(static_cast<P>(p1));
     const bp iota = simd::iota<P, A>();
@@ -225,8 +257,16 @@ class path_aggregation {
       const bool last = k + 1 == vectors && tail < lanes;
       const bp c = load_cost<P>(cost + e);
       b16 s[sums];
-      for (int h = 0; h < sums; ++h)
-        s[h] = sum_in != nullptr ? simd::load_aligned<std::uint16_t, A>(sum_in + e + h * lanes16) : b16(std::uint16_t{0});
+      bp l[NP];
+      if constexpr (Dir > 0) {
+        for (int h = 0; h < sums; ++h) s[h] = b16(std::uint16_t{0});
+      } else if constexpr (compact) {
+        const simd::batch<std::uint8_t, A> f = simd::load_aligned<std::uint8_t, A>(forward + e);
+        s[0] = simd::widen_low<A>(f) << compact_shift;
+        s[1] = simd::widen_high<A>(f) << compact_shift;
+      } else {
+        for (int h = 0; h < sums; ++h) s[h] = simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
+      }
       for (int p = 0; p < NP; ++p) {
         const P* q = prev[p] + e;
         const bp here = simd::load_aligned<P, A>(q);
@@ -239,21 +279,30 @@ class path_aggregation {
           neighbours = xsimd::min(simd::load<P, A>(q - 1), simd::load<P, A>(q + 1));
         }
         const bp t = xsimd::min(xsimd::min(here, xsimd::sadd(neighbours, vp1)), cap[p]);
-        bp l = c + (t - base[p]);
-        if (last) l = xsimd::select(iota < bp(static_cast<P>(tail)), l, guard);
-        simd::store_aligned(out[p] + e, l);
-        low[p] = xsimd::min(low[p], l);
-        accumulate(s, l);
+        l[p] = xsimd::sadd(c, t - base[p]);  // t >= base; saturates only in compact mode
+        if (last) l[p] = xsimd::select(iota < bp(static_cast<P>(tail)), l[p], guard);
+        simd::store_aligned(out[p] + e, l[p]);
+        low[p] = xsimd::min(low[p], l[p]);
+        if constexpr (Dir < 0 || !compact) accumulate(s, l[p]);
       }
-      for (int h = 0; h < sums; ++h) {
-        if (last)  // padded lanes of S hold all ones
+      if constexpr (Dir > 0 && compact) {
+        // the paths' average, rounded up at each halving
+        const bp f = NP == 4 ? simd::average<A>(simd::average<A>(l[0], l[1]), simd::average<A>(l[2], l[3]))
+                             : simd::average<A>(l[0], l[NP - 1]);
+        simd::store_stream(forward + e, f);
+        continue;
+      }
+      if (last)  // padded lanes of S hold all ones
+        for (int h = 0; h < sums; ++h)
           s[h] = xsimd::select(simd::iota<std::uint16_t, A>() + b16(static_cast<std::uint16_t>(h * lanes16)) <
                                    b16(static_cast<std::uint16_t>(tail)),
                                s[h], b16(std::uint16_t{0xFFFF}));
-        if (Stream)
-          simd::store_stream(sum_out + e + h * lanes16, s[h]);
+      // the forward sums go to a volume read again only a whole sweep later: stream them
+      for (int h = 0; h < sums; ++h) {
+        if constexpr (Dir > 0)
+          simd::store_stream(reinterpret_cast<std::uint16_t*>(forward) + e + h * lanes16, s[h]);
         else
-          simd::store_aligned(sum_out + e + h * lanes16, s[h]);
+          simd::store_aligned(total + e + h * lanes16, s[h]);
       }
     }
     for (int p = 0; p < NP; ++p) out_min[p] = simd::reduce_min<A>(low[p]);
@@ -282,14 +331,16 @@ class path_aggregation {
 
   template <int Dir, class Source>
   void sweep_strip(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
-    if (bytes_)
-      strip_row<Dir, std::uint8_t>(height, i, s, strips, cost_stride, source);
+    if (compact_)
+      strip_row<Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
+    else if (bytes_)
+      strip_row<Dir, std::uint8_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
     else
-      strip_row<Dir, std::uint16_t>(height, i, s, strips, cost_stride, source);
+      strip_row<Dir, std::uint16_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
   }
 
-  // Step i of the sweep (row y), pixels of strip s.
-  template <int Dir, class P, class Source>
+  // Step i of the sweep (row y), pixels of strip s; P: path cost type, F: S_f type.
+  template <int Dir, class P, class F, class Source>
   void strip_row(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
     constexpr int np = sweep_paths;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
@@ -308,8 +359,8 @@ class path_aggregation {
     source.cost(y, x0, x1, t.costs, cost_stride, s);
     const std::uint8_t* guide = source.guide(y);
     const std::uint8_t* guide_previous = i > 0 ? source.guide(y - Dir) : nullptr;
-    const std::uint16_t* sum_in = source.sum_in(y);
-    std::uint16_t* sum_out = source.sum_out(y);
+    F* const forward = reinterpret_cast<F*>(source.forward(y));
+    std::uint16_t* const total = Dir < 0 ? source.total(y) : nullptr;
 
     const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const int vectors = static_cast<int>(stride_ / lanes);
@@ -361,9 +412,8 @@ class path_aggregation {
         const bool inside = guide_previous != nullptr && xp >= 0 && xp < w;
         limit[r + 1] = limit_of(prev_min[r + 1], adaptive && inside ? p2_[absdiff(guide[x], guide_previous[xp])] : penalties_.p2);
       }
-      // the forward sums go to a volume read again only a whole sweep later: stream them
-      pixel<np, (Dir > 0), P>(t.costs + (x - x0) * cost_stride, vectors, tail, prev, prev_min, limit, penalties_.p1, out,
-                              out_min, sum_in != nullptr ? sum_in + x * stride_ : nullptr, sum_out + x * stride_);
+      pixel<np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, tail, prev, prev_min, limit, penalties_.p1, out,
+                           out_min, forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
       horizontal_min[j & 1] = out_min[0];
       for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = out_min[r + 1];
       if (j == 0 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
@@ -383,6 +433,7 @@ class path_aggregation {
 
   int width_ = 0;
   int disparities_ = 0;
+  bool compact_ = false;
   bool bytes_ = false;
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
@@ -425,21 +476,21 @@ inline status aggregate_paths(const cost_volume_view<const std::uint8_t>& cost, 
     const cost_volume_view<const std::uint8_t>& cost;
     image_view<const std::uint8_t> guide;
     const cost_volume_view<std::uint16_t>& sum;
-    bool adaptive, backward;
+    bool adaptive;
     void cost_fn(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride) const noexcept {
       std::memcpy(out, cost.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
     }
-  } src{cost, guide, sum, penalties.adaptive_scale != 0, false};
+  } src{cost, guide, sum, penalties.adaptive_scale != 0};
   struct adapter {
     source_type& s;
     void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int) noexcept { s.cost_fn(y, x0, x1, out, stride); }
     const std::uint8_t* guide(int y) const noexcept { return s.adaptive ? s.guide.row(y) : nullptr; }
-    const std::uint16_t* sum_in(int y) const noexcept { return s.backward ? s.sum.row(y) : nullptr; }
-    std::uint16_t* sum_out(int y) const noexcept { return s.sum.row(y); }
+    // exact sums, and S in the place of S_f
+    std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(s.sum.row(y)); }
+    std::uint16_t* total(int y) const noexcept { return s.sum.row(y); }
     void row_done(int, int, int, int) const noexcept {}
   } a{src};
   sgm.template sweep<+1>(cost.height, cost.pixel_stride, a, executor, threads);
-  src.backward = true;
   sgm.template sweep<-1>(cost.height, cost.pixel_stride, a, executor, threads);
   return {};
 }
