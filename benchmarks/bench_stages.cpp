@@ -142,7 +142,7 @@ void TRISTEREO_PASTE(register_stage_benchmarks_, TRISTEREO_ARCH_NAME)() {
   const std::string a = A::name();
   benchmark::RegisterBenchmark(("stage/census_9x7/" + a).c_str(), census_bench)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/cost_row/" + a).c_str(), cost_bench)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths/" + a).c_str(), sgm_sweep_bench)->Arg(0)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths_exact/" + a).c_str(), sgm_sweep_bench)->Arg(0)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/sgm_sweep_4_paths_compact/" + a).c_str(), sgm_sweep_bench)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/winner_takes_all/" + a).c_str(), wta_bench)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark(("stage/upsample_add_nearest/" + a).c_str(), upsampling_bench)->Arg(0)->Unit(benchmark::kMillisecond);

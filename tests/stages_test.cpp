@@ -337,7 +337,7 @@ TEST_CASE("winner-takes-all, uniqueness, sub-pixel and left-right check equal th
           std::vector<std::uint16_t> right(static_cast<std::size_t>(w));
           for (int y = 0; y < h; ++y) {
             const std::uint16_t* row = base + static_cast<std::size_t>(y) * w * stride;
-            winner_takes_all_row<A>(row, w, n, stride, cand.data());
+            winner_takes_all_row<A>(row, w, n, stride, cand.data(), uniqueness > 0.0f);
             right_disparity_row(row, w, n, stride, right.data());
             for (int x = 0; x < w; ++x) {
               const auto& c = cand[static_cast<std::size_t>(x)];

@@ -204,7 +204,8 @@ class matcher_core {
     const int n = parameters_.disparities;
     disparity_candidate* candidates = candidates_[strip];
     std::uint16_t* right = right_[strip];
-    winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(), candidates);
+    winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(), candidates,
+                            parameters_.uniqueness > 0.0f);
     const bool lr = parameters_.lr_tolerance >= 0;
     if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right);
     for (int x = x0; x < x1; ++x) {
