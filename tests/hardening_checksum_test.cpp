@@ -191,5 +191,5 @@ TEST_CASE("the polarized pipeline's intensity, regions and dense disparities are
   h.add<std::uint8_t>(m.intensity());
   h.add<std::int32_t>(m.labels());
   h.add<float>(out.view());
-  report("polarized binocular 9x7", h.value(), 0x7e743ed78e62f0d2ull);
+  report("polarized binocular 9x7", h.value(), 0xa195222e870e5f12ull);
 }

@@ -172,6 +172,39 @@ TEST_CASE("specular regions equal the brute-force reference on random images",
   CHECK(s4.count() == 2);
 }
 
+TEST_CASE("specular regions: fill_spans closes a window across weakly polarized gaps only",
+          "[polarization][specular]") {
+  // two U-shaped windows (DoLP 0.3) open at the top: in the first the gap is weakly polarized
+  // glass (0.05, below the threshold, above span_min_dolp), in the second a matte mullion (0)
+  const int w = 130, h = 80;
+  image<float> dolp(w, h);
+  fill(dolp, {0, 0, w - 1, h - 1}, 0.0f);
+  const rect first{20, 10, 79, 59}, second{90, 10, 119, 59};
+  fill(dolp, first, 0.3f);
+  fill(dolp, {40, 10, 49, 49}, 0.05f);
+  fill(dolp, second, 0.3f);
+  fill(dolp, {100, 10, 104, 49}, 0.0f);
+  specular_parameters p;
+  p.dolp_threshold = 0.1f;
+  image<std::int32_t> labels(w, h);
+  specular_regions plain = configured(w, h, p);
+  REQUIRE(plain.compute(dolp.view(), labels.view()).ok());
+  REQUIRE(plain.count() == 2);
+  CHECK(plain.regions()[0].area == 60 * 50 - 10 * 40);
+  p.fill_spans = true;
+  specular_regions spans = configured(w, h, p);
+  REQUIRE(spans.compute(dolp.view(), labels.view()).ok());
+  REQUIRE(spans.count() == 2);
+  CHECK(spans.regions()[0].area == 60 * 50);           // closed
+  CHECK(spans.regions()[1].area == 30 * 50 - 5 * 40);  // the mullion stays out
+  for (int y = 10; y <= 49; ++y) CHECK(labels(45, y) == 1);
+  // a gap wider than max_span_gap stays open
+  p.max_span_gap = 9;
+  specular_regions narrow = configured(w, h, p);
+  REQUIRE(narrow.compute(dolp.view(), labels.view()).ok());
+  CHECK(narrow.regions()[0].area == 60 * 50 - 10 * 40);
+}
+
 TEST_CASE("specular regions: caller memory and bad input", "[polarization][specular][errors]") {
   specular_parameters p;
   const std::size_t bytes = specular_regions::workspace_bytes(50, 40, p);
@@ -203,6 +236,12 @@ TEST_CASE("specular regions: caller memory and bad input", "[polarization][specu
   CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
   bad = p;
   bad.cleanup_radius = -1;
+  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.max_span_gap = 0;
+  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.span_min_dolp = NAN;
   CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
   CHECK(t.configure(0, 40, p).code() == errc::empty_image);
 }
@@ -377,6 +416,45 @@ TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings 
   }
 }
 
+TEST_CASE("plane fill: with keep_in_front, disparities in front of the plane are kept",
+          "[polarization][plane]") {
+  // the window's pixels: a third behind the plane (a reflection), a third in front (an
+  // occluder, the scene's 30..40), the rest as they are (in front, some invalid)
+  fill_scene s;
+  for (int y = s.window.y0; y <= s.window.y1; ++y)
+    for (int x = s.window.x0; x <= s.window.x1; ++x)
+      if ((x + y) % 3 == 0) s.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
+  image<float> before(fill_scene::w, fill_scene::h);
+  for (int y = 0; y < fill_scene::h; ++y)
+    for (int x = 0; x < fill_scene::w; ++x) before(x, y) = s.disparity(x, y);
+  specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
+  image<std::int32_t> labels(fill_scene::w, fill_scene::h);
+  REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
+  plane_fill_parameters p;
+  p.keep_in_front = 1.0f;
+  plane_fill filler;
+  REQUIRE(filler.configure(fill_scene::w, fill_scene::h, p).ok());
+  plane_fill_result results[4];
+  image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
+  REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
+              .ok());
+  REQUIRE(results[1].outcome == fill_outcome::filled);
+  long replaced = 0, wrong = 0;
+  for (int y = s.window.y0; y <= s.window.y1; ++y)
+    for (int x = s.window.x0; x <= s.window.x1; ++x) {
+      const float was = before(x, y);
+      const bool behind = !std::isfinite(was) || was < fill_scene::truth(x, y);
+      replaced += behind;
+      if (behind)
+        wrong += !(std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)) < 0.1) || filled(x, y) != 255;
+      else
+        wrong += s.disparity(x, y) != was || filled(x, y) != 0;
+    }
+  CHECK(wrong == 0);
+  CHECK(replaced > 50 * 40 / 3);
+  CHECK(results[1].filled_pixels == replaced);
+}
+
 TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][errors]") {
   fill_scene s;
   specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
@@ -419,5 +497,8 @@ TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][erro
   CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
   bad = p;
   bad.min_inlier_share = 1.5f;
+  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
+  bad = p;
+  bad.keep_in_front = NAN;
   CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
 }

@@ -213,6 +213,8 @@ std::unique_ptr<any_polarized> build_polarized(const match_config& c, int w, int
   p.fill_planes = c.fill_planes;
   p.specular.dolp_threshold = c.dolp_threshold;
   p.specular.cleanup_radius = c.cleanup_radius;
+  p.specular.fill_spans = c.span_gap > 0;
+  if (c.span_gap > 0) p.specular.max_span_gap = c.span_gap;
   auto m = std::make_unique<polarized_matcher<Dense>>(w, h, p, c.threads);
   if (!m->state()) {
     error = m->state();
@@ -286,6 +288,9 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
   long radius = c.cleanup_radius;
   if (!args.get_int("--specular-cleanup", 0, 16, radius, error)) return false;
   c.cleanup_radius = static_cast<int>(radius);
+  long gap = c.span_gap;
+  if (!args.get_int("--span-gap", 0, 65535, gap, error)) return false;
+  c.span_gap = static_cast<int>(gap);
   if (args.has("--no-plane-fill")) c.fill_planes = false;
   if (status s = check_mosaic_format(c.mosaic); !s && c.mosaic.bits != 0) {
     error = std::string("--polar-pattern: ") + s.message();

@@ -37,9 +37,14 @@ struct polarized_parameters {
   specular_parameters specular = [] {
     specular_parameters s;
     s.dolp_threshold = 0.10f;
+    s.fill_spans = true;
     return s;
   }();
-  plane_fill_parameters fill{};
+  plane_fill_parameters fill = [] {
+    plane_fill_parameters f;
+    f.keep_in_front = 2.0f;
+    return f;
+  }();
   bool fill_planes = true;  // false: only demosaic and match (DoLP and regions still computed)
 };
 

@@ -18,7 +18,10 @@
 //            of the ring is below min_inlier_share or their RMS residual above max_rms.
 //   check    a plane that goes negative at a pixel of the region is rejected (a disparity
 //            d = f b / Z >= 0; a wrong extrapolation across a large region does this first).
-//   fill     every pixel of the region gets the plane's disparity (the input image is written).
+//   fill     every pixel of the region gets the plane's disparity (the input image is written),
+//            except, with keep_in_front >= 0, those whose disparity lies more than that above the
+//            plane: a mirror's reflection and what is seen through glass lie behind it, so a
+//            disparity in front of it belongs to something that occludes it (a tree, a pole).
 //
 // It needs only a float disparity image (+inf or NaN invalid), the DoLP image and the labels of
 // specular_regions, so it works after any dense matcher. A plane_fill object is configured once
@@ -198,6 +201,9 @@ struct plane_fill_parameters {
   float min_inlier_share = 0.5f;        // of the (thinned) ring, in [0, 1]
   float max_rms = 0.5f;                 // px, RMS residual of the inliers
   ransac_parameters ransac;
+  // px: a disparity more than this above the plane (in front of the surface) is kept; < 0
+  // replaces every pixel of the region
+  float keep_in_front = -1.0f;
 };
 
 enum class fill_outcome : std::uint8_t {
@@ -264,6 +270,7 @@ class plane_fill {
       return {errc::bad_parameter, "plane fill: inlier threshold must be positive"};
     if (!(p.ransac.min_spread >= 0.0f))
       return {errc::bad_parameter, "plane fill: minimum spread must be >= 0"};
+    if (std::isnan(p.keep_in_front)) return {errc::bad_parameter, "plane fill: keep-in-front margin is NaN"};
     return {};
   }
 
@@ -427,7 +434,10 @@ class plane_fill {
     for (int y = b.y0; y <= b.y1; ++y)
       for (int x = b.x0; x <= b.x1; ++x)
         if (labels(x, y) == id) {
-          disparity(x, y) = static_cast<float>(fit.plane.at(x, y));
+          const float d = static_cast<float>(fit.plane.at(x, y));
+          const float own = disparity(x, y);
+          if (p.keep_in_front >= 0.0f && std::isfinite(own) && own > d + p.keep_in_front) continue;
+          disparity(x, y) = d;
           if (filled.data != nullptr) filled(x, y) = 255;
           ++pixels;
         }

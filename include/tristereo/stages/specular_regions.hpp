@@ -8,7 +8,13 @@
 //      than it. The square is clipped at the image border (pixels outside do not count), so a
 //      region touching the border is not eaten from there;
 //   3. connected components (4- or 8-connectivity), two raster passes with union-find;
-//      components of fewer than min_area pixels are dropped.
+//      components of fewer than min_area pixels are dropped;
+//   4. (fill_spans) each component is filled across its gaps: along every row, and then along
+//      every column, runs of at most max_span_gap pixels of no component between two of its
+//      pixels join it,
+//      and the components are found again (touching ones merge). Windows are convex, and glass
+//      that reflects something dark or is seen face-on polarizes too little in places, which
+//      leaves a window in fragments that a plane fit cannot use.
 // Labels are 1..count in the raster order of each region's first pixel; 0 is not specular.
 //
 // A specular_regions object is configured once for an image size: it takes all its memory then
@@ -35,6 +41,9 @@ struct specular_parameters {
   int cleanup_radius = 1;        // r of the square, 0..16; 0 skips the cleanup
   int min_area = 64;             // pixels, >= 1
   connectivity neighbours = connectivity::eight;
+  bool fill_spans = false;  // step 4
+  int max_span_gap = 24;    // step 4 fills gaps of at most this many pixels, 1..65535
+  float span_min_dolp = 0.03f;  // whose pixels all have at least this DoLP, in [0, 1]
 };
 
 // Inclusive pixel bounds.
@@ -137,6 +146,10 @@ class specular_regions {
       return {errc::bad_parameter, "specular regions: minimum area must be at least 1"};
     if (p.neighbours != connectivity::four && p.neighbours != connectivity::eight)
       return {errc::bad_parameter, "specular regions: connectivity must be 4 or 8"};
+    if (p.max_span_gap < 1 || p.max_span_gap > 65535)
+      return {errc::bad_parameter, "specular regions: span gap must be 1 to 65535 pixels"};
+    if (!(p.span_min_dolp >= 0.0f && p.span_min_dolp <= 1.0f))
+      return {errc::bad_parameter, "specular regions: span DoLP must be in [0, 1]"};
     return {};
   }
 
@@ -196,6 +209,16 @@ class specular_regions {
       detail::binary_morph_square(mask_, mask_, tmp_, r, true, pad_);
     }
     label_components(labels);
+    if (params_.fill_spans && count_ > 0) {
+      fill_spans(dolp, labels);
+      for (int y = 0; y < h; ++y) {
+        const std::int32_t* l = labels.row(y);
+        std::uint8_t* m = mask_.row(y);
+        for (int x = 0; x < w; ++x) m[x] = static_cast<std::uint8_t>(l[x] != 0);
+      }
+      count_ = 0;
+      label_components(labels);
+    }
     return {};
   }
 
@@ -222,9 +245,54 @@ class specular_regions {
     parent_ = ws.take<std::int32_t>(labels_capacity_);
     area_ = ws.take<std::int32_t>(labels_capacity_);
     regions_ = ws.take<specular_region>(region_capacity_);
+    column_label_ = ws.take<std::int32_t>(static_cast<std::size_t>(width));
+    column_y_ = ws.take<std::int32_t>(static_cast<std::size_t>(width));
+    column_polarized_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width));
     mask_ = {m, width, height, width};
     tmp_ = {t, width, height, width};
-    return m && t && pad_ && parent_ && area_ && regions_;
+    return m && t && pad_ && parent_ && area_ && regions_ && column_label_ && column_y_ && column_polarized_;
+  }
+
+  // Step 4 on final labels: rows first, then columns (which see the rows' fill).
+  void fill_spans(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
+    const int w = width_, h = height_, gap = params_.max_span_gap;
+    const float low = params_.span_min_dolp;
+    for (int y = 0; y < h; ++y) {
+      std::int32_t* l = labels.row(y);
+      const float* d = dolp.row(y);
+      int last = -1;  // the previous labelled pixel of the row
+      bool polarized = true;  // every pixel since then has DoLP >= low (NaN has not)
+      for (int x = 0; x < w; ++x) {
+        if (!l[x]) {
+          polarized = polarized && d[x] >= low;
+          continue;
+        }
+        if (last >= 0 && l[last] == l[x] && x - last - 1 <= gap && polarized)
+          for (int k = last + 1; k < x; ++k) l[k] = l[x];
+        last = x;
+        polarized = true;
+      }
+    }
+    for (int x = 0; x < w; ++x) {
+      column_y_[x] = -1;
+      column_polarized_[x] = 1;
+    }
+    for (int y = 0; y < h; ++y) {
+      const std::int32_t* l = labels.row(y);
+      const float* d = dolp.row(y);
+      for (int x = 0; x < w; ++x) {
+        if (!l[x]) {
+          column_polarized_[x] = static_cast<std::uint8_t>(column_polarized_[x] && d[x] >= low);
+          continue;
+        }
+        const int last = column_y_[x];
+        if (last >= 0 && column_label_[x] == l[x] && y - last - 1 <= gap && column_polarized_[x])
+          for (int k = last + 1; k < y; ++k) labels.row(k)[x] = l[x];
+        column_label_[x] = l[x];
+        column_y_[x] = y;
+        column_polarized_[x] = 1;
+      }
+    }
   }
 
   void label_components(image_view<std::int32_t> labels) noexcept {
@@ -314,6 +382,9 @@ class specular_regions {
   std::int32_t* parent_ = nullptr;
   std::int32_t* area_ = nullptr;
   specular_region* regions_ = nullptr;
+  std::int32_t* column_label_ = nullptr;  // step 4: per column, the last labelled pixel's label
+  std::int32_t* column_y_ = nullptr;      // and row (-1: none yet)
+  std::uint8_t* column_polarized_ = nullptr;  // and whether the DoLP stayed >= span_min_dolp since
   int count_ = 0;
 };
 
