@@ -32,8 +32,10 @@ struct polarized_parameters {
   matcher_parameters matcher{};  // the dense matcher's
   mosaic_format mosaic{};        // filter pattern and significant bits
   demosaic_mode demosaic = demosaic_mode::bilinear;
-  // DoLP threshold 0.10 measured on the synthetic window scenes (README): glass seen nearly
-  // face-on polarizes little (Fresnel), so the stage's generic 0.25 misses shop windows
+  // Measured on the synthetic window scenes (README): glass seen nearly face-on polarizes
+  // little (Fresnel), so the DoLP threshold is 0.10 rather than the stage's generic 0.25 and
+  // regions are filled across their weakly polarized gaps; occluders in front of the glass keep
+  // their disparities, and a ring 40 % of whose pixels agree is enough for a plane
   specular_parameters specular = [] {
     specular_parameters s;
     s.dolp_threshold = 0.10f;
@@ -42,7 +44,8 @@ struct polarized_parameters {
   }();
   plane_fill_parameters fill = [] {
     plane_fill_parameters f;
-    f.keep_in_front = 2.0f;
+    f.keep_in_front = 1.0f;
+    f.min_inlier_share = 0.4f;
     return f;
   }();
   bool fill_planes = true;  // false: only demosaic and match (DoLP and regions still computed)
