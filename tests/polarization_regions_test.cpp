@@ -228,21 +228,17 @@ TEST_CASE("specular regions: caller memory and bad input", "[polarization][specu
   CHECK(s.compute(other.view(), labels.view()).code() == errc::size_mismatch);
   CHECK(s.compute({dolp.data(), 50, 40, 20}, labels.view()).code() == errc::bad_stride);
   CHECK(s.compute({nullptr, 50, 40, 50}, labels.view()).code() == errc::empty_image);
-  specular_parameters bad = p;
-  bad.dolp_threshold = 0.0f;
-  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.min_area = 0;
-  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.cleanup_radius = -1;
-  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.max_span_gap = 0;
-  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.span_min_dolp = NAN;
-  CHECK(t.configure(50, 40, bad).code() == errc::bad_parameter);
+  // each parameter out of its range is refused
+  auto refused = [&](void (*change)(specular_parameters&)) {
+    specular_parameters bad = p;
+    change(bad);
+    return t.configure(50, 40, bad).code() == errc::bad_parameter;
+  };
+  CHECK(refused([](specular_parameters& q) { q.dolp_threshold = 0.0f; }));
+  CHECK(refused([](specular_parameters& q) { q.min_area = 0; }));
+  CHECK(refused([](specular_parameters& q) { q.cleanup_radius = -1; }));
+  CHECK(refused([](specular_parameters& q) { q.max_span_gap = 0; }));
+  CHECK(refused([](specular_parameters& q) { q.span_min_dolp = NAN; }));
   CHECK(t.configure(0, 40, p).code() == errc::empty_image);
 }
 
@@ -343,6 +339,12 @@ struct fill_scene {
       disparity(118 + 6 * i, 84) = static_cast<float>(truth(118 + 6 * i, 84));  // 5 valid
     for (const rect& q : {window, negative, poor, sparse}) fill(dolp, q, 0.7f);
   }
+  image<float> disparity_copy() const {
+    image<float> c(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) c(x, y) = disparity(x, y);
+    return c;
+  }
 };
 
 }  // namespace
@@ -350,9 +352,7 @@ struct fill_scene {
 TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings are left alone",
           "[polarization][plane]") {
   fill_scene s;
-  image<float> before(fill_scene::w, fill_scene::h);
-  for (int y = 0; y < fill_scene::h; ++y)
-    for (int x = 0; x < fill_scene::w; ++x) before(x, y) = s.disparity(x, y);
+  const image<float> before = s.disparity_copy();
 
   specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
   image<std::int32_t> labels(fill_scene::w, fill_scene::h);
@@ -424,9 +424,7 @@ TEST_CASE("plane fill: with keep_in_front, disparities in front of the plane are
   for (int y = s.window.y0; y <= s.window.y1; ++y)
     for (int x = s.window.x0; x <= s.window.x1; ++x)
       if ((x + y) % 3 == 0) s.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
-  image<float> before(fill_scene::w, fill_scene::h);
-  for (int y = 0; y < fill_scene::h; ++y)
-    for (int x = 0; x < fill_scene::w; ++x) before(x, y) = s.disparity(x, y);
+  const image<float> before = s.disparity_copy();
   specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
   image<std::int32_t> labels(fill_scene::w, fill_scene::h);
   REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
@@ -489,16 +487,13 @@ TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][erro
         errc::bad_parameter);
   CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 0, nullptr)
             .ok());
-  plane_fill_parameters bad = p;
-  bad.ring_width = 0;
-  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.ransac.inlier_threshold = 0.0f;
-  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.min_inlier_share = 1.5f;
-  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
-  bad = p;
-  bad.keep_in_front = NAN;
-  CHECK(g.configure(10, 10, bad).code() == errc::bad_parameter);
+  auto refused = [&](void (*change)(plane_fill_parameters&)) {
+    plane_fill_parameters bad = p;
+    change(bad);
+    return g.configure(10, 10, bad).code() == errc::bad_parameter;
+  };
+  CHECK(refused([](plane_fill_parameters& q) { q.ring_width = 0; }));
+  CHECK(refused([](plane_fill_parameters& q) { q.ransac.inlier_threshold = 0.0f; }));
+  CHECK(refused([](plane_fill_parameters& q) { q.min_inlier_share = 1.5f; }));
+  CHECK(refused([](plane_fill_parameters& q) { q.keep_in_front = NAN; }));
 }
