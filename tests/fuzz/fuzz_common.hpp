@@ -239,6 +239,7 @@ inline tristereo::matcher_parameters make_parameters(input& in, int width, int p
   p.vertical_ratio = in.byte() % 2 ? 1.0f : in.any_float({1.0f, 0.5f, 1.5f, 2.0f, 0.125f, 8.0f, 0.1f, 9.0f, 0.7f, nan, inf, 0.0f, -1.0f});
   p.weight_regularization = in.byte() % 8 == 0 ? in.u16() : 256;
   p.max_threads = in.byte() % 16 == 0 ? in.range(-2, 70) : in.range(1, 4);
+  p.exact_sums = in.byte() % 4 == 0;
   return p;
 }
 

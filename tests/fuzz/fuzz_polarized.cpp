@@ -41,6 +41,9 @@ polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int 
     s.cleanup_radius = in.byte() % 8 == 0 ? in.range(-1, 17) : in.range(0, 2);
     s.min_area = in.byte() % 8 == 0 ? in.range(-1, 5000) : in.range(1, 40);
     s.neighbours = static_cast<connectivity>(in.byte() % 8 == 0 ? in.byte() : (in.flag() ? 4 : 8));
+    s.fill_spans = in.flag();
+    s.max_span_gap = in.byte() % 8 == 0 ? in.range(-1, 70000) : in.range(1, 64);
+    s.span_min_dolp = in.any_float({0.03f, 0.0f, 1.0f, -0.1f, fuzz::nan, 0.5f});
   }
   plane_fill_parameters& f = p.fill;
   if (in.byte() % 2) {
@@ -56,6 +59,7 @@ polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int 
     f.ransac.inlier_threshold = in.any_float({1.0f, 0.25f, 0.0f, -1.0f, fuzz::nan, 1e30f});
     f.ransac.min_spread = in.any_float({2.0f, 0.0f, -1.0f, fuzz::nan, 1e6f});
     f.ransac.seed = in.u64();
+    f.keep_in_front = in.any_float({1.0f, -1.0f, 0.0f, 100.0f, fuzz::nan, fuzz::inf});
   }
   p.fill_planes = in.byte() % 4 != 0;
   return p;
