@@ -23,6 +23,16 @@
 #define TRISTEREO_ALWAYS_INLINE inline
 #endif
 
+// Loops over a kernel's paths (a compile-time count) unrolled before GCC decides which arrays
+// of vectors live in registers: without it the per-path minima of a sweep go through the stack.
+#if defined(__clang__)
+#define TRISTEREO_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define TRISTEREO_UNROLL _Pragma("GCC unroll 16")
+#else
+#define TRISTEREO_UNROLL
+#endif
+
 TRISTEREO_NAMESPACE_BEGIN
 namespace simd {
 

@@ -91,12 +91,12 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
   if (x1 < 0) x1 = w;
   for (int x = x0; x < x1; ++x) {
     std::uint8_t* o = out + (x - x0) * pixel_stride;
+    b8 code[Window::planes];  // broadcast once per pixel (a byte broadcast costs a shuffle)
+    TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) code[j] = b8(brow[j][x]);
     for (int d0 = 0; d0 < disparities; d0 += n) {
       b8 acc(std::uint8_t{0});
-      for (int j = 0; j < Window::planes; ++j) {
-        const b8 code(brow[j][x]);
-        acc = acc + simd::popcount8<A>(code ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
-      }
+      TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j)
+        acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
       if (d0 + n - 1 > x) {  // some lanes have d > x: no partner pixel
         const int t = x - d0;
         acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);

@@ -95,6 +95,14 @@ class path_aggregation {
     bytes_ = compact || max_cost + penalties.p2 < 0xFF;
     stride_ = bytes_ ? padded_disparities<std::uint8_t, A>(disparities) : padded_disparities<std::uint16_t, A>(disparities);
     penalties_ = penalties;
+    {
+      // all ones in the lanes of the last vector past the disparities (of the path type)
+      const int tail = static_cast<int>(disparities - (stride_ - static_cast<std::ptrdiff_t>(lanes_of_path())));
+      for (int i = 0; i < max_lanes; ++i) {
+        pad8_[i] = i < tail ? 0 : 0xFF;
+        pad16_[i] = sum_pad_[i] = i < tail ? 0 : 0xFFFF;
+      }
+    }
     for (int i = 0; i < 256; ++i) {
       int p2 = penalties.p2;
       if (penalties.adaptive_scale != 0)
@@ -233,11 +241,15 @@ class path_aggregation {
   // The row paths read a row written long before; their blocks carry guard lanes, so the
   // neighbours are plain unaligned loads, which keeps the shuffle port free. limit[p] is the
   // predecessor's minimum plus P2, saturated to the type.
+  // Padded lanes: the last vector's costs are ORed with all ones there (pad), which saturates
+  // every path cost to the guard, and its sums likewise (sum_pad); branch-free, so that the
+  // compiler keeps the paths in registers.
   template <int NP, int Dir, class P, class F>
-  TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors, int tail,
-                                            const P* const (&prev)[NP], const std::uint16_t (&prev_min)[NP],
-                                            const std::uint16_t (&limit)[NP], std::uint16_t p1, P* const (&out)[NP],
-                                            std::uint16_t (&out_min)[NP], F* forward, std::uint16_t* total) noexcept {
+  TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors, const P* pad,
+                                            const std::uint16_t* sum_pad, const P* const (&prev)[NP],
+                                            const std::uint16_t (&prev_min)[NP], const std::uint16_t (&limit)[NP],
+                                            std::uint16_t p1, P* const (&out)[NP], std::uint16_t (&out_min)[NP],
+                                            F* forward, std::uint16_t* total) noexcept {
     using bp = simd::batch<P, A>;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
     constexpr int sums = lanes / lanes16;  // uint16 vectors per path vector
@@ -245,17 +257,16 @@ class path_aggregation {
     static_assert(!compact || sizeof(P) == 1, "compact sums come from byte paths");
     const bp guard(static_cast<P>(~P{0}));
     const bp vp1(static_cast<P>(p1));
-    const bp iota = simd::iota<P, A>();
     bp base[NP], cap[NP], low[NP];
-    for (int p = 0; p < NP; ++p) {
+    TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) {
       base[p] = bp(static_cast<P>(prev_min[p]));
       cap[p] = bp(static_cast<P>(limit[p]));
       low[p] = guard;
     }
     for (int k = 0; k < vectors; ++k) {
       const int e = k * lanes;
-      const bool last = k + 1 == vectors && tail < lanes;
-      const bp c = load_cost<P>(cost + e);
+      const bool last = k + 1 == vectors;
+      const bp c = load_cost<P>(cost + e) | simd::load_aligned<P, A>(last ? pad : zero_lanes<P>());
       b16 s[sums];
       bp l[NP];
       if constexpr (Dir > 0) {
@@ -267,7 +278,7 @@ class path_aggregation {
       } else {
         for (int h = 0; h < sums; ++h) s[h] = simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
       }
-      for (int p = 0; p < NP; ++p) {
+      TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) {
         const P* q = prev[p] + e;
         const bp here = simd::load_aligned<P, A>(q);
         bp neighbours;
@@ -279,8 +290,7 @@ class path_aggregation {
           neighbours = xsimd::min(simd::load<P, A>(q - 1), simd::load<P, A>(q + 1));
         }
         const bp t = xsimd::min(xsimd::min(here, xsimd::sadd(neighbours, vp1)), cap[p]);
-        l[p] = xsimd::sadd(c, t - base[p]);  // t >= base; saturates only in compact mode
-        if (last) l[p] = xsimd::select(iota < bp(static_cast<P>(tail)), l[p], guard);
+        l[p] = xsimd::sadd(c, t - base[p]);  // t >= base; saturates only in compact mode and padding
         simd::store_aligned(out[p] + e, l[p]);
         low[p] = xsimd::min(low[p], l[p]);
         if constexpr (Dir < 0 || !compact) accumulate(s, l[p]);
@@ -292,11 +302,8 @@ class path_aggregation {
         simd::store_stream(forward + e, f);
         continue;
       }
-      if (last)  // padded lanes of S hold all ones
-        for (int h = 0; h < sums; ++h)
-          s[h] = xsimd::select(simd::iota<std::uint16_t, A>() + b16(static_cast<std::uint16_t>(h * lanes16)) <
-                                   b16(static_cast<std::uint16_t>(tail)),
-                               s[h], b16(std::uint16_t{0xFFFF}));
+      for (int h = 0; h < sums; ++h)  // padded lanes of S hold all ones
+        s[h] = s[h] | simd::load_aligned<std::uint16_t, A>(last ? sum_pad + h * lanes16 : zero_lanes<std::uint16_t>());
       // the forward sums go to a volume read again only a whole sweep later: stream them
       for (int h = 0; h < sums; ++h) {
         if constexpr (Dir > 0)
@@ -364,7 +371,7 @@ class path_aggregation {
 
     const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const int vectors = static_cast<int>(stride_ / lanes);
-    const int tail = disparities_ - (vectors - 1) * lanes;
+    const P* const pad = reinterpret_cast<const P*>(sizeof(P) == 1 ? pad8_ : reinterpret_cast<const std::uint8_t*>(pad16_));
     const bool adaptive = penalties_.adaptive_scale != 0;
     P* const horizontal = reinterpret_cast<P*>(t.horizontal);
     P* const zero_block = horizontal + 2 * block;
@@ -412,8 +419,9 @@ class path_aggregation {
         const bool inside = guide_previous != nullptr && xp >= 0 && xp < w;
         limit[r + 1] = limit_of(prev_min[r + 1], adaptive && inside ? p2_[absdiff(guide[x], guide_previous[xp])] : penalties_.p2);
       }
-      pixel<np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, tail, prev, prev_min, limit, penalties_.p1, out,
-                           out_min, forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
+      pixel<np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, sum_pad_, prev, prev_min, limit,
+                           penalties_.p1, out, out_min, forward + x * stride_,
+                           total != nullptr ? total + x * stride_ : nullptr);
       horizontal_min[j & 1] = out_min[0];
       for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = out_min[r + 1];
       if (j == 0 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
@@ -423,6 +431,14 @@ class path_aggregation {
     source.row_done(y, x0, x1, s);
   }
 
+  // Lanes of the path type, and a vector's worth of zero lanes of any type.
+  std::size_t lanes_of_path() const noexcept { return bytes_ ? simd::lanes<std::uint8_t, A>() : simd::lanes<std::uint16_t, A>(); }
+  template <class T>
+  static const T* zero_lanes() noexcept {
+    static_assert(sizeof(T) <= sizeof(std::uint16_t), "bytes or uint16");
+    alignas(64) static constexpr std::uint16_t zeros[max_lanes] = {};
+    return reinterpret_cast<const T*>(zeros);
+  }
   static int absdiff(std::uint8_t a, std::uint8_t b) noexcept { return a > b ? a - b : b - a; }
   std::size_t path_bytes() const noexcept { return bytes_ ? 1 : 2; }
   // a block: the disparity run and one guard vector
@@ -438,6 +454,12 @@ class path_aggregation {
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
   std::uint16_t p2_[256] = {};
+  // the padded lanes' masks (see pixel): for byte and uint16 paths, and for S
+  static constexpr int max_lanes = 64;
+  static_assert(simd::lanes<std::uint8_t, A>() <= max_lanes, "at most 64 byte lanes");
+  alignas(64) std::uint8_t pad8_[max_lanes] = {};
+  alignas(64) std::uint16_t pad16_[max_lanes] = {};
+  alignas(64) std::uint16_t sum_pad_[max_lanes] = {};
   int max_strips_ = 1;
   int slots_ = 2;
   std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard
