@@ -174,8 +174,9 @@ class path_aggregation {
   //   std::uint16_t* total(int y)            where the backward sweep leaves the row of S (may
   //                                          be forward(y) itself in exact mode);
   //   void row_done(int y, int x0, int x1, int strip)
-  //                                          pixels [x0, x1) of row y are complete (called by
-  //                                          the strip that did them, right after).
+  //                                          the backward sweep has left S of pixels [x0, x1)
+  //                                          of row y in total(y) (called by the strip that did
+  //                                          them, right after; not by the forward sweep).
   // strips > 1 needs an executor that runs that many items at once (see executor.hpp).
   template <int Dir, class Source, class Executor>
   void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor, int strips) noexcept {
@@ -266,7 +267,7 @@ class path_aggregation {
     for (int k = 0; k < vectors; ++k) {
       const int e = k * lanes;
       const bool last = k + 1 == vectors;
-      const bp c = load_cost<P>(cost + e) | simd::load_aligned<P, A>(last ? pad : zero_lanes<P>());
+      const bp c = load_cost<P>(cost + e) | simd::load<P, A>(last ? pad : zero_lanes<P>());
       b16 s[sums];
       bp l[NP];
       if constexpr (Dir > 0) {
@@ -303,7 +304,7 @@ class path_aggregation {
         continue;
       }
       for (int h = 0; h < sums; ++h)  // padded lanes of S hold all ones
-        s[h] = s[h] | simd::load_aligned<std::uint16_t, A>(last ? sum_pad + h * lanes16 : zero_lanes<std::uint16_t>());
+        s[h] = s[h] | simd::load<std::uint16_t, A>(last ? sum_pad + h * lanes16 : zero_lanes<std::uint16_t>());
       // the forward sums go to a volume read again only a whole sweep later: stream them
       for (int h = 0; h < sums; ++h) {
         if constexpr (Dir > 0)
@@ -427,8 +428,10 @@ class path_aggregation {
       if (j == 0 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
     }
     if (s + 1 < strips) t.handoff_min[i & 1] = horizontal_min[(count - 1) & 1];
-    if (Dir > 0) simd::stream_fence();
-    source.row_done(y, x0, x1, s);
+    if constexpr (Dir > 0)
+      simd::stream_fence();
+    else
+      source.row_done(y, x0, x1, s);
   }
 
   // Lanes of the path type, and a vector's worth of zero lanes of any type.
@@ -454,12 +457,13 @@ class path_aggregation {
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
   std::uint16_t p2_[256] = {};
-  // the padded lanes' masks (see pixel): for byte and uint16 paths, and for S
+  // the padded lanes' masks (see pixel): for byte and uint16 paths, and for S (read with
+  // unaligned loads: the object may live in memory aligned only for its members)
   static constexpr int max_lanes = 64;
   static_assert(simd::lanes<std::uint8_t, A>() <= max_lanes, "at most 64 byte lanes");
-  alignas(64) std::uint8_t pad8_[max_lanes] = {};
-  alignas(64) std::uint16_t pad16_[max_lanes] = {};
-  alignas(64) std::uint16_t sum_pad_[max_lanes] = {};
+  std::uint8_t pad8_[max_lanes] = {};
+  std::uint16_t pad16_[max_lanes] = {};
+  std::uint16_t sum_pad_[max_lanes] = {};
   int max_strips_ = 1;
   int slots_ = 2;
   std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard
