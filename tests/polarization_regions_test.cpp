@@ -453,6 +453,69 @@ TEST_CASE("plane fill: with keep_in_front, disparities in front of the plane are
   CHECK(results[1].filled_pixels == replaced);
 }
 
+TEST_CASE("plane fill: with reflection_reach, patches behind the plane framed by it get the plane",
+          "[polarization][plane]") {
+  // beside the window, past a mullion on the plane: an unlabelled pane showing a reflection
+  // (behind the plane), framed by the facade; below it a patch as far behind, framed by
+  // something else (what is seen past a facade's edge); and a patch in front of the plane
+  fill_scene s;
+  const rect pane{105, 35, 116, 60}, past{104, 76, 112, 80}, front{105, 63, 116, 67};
+  for (int y = 0; y < fill_scene::h; ++y)
+    for (int x = 0; x < fill_scene::w; ++x) {
+      const double t = fill_scene::truth(x, y);
+      if (pane.contains(x, y)) s.disparity(x, y) = static_cast<float>(t - 5.0);
+      if (rect{past.x0 - 2, past.y0 - 2, past.x1 + 2, past.y1 + 2}.contains(x, y))
+        s.disparity(x, y) = static_cast<float>(past.contains(x, y) ? t - 5.0 : t + 9.0);
+      if (front.contains(x, y)) s.disparity(x, y) = static_cast<float>(t + 4.0);
+    }
+  const image<float> before = s.disparity_copy();
+  specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
+  image<std::int32_t> labels(fill_scene::w, fill_scene::h);
+  REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
+  REQUIRE(regions.count() == 4);
+  plane_fill_parameters p;
+  p.reflection_reach = 24;
+  plane_fill filler;
+  REQUIRE(filler.configure(fill_scene::w, fill_scene::h, p).ok());
+  plane_fill_result results[4];
+  image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
+  REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
+              .ok());
+  REQUIRE(results[1].outcome == fill_outcome::filled);
+  long pane_wrong = 0, kept_wrong = 0, changed = 0, wrong_change = 0, mask_errors = 0;
+  for (int y = 0; y < fill_scene::h; ++y)
+    for (int x = 0; x < fill_scene::w; ++x) {
+      const double t = fill_scene::truth(x, y);
+      if (pane.contains(x, y)) pane_wrong += !(std::fabs(s.disparity(x, y) - t) < 0.1);
+      if (past.contains(x, y) || front.contains(x, y)) kept_wrong += s.disparity(x, y) != before(x, y);
+      if (s.window.contains(x, y)) continue;
+      const bool moved = !(s.disparity(x, y) == before(x, y) || (std::isinf(before(x, y)) && std::isinf(s.disparity(x, y))));
+      changed += moved;
+      // only what was behind the plane, within reach of the window, and it lands on the plane
+      if (moved)
+        wrong_change += !(before(x, y) < t - p.reflection_margin) || !(std::fabs(s.disparity(x, y) - t) < 0.1) ||
+                        x > s.window.x1 + p.reflection_reach || y > s.window.y1 + p.reflection_reach;
+      mask_errors += filled(x, y) != (moved ? 255 : 0);
+    }
+  CHECK(pane_wrong == 0);
+  CHECK(kept_wrong == 0);
+  CHECK(wrong_change == 0);
+  CHECK(mask_errors == 0);
+  CHECK(changed >= 12 * 26);  // the pane, and the corrupted ring pixels behind the plane
+  CHECK(results[1].reflection_pixels == changed);
+  CHECK(results[1].filled_pixels == 50 * 40);
+
+  // off (the default): nothing outside the window changes
+  fill_scene s2;
+  for (int y = pane.y0; y <= pane.y1; ++y)
+    for (int x = pane.x0; x <= pane.x1; ++x) s2.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
+  plane_fill plain;
+  REQUIRE(plain.configure(fill_scene::w, fill_scene::h, plane_fill_parameters{}).ok());
+  REQUIRE(plain.compute(s2.disparity.view(), s2.dolp.view(), labels.view(), regions.regions(), 4, results).ok());
+  CHECK(results[1].reflection_pixels == 0);
+  CHECK(s2.disparity(110, 40) == static_cast<float>(fill_scene::truth(110, 40) - 5.0));
+}
+
 TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][errors]") {
   fill_scene s;
   specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
@@ -496,4 +559,7 @@ TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][erro
   CHECK(refused([](plane_fill_parameters& q) { q.ransac.inlier_threshold = 0.0f; }));
   CHECK(refused([](plane_fill_parameters& q) { q.min_inlier_share = 1.5f; }));
   CHECK(refused([](plane_fill_parameters& q) { q.keep_in_front = NAN; }));
+  CHECK(refused([](plane_fill_parameters& q) { q.reflection_reach = -1; }));
+  CHECK(refused([](plane_fill_parameters& q) { q.reflection_margin = 0.0f; }));
+  CHECK(refused([](plane_fill_parameters& q) { q.reflection_support = 1.5f; }));
 }

@@ -110,7 +110,7 @@ int usage() {
                "                  [--top T.png [--weighting structure|sum] [--vertical-ratio R]]\n"
                "                  [--polar-raw P.png (instead of --left) [--polar-pattern A,B,C,D] [--polar-bits N]\n"
                "                   [--dolp dolp.png] [--dolp-threshold T] [--specular-cleanup R] [--span-gap N]\n"
-               "                   [--no-plane-fill]]\n"
+               "                   [--reflection-reach N] [--no-plane-fill]]\n"
                "                  [--wires [--wire-prob-left L.png] [--wire-prob-right R.png] [--wire-prob-top T.png]]\n"
                "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [--polarized] [--wires] [match options] [--json FILE]\n"
                "                  [--baseline opencv]\n"
@@ -122,7 +122,7 @@ int usage() {
 int cmd_match(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
   valued.insert({"--left", "--right", "--top", "--polar-raw", "--output", "--color", "--repeat", "--dolp",
-                 "--polar-pattern", "--polar-bits", "--dolp-threshold", "--specular-cleanup", "--span-gap", "--wire-prob-left", "--wire-prob-right",
+                 "--polar-pattern", "--polar-bits", "--dolp-threshold", "--specular-cleanup", "--span-gap", "--reflection-reach", "--wire-prob-left", "--wire-prob-right",
                  "--wire-prob-top"});
   std::set<std::string> flags = match_flag_options();
   flags.insert({"--timing", "--wires", "--no-plane-fill"});
@@ -315,7 +315,8 @@ std::string json_rows(const std::vector<scene_row>& rows) {
 
 int cmd_eval(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
-  valued.insert({"--dataset", "--json", "--baseline", "--cameras", "--dolp-threshold", "--specular-cleanup", "--span-gap"});
+  valued.insert({"--dataset", "--json", "--baseline", "--cameras", "--dolp-threshold", "--specular-cleanup", "--span-gap",
+                 "--reflection-reach"});
   std::set<std::string> flags = match_flag_options();
   flags.insert({"--polarized", "--no-plane-fill", "--wires"});
   arguments a;

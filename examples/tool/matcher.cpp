@@ -215,6 +215,7 @@ std::unique_ptr<any_polarized> build_polarized(const match_config& c, int w, int
   p.specular.cleanup_radius = c.cleanup_radius;
   p.specular.fill_spans = c.span_gap > 0;
   if (c.span_gap > 0) p.specular.max_span_gap = c.span_gap;
+  p.fill.reflection_reach = c.reflection_reach;
   auto m = std::make_unique<polarized_matcher<Dense>>(w, h, p, c.threads);
   if (!m->state()) {
     error = m->state();
@@ -291,6 +292,9 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
   long gap = c.span_gap;
   if (!args.get_int("--span-gap", 0, 65535, gap, error)) return false;
   c.span_gap = static_cast<int>(gap);
+  long reach = c.reflection_reach;
+  if (!args.get_int("--reflection-reach", 0, 4096, reach, error)) return false;
+  c.reflection_reach = static_cast<int>(reach);
   if (args.has("--no-plane-fill")) c.fill_planes = false;
   if (status s = check_mosaic_format(c.mosaic); !s && c.mosaic.bits != 0) {
     error = std::string("--polar-pattern: ") + s.message();

@@ -27,6 +27,7 @@ struct match_config {
   float dolp_threshold = polarized_parameters{}.specular.dolp_threshold;
   int cleanup_radius = polarized_parameters{}.specular.cleanup_radius;
   int span_gap = polarized_parameters{}.specular.max_span_gap;  // 0: no span fill
+  int reflection_reach = polarized_parameters{}.fill.reflection_reach;  // 0: no reflections step
   matcher_parameters parameters = default_parameters(64);
 
   // The defaults of the tool; see README ("Choosing parameters") for how they were measured.

@@ -35,7 +35,8 @@ struct polarized_parameters {
   // Measured on the synthetic window scenes (README): glass seen nearly face-on polarizes
   // little (Fresnel), so the DoLP threshold is 0.10 rather than the stage's generic 0.25 and
   // regions are filled across their weakly polarized gaps; occluders in front of the glass keep
-  // their disparities, and a ring 40 % of whose pixels agree is enough for a plane
+  // their disparities, a ring 40 % of whose pixels agree is enough for a plane, and patches
+  // behind a plane framed by it (unlabelled panes showing a reflection) get the plane too
   specular_parameters specular = [] {
     specular_parameters s;
     s.dolp_threshold = 0.10f;
@@ -46,6 +47,7 @@ struct polarized_parameters {
     plane_fill_parameters f;
     f.keep_in_front = 1.0f;
     f.min_inlier_share = 0.4f;
+    f.reflection_reach = 24;
     return f;
   }();
   bool fill_planes = true;  // false: only demosaic and match (DoLP and regions still computed)

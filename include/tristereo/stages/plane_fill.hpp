@@ -22,6 +22,15 @@
 //            except, with keep_in_front >= 0, those whose disparity lies more than that above the
 //            plane: a mirror's reflection and what is seen through glass lie behind it, so a
 //            disparity in front of it belongs to something that occludes it (a tree, a pole).
+//   reflections (reflection_reach > 0) glass polarizes too little to be labelled in places
+//            (face-on, or reflecting something dark), and there the matcher sees the reflection:
+//            a patch lying behind the filled plane, framed by the region and by mullions on the
+//            plane. An opaque facade shows nothing behind itself, so each 4-connected component
+//            of unlabelled pixels within reflection_reach px of the region's box whose
+//            disparities lie more than reflection_margin behind the plane gets the plane too,
+//            when at least reflection_support of its border pixels are the region or lie on the
+//            plane (within reflection_margin). What is behind the facade past its edge has a
+//            border of other surfaces and stays.
 //
 // It needs only a float disparity image (+inf or NaN invalid), the DoLP image and the labels of
 // specular_regions, so it works after any dense matcher. A plane_fill object is configured once
@@ -204,6 +213,10 @@ struct plane_fill_parameters {
   // px: a disparity more than this above the plane (in front of the surface) is kept; < 0
   // replaces every pixel of the region
   float keep_in_front = -1.0f;
+  // the reflections step (see the top): 0 turns it off
+  int reflection_reach = 0;          // px, 0..4096
+  float reflection_margin = 2.0f;    // px, > 0
+  float reflection_support = 0.6f;   // share of a component's border, in [0, 1]
 };
 
 enum class fill_outcome : std::uint8_t {
@@ -237,7 +250,8 @@ struct plane_fill_result {
   float inlier_share = 0.0f;
   float rms = 0.0f;
   disparity_plane plane;  // when a fit was made
-  int filled_pixels = 0;
+  int filled_pixels = 0;       // of the region
+  int reflection_pixels = 0;   // outside it (the reflections step)
 };
 
 class plane_fill {
@@ -271,6 +285,11 @@ class plane_fill {
     if (!(p.ransac.min_spread >= 0.0f))
       return {errc::bad_parameter, "plane fill: minimum spread must be >= 0"};
     if (std::isnan(p.keep_in_front)) return {errc::bad_parameter, "plane fill: keep-in-front margin is NaN"};
+    if (p.reflection_reach < 0 || p.reflection_reach > 4096)
+      return {errc::bad_parameter, "plane fill: reflection reach must be 0 to 4096"};
+    if (!(p.reflection_margin > 0.0f)) return {errc::bad_parameter, "plane fill: reflection margin must be positive"};
+    if (!(p.reflection_support >= 0.0f && p.reflection_support <= 1.0f))
+      return {errc::bad_parameter, "plane fill: reflection support must be in [0, 1]"};
     return {};
   }
 
@@ -344,6 +363,12 @@ class plane_fill {
         for (int x = 0; x < w; ++x) filled(x, y) = 0;
     for (int i = 0; i < count; ++i)
       results[i] = fill_region(disparity, dolp, labels, regions[i], filled);
+    if (params_.reflection_reach > 0) {
+      for (std::size_t k = 0, n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h); k < n; ++k) seen_[k] = 0;
+      for (int i = 0; i < count; ++i)
+        if (results[i].outcome == fill_outcome::filled)
+          results[i].reflection_pixels = fill_reflections(disparity, labels, regions[i], results[i].plane, i + 1, filled);
+    }
     return {};
   }
 
@@ -360,7 +385,70 @@ class plane_fill {
     xs_ = ws.take<float>(points);
     ys_ = ws.take<float>(points);
     ds_ = ws.take<float>(points);
+    if (p.reflection_reach > 0) {
+      seen_ = ws.take<std::int32_t>(pixels);
+      queue_ = ws.take<std::int32_t>(pixels);
+      if (!seen_ || !queue_) return false;
+    }
     return band_ && tmp_ && pad_ && xs_ && ys_ && ds_;
+  }
+
+  // The reflections step for one filled region (see the top); stamp marks the pixels this
+  // region has visited in seen_. Returns the pixels given the plane.
+  int fill_reflections(image_view<float> disparity, image_view<const std::int32_t> labels, const specular_region& region,
+                       const disparity_plane& plane, std::int32_t stamp, image_view<std::uint8_t> filled) noexcept {
+    const plane_fill_parameters& p = params_;
+    const int w = width_, h = height_, reach = p.reflection_reach;
+    const float margin = p.reflection_margin;
+    const pixel_box& b = region.box;
+    const int x0 = b.x0 - reach < 0 ? 0 : b.x0 - reach, x1 = b.x1 + reach >= w ? w - 1 : b.x1 + reach;
+    const int y0 = b.y0 - reach < 0 ? 0 : b.y0 - reach, y1 = b.y1 + reach >= h ? h - 1 : b.y1 + reach;
+    auto inside = [&](int x, int y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
+    // unlabelled, and behind the plane (NaN and +inf compare false)
+    auto behind = [&](int x, int y) {
+      return labels(x, y) == 0 && disparity(x, y) < static_cast<float>(plane.at(x, y)) - margin;
+    };
+    auto seen = [&](int x, int y) -> std::int32_t& { return seen_[static_cast<std::size_t>(y) * w + x]; };
+    int given = 0;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (seen(x, y) == stamp || !behind(x, y)) continue;
+        // breadth first over the component; queue_[0, n) ends up holding all of it
+        int n = 0, head = 0;
+        long support = 0, other = 0;
+        queue_[n++] = y * w + x;
+        seen(x, y) = stamp;
+        while (head < n) {
+          const int q = queue_[head++], qx = q % w, qy = q / w;
+          const int nx[4] = {qx - 1, qx + 1, qx, qx}, ny[4] = {qy, qy, qy - 1, qy + 1};
+          for (int k = 0; k < 4; ++k) {
+            const int u = nx[k], v = ny[k];
+            if (u < 0 || v < 0 || u >= w || v >= h) continue;  // the image's edge says nothing
+            if (inside(u, v) && behind(u, v)) {
+              if (seen(u, v) != stamp) {
+                seen(u, v) = stamp;
+                queue_[n++] = v * w + u;
+              }
+              continue;
+            }
+            const float d = disparity(u, v);
+            const bool on_plane = std::fabs(d - static_cast<float>(plane.at(u, v))) <= margin;  // NaN: false
+            if (inside(u, v) && (labels(u, v) == region.label || on_plane))
+              ++support;
+            else
+              ++other;
+          }
+        }
+        if (support + other == 0 || static_cast<double>(support) < static_cast<double>(p.reflection_support) * (support + other))
+          continue;
+        for (int i = 0; i < n; ++i) {
+          const int qx = queue_[i] % w, qy = queue_[i] / w;
+          disparity(qx, qy) = static_cast<float>(plane.at(qx, qy));
+          if (filled.data != nullptr) filled(qx, qy) = 255;
+        }
+        given += n;
+      }
+    return given;
   }
 
   plane_fill_result fill_region(image_view<float> disparity, image_view<const float> dolp,
@@ -456,6 +544,8 @@ class plane_fill {
   float* xs_ = nullptr;
   float* ys_ = nullptr;
   float* ds_ = nullptr;
+  std::int32_t* seen_ = nullptr;   // reflections step: the last region that visited a pixel
+  std::int32_t* queue_ = nullptr;  // reflections step: a component's pixels
 };
 
 TRISTEREO_NAMESPACE_END
