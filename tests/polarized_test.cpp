@@ -79,15 +79,17 @@ TEST_CASE("plane fill corrects the reflected depth on windows", "[polarized]") {
   CHECK(after.bad2() < 0.6 * before.bad2());
   CHECK(all_after.bad2() < all_before.bad2());
   CHECK(filled_regions > 0);
-  // only pixels of specular regions are filled, and only there does the output change
-  long outside = 0, changed_outside = 0;
+  // only pixels of specular regions and those of the reflections step are filled, and only
+  // there does the output change
+  long outside = 0, changed_outside = 0, reflections = 0;
+  for (int i = 0; i < m.region_count(); ++i) reflections += m.fill_results()[i].reflection_pixels;
   for (int y = 0; y < s.left.height(); ++y)
     for (int x = 0; x < s.left.width(); ++x) {
       const bool f = m.filled()(x, y) != 0;
       outside += f && m.labels()(x, y) == 0;
       changed_outside += !f && std::memcmp(&filled(x, y), &plain(x, y), sizeof(float)) != 0;
     }
-  CHECK(outside == 0);
+  CHECK(outside == reflections);
   CHECK(changed_outside == 0);
 }
 

@@ -60,6 +60,9 @@ polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int 
     f.ransac.min_spread = in.any_float({2.0f, 0.0f, -1.0f, fuzz::nan, 1e6f});
     f.ransac.seed = in.u64();
     f.keep_in_front = in.any_float({1.0f, -1.0f, 0.0f, 100.0f, fuzz::nan, fuzz::inf});
+    f.reflection_reach = in.byte() % 8 == 0 ? in.range(-1, 5000) : in.range(0, 32);
+    f.reflection_margin = in.any_float({2.0f, 0.5f, 0.0f, -1.0f, fuzz::nan, fuzz::inf});
+    f.reflection_support = in.any_float({0.6f, 0.0f, 1.0f, 1.5f, fuzz::nan});
   }
   p.fill_planes = in.byte() % 4 != 0;
   return p;
@@ -141,22 +144,27 @@ void run(fuzz::input& in) {
   const image_view<const std::uint8_t> filled = m.filled();
   const image_view<const float> dolp = m.dolp();
   const image_view<const std::int32_t> labels = m.labels();
+  long outside = 0;  // filled pixels of no region: the reflections step's
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float d = out.view(x, y);
       FUZZ_CHECK(filled(x, y) == 0 || filled(x, y) == 255);
       if (filled(x, y) == 255) {
-        FUZZ_CHECK(p.fill_planes && std::isfinite(d) && d >= 0.0f && labels(x, y) > 0);
+        FUZZ_CHECK(p.fill_planes && std::isfinite(d) && d >= 0.0f && (labels(x, y) > 0 || p.fill.reflection_reach > 0));
+        outside += labels(x, y) == 0;
       } else if (d != fuzz::inf) {
         FUZZ_CHECK(std::isfinite(d) && d >= -0.5f && d <= static_cast<float>(n) - 0.5f);
       }
       FUZZ_CHECK(dolp(x, y) >= 0.0f && dolp(x, y) <= 1.0f);
       FUZZ_CHECK(labels(x, y) >= 0 && labels(x, y) <= m.region_count());
     }
+  long reflections = 0;
   for (int i = 0; i < m.region_count(); ++i) {
     FUZZ_CHECK(m.regions()[i].label == i + 1);
     if (p.fill_planes) FUZZ_CHECK(m.fill_results()[i].label == i + 1);
+    if (p.fill_planes) reflections += m.fill_results()[i].reflection_pixels;
   }
+  FUZZ_CHECK(outside == reflections);
 
   // the same on a thread pool
   fuzz::buffer_image<float> again;

@@ -404,11 +404,13 @@ class plane_fill {
     const int x0 = b.x0 - reach < 0 ? 0 : b.x0 - reach, x1 = b.x1 + reach >= w ? w - 1 : b.x1 + reach;
     const int y0 = b.y0 - reach < 0 ? 0 : b.y0 - reach, y1 = b.y1 + reach >= h ? h - 1 : b.y1 + reach;
     auto inside = [&](int x, int y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
-    // unlabelled, and behind the plane (NaN and +inf compare false)
-    auto behind = [&](int x, int y) {
-      return labels(x, y) == 0 && disparity(x, y) < static_cast<float>(plane.at(x, y)) - margin;
-    };
     auto seen = [&](int x, int y) -> std::int32_t& { return seen_[static_cast<std::size_t>(y) * w + x]; };
+    // unlabelled, not given a plane yet (-1), and behind the plane (NaN and +inf compare
+    // false), where it is not negative
+    auto behind = [&](int x, int y) {
+      const float d = static_cast<float>(plane.at(x, y));
+      return labels(x, y) == 0 && seen(x, y) >= 0 && d >= 0.0f && disparity(x, y) < d - margin;
+    };
     int given = 0;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
@@ -444,6 +446,7 @@ class plane_fill {
         for (int i = 0; i < n; ++i) {
           const int qx = queue_[i] % w, qy = queue_[i] / w;
           disparity(qx, qy) = static_cast<float>(plane.at(qx, qy));
+          seen(qx, qy) = -1;
           if (filled.data != nullptr) filled(qx, qy) = 255;
         }
         given += n;
