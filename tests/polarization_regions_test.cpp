@@ -347,6 +347,24 @@ struct fill_scene {
   }
 };
 
+// The scene's 4 regions labelled and filled with some parameters.
+struct fill_run {
+  plane_fill_result results[4];
+  image<std::uint8_t> filled{fill_scene::w, fill_scene::h};
+  image<std::int32_t> labels{fill_scene::w, fill_scene::h};
+
+  fill_run(fill_scene& s, const plane_fill_parameters& p) {
+    specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
+    REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
+    REQUIRE(regions.count() == 4);
+    plane_fill filler;
+    REQUIRE(filler.configure(fill_scene::w, fill_scene::h, p).ok());
+    REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
+                .ok());
+    REQUIRE(results[1].outcome == fill_outcome::filled);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings are left alone",
@@ -425,18 +443,9 @@ TEST_CASE("plane fill: with keep_in_front, disparities in front of the plane are
     for (int x = s.window.x0; x <= s.window.x1; ++x)
       if ((x + y) % 3 == 0) s.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
   const image<float> before = s.disparity_copy();
-  specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
-  image<std::int32_t> labels(fill_scene::w, fill_scene::h);
-  REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
   plane_fill_parameters p;
   p.keep_in_front = 1.0f;
-  plane_fill filler;
-  REQUIRE(filler.configure(fill_scene::w, fill_scene::h, p).ok());
-  plane_fill_result results[4];
-  image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
-  REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
-              .ok());
-  REQUIRE(results[1].outcome == fill_outcome::filled);
+  const fill_run run(s, p);
   long replaced = 0, wrong = 0;
   for (int y = s.window.y0; y <= s.window.y1; ++y)
     for (int x = s.window.x0; x <= s.window.x1; ++x) {
@@ -444,13 +453,13 @@ TEST_CASE("plane fill: with keep_in_front, disparities in front of the plane are
       const bool behind = !std::isfinite(was) || was < fill_scene::truth(x, y);
       replaced += behind;
       if (behind)
-        wrong += !(std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)) < 0.1) || filled(x, y) != 255;
+        wrong += !(std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)) < 0.1) || run.filled(x, y) != 255;
       else
-        wrong += s.disparity(x, y) != was || filled(x, y) != 0;
+        wrong += s.disparity(x, y) != was || run.filled(x, y) != 0;
     }
   CHECK(wrong == 0);
   CHECK(replaced > 50 * 40 / 3);
-  CHECK(results[1].filled_pixels == replaced);
+  CHECK(run.results[1].filled_pixels == replaced);
 }
 
 TEST_CASE("plane fill: with reflection_reach, patches behind the plane framed by it get the plane",
@@ -469,19 +478,9 @@ TEST_CASE("plane fill: with reflection_reach, patches behind the plane framed by
       if (front.contains(x, y)) s.disparity(x, y) = static_cast<float>(t + 4.0);
     }
   const image<float> before = s.disparity_copy();
-  specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
-  image<std::int32_t> labels(fill_scene::w, fill_scene::h);
-  REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
-  REQUIRE(regions.count() == 4);
   plane_fill_parameters p;
   p.reflection_reach = 24;
-  plane_fill filler;
-  REQUIRE(filler.configure(fill_scene::w, fill_scene::h, p).ok());
-  plane_fill_result results[4];
-  image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
-  REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
-              .ok());
-  REQUIRE(results[1].outcome == fill_outcome::filled);
+  const fill_run run(s, p);
   long pane_wrong = 0, kept_wrong = 0, changed = 0, wrong_change = 0, mask_errors = 0;
   for (int y = 0; y < fill_scene::h; ++y)
     for (int x = 0; x < fill_scene::w; ++x) {
@@ -495,24 +494,22 @@ TEST_CASE("plane fill: with reflection_reach, patches behind the plane framed by
       if (moved)
         wrong_change += !(before(x, y) < t - p.reflection_margin) || !(std::fabs(s.disparity(x, y) - t) < 0.1) ||
                         x > s.window.x1 + p.reflection_reach || y > s.window.y1 + p.reflection_reach;
-      mask_errors += filled(x, y) != (moved ? 255 : 0);
+      mask_errors += run.filled(x, y) != (moved ? 255 : 0);
     }
   CHECK(pane_wrong == 0);
   CHECK(kept_wrong == 0);
   CHECK(wrong_change == 0);
   CHECK(mask_errors == 0);
   CHECK(changed >= 12 * 26);  // the pane, and the corrupted ring pixels behind the plane
-  CHECK(results[1].reflection_pixels == changed);
-  CHECK(results[1].filled_pixels == 50 * 40);
+  CHECK(run.results[1].reflection_pixels == changed);
+  CHECK(run.results[1].filled_pixels == 50 * 40);
 
   // off (the default): nothing outside the window changes
   fill_scene s2;
   for (int y = pane.y0; y <= pane.y1; ++y)
     for (int x = pane.x0; x <= pane.x1; ++x) s2.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
-  plane_fill plain;
-  REQUIRE(plain.configure(fill_scene::w, fill_scene::h, plane_fill_parameters{}).ok());
-  REQUIRE(plain.compute(s2.disparity.view(), s2.dolp.view(), labels.view(), regions.regions(), 4, results).ok());
-  CHECK(results[1].reflection_pixels == 0);
+  const fill_run plain(s2, plane_fill_parameters{});
+  CHECK(plain.results[1].reflection_pixels == 0);
   CHECK(s2.disparity(110, 40) == static_cast<float>(fill_scene::truth(110, 40) - 5.0));
 }
 
