@@ -280,21 +280,15 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
     }
     for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = a[i];
   }
-  long bits = 0;
-  if (!args.get_int("--polar-bits", 8, 16, bits, error)) return false;
-  c.mosaic.bits = static_cast<int>(bits);  // 0: the caller takes it from the file
+  c.mosaic.bits = 0;  // 0: the caller takes it from the file
+  if (!args.get_int("--polar-bits", 8, 16, c.mosaic.bits, error)) return false;
   double t = c.dolp_threshold;
   if (!args.get_double("--dolp-threshold", 0.01, 1.0, t, error)) return false;
   c.dolp_threshold = static_cast<float>(t);
-  long radius = c.cleanup_radius;
-  if (!args.get_int("--specular-cleanup", 0, 16, radius, error)) return false;
-  c.cleanup_radius = static_cast<int>(radius);
-  long gap = c.span_gap;
-  if (!args.get_int("--span-gap", 0, 65535, gap, error)) return false;
-  c.span_gap = static_cast<int>(gap);
-  long reach = c.reflection_reach;
-  if (!args.get_int("--reflection-reach", 0, 4096, reach, error)) return false;
-  c.reflection_reach = static_cast<int>(reach);
+  if (!args.get_int("--specular-cleanup", 0, 16, c.cleanup_radius, error) ||
+      !args.get_int("--span-gap", 0, 65535, c.span_gap, error) ||
+      !args.get_int("--reflection-reach", 0, 4096, c.reflection_reach, error))
+    return false;
   if (args.has("--no-plane-fill")) c.fill_planes = false;
   if (status s = check_mosaic_format(c.mosaic); !s && c.mosaic.bits != 0) {
     error = std::string("--polar-pattern: ") + s.message();

@@ -66,6 +66,12 @@ class arguments {
     value = v;
     return true;
   }
+  bool get_int(const std::string& name, int lo, int hi, int& value, std::string& error) const {
+    long v = value;
+    if (!get_int(name, lo, hi, v, error)) return false;
+    value = static_cast<int>(v);
+    return true;
+  }
   bool get_double(const std::string& name, double lo, double hi, double& value, std::string& error) const {
     auto it = values_.find(name);
     if (it == values_.end()) return true;

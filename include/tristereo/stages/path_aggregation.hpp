@@ -100,7 +100,7 @@ class path_aggregation {
       const int tail = static_cast<int>(disparities - (stride_ - static_cast<std::ptrdiff_t>(lanes_of_path())));
       for (int i = 0; i < max_lanes; ++i) {
         pad8_[i] = i < tail ? 0 : 0xFF;
-        pad16_[i] = sum_pad_[i] = i < tail ? 0 : 0xFFFF;
+        pad16_[i] = i < tail ? 0 : 0xFFFF;
       }
     }
     for (int i = 0; i < 256; ++i) {
@@ -243,7 +243,8 @@ class path_aggregation {
   // neighbours are plain unaligned loads, which keeps the shuffle port free. limit[p] is the
   // predecessor's minimum plus P2, saturated to the type.
   // Padded lanes: the last vector's costs are ORed with all ones there (pad), which saturates
-  // every path cost to the guard, and its sums likewise (sum_pad); branch-free, so that the
+  // every path cost to the guard, and its sums likewise (sum_pad, the uint16 mask of the same
+  // lanes); branch-free, so that the
   // compiler keeps the paths in registers.
   template <int NP, int Dir, class P, class F>
   TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors, const P* pad,
@@ -420,7 +421,7 @@ class path_aggregation {
         const bool inside = guide_previous != nullptr && xp >= 0 && xp < w;
         limit[r + 1] = limit_of(prev_min[r + 1], adaptive && inside ? p2_[absdiff(guide[x], guide_previous[xp])] : penalties_.p2);
       }
-      pixel<np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, sum_pad_, prev, prev_min, limit,
+      pixel<np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, prev_min, limit,
                            penalties_.p1, out, out_min, forward + x * stride_,
                            total != nullptr ? total + x * stride_ : nullptr);
       horizontal_min[j & 1] = out_min[0];
@@ -457,13 +458,13 @@ class path_aggregation {
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
   std::uint16_t p2_[256] = {};
-  // the padded lanes' masks (see pixel): for byte and uint16 paths, and for S (read with
-  // unaligned loads: the object may live in memory aligned only for its members)
+  // the padded lanes' masks (see pixel): pad8_ for byte paths, pad16_ for uint16 paths and for
+  // S (the same lanes; read with unaligned loads: the object may live in memory aligned only
+  // for its members)
   static constexpr int max_lanes = 64;
   static_assert(simd::lanes<std::uint8_t, A>() <= max_lanes, "at most 64 byte lanes");
   std::uint8_t pad8_[max_lanes] = {};
   std::uint16_t pad16_[max_lanes] = {};
-  std::uint16_t sum_pad_[max_lanes] = {};
   int max_strips_ = 1;
   int slots_ = 2;
   std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard

@@ -11,8 +11,8 @@
 //      components of fewer than min_area pixels are dropped;
 //   4. (fill_spans) each component is filled across its gaps: along every row, and then along
 //      every column, runs of at most max_span_gap pixels of no component between two of its
-//      pixels join it,
-//      and the components are found again (touching ones merge). Windows are convex, and glass
+//      pixels, all with DoLP >= span_min_dolp, join it, and the components are found again
+//      (touching ones merge). Windows are convex, and glass
 //      that reflects something dark or is seen face-on polarizes too little in places, which
 //      leaves a window in fragments that a plane fit cannot use.
 // Labels are 1..count in the raster order of each region's first pixel; 0 is not specular.
