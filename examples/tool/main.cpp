@@ -122,8 +122,8 @@ int usage() {
 int cmd_match(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
   valued.insert({"--left", "--right", "--top", "--polar-raw", "--output", "--color", "--repeat", "--dolp",
-                 "--polar-pattern", "--polar-bits", "--dolp-threshold", "--specular-cleanup", "--span-gap", "--reflection-reach", "--wire-prob-left", "--wire-prob-right",
-                 "--wire-prob-top"});
+                 "--polar-pattern", "--polar-bits", "--wire-prob-left", "--wire-prob-right", "--wire-prob-top"});
+  valued.insert(polar_valued_options().begin(), polar_valued_options().end());
   std::set<std::string> flags = match_flag_options();
   flags.insert({"--timing", "--wires", "--no-plane-fill"});
   arguments a;
@@ -315,8 +315,8 @@ std::string json_rows(const std::vector<scene_row>& rows) {
 
 int cmd_eval(const std::vector<std::string>& args) {
   std::set<std::string> valued = match_valued_options();
-  valued.insert({"--dataset", "--json", "--baseline", "--cameras", "--dolp-threshold", "--specular-cleanup", "--span-gap",
-                 "--reflection-reach"});
+  valued.insert({"--dataset", "--json", "--baseline", "--cameras"});
+  valued.insert(polar_valued_options().begin(), polar_valued_options().end());
   std::set<std::string> flags = match_flag_options();
   flags.insert({"--polarized", "--no-plane-fill", "--wires"});
   arguments a;

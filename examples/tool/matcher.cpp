@@ -24,6 +24,10 @@ const std::set<std::string>& match_valued_options() {
                                           "--level-weights", "--weighting", "--vertical-ratio", "--weight-regularization"};
   return s;
 }
+const std::set<std::string>& polar_valued_options() {
+  static const std::set<std::string> s = {"--dolp-threshold", "--specular-cleanup", "--span-gap", "--reflection-reach"};
+  return s;
+}
 const std::set<std::string>& match_flag_options() {
   static const std::set<std::string> s = {"--no-subpixel", "--exact-sums"};
   return s;

@@ -37,6 +37,8 @@ struct match_config {
 // Options every matching command accepts (besides its own).
 const std::set<std::string>& match_valued_options();
 const std::set<std::string>& match_flag_options();
+// The specular-region and plane-fill options of read_polar_config that match and eval share.
+const std::set<std::string>& polar_valued_options();
 // Reads them from parsed arguments; -d is required when require_disparities.
 bool read_match_config(const arguments& args, bool require_disparities, match_config& config, std::string& error);
 
