@@ -104,6 +104,25 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
     for (int i = 0; i < n16; ++i) m = a[i] < m ? a[i] : m;
     REQUIRE(simd::reduce_min<A>(va) == m);
     REQUIRE(simd::kernel::reduce_min<A>(va, xsimd::generic{}) == m);
+    // min_broadcast: the minimum in every lane (the SGM kernel's horizontal path)
+    simd::min_broadcast<A>(va).store_aligned(out);
+    simd::kernel::min_broadcast<A>(va, xsimd::generic{}).store_aligned(gen);
+    for (int i = 0; i < n16; ++i) {
+      REQUIRE(out[i] == m);
+      REQUIRE(gen[i] == m);
+    }
+    {
+      alignas(64) std::uint8_t small[64], got8[64];
+      for (auto& v : small) v = static_cast<std::uint8_t>(trial % 2 ? r.next() : 200 + r.uniform(0, 8));
+      const b8 vs = b8::load_aligned(small);
+      std::uint8_t m8 = small[0];
+      for (int i = 0; i < n8; ++i) m8 = small[i] < m8 ? small[i] : m8;
+      REQUIRE(simd::reduce_min<A>(vs) == m8);
+      simd::min_broadcast<A>(vs).store_aligned(got8);
+      for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == m8);
+      simd::kernel::min_broadcast<A>(vs, xsimd::generic{}).store_aligned(got8);
+      for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == m8);
+    }
     int first = -1;
     for (int i = 0; i < n16 && first < 0; ++i)
       if (a[i] == b[0]) first = i;

@@ -249,6 +249,15 @@ inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xs
   return static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_and_si128(m, _mm_set1_epi16(0xff)))));
 }
 template <class A>
+inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  return _mm_shuffle_epi8(_mm_minpos_epu16(x), _mm_set1_epi16(0x0100));
+}
+template <class A>
+inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x, requires_arch<xsimd::sse4_1>) noexcept {
+  const __m128i m = _mm_min_epu8(x, _mm_srli_epi16(x, 8));
+  return _mm_shuffle_epi8(_mm_minpos_epu16(_mm_and_si128(m, _mm_set1_epi16(0xff))), _mm_setzero_si128());
+}
+template <class A>
 inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
                                              requires_arch<xsimd::sse4_1>) noexcept {
   return _mm_alignr_epi8(cur, prev, 15);
@@ -342,6 +351,17 @@ inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xs
   const __m128i m = _mm_min_epu8(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
   const __m128i n = _mm_min_epu8(m, _mm_srli_epi16(m, 8));
   return static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_and_si128(n, _mm_set1_epi16(0xff)))));
+}
+template <class A>
+inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  const __m128i m = _mm_min_epu16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+  return _mm256_broadcastw_epi16(_mm_minpos_epu16(m));
+}
+template <class A>
+inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx2>) noexcept {
+  const __m128i m = _mm_min_epu8(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+  const __m128i n = _mm_min_epu8(m, _mm_srli_epi16(m, 8));
+  return _mm256_broadcastb_epi8(_mm_minpos_epu16(_mm_and_si128(n, _mm_set1_epi16(0xff))));
 }
 template <class A>
 inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
@@ -445,6 +465,20 @@ inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<xs
   const __m128i n = _mm_min_epu8(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
   const __m128i o = _mm_min_epu8(n, _mm_srli_epi16(n, 8));
   return static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_and_si128(o, _mm_set1_epi16(0xff)))));
+}
+// (the minimum stays in a vector register: no round trip through a general register)
+template <class A>
+inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+  const __m256i m = _mm256_min_epu16(_mm512_maskz_extracti64x4_epi64(0xff, x, 0), _mm512_maskz_extracti64x4_epi64(0xff, x, 1));
+  const __m128i n = _mm_min_epu16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  return _mm512_maskz_broadcastw_epi16(~__mmask32{0}, _mm_minpos_epu16(n));
+}
+template <class A>
+inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x, requires_arch<xsimd::avx512bw>) noexcept {
+  const __m256i m = _mm256_min_epu8(_mm512_maskz_extracti64x4_epi64(0xff, x, 0), _mm512_maskz_extracti64x4_epi64(0xff, x, 1));
+  const __m128i n = _mm_min_epu8(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  const __m128i o = _mm_min_epu8(n, _mm_srli_epi16(n, 8));
+  return _mm512_maskz_broadcastb_epi8(~__mmask64{0}, _mm_minpos_epu16(_mm_and_si128(o, _mm_set1_epi16(0xff))));
 }
 template <class A>
 inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
@@ -708,6 +742,15 @@ inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch
   std::memcpy(p, &four, sizeof four);
 }
 #endif
+// min_broadcast elsewhere: the scalar minimum, broadcast (after every arch's reduce_min)
+template <class A>
+inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x, requires_arch<generic>) noexcept {
+  return batch<std::uint16_t, A>(reduce_min<A>(x, A{}));
+}
+template <class A>
+inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+  return batch<std::uint8_t, A>(reduce_min<A>(x, A{}));
+}
 }  // namespace kernel
 
 // ---------------------------------------------------------------- public API
@@ -755,6 +798,15 @@ inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x) noexcept {
 template <class A>
 inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x) noexcept {
   return kernel::reduce_min<A>(x, A{});
+}
+// The smallest lane in every lane (8- or 16-bit lanes).
+template <class A>
+inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x) noexcept {
+  return kernel::min_broadcast<A>(x, A{});
+}
+template <class A>
+inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x) noexcept {
+  return kernel::min_broadcast<A>(x, A{});
 }
 // The low and the high half of x, zero-extended to 16 bits.
 template <class A>

@@ -107,7 +107,7 @@ class path_aggregation {
       int p2 = penalties.p2;
       if (penalties.adaptive_scale != 0)
         p2 = penalties.p2 * penalties.adaptive_scale / (penalties.adaptive_scale + i);
-      p2_[i] = static_cast<std::uint16_t>(p2 < penalties.p1 ? penalties.p1 : p2);
+      p2_[255 + i] = p2_[255 - i] = static_cast<std::uint16_t>(p2 < penalties.p1 ? penalties.p1 : p2);
     }
     // strips narrower than a few dozen pixels would spend more time waiting than working
     max_strips_ = strips < (width + minimum_strip - 1) / minimum_strip ? strips : (width + minimum_strip - 1) / minimum_strip;
@@ -158,7 +158,8 @@ class path_aggregation {
       t.horizontal = ws.take<std::uint8_t>(3 * static_cast<std::size_t>(block_bytes()));
       t.handoff = ws.take<std::uint8_t>(2 * static_cast<std::size_t>(block_bytes()));
       t.costs = ws.take<std::uint8_t>(strip_cost_bytes(cost_stride));
-      ok = ok && t.horizontal && t.handoff && t.costs;
+      t.p2 = ws.take<std::uint8_t>(static_cast<std::size_t>(sweep_paths) * static_cast<std::size_t>(width_) * path_bytes());
+      ok = ok && t.horizontal && t.handoff && t.costs && t.p2;
     }
     return ok;
   }
@@ -214,6 +215,7 @@ class path_aggregation {
     std::uint8_t* handoff = nullptr;     // the last horizontal block of a row, for the next strip (2 rows)
     std::uint16_t handoff_min[2] = {0, 0};
     std::uint8_t* costs = nullptr;
+    std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_p2)
   };
 
   // Costs of path type P, read from the uint8 cost row.
@@ -240,32 +242,28 @@ class path_aggregation {
   // Path 0 is the horizontal one: its predecessor was stored a moment ago, so its d-1 / d+1
   // neighbours come from register shifts (an overlapping load would miss store forwarding).
   // The row paths read a row written long before; their blocks carry guard lanes, so the
-  // neighbours are plain unaligned loads, which keeps the shuffle port free. limit[p] is the
-  // predecessor's minimum plus P2, saturated to the type.
+  // neighbours are plain unaligned loads, which keeps the shuffle port free. base[p]: the
+  // predecessor's minimum in every lane; cap[p]: that plus P2, saturated to the type; low[p]
+  // is left holding the minima of the new costs (lane-wise, over the vectors). V: vectors per
+  // pixel, or 0 when known only at run time.
   // Padded lanes: the last vector's costs are ORed with all ones there (pad), which saturates
   // every path cost to the guard, and its sums likewise (sum_pad, the uint16 mask of the same
-  // lanes); branch-free, so that the
-  // compiler keeps the paths in registers.
-  template <int NP, int Dir, class P, class F>
-  TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors, const P* pad,
+  // lanes); branch-free, so that the compiler keeps the paths in registers.
+  template <int V, int NP, int Dir, class P, class F>
+  TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors_at_run_time, const P* pad,
                                             const std::uint16_t* sum_pad, const P* const (&prev)[NP],
-                                            const std::uint16_t (&prev_min)[NP], const std::uint16_t (&limit)[NP],
-                                            std::uint16_t p1, P* const (&out)[NP], std::uint16_t (&out_min)[NP],
-                                            F* forward, std::uint16_t* total) noexcept {
+                                            const simd::batch<P, A> (&base)[NP], const simd::batch<P, A> (&cap)[NP],
+                                            const simd::batch<P, A>& vp1, P* const (&out)[NP],
+                                            simd::batch<P, A> (&low)[NP], F* forward, std::uint16_t* total) noexcept {
     using bp = simd::batch<P, A>;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
     constexpr int sums = lanes / lanes16;  // uint16 vectors per path vector
     constexpr bool compact = sizeof(F) == 1;
     static_assert(!compact || sizeof(P) == 1, "compact sums come from byte paths");
+    const int vectors = V > 0 ? V : vectors_at_run_time;
     const bp guard(static_cast<P>(~P{0}));
-    const bp vp1(static_cast<P>(p1));
-    bp base[NP], cap[NP], low[NP];
-    TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) {
-      base[p] = bp(static_cast<P>(prev_min[p]));
-      cap[p] = bp(static_cast<P>(limit[p]));
-      low[p] = guard;
-    }
-    for (int k = 0; k < vectors; ++k) {
+    TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) low[p] = guard;
+    for (int k = 0; k < vectors; ++k) {  // (V > 0: unrolled by the compiler)
       const int e = k * lanes;
       const bool last = k + 1 == vectors;
       const bp c = load_cost<P>(cost + e) | simd::load<P, A>(last ? pad : zero_lanes<P>());
@@ -314,7 +312,6 @@ class path_aggregation {
           simd::store_aligned(total + e + h * lanes16, s[h]);
       }
     }
-    for (int p = 0; p < NP; ++p) out_min[p] = simd::reduce_min<A>(low[p]);
   }
 
   int strip_width(int strips) const noexcept { return (width_ + strips - 1) / strips; }
@@ -335,25 +332,65 @@ class path_aggregation {
         }
         std::memset(mins_[k][r], 0, static_cast<std::size_t>(blocks) * sizeof(std::uint16_t));
       }
-    for (int s = 0; s < strips; ++s) std::memset(strips_[s].horizontal, 0, 3 * static_cast<std::size_t>(block_bytes()));
+    for (int s = 0; s < strips; ++s) {
+      std::memset(strips_[s].horizontal, 0, 3 * static_cast<std::size_t>(block_bytes()));
+      if (penalties_.adaptive_scale == 0) {
+        const int n = sweep_paths * width_;
+        if (bytes_)
+          std::memset(strips_[s].p2, penalties_.p2, static_cast<std::size_t>(n));
+        else
+          for (int k = 0; k < n; ++k) reinterpret_cast<std::uint16_t*>(strips_[s].p2)[k] = penalties_.p2;
+      }
+    }
   }
 
   template <int Dir, class Source>
   void sweep_strip(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
-    if (compact_)
-      strip_row<Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
-    else if (bytes_)
-      strip_row<Dir, std::uint8_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
-    else
-      strip_row<Dir, std::uint16_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
+    if (!compact_) {
+      if (bytes_)
+        strip_row<0, Dir, std::uint8_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
+      else
+        strip_row<0, Dir, std::uint16_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
+      return;
+    }
+    // the default mode's common vector counts get a pixel loop with the count known at
+    // compile time (unrolled, no tail test: a sixth faster); others take the general one
+    // (each more instance costs compile time)
+    switch (stride_ / static_cast<std::ptrdiff_t>(vector_bytes)) {
+      case 1: return strip_row<1, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
+      case 2: return strip_row<2, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
+      case 4: return strip_row<4, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
+      default: return strip_row<0, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
+    }
   }
 
-  // Step i of the sweep (row y), pixels of strip s; P: path cost type, F: S_f type.
-  template <int Dir, class P, class F, class Source>
+  // The P2 of every path for each pixel of step i of strip s (j-th pixel in sweep order at
+  // p2[path * width + j]), from the guide's steps; constant when P2 is not adaptive (filled
+  // by reset()).
+  template <int Dir, class P>
+  void fill_p2(const std::uint8_t* guide, const std::uint8_t* guide_previous, int x0, int count, P* p2) const noexcept {
+    const int w = width_;
+    const P constant = static_cast<P>(penalties_.p2);
+    const std::uint16_t* step = p2_ + 255;  // step[a - b]: the P2 across intensities a, b
+    for (int j = 0; j < count; ++j) {
+      const int x = Dir > 0 ? x0 + j : x0 + count - 1 - j;
+      p2[j] = x - Dir >= 0 && x - Dir < w ? static_cast<P>(step[guide[x] - guide[x - Dir]]) : constant;
+      for (int r = 0; r < row_paths; ++r) {
+        const int xp = x + (row_paths == 3 ? (r - 1) * Dir : 0);
+        p2[(r + 1) * w + j] = guide_previous != nullptr && xp >= 0 && xp < w
+                                  ? static_cast<P>(step[guide[x] - guide_previous[xp]])
+                                  : constant;
+      }
+    }
+  }
+
+  // Step i of the sweep (row y), pixels of strip s; P: path cost type, F: S_f type, V: vectors
+  // per pixel (0: known only at run time).
+  template <int V, int Dir, class P, class F, class Source>
   void strip_row(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
+    using bp = simd::batch<P, A>;
     constexpr int np = sweep_paths;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
-    constexpr std::uint16_t saturated = static_cast<P>(~P{0});
     const int w = width_;
     const int y = Dir > 0 ? i : height - 1 - i;
     // strips in sweep order: forward from the left edge, backward from the right edge
@@ -364,71 +401,66 @@ class path_aggregation {
       return;
     }
     const int x0 = Dir > 0 ? first : w - last, x1 = Dir > 0 ? last : w - first;  // image columns
+    const int count = last - first;
     strip& t = strips_[s];
     source.cost(y, x0, x1, t.costs, cost_stride, s);
-    const std::uint8_t* guide = source.guide(y);
-    const std::uint8_t* guide_previous = i > 0 ? source.guide(y - Dir) : nullptr;
+    P* const p2 = reinterpret_cast<P*>(t.p2);
+    if (penalties_.adaptive_scale != 0)
+      fill_p2<Dir>(source.guide(y), i > 0 ? source.guide(y - Dir) : nullptr, x0, count, p2);
     F* const forward = reinterpret_cast<F*>(source.forward(y));
     std::uint16_t* const total = Dir < 0 ? source.total(y) : nullptr;
 
     const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const int vectors = static_cast<int>(stride_ / lanes);
     const P* const pad = reinterpret_cast<const P*>(sizeof(P) == 1 ? pad8_ : reinterpret_cast<const std::uint8_t*>(pad16_));
-    const bool adaptive = penalties_.adaptive_scale != 0;
     P* const horizontal = reinterpret_cast<P*>(t.horizontal);
     P* const zero_block = horizontal + 2 * block;
     P* const handoff_in = s > 0 ? reinterpret_cast<P*>(strips_[s - 1].handoff) + (i & 1) * block : zero_block;
     P* const handoff_out = reinterpret_cast<P*>(t.handoff) + (i & 1) * block;
     const int slot = i % slots_, previous_slot = (i + slots_ - 1) % slots_;
     P* rows[3][2];
-    std::uint16_t* mins[3][2];
+    P* mins[3][2];  // each block's minimum, in the path type (broadcast straight from memory)
     for (int r = 0; r < row_paths; ++r) {
       rows[r][0] = reinterpret_cast<P*>(rows_[previous_slot][r] + guard_bytes());
       rows[r][1] = reinterpret_cast<P*>(rows_[slot][r] + guard_bytes());
-      mins[r][0] = mins_[previous_slot][r];
-      mins[r][1] = mins_[slot][r];
+      mins[r][0] = reinterpret_cast<P*>(mins_[previous_slot][r]);
+      mins[r][1] = reinterpret_cast<P*>(mins_[slot][r]);
     }
-    std::uint16_t horizontal_min[2] = {0, 0};
-    auto limit_of = [&](std::uint16_t prev_min, std::uint16_t p2) {
-      const int v = prev_min + p2;
-      return static_cast<std::uint16_t>(v < saturated ? v : saturated);
-    };
+    const bp vp1(static_cast<P>(penalties_.p1));
+    // the horizontal path's predecessor minimum, in every lane: none at the image edge (a
+    // path starts with L = C), else the previous strip's last pixel
+    bp horizontal_base(static_cast<P>(s > 0 ? strips_[s - 1].handoff_min[i & 1] : 0));
 
-    const int count = last - first;
     for (int j = 0; j < count; ++j) {
       // the last pixel's row paths read the previous row at the next strip's first pixel
       if (j + 1 == count && s + 1 < strips) wait_for(head_[s + 1], i);
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
-      std::uint16_t prev_min[np];
-      std::uint16_t limit[np];
       P* out[np];
-      std::uint16_t out_min[np];
+      bp base[np], cap[np], low[np];
       // the horizontal path: its predecessor is the pixel just done, or the previous strip's last
-      const bool starts = j == 0;
-      prev[0] = starts ? handoff_in : horizontal + ((j - 1) & 1) * block;
-      prev_min[0] = starts ? (s > 0 ? strips_[s - 1].handoff_min[i & 1] : std::uint16_t{0}) : horizontal_min[(j - 1) & 1];
+      prev[0] = j == 0 ? handoff_in : horizontal + ((j - 1) & 1) * block;
       out[0] = j + 1 == count && s + 1 < strips ? handoff_out : horizontal + (j & 1) * block;
-      const bool inside_row = x - Dir >= 0 && x - Dir < w;
-      limit[0] = limit_of(prev_min[0], adaptive && inside_row ? p2_[absdiff(guide[x], guide[x - Dir])] : penalties_.p2);
-      for (int r = 0; r < row_paths; ++r) {
+      base[0] = horizontal_base;
+      // (the predecessor's minimum plus P2, saturated)
+      cap[0] = xsimd::sadd(horizontal_base, bp(p2[j]));
+      TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) {
         // predecessor column in the previous row (-1 and w are the zero guards): the forward
         // sweep reads x-1, x, x+1 (8 paths) or x (4 paths), the backward sweep the mirror image
         const int xp = x + (row_paths == 3 ? (r - 1) * Dir : 0);
         prev[r + 1] = rows[r][0] + (xp + 1) * block;
-        prev_min[r + 1] = mins[r][0][xp + 1];
         out[r + 1] = rows[r][1] + (x + 1) * block;
-        const bool inside = guide_previous != nullptr && xp >= 0 && xp < w;
-        limit[r + 1] = limit_of(prev_min[r + 1], adaptive && inside ? p2_[absdiff(guide[x], guide_previous[xp])] : penalties_.p2);
+        base[r + 1] = bp(mins[r][0][xp + 1]);
+        cap[r + 1] = xsimd::sadd(base[r + 1], bp(p2[(r + 1) * w + j]));
       }
-      pixel<np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, prev_min, limit,
-                           penalties_.p1, out, out_min, forward + x * stride_,
-                           total != nullptr ? total + x * stride_ : nullptr);
-      horizontal_min[j & 1] = out_min[0];
-      for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = out_min[r + 1];
+      pixel<V, np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, base, cap, vp1, out, low,
+                              forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
+      // the horizontal minimum is wanted at once (the next pixel): it stays in a vector
+      horizontal_base = simd::min_broadcast<A>(low[0]);
+      TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = simd::reduce_min<A>(low[r + 1]);
       if (j == 0 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
     }
-    if (s + 1 < strips) t.handoff_min[i & 1] = horizontal_min[(count - 1) & 1];
+    if (s + 1 < strips) t.handoff_min[i & 1] = simd::reduce_min<A>(horizontal_base);
     if constexpr (Dir > 0)
       simd::stream_fence();
     else
@@ -443,7 +475,6 @@ class path_aggregation {
     alignas(64) static constexpr std::uint16_t zeros[max_lanes] = {};
     return reinterpret_cast<const T*>(zeros);
   }
-  static int absdiff(std::uint8_t a, std::uint8_t b) noexcept { return a > b ? a - b : b - a; }
   std::size_t path_bytes() const noexcept { return bytes_ ? 1 : 2; }
   // a block: the disparity run and one guard vector
   std::ptrdiff_t block_bytes() const noexcept {
@@ -457,7 +488,7 @@ class path_aggregation {
   bool bytes_ = false;
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
-  std::uint16_t p2_[256] = {};
+  std::uint16_t p2_[511] = {};  // the adaptive P2 across an intensity step a - b, at 255 + a - b
   // the padded lanes' masks (see pixel): pad8_ for byte paths, pad16_ for uint16 paths and for
   // S (the same lanes; read with unaligned loads: the object may live in memory aligned only
   // for its members)
