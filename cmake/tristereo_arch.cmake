@@ -11,7 +11,7 @@
 #       tristereo types are its own.
 #
 # Arches: sse2 (the x86-64 baseline: every tristereo operation through its generic fallback),
-# sse4_2, avx2, avx512bw, avx512_icelake (avx512bw plus VPOPCNTDQ and BITALG), neon64.
+# sse4_2, avx2, avx512bw, avx512_icelake (avx512bw plus VPOPCNTDQ, BITALG and VBMI), neon64.
 include_guard(GLOBAL)
 
 function(tristereo_arch_flags arch out)
@@ -24,8 +24,8 @@ function(tristereo_arch_flags arch out)
   elseif(arch STREQUAL "avx512bw")
     set(f -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma -mbmi -mbmi2 -mpopcnt)
   elseif(arch STREQUAL "avx512_icelake")
-    set(f -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx512vpopcntdq -mavx512bitalg -mavx2 -mfma
-          -mbmi -mbmi2 -mpopcnt)
+    set(f -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx512vpopcntdq -mavx512bitalg -mavx512vbmi -mavx2
+          -mfma -mbmi -mbmi2 -mpopcnt)
   elseif(arch STREQUAL "neon64")
     set(f "")
   else()
@@ -63,7 +63,7 @@ function(tristereo_cpu_supports arch out)
     elseif(arch STREQUAL "avx512bw")
       set(features "\"avx512f\",\"avx512cd\",\"avx512dq\",\"avx512bw\",\"avx512vl\"")
     elseif(arch STREQUAL "avx512_icelake")
-      set(features "\"avx512bw\",\"avx512vl\",\"avx512vpopcntdq\",\"avx512bitalg\"")
+      set(features "\"avx512bw\",\"avx512vl\",\"avx512vpopcntdq\",\"avx512bitalg\",\"avx512vbmi\"")
     else()
       set(features "")
     endif()

@@ -157,6 +157,14 @@ inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, 
 }
 
 template <class A>
+inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table, const batch<std::uint8_t, A>& index,
+                                        requires_arch<generic>) noexcept {
+  alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
+  index.store_aligned(v);
+  for (auto& e : v) e = table[e];
+  return batch<std::uint8_t, A>::load_aligned(v);
+}
+template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
@@ -509,6 +517,17 @@ inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, 
   return _mm512_packus_epi16(_mm512_srli_epi16(_mm512_add_epi16(lo, round), 6),
                              _mm512_srli_epi16(_mm512_add_epi16(hi, round), 6));
 }
+#if defined(__AVX512VBMI__)
+template <class A>
+inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table, const batch<std::uint8_t, A>& index,
+                                        requires_arch<xsimd::avx512bw>) noexcept {
+  // two 128-entry byte permutes; the index's top bit picks between them
+  const auto part = [table](int k) { return _mm512_loadu_si512(table + 64 * k); };
+  const __m512i low = _mm512_permutex2var_epi8(part(0), index, part(1));
+  const __m512i high = _mm512_permutex2var_epi8(part(2), index, part(3));
+  return _mm512_mask_blend_epi8(_mm512_movepi8_mask(index), low, high);
+}
+#endif
 template <class A>
 inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                       requires_arch<xsimd::avx512bw>) noexcept {
@@ -843,6 +862,11 @@ template <class A>
 inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                                const batch<std::uint8_t, A>& w) noexcept {
   return kernel::weighted_average<A>(a, b, w, A{});
+}
+// table[index] per byte (table: 256 bytes); a vector permute where the CPU has AVX-512 VBMI.
+template <class A>
+inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table, const batch<std::uint8_t, A>& index) noexcept {
+  return kernel::lookup256<A>(table, index, A{});
 }
 // (a + b + 1) / 2 per byte, without overflow.
 template <class A>

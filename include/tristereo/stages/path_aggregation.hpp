@@ -108,6 +108,7 @@ class path_aggregation {
       if (penalties.adaptive_scale != 0)
         p2 = penalties.p2 * penalties.adaptive_scale / (penalties.adaptive_scale + i);
       p2_[255 + i] = p2_[255 - i] = static_cast<std::uint16_t>(p2 < penalties.p1 ? penalties.p1 : p2);
+      p2_bytes_[255 + i] = p2_bytes_[255 - i] = static_cast<std::uint8_t>(p2_[255 + i]);  // used when P2 < 255
     }
     // strips narrower than a few dozen pixels would spend more time waiting than working
     max_strips_ = strips < (width + minimum_strip - 1) / minimum_strip ? strips : (width + minimum_strip - 1) / minimum_strip;
@@ -364,24 +365,34 @@ class path_aggregation {
     }
   }
 
-  // The P2 of every path for each pixel of step i of strip s (j-th pixel in sweep order at
-  // p2[path * width + j]), from the guide's steps; constant when P2 is not adaptive (filled
-  // by reset()).
+  // The P2 of every path for pixels [x0, x1) of a row (pixel x of path k at p2[k * width +
+  // x - x0]; path 0 the horizontal one, then the row paths as strip_row numbers them), from
+  // the guide's steps; P2 itself where the predecessor lies outside the image or there is no
+  // previous row. Constant when P2 is not adaptive (filled by reset() instead).
   template <int Dir, class P>
-  void fill_p2(const std::uint8_t* guide, const std::uint8_t* guide_previous, int x0, int count, P* p2) const noexcept {
+  void fill_p2(const std::uint8_t* guide, const std::uint8_t* guide_previous, int x0, int x1, P* p2) const noexcept {
     const int w = width_;
     const P constant = static_cast<P>(penalties_.p2);
-    const std::uint16_t* step = p2_ + 255;  // step[a - b]: the P2 across intensities a, b
-    for (int j = 0; j < count; ++j) {
-      const int x = Dir > 0 ? x0 + j : x0 + count - 1 - j;
-      p2[j] = x - Dir >= 0 && x - Dir < w ? static_cast<P>(step[guide[x] - guide[x - Dir]]) : constant;
-      for (int r = 0; r < row_paths; ++r) {
-        const int xp = x + (row_paths == 3 ? (r - 1) * Dir : 0);
-        p2[(r + 1) * w + j] = guide_previous != nullptr && xp >= 0 && xp < w
-                                  ? static_cast<P>(step[guide[x] - guide_previous[xp]])
-                                  : constant;
+    const P* step = p2_step<P>();
+    // out[x - x0] from guide[x] and other[x + offset]; [lo, hi): the pixels whose x + offset
+    // lies in the image (offset is -1, 0 or 1)
+    auto fill = [&](P* out, const std::uint8_t* other, int offset) {
+      const int lo = other == nullptr ? x1 : (x0 > -offset ? x0 : -offset);
+      const int hi = other == nullptr ? x1 : (x1 < w - offset ? x1 : w - offset);
+      for (int x = x0; x < lo; ++x) out[x - x0] = constant;
+      int x = lo;
+      if constexpr (sizeof(P) == 1) {  // a vector at a time: |a - b| and a table lookup
+        using b8 = simd::batch<std::uint8_t, A>;
+        for (; x + static_cast<int>(vector_bytes) <= hi; x += static_cast<int>(vector_bytes)) {
+          const b8 a = simd::load<std::uint8_t, A>(guide + x), b = simd::load<std::uint8_t, A>(other + x + offset);
+          simd::store(out + x - x0, simd::lookup256<A>(step, xsimd::ssub(a, b) | xsimd::ssub(b, a)));
+        }
       }
-    }
+      for (; x < hi; ++x) out[x - x0] = step[guide[x] - other[x + offset]];
+      for (x = hi; x < x1; ++x) out[x - x0] = constant;
+    };
+    fill(p2, guide, -Dir);
+    for (int r = 0; r < row_paths; ++r) fill(p2 + (r + 1) * w, guide_previous, row_paths == 3 ? (r - 1) * Dir : 0);
   }
 
   // Step i of the sweep (row y), pixels of strip s; P: path cost type, F: S_f type, V: vectors
@@ -406,7 +417,7 @@ class path_aggregation {
     source.cost(y, x0, x1, t.costs, cost_stride, s);
     P* const p2 = reinterpret_cast<P*>(t.p2);
     if (penalties_.adaptive_scale != 0)
-      fill_p2<Dir>(source.guide(y), i > 0 ? source.guide(y - Dir) : nullptr, x0, count, p2);
+      fill_p2<Dir>(source.guide(y), i > 0 ? source.guide(y - Dir) : nullptr, x0, x1, p2);
     F* const forward = reinterpret_cast<F*>(source.forward(y));
     std::uint16_t* const total = Dir < 0 ? source.total(y) : nullptr;
 
@@ -443,7 +454,7 @@ class path_aggregation {
       out[0] = j + 1 == count && s + 1 < strips ? handoff_out : horizontal + (j & 1) * block;
       base[0] = horizontal_base;
       // (the predecessor's minimum plus P2, saturated)
-      cap[0] = xsimd::sadd(horizontal_base, bp(p2[j]));
+      cap[0] = xsimd::sadd(horizontal_base, bp(p2[x - x0]));
       TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) {
         // predecessor column in the previous row (-1 and w are the zero guards): the forward
         // sweep reads x-1, x, x+1 (8 paths) or x (4 paths), the backward sweep the mirror image
@@ -451,7 +462,7 @@ class path_aggregation {
         prev[r + 1] = rows[r][0] + (xp + 1) * block;
         out[r + 1] = rows[r][1] + (x + 1) * block;
         base[r + 1] = bp(mins[r][0][xp + 1]);
-        cap[r + 1] = xsimd::sadd(base[r + 1], bp(p2[(r + 1) * w + j]));
+        cap[r + 1] = xsimd::sadd(base[r + 1], bp(p2[(r + 1) * w + x - x0]));
       }
       pixel<V, np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, base, cap, vp1, out, low,
                               forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
@@ -488,7 +499,16 @@ class path_aggregation {
   bool bytes_ = false;
   std::ptrdiff_t stride_ = 0;  // disparities padded to whole vectors of the path type
   sgm_penalties penalties_{};
-  std::uint16_t p2_[511] = {};  // the adaptive P2 across an intensity step a - b, at 255 + a - b
+  // the adaptive P2 across an intensity step a - b, at 255 + a - b (and in bytes, for byte paths)
+  std::uint16_t p2_[511] = {};
+  std::uint8_t p2_bytes_[511] = {};
+  template <class P>
+  const P* p2_step() const noexcept {  // p2_step<P>()[a - b]
+    if constexpr (sizeof(P) == 1)
+      return p2_bytes_ + 255;
+    else
+      return p2_ + 255;
+  }
   // the padded lanes' masks (see pixel): pad8_ for byte paths, pad16_ for uint16 paths and for
   // S (the same lanes; read with unaligned loads: the object may live in memory aligned only
   // for its members)
