@@ -524,5 +524,13 @@ TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline
     p.level_weights[0] = 2;
     p.level_weights[1] = 1;
     check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
+    // the sweep's pixel loops with the vector count fixed at compile time (1, 2 and 4 vectors
+    // a pixel, depending on the arch) and the general one
+    p = matcher_parameters{};
+    p.exact_sums = exact;
+    for (int n : {100, 200}) {
+      p.disparities = n;
+      check_pipeline<census_9x7, 8, 1>(230, 6, 256, p, 5 + static_cast<std::uint64_t>(n));
+    }
   }
 }
