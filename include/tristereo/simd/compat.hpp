@@ -25,8 +25,10 @@
 
 // Loops over a kernel's paths (a compile-time count) unrolled before GCC decides which arrays
 // of vectors live in registers: without it the per-path minima of a sweep go through the stack.
+// Up to 16 times: whole for such short counts, in part for a count known only at run time
+// (Clang warns when a plain "unroll" cannot unroll a loop whole).
 #if defined(__clang__)
-#define TRISTEREO_UNROLL _Pragma("unroll")
+#define TRISTEREO_UNROLL _Pragma("unroll 16")
 #elif defined(__GNUC__)
 #define TRISTEREO_UNROLL _Pragma("GCC unroll 16")
 #else

@@ -264,7 +264,7 @@ class path_aggregation {
     const int vectors = V > 0 ? V : vectors_at_run_time;
     const bp guard(static_cast<P>(~P{0}));
     TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) low[p] = guard;
-    for (int k = 0; k < vectors; ++k) {  // (V > 0: unrolled by the compiler)
+    TRISTEREO_UNROLL for (int k = 0; k < vectors; ++k) {
       const int e = k * lanes;
       const bool last = k + 1 == vectors;
       const bp c = load_cost<P>(cost + e) | simd::load<P, A>(last ? pad : zero_lanes<P>());
