@@ -355,7 +355,7 @@ class path_aggregation {
       return;
     }
     // the default mode's common vector counts get a pixel loop with the count known at
-    // compile time (unrolled, no tail test: a sixth faster); others take the general one
+    // compile time (unrolled, no tail test: about a tenth faster); others take the general one
     // (each more instance costs compile time)
     switch (stride_ / static_cast<std::ptrdiff_t>(vector_bytes)) {
       case 1: return strip_row<1, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
