@@ -15,20 +15,24 @@
 
 // Kernels whose state must stay in registers: GCC does not always inline a large kernel into
 // its sweep loop, and then spills the per-path vectors through memory.
+// (TRISTEREO_INLINE_LAMBDA: the same for a lambda, after its parameter list.)
 #if defined(__GNUC__) || defined(__clang__)
 #define TRISTEREO_ALWAYS_INLINE inline __attribute__((always_inline))
+#define TRISTEREO_INLINE_LAMBDA __attribute__((always_inline))
 #elif defined(_MSC_VER)
 #define TRISTEREO_ALWAYS_INLINE __forceinline
+#define TRISTEREO_INLINE_LAMBDA
 #else
 #define TRISTEREO_ALWAYS_INLINE inline
+#define TRISTEREO_INLINE_LAMBDA
 #endif
 
 // Loops over a kernel's paths (a compile-time count) unrolled before GCC decides which arrays
 // of vectors live in registers: without it the per-path minima of a sweep go through the stack.
-// Up to 16 times: whole for such short counts, in part for a count known only at run time
-// (Clang warns when a plain "unroll" cannot unroll a loop whole).
+// Only for short compile-time counts (Clang warns when it cannot unroll a loop whole, and a
+// count known only at run time would be unrolled in part, a large kernel 16 times over).
 #if defined(__clang__)
-#define TRISTEREO_UNROLL _Pragma("unroll 16")
+#define TRISTEREO_UNROLL _Pragma("unroll")
 #elif defined(__GNUC__)
 #define TRISTEREO_UNROLL _Pragma("GCC unroll 16")
 #else

@@ -264,7 +264,8 @@ class path_aggregation {
     const int vectors = V > 0 ? V : vectors_at_run_time;
     const bp guard(static_cast<P>(~P{0}));
     TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) low[p] = guard;
-    TRISTEREO_UNROLL for (int k = 0; k < vectors; ++k) {
+    // vector k of the pixel (d = k * lanes ...)
+    auto vector_step = [&](int k) TRISTEREO_INLINE_LAMBDA {
       const int e = k * lanes;
       const bool last = k + 1 == vectors;
       const bp c = load_cost<P>(cost + e) | simd::load<P, A>(last ? pad : zero_lanes<P>());
@@ -301,7 +302,7 @@ class path_aggregation {
         const bp f = NP == 4 ? simd::average<A>(simd::average<A>(l[0], l[1]), simd::average<A>(l[2], l[3]))
                              : simd::average<A>(l[0], l[NP - 1]);
         simd::store_stream(forward + e, f);
-        continue;
+        return;
       }
       for (int h = 0; h < sums; ++h)  // padded lanes of S hold all ones
         s[h] = s[h] | simd::load<std::uint16_t, A>(last ? sum_pad + h * lanes16 : zero_lanes<std::uint16_t>());
@@ -312,6 +313,11 @@ class path_aggregation {
         else
           simd::store_aligned(total + e + h * lanes16, s[h]);
       }
+    };
+    if constexpr (V > 0) {  // unrolled whole: the count is a small constant
+      TRISTEREO_UNROLL for (int k = 0; k < V; ++k) vector_step(k);
+    } else {
+      for (int k = 0; k < vectors; ++k) vector_step(k);
     }
   }
 
