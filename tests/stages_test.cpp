@@ -122,6 +122,13 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
       for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == m8);
       simd::kernel::min_broadcast<A>(vs, xsimd::generic{}).store_aligned(got8);
       for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == m8);
+      // lookup256 (the SGM's P2 table; every index, both halves of the table)
+      std::uint8_t table[256];
+      for (auto& v : table) v = static_cast<std::uint8_t>(r.next());
+      simd::lookup256<A>(table, x).store_aligned(got8);
+      for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == table[bytes[i]]);
+      simd::kernel::lookup256<A>(table, x, xsimd::generic{}).store_aligned(got8);
+      for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == table[bytes[i]]);
     }
     int first = -1;
     for (int i = 0; i < n16 && first < 0; ++i)
