@@ -130,6 +130,43 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
       simd::kernel::lookup256<A>(table, x, xsimd::generic{}).store_aligned(got8);
       for (int i = 0; i < n8; ++i) REQUIRE(got8[i] == table[bytes[i]]);
     }
+    {
+      // interleave (uint16): [a0, b0, a1, b1, ...] across the whole vector
+      alignas(64) std::uint16_t low[64], high[64];
+      b16 lo, hi;
+      for (int generic = 0; generic < 2; ++generic) {
+        if (generic)
+          simd::kernel::interleave<A>(va, vb, lo, hi, xsimd::generic{});
+        else
+          simd::interleave<A>(va, vb, lo, hi);
+        lo.store_aligned(low);
+        hi.store_aligned(high);
+        for (int i = 0; i < n16; ++i) {
+          const int j = 2 * i % n16;  // lanes 2i and 2i + 1 of [low, high]
+          REQUIRE((i < n16 / 2 ? low : high)[j] == a[i]);
+          REQUIRE((i < n16 / 2 ? low : high)[j + 1] == b[i]);
+        }
+      }
+      // widening_sum: the SGM's backward sums (four byte paths plus the compact S_f times 4),
+      // near the top of the range too, where the word sums wrap
+      alignas(64) std::uint8_t terms[5][64];
+      for (auto& t : terms)
+        for (auto& v : t) v = static_cast<std::uint8_t>(trial % 3 == 0 ? 255 - r.uniform(0, 3) : r.next());
+      const b8 paths[4] = {b8::load_aligned(terms[0]), b8::load_aligned(terms[1]), b8::load_aligned(terms[2]),
+                           b8::load_aligned(terms[3])};
+      simd::widening_sum<2>(paths, b8::load_aligned(terms[4]), lo, hi);
+      lo.store_aligned(low);
+      hi.store_aligned(high);
+      for (int i = 0; i < n8; ++i) {
+        const int sum = terms[0][i] + terms[1][i] + terms[2][i] + terms[3][i] + 4 * terms[4][i];
+        REQUIRE((i < n16 ? low[i] : high[i - n16]) == sum);
+      }
+      const b8 two[2] = {paths[0], paths[1]};
+      simd::widening_sum<0>(two, b8(std::uint8_t{0}), lo, hi);
+      lo.store_aligned(low);
+      hi.store_aligned(high);
+      for (int i = 0; i < n8; ++i) REQUIRE((i < n16 ? low[i] : high[i - n16]) == terms[0][i] + terms[1][i]);
+    }
     int first = -1;
     for (int i = 0; i < n16 && first < 0; ++i)
       if (a[i] == b[0]) first = i;

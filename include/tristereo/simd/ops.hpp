@@ -188,6 +188,20 @@ inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, co
   return batch<std::uint8_t, A>::load_aligned(z);
 }
 template <class A>
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
+                       batch<std::uint16_t, A>& high, requires_arch<generic>) noexcept {
+  constexpr std::size_t n = lanes<std::uint16_t, A>();
+  alignas(64) std::uint16_t x[n], y[n], z[2 * n];
+  a.store_aligned(x);
+  b.store_aligned(y);
+  for (std::size_t i = 0; i < n; ++i) {
+    z[2 * i] = x[i];
+    z[2 * i + 1] = y[i];
+  }
+  low = batch<std::uint16_t, A>::load_aligned(z);
+  high = batch<std::uint16_t, A>::load_aligned(z + n);
+}
+template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
                                      requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint16_t, A>();
@@ -305,6 +319,12 @@ inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, co
   return _mm_unpacklo_epi8(a, b);
 }
 template <class A>
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
+                       batch<std::uint16_t, A>& high, requires_arch<xsimd::sse4_1>) noexcept {
+  low = _mm_unpacklo_epi16(a, b);
+  high = _mm_unpackhi_epi16(a, b);
+}
+template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
                                      requires_arch<xsimd::sse4_1>) noexcept {
   return _mm_packus_epi16(_mm_min_epu16(lo, _mm_set1_epi16(255)), _mm_min_epu16(hi, _mm_set1_epi16(255)));
@@ -411,6 +431,14 @@ inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, co
   const __m256i x = _mm256_permute4x64_epi64(a, _MM_SHUFFLE(3, 1, 2, 0));
   const __m256i y = _mm256_permute4x64_epi64(b, _MM_SHUFFLE(3, 1, 2, 0));
   return _mm256_unpacklo_epi8(x, y);
+}
+template <class A>
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
+                       batch<std::uint16_t, A>& high, requires_arch<xsimd::avx2>) noexcept {
+  const __m256i x = _mm256_permute4x64_epi64(a, _MM_SHUFFLE(3, 1, 2, 0));
+  const __m256i y = _mm256_permute4x64_epi64(b, _MM_SHUFFLE(3, 1, 2, 0));
+  low = _mm256_unpacklo_epi16(x, y);
+  high = _mm256_unpackhi_epi16(x, y);
 }
 template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
@@ -540,6 +568,14 @@ inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, co
   return _mm512_unpacklo_epi8(_mm512_maskz_permutexvar_epi64(0xff, order, a), _mm512_maskz_permutexvar_epi64(0xff, order, b));
 }
 template <class A>
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
+                       batch<std::uint16_t, A>& high, requires_arch<xsimd::avx512bw>) noexcept {
+  const __m512i order = _mm512_set_epi64(7, 3, 6, 2, 5, 1, 4, 0);  // qwords i and i + 4 to lane i
+  const __m512i x = _mm512_maskz_permutexvar_epi64(0xff, order, a), y = _mm512_maskz_permutexvar_epi64(0xff, order, b);
+  low = _mm512_unpacklo_epi16(x, y);
+  high = _mm512_unpackhi_epi16(x, y);
+}
+template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
                                      requires_arch<xsimd::avx512bw>) noexcept {
   const __m512i cap = _mm512_set1_epi16(255);
@@ -624,6 +660,12 @@ template <class A>
 inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
                                              requires_arch<xsimd::neon64>) noexcept {
   return vzip1q_u8(a, b);
+}
+template <class A>
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
+                       batch<std::uint16_t, A>& high, requires_arch<xsimd::neon64>) noexcept {
+  low = vzip1q_u16(a, b);
+  high = vzip2q_u16(a, b);
 }
 template <class A>
 inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
@@ -803,6 +845,16 @@ inline void stream_fence() noexcept {
   _mm_sfence();
 #endif
 }
+// Asks for the cache lines of [p, p + bytes) in the second-level cache: data read again soon,
+// but not before other work has gone through the first level.
+inline void prefetch_l2(const void* p, std::size_t bytes) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(static_cast<const char*>(p) + b, 0, 2);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 // Per-byte population count.
 template <class A>
@@ -877,6 +929,31 @@ inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const bat
 template <class A>
 inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b) noexcept {
   return kernel::interleave_low<A>(a, b, A{});
+}
+// [a0, b0, a1, b1, ...] in low (the low halves of a and b) and high (the high halves).
+template <class A>
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
+                       batch<std::uint16_t, A>& high) noexcept {
+  kernel::interleave<A>(a, b, low, high, A{});
+}
+// The exact lane sums v[0] + ... + v[N-1] + (extra << Shift) of byte vectors, in 16 bits: the
+// low half of the lanes in low, the high half in high (what widen_low / widen_high of each
+// term, added, would give). The sums must stay below 65536. It adds the byte pairs as words
+// instead of widening every term (the widening shuffles share one port): the odd lanes' sum H
+// is the sum of the high bytes, and the even lanes' the word sum less H * 256 (mod 2^16, which
+// that sum fits); then one interleave.
+template <int Shift, int N, class A>
+inline void widening_sum(const batch<std::uint8_t, A> (&v)[N], const batch<std::uint8_t, A>& extra,
+                         batch<std::uint16_t, A>& low, batch<std::uint16_t, A>& high) noexcept {
+  using w = batch<std::uint16_t, A>;
+  const w e = xsimd::bitwise_cast<w>(extra);
+  w words = e << Shift, odd = (e >> 8) << Shift;
+  for (int k = 0; k < N; ++k) {
+    const w x = xsimd::bitwise_cast<w>(v[k]);
+    words = words + x;
+    odd = odd + (x >> 8);
+  }
+  interleave<A>(words - (odd << 8), odd, low, high);
 }
 // [lo..., hi...] narrowed to bytes, saturating at 255.
 template <class A>

@@ -227,14 +227,9 @@ class path_aggregation {
     else
       return simd::load_widen<A>(p);
   }
-  // s += l, in uint16 (a byte vector feeds two uint16 vectors).
+  // s += l, for uint16 paths (byte paths are summed by simd::widening_sum).
   static TRISTEREO_ALWAYS_INLINE void accumulate(b16* s, const simd::batch<std::uint16_t, A>& l) noexcept {
     s[0] = xsimd::sadd(s[0], l);
-  }
-  static TRISTEREO_ALWAYS_INLINE void accumulate(b16* s, const simd::batch<std::uint8_t, A>& l) noexcept {
-    // no overflow: at most 8 x 255 (padded lanes are set afterwards)
-    s[0] = s[0] + simd::widen_low<A>(l);
-    s[1] = s[1] + simd::widen_high<A>(l);
   }
 
   // One pixel of one sweep: every path of the sweep, and their sum. The forward sweep stores
@@ -269,15 +264,13 @@ class path_aggregation {
       const int e = k * lanes;
       const bool last = k + 1 == vectors;
       const bp c = load_cost<P>(cost + e) | simd::load<P, A>(last ? pad : zero_lanes<P>());
+      // byte paths are summed after the loop (widening_sum); uint16 ones as they come
+      constexpr bool byte_sums = sizeof(P) == 1 && (Dir < 0 || !compact);
       b16 s[sums];
       bp l[NP];
-      if constexpr (Dir > 0) {
+      if constexpr (!byte_sums && Dir > 0) {
         for (int h = 0; h < sums; ++h) s[h] = b16(std::uint16_t{0});
-      } else if constexpr (compact) {
-        const simd::batch<std::uint8_t, A> f = simd::load_aligned<std::uint8_t, A>(forward + e);
-        s[0] = simd::widen_low<A>(f) << compact_shift;
-        s[1] = simd::widen_high<A>(f) << compact_shift;
-      } else {
+      } else if constexpr (!byte_sums) {
         for (int h = 0; h < sums; ++h) s[h] = simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
       }
       TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) {
@@ -295,7 +288,16 @@ class path_aggregation {
         l[p] = xsimd::sadd(c, t - base[p]);  // t >= base; saturates only in compact mode and padding
         simd::store_aligned(out[p] + e, l[p]);
         low[p] = xsimd::min(low[p], l[p]);
-        if constexpr (Dir < 0 || !compact) accumulate(s, l[p]);
+        if constexpr (!byte_sums && (Dir < 0 || !compact)) accumulate(s, l[p]);
+      }
+      if constexpr (byte_sums) {
+        if constexpr (compact) {  // S = the compact S_f times the paths it averages, plus ours
+          simd::widening_sum<compact_shift>(l, simd::load_aligned<std::uint8_t, A>(forward + e), s[0], s[1]);
+        } else {
+          simd::widening_sum<0>(l, bp(P{0}), s[0], s[1]);
+          if constexpr (Dir < 0)
+            for (int h = 0; h < sums; ++h) s[h] = s[h] + simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
+        }
       }
       if constexpr (Dir > 0 && compact) {
         // the paths' average, rounded up at each halving
@@ -426,6 +428,8 @@ class path_aggregation {
       fill_p2<Dir>(source.guide(y), i > 0 ? source.guide(y - Dir) : nullptr, x0, x1, p2);
     F* const forward = reinterpret_cast<F*>(source.forward(y));
     std::uint16_t* const total = Dir < 0 ? source.total(y) : nullptr;
+    const F* const next_forward = Dir < 0 && y > 0 ? reinterpret_cast<const F*>(source.forward(y - 1)) : nullptr;
+    const std::size_t forward_pixel_bytes = static_cast<std::size_t>(stride_) * sizeof(F);
 
     const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const int vectors = static_cast<int>(stride_ / lanes);
@@ -470,6 +474,10 @@ class path_aggregation {
         base[r + 1] = bp(mins[r][0][xp + 1]);
         cap[r + 1] = xsimd::sadd(base[r + 1], bp(p2[(r + 1) * w + x - x0]));
       }
+      // S_f of the next row comes from memory (the forward sweep streamed it out): asked for a
+      // row ahead, into L2, while this row's work hides the wait
+      if constexpr (Dir < 0)
+        if (next_forward != nullptr) simd::prefetch_l2(next_forward + x * stride_, forward_pixel_bytes);
       pixel<V, np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, base, cap, vp1, out, low,
                               forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
       // the horizontal minimum is wanted at once (the next pixel): it stays in a vector
