@@ -939,9 +939,9 @@ inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16
 // The exact lane sums v[0] + ... + v[N-1] + (extra << Shift) of byte vectors, in 16 bits: the
 // low half of the lanes in low, the high half in high (what widen_low / widen_high of each
 // term, added, would give). The sums must stay below 65536. It adds the byte pairs as words
-// instead of widening every term (the widening shuffles share one port): the odd lanes' sum H
-// is the sum of the high bytes, and the even lanes' the word sum less H * 256 (mod 2^16, which
-// that sum fits); then one interleave.
+// instead of widening every term (shuffles, which Intel's cores run on one port): the odd
+// lanes' sum H is the sum of the high bytes, and the even lanes' the word sum less H * 256
+// (mod 2^16, which that sum fits); then one interleave.
 template <int Shift, int N, class A>
 inline void widening_sum(const batch<std::uint8_t, A> (&v)[N], const batch<std::uint8_t, A>& extra,
                          batch<std::uint16_t, A>& low, batch<std::uint16_t, A>& high) noexcept {

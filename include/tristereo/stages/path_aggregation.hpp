@@ -227,11 +227,6 @@ class path_aggregation {
     else
       return simd::load_widen<A>(p);
   }
-  // s += l, for uint16 paths (byte paths are summed by simd::widening_sum).
-  static TRISTEREO_ALWAYS_INLINE void accumulate(b16* s, const simd::batch<std::uint16_t, A>& l) noexcept {
-    s[0] = xsimd::sadd(s[0], l);
-  }
-
   // One pixel of one sweep: every path of the sweep, and their sum. The forward sweep stores
   // S_f (F: uint16, or uint8 when compact); the backward sweep adds it to its own paths and
   // stores S in total.
@@ -264,15 +259,13 @@ class path_aggregation {
       const int e = k * lanes;
       const bool last = k + 1 == vectors;
       const bp c = load_cost<P>(cost + e) | simd::load<P, A>(last ? pad : zero_lanes<P>());
-      // byte paths are summed after the loop (widening_sum); uint16 ones as they come
-      constexpr bool byte_sums = sizeof(P) == 1 && (Dir < 0 || !compact);
+      // uint16 paths (exact mode only) are summed as they come, byte paths after the loop
+      // (simd::widening_sum); the compact forward sweep averages instead
+      constexpr bool wide = sizeof(P) == 2;
       b16 s[sums];
       bp l[NP];
-      if constexpr (!byte_sums && Dir > 0) {
-        for (int h = 0; h < sums; ++h) s[h] = b16(std::uint16_t{0});
-      } else if constexpr (!byte_sums) {
-        for (int h = 0; h < sums; ++h) s[h] = simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
-      }
+      if constexpr (wide)
+        s[0] = Dir > 0 ? b16(std::uint16_t{0}) : simd::load_aligned<std::uint16_t, A>(forward + e);
       TRISTEREO_UNROLL for (int p = 0; p < NP; ++p) {
         const P* q = prev[p] + e;
         const bp here = simd::load_aligned<P, A>(q);
@@ -288,32 +281,30 @@ class path_aggregation {
         l[p] = xsimd::sadd(c, t - base[p]);  // t >= base; saturates only in compact mode and padding
         simd::store_aligned(out[p] + e, l[p]);
         low[p] = xsimd::min(low[p], l[p]);
-        if constexpr (!byte_sums && (Dir < 0 || !compact)) accumulate(s, l[p]);
+        if constexpr (wide) s[0] = xsimd::sadd(s[0], l[p]);
       }
-      if constexpr (byte_sums) {
-        if constexpr (compact) {  // S = the compact S_f times the paths it averages, plus ours
-          simd::widening_sum<compact_shift>(l, simd::load_aligned<std::uint8_t, A>(forward + e), s[0], s[1]);
-        } else {
-          simd::widening_sum<0>(l, bp(P{0}), s[0], s[1]);
-          if constexpr (Dir < 0)
-            for (int h = 0; h < sums; ++h) s[h] = s[h] + simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
-        }
+      if constexpr (!wide && !compact) {
+        simd::widening_sum<0>(l, bp(P{0}), s[0], s[1]);
+        if constexpr (Dir < 0)
+          for (int h = 0; h < sums; ++h) s[h] = s[h] + simd::load_aligned<std::uint16_t, A>(forward + e + h * lanes16);
+      } else if constexpr (compact && Dir < 0) {  // the compact S_f times the paths it averages, plus ours
+        simd::widening_sum<compact_shift>(l, simd::load_aligned<std::uint8_t, A>(forward + e), s[0], s[1]);
       }
       if constexpr (Dir > 0 && compact) {
         // the paths' average, rounded up at each halving
         const bp f = NP == 4 ? simd::average<A>(simd::average<A>(l[0], l[1]), simd::average<A>(l[2], l[3]))
                              : simd::average<A>(l[0], l[NP - 1]);
         simd::store_stream(forward + e, f);
-        return;
-      }
-      for (int h = 0; h < sums; ++h)  // padded lanes of S hold all ones
-        s[h] = s[h] | simd::load<std::uint16_t, A>(last ? sum_pad + h * lanes16 : zero_lanes<std::uint16_t>());
-      // the forward sums go to a volume read again only a whole sweep later: stream them
-      for (int h = 0; h < sums; ++h) {
-        if constexpr (Dir > 0)
-          simd::store_stream(reinterpret_cast<std::uint16_t*>(forward) + e + h * lanes16, s[h]);
-        else
-          simd::store_aligned(total + e + h * lanes16, s[h]);
+      } else {
+        for (int h = 0; h < sums; ++h)  // padded lanes of S hold all ones
+          s[h] = s[h] | simd::load<std::uint16_t, A>(last ? sum_pad + h * lanes16 : zero_lanes<std::uint16_t>());
+        // the forward sums go to a volume read again only a whole sweep later: stream them
+        for (int h = 0; h < sums; ++h) {
+          if constexpr (Dir > 0)
+            simd::store_stream(reinterpret_cast<std::uint16_t*>(forward) + e + h * lanes16, s[h]);
+          else
+            simd::store_aligned(total + e + h * lanes16, s[h]);
+        }
       }
     };
     if constexpr (V > 0) {  // unrolled whole: the count is a small constant
