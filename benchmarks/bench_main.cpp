@@ -3,6 +3,8 @@
 // OpenCV (MODE_SGBM, same image, same N, same thread count) is printed.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -70,6 +72,47 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The default pipeline (8 paths, one level) and MODE_SGBM frame by frame in turn, so that both
+// see the same moments of a shared, noisy host: the time of a benchmark run elsewhere drifts by
+// a fifth between minutes here, which a ratio of two separate benchmarks inherits. Counters:
+// the median of the frames' ratios (ours over MODE_SGBM's compute time) and each side's median.
+void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
+  using clock = std::chrono::steady_clock;
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  tool::match_config c;
+  c.parameters = tool::match_config::default_parameters(n);
+  c.threads = threads;
+  status error;
+  auto m = tool::make_matcher(c, s.w, s.h, error);
+  if (!m) {
+    state.SkipWithError(error.message());
+    return;
+  }
+  image<float> out(s.w, s.h), theirs(s.w, s.h);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
+  tool::opencv_result cv;
+  m->compute(l, r, {}, out.view());
+  tool::opencv_sgbm(l, r, n, theirs.view(), cv, tool::sgbm_mode::sgbm, threads);
+  std::vector<double> ours_ms, sgbm_ms, ratios;
+  for (auto _ : state) {
+    const auto t0 = clock::now();
+    m->compute(l, r, {}, out.view());
+    const double ours = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    tool::opencv_sgbm(l, r, n, theirs.view(), cv, tool::sgbm_mode::sgbm, threads);
+    state.SetIterationTime((ours + cv.milliseconds) * 1e-3);
+    ours_ms.push_back(ours);
+    sgbm_ms.push_back(cv.milliseconds);
+    ratios.push_back(ours / cv.milliseconds);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  state.counters["ratio"] = median(ratios);
+  state.counters["ours_ms"] = median(ours_ms);
+  state.counters["sgbm_ms"] = median(sgbm_ms);
+}
+
 // Keeps the median real time of every benchmark for the ratio table.
 class table_reporter : public benchmark::ConsoleReporter {
  public:
@@ -79,10 +122,11 @@ class table_reporter : public benchmark::ConsoleReporter {
       const bool single = r.run_type == Run::RT_Iteration && r.repetitions <= 1;
       if (median || single) {
         std::string name = r.run_name.str();
-        const std::string suffix = "/real_time";
-        if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-          name.erase(name.size() - suffix.size());
+        for (const std::string suffix : {"/real_time", "/manual_time"})
+          if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+            name.erase(name.size() - suffix.size());
         ms_[name] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : 1e-6);
+        if (auto it = r.counters.find("ratio"); it != r.counters.end()) paired_[name] = it->second.value;
       }
     }
     ConsoleReporter::ReportRuns(runs);
@@ -91,10 +135,14 @@ class table_reporter : public benchmark::ConsoleReporter {
     auto it = ms_.find(name);
     return it == ms_.end() ? NAN : it->second;
   }
+  double paired(const std::string& name) const {
+    auto it = paired_.find(name);
+    return it == paired_.end() ? NAN : it->second;
+  }
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
-                "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level | trinocular / binocular |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 levels | 4 paths, 1 level | "
+                "3 levels / 1 level | trinocular / binocular |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -104,15 +152,16 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
           const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f |\n",
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f |\n",
                       s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
-                      get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, t83 / cv, t83, t41 / cv, t41, t83 / t81,
-                      tri / t81);
+                      get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, paired(key("e2e/paired_vs_sgbm", s, n, t)),
+                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81);
         }
   }
 
  private:
   std::map<std::string, double> ms_;
+  std::map<std::string, double> paired_;  // the paired benchmarks' median ratio
 };
 
 }  // namespace
@@ -140,6 +189,8 @@ int main(int argc, char** argv) {
               ->Unit(benchmark::kMillisecond)->UseRealTime();
           benchmark::RegisterBenchmark(key("e2e/opencv_hh", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::hh, t)
               ->Unit(benchmark::kMillisecond)->UseRealTime();
+          benchmark::RegisterBenchmark(key("e2e/paired_vs_sgbm", s, n, t).c_str(), paired_e2e, s, n, t)
+              ->Unit(benchmark::kMillisecond)->UseManualTime();
         }
       }
 #define TRISTEREO_BENCH_REGISTER(arch)                                         \

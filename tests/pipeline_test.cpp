@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include <tristereo/core/thread_pool.hpp>
@@ -280,6 +285,43 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
   one.exact_sums = true;
   CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) / cells < 2.25);
   CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) / cells < 2.6);
+}
+
+TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pages", "[memory]") {
+  const auto address = [](const aligned_buffer& b) { return reinterpret_cast<std::uintptr_t>(b.data()); };
+  aligned_buffer small(100);
+  REQUIRE(!small.empty());
+  CHECK(small.size() == 128);
+  CHECK(address(small) % cache_line == 0);
+  aligned_buffer large(huge_block + 1);
+  REQUIRE(!large.empty());
+  CHECK(large.size() == huge_block + cache_line);
+  CHECK(address(large) % huge_page == 0);
+  std::memset(large.data(), 1, large.size());  // all of it is ours (ASan checks the bounds)
+  // a move keeps the block and its alignment (the sanitizer build checks the aligned delete)
+  aligned_buffer moved(std::move(large));
+  CHECK(large.empty());
+  CHECK(address(moved) % huge_page == 0);
+  small = std::move(moved);
+  CHECK(address(small) % huge_page == 0);
+  CHECK(small.size() == huge_block + cache_line);
+#if defined(__linux__)
+  // the hint is on the mapping ("hg" in its VmFlags) wherever the kernel has transparent huge pages
+  if (std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled")) {
+    std::ifstream maps("/proc/self/smaps");
+    const std::uintptr_t a = address(small);
+    std::string line;
+    bool inside = false, advised = false;
+    while (std::getline(maps, line)) {
+      unsigned long lo = 0, hi = 0;
+      if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2)  // a mapping's first line
+        inside = lo <= a && a < hi;
+      else if (inside && line.rfind("VmFlags:", 0) == 0)
+        advised = line.find(" hg") != std::string::npos;
+    }
+    CHECK(advised);
+  }
+#endif
 }
 
 TEST_CASE("thread counts give bit-identical results", "[threads]") {

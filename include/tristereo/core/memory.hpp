@@ -8,6 +8,10 @@
 #include <new>
 #include <utility>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 TRISTEREO_NAMESPACE_BEGIN
 
 // Every buffer the library allocates starts on a cache line and is padded to one, so that a
@@ -15,6 +19,14 @@ TRISTEREO_NAMESPACE_BEGIN
 inline constexpr std::size_t cache_line = 64;
 
 constexpr std::size_t round_up(std::size_t n, std::size_t m) noexcept { return (n + m - 1) / m * m; }
+
+// Blocks of 4 MiB and more (a pipeline's workspace) start on a 2 MiB boundary and, on Linux, ask
+// for transparent huge pages (madvise: the default THP mode). The sweeps stream S_f, tens of
+// megabytes, out and back in: with 4 KiB pages that is a page walk every 4 KiB, and on a busy
+// host the walks miss the caches (README, "Speed"). A hint: where the kernel says no, nothing
+// else changes.
+inline constexpr std::size_t huge_page = std::size_t{2} << 20;
+inline constexpr std::size_t huge_block = std::size_t{4} << 20;
 
 // An owning, aligned, move-only block of bytes. Allocation failure leaves it empty.
 class aligned_buffer {
@@ -24,12 +36,15 @@ class aligned_buffer {
   aligned_buffer(const aligned_buffer&) = delete;
   aligned_buffer& operator=(const aligned_buffer&) = delete;
   aligned_buffer(aligned_buffer&& other) noexcept
-      : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
+      : data_(std::exchange(other.data_, nullptr)),
+        size_(std::exchange(other.size_, 0)),
+        alignment_(std::exchange(other.alignment_, cache_line)) {}
   aligned_buffer& operator=(aligned_buffer&& other) noexcept {
     if (this != &other) {
       release();
       data_ = std::exchange(other.data_, nullptr);
       size_ = std::exchange(other.size_, 0);
+      alignment_ = std::exchange(other.alignment_, cache_line);
     }
     return *this;
   }
@@ -40,16 +55,22 @@ class aligned_buffer {
     release();
     if (bytes == 0) return true;
     const std::size_t rounded = round_up(bytes, cache_line);
-    data_ = static_cast<std::byte*>(
-        ::operator new(rounded, std::align_val_t{cache_line}, std::nothrow));
+    const std::size_t alignment = rounded >= huge_block ? huge_page : cache_line;
+    const std::size_t allocated = round_up(rounded, alignment);
+    data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{alignment}, std::nothrow));
     if (data_ == nullptr) return false;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (alignment == huge_page) (void)madvise(data_, allocated, MADV_HUGEPAGE);
+#endif
     size_ = rounded;
+    alignment_ = alignment;
     return true;
   }
   void release() noexcept {
-    if (data_ != nullptr) ::operator delete(data_, std::align_val_t{cache_line});
+    if (data_ != nullptr) ::operator delete(data_, std::align_val_t{alignment_});
     data_ = nullptr;
     size_ = 0;
+    alignment_ = cache_line;
   }
 
   std::byte* data() const noexcept { return data_; }
@@ -59,6 +80,7 @@ class aligned_buffer {
  private:
   std::byte* data_ = nullptr;
   std::size_t size_ = 0;
+  std::size_t alignment_ = cache_line;
 };
 
 TRISTEREO_NAMESPACE_END
