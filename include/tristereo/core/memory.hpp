@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <utility>
 
@@ -59,9 +60,14 @@ class aligned_buffer {
     const std::size_t allocated = round_up(rounded, alignment);
     data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{alignment}, std::nothrow));
     if (data_ == nullptr) return false;
+    if (alignment == huge_page) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (alignment == huge_page) (void)madvise(data_, allocated, MADV_HUGEPAGE);
+      (void)madvise(data_, allocated, MADV_HUGEPAGE);
 #endif
+      // touched now, so that the page faults (and the kernel zeroing each huge page) fall here
+      // and not in the first frame's compute()
+      std::memset(data_, 0, allocated);
+    }
     size_ = rounded;
     alignment_ = alignment;
     return true;
