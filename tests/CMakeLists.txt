@@ -62,6 +62,9 @@ endforeach()
 
 # The pipeline on analytic scenes, bad input, caller memory, threads; file helpers.
 tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+if(CMAKE_CROSSCOMPILING)  # run under an emulator (qemu-user), whose kernel calls are not the kernel's
+  target_compile_definitions(pipeline_test PRIVATE TRISTEREO_TEST_EMULATED=1)
+endif()
 tristereo_add_test(io_test SOURCES io_test.cpp)
 target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 

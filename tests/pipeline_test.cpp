@@ -305,8 +305,9 @@ TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pa
   small = std::move(moved);
   CHECK(address(small) % huge_page == 0);
   CHECK(small.size() == huge_block + cache_line);
-#if defined(__linux__)
-  // the hint is on the mapping ("hg" in its VmFlags) wherever the kernel has transparent huge pages
+#if defined(__linux__) && !defined(TRISTEREO_TEST_EMULATED)
+  // the hint is on the mapping ("hg" in its VmFlags) wherever the kernel has transparent huge
+  // pages (not under qemu-user, the cross build's runner: it does not pass madvise on)
   if (std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled")) {
     std::ifstream maps("/proc/self/smaps");
     const std::uintptr_t a = address(small);
