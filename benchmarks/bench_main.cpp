@@ -38,10 +38,10 @@ std::string key(const char* method, size2 s, int n, int threads) {
          "/threads:" + std::to_string(threads);
 }
 
-// cameras 3: the trinocular pipeline, with the right image standing in for the top one (the
-// time of census and SGM does not depend on the content).
-void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales, int cameras) {
-  const auto& p = bench::pair_of_size(s.w, s.h);
+// The tool's matcher with the default parameters for N; nullptr (the benchmark skipped with
+// the reason) where it cannot be made.
+std::unique_ptr<tool::any_matcher> make_e2e_matcher(benchmark::State& state, size2 s, int n, int paths, int threads,
+                                                    int scales, int cameras) {
   tool::match_config c;
   c.parameters = tool::match_config::default_parameters(n);
   c.paths = paths;
@@ -50,10 +50,16 @@ void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threa
   c.cameras = cameras;
   status error;
   auto m = tool::make_matcher(c, s.w, s.h, error);
-  if (!m) {
-    state.SkipWithError(error.message());
-    return;
-  }
+  if (!m) state.SkipWithError(error.message());
+  return m;
+}
+
+// cameras 3: the trinocular pipeline, with the right image standing in for the top one (the
+// time of census and SGM does not depend on the content).
+void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales, int cameras) {
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  auto m = make_e2e_matcher(state, s, n, paths, threads, scales, cameras);
+  if (!m) return;
   image<float> out(s.w, s.h);
   const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
   const image_view<const std::uint8_t> top = cameras == 3 ? r : image_view<const std::uint8_t>{};
@@ -79,15 +85,8 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
 void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
   using clock = std::chrono::steady_clock;
   const auto& p = bench::pair_of_size(s.w, s.h);
-  tool::match_config c;
-  c.parameters = tool::match_config::default_parameters(n);
-  c.threads = threads;
-  status error;
-  auto m = tool::make_matcher(c, s.w, s.h, error);
-  if (!m) {
-    state.SkipWithError(error.message());
-    return;
-  }
+  auto m = make_e2e_matcher(state, s, n, 8, threads, 1, 2);
+  if (!m) return;
   image<float> out(s.w, s.h), theirs(s.w, s.h);
   const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
   tool::opencv_result cv;
