@@ -10,6 +10,11 @@
 #include <string>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 #include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
 
@@ -297,6 +302,16 @@ TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pa
   REQUIRE(!large.empty());
   CHECK(large.size() == huge_block + cache_line);
   CHECK(address(large) % huge_page == 0);
+  // blocks come zeroed (for the huge ones that is the touch that takes the page faults)
+  const auto zero = [](const aligned_buffer& b) {
+    return std::all_of(b.data(), b.data() + b.size(), [](std::byte v) { return v == std::byte{0}; });
+  };
+  CHECK(zero(small));
+  CHECK(zero(large));
+  aligned_buffer dirty(100);  // a block made again where a dirty one was (the heap reuses it)
+  std::memset(dirty.data(), 0xFF, dirty.size());
+  REQUIRE(dirty.reset(100));
+  CHECK(zero(dirty));
   std::memset(large.data(), 1, large.size());  // all of it is ours (ASan checks the bounds)
   // a move keeps the block and its alignment (the sanitizer build checks the aligned delete)
   aligned_buffer moved(std::move(large));
@@ -322,6 +337,12 @@ TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pa
     }
     CHECK(advised);
   }
+  // and a fresh one is resident before anything writes to it: the page faults were taken here
+  aligned_buffer fresh(huge_block);
+  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  std::vector<unsigned char> resident(huge_block / page);
+  REQUIRE(mincore(fresh.data(), huge_block, resident.data()) == 0);
+  CHECK(std::all_of(resident.begin(), resident.end(), [](unsigned char r) { return (r & 1) != 0; }));
 #endif
 }
 

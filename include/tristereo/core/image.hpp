@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <type_traits>
 
 #include "memory.hpp"
@@ -80,7 +79,6 @@ class image {
     const std::ptrdiff_t stride = padded_stride<T>(width);
     const std::size_t bytes = static_cast<std::size_t>(stride) * static_cast<std::size_t>(height) * sizeof(T);
     if (!buffer_.reset(bytes)) return {errc::out_of_memory, "cannot allocate image"};
-    std::memset(buffer_.data(), 0, buffer_.size());
     width_ = width;
     height_ = height;
     stride_ = stride;

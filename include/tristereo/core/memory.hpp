@@ -25,11 +25,13 @@ constexpr std::size_t round_up(std::size_t n, std::size_t m) noexcept { return (
 // for transparent huge pages (madvise: the default THP mode). The sweeps stream S_f, tens of
 // megabytes, out and back in: with 4 KiB pages that is a page walk every 4 KiB, and on a busy
 // host the walks miss the caches (README, "Speed"). A hint: where the kernel says no, nothing
-// else changes.
+// else changes. Every block comes zeroed: for the huge ones that is also the touch that takes
+// the page faults (and the kernel's zeroing of each 2 MiB page) here rather than in the first
+// frame's compute().
 inline constexpr std::size_t huge_page = std::size_t{2} << 20;
 inline constexpr std::size_t huge_block = std::size_t{4} << 20;
 
-// An owning, aligned, move-only block of bytes. Allocation failure leaves it empty.
+// An owning, aligned, zeroed, move-only block of bytes. Allocation failure leaves it empty.
 class aligned_buffer {
  public:
   aligned_buffer() noexcept = default;
@@ -37,15 +39,12 @@ class aligned_buffer {
   aligned_buffer(const aligned_buffer&) = delete;
   aligned_buffer& operator=(const aligned_buffer&) = delete;
   aligned_buffer(aligned_buffer&& other) noexcept
-      : data_(std::exchange(other.data_, nullptr)),
-        size_(std::exchange(other.size_, 0)),
-        alignment_(std::exchange(other.alignment_, cache_line)) {}
+      : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
   aligned_buffer& operator=(aligned_buffer&& other) noexcept {
     if (this != &other) {
       release();
       data_ = std::exchange(other.data_, nullptr);
       size_ = std::exchange(other.size_, 0);
-      alignment_ = std::exchange(other.alignment_, cache_line);
     }
     return *this;
   }
@@ -56,27 +55,20 @@ class aligned_buffer {
     release();
     if (bytes == 0) return true;
     const std::size_t rounded = round_up(bytes, cache_line);
-    const std::size_t alignment = rounded >= huge_block ? huge_page : cache_line;
-    const std::size_t allocated = round_up(rounded, alignment);
-    data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{alignment}, std::nothrow));
+    const std::size_t allocated = round_up(rounded, alignment(rounded));
+    data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{alignment(rounded)}, std::nothrow));
     if (data_ == nullptr) return false;
-    if (alignment == huge_page) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-      (void)madvise(data_, allocated, MADV_HUGEPAGE);
+    if (alignment(rounded) == huge_page) (void)madvise(data_, allocated, MADV_HUGEPAGE);
 #endif
-      // touched now, so that the page faults (and the kernel zeroing each huge page) fall here
-      // and not in the first frame's compute()
-      std::memset(data_, 0, allocated);
-    }
+    std::memset(data_, 0, allocated);
     size_ = rounded;
-    alignment_ = alignment;
     return true;
   }
   void release() noexcept {
-    if (data_ != nullptr) ::operator delete(data_, std::align_val_t{alignment_});
+    if (data_ != nullptr) ::operator delete(data_, std::align_val_t{alignment(size_)});
     data_ = nullptr;
     size_ = 0;
-    alignment_ = cache_line;
   }
 
   std::byte* data() const noexcept { return data_; }
@@ -86,7 +78,10 @@ class aligned_buffer {
  private:
   std::byte* data_ = nullptr;
   std::size_t size_ = 0;
-  std::size_t alignment_ = cache_line;
+
+  static constexpr std::size_t alignment(std::size_t rounded) noexcept {
+    return rounded >= huge_block ? huge_page : cache_line;
+  }
 };
 
 TRISTEREO_NAMESPACE_END

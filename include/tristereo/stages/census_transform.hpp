@@ -117,7 +117,6 @@ class census_image {
     view_.mirrored = mirrored;
     if (!memory_.reset(static_cast<std::size_t>(view_.plane_stride) * Window::planes))
       return {errc::out_of_memory, "census: cannot allocate"};
-    std::memset(memory_.data(), 0, memory_.size());
     view_.data = reinterpret_cast<std::uint8_t*>(memory_.data());
     return {};
   }

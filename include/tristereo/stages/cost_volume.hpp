@@ -7,7 +7,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <type_traits>
 
 #include "../core/image.hpp"
@@ -58,7 +57,6 @@ class cost_volume {
     // one spare vector past the last run: readers may load a whole vector from any run
     if (!memory_.reset(static_cast<std::size_t>(row) * height * sizeof(T) + cache_line))
       return {errc::out_of_memory, "cost volume: cannot allocate"};
-    std::memset(memory_.data(), 0, memory_.size());
     view_ = {reinterpret_cast<T*>(memory_.data()), width, height, disparities, pixel_stride, row};
     return {};
   }
