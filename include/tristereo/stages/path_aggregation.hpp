@@ -234,16 +234,19 @@ class path_aggregation {
   // neighbours come from register shifts (an overlapping load would miss store forwarding).
   // The row paths read a row written long before; their blocks carry guard lanes, so the
   // neighbours are plain unaligned loads, which keeps the shuffle port free. base[p]: the
-  // predecessor's minimum in every lane; cap[p]: that plus P2, saturated to the type; low[p]
-  // is left holding the minima of the new costs (lane-wise, over the vectors). V: vectors per
-  // pixel, or 0 when known only at run time.
+  // predecessor's minimum in every lane; jump[p]: the path's P2 in every lane; low[p] is left
+  // holding the minima of the new costs (lane-wise, over the vectors). V: vectors per pixel,
+  // or 0 when known only at run time.
+  // A jump from any disparity costs P2 over the predecessor's minimum: min(m, base + P2) - base,
+  // m the other terms, is min(m - base, P2), also where base + P2 would saturate (m never
+  // exceeds the type), and takes no add.
   // Padded lanes: the last vector's costs are ORed with all ones there (pad), which saturates
   // every path cost to the guard, and its sums likewise (sum_pad, the uint16 mask of the same
   // lanes); branch-free, so that the compiler keeps the paths in registers.
   template <int V, int NP, int Dir, class P, class F>
   TRISTEREO_ALWAYS_INLINE static void pixel(const std::uint8_t* cost, int vectors_at_run_time, const P* pad,
                                             const std::uint16_t* sum_pad, const P* const (&prev)[NP],
-                                            const simd::batch<P, A> (&base)[NP], const simd::batch<P, A> (&cap)[NP],
+                                            const simd::batch<P, A> (&base)[NP], const simd::batch<P, A> (&jump)[NP],
                                             const simd::batch<P, A>& vp1, P* const (&out)[NP],
                                             simd::batch<P, A> (&low)[NP], F* forward, std::uint16_t* total) noexcept {
     using bp = simd::batch<P, A>;
@@ -277,8 +280,10 @@ class path_aggregation {
         } else {
           neighbours = xsimd::min(simd::load<P, A>(q - 1), simd::load<P, A>(q + 1));
         }
-        const bp t = xsimd::min(xsimd::min(here, xsimd::sadd(neighbours, vp1)), cap[p]);
-        l[p] = xsimd::sadd(c, t - base[p]);  // t >= base; saturates only in compact mode and padding
+        // (here and the neighbours are at least base; the add saturates only in compact mode
+        // and padding)
+        const bp t = xsimd::min(xsimd::min(here, xsimd::sadd(neighbours, vp1)) - base[p], jump[p]);
+        l[p] = xsimd::sadd(c, t);
         simd::store_aligned(out[p] + e, l[p]);
         low[p] = xsimd::min(low[p], l[p]);
         if constexpr (wide) s[0] = xsimd::sadd(s[0], l[p]);
@@ -449,13 +454,12 @@ class path_aggregation {
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
       P* out[np];
-      bp base[np], cap[np], low[np];
+      bp base[np], jump[np], low[np];
       // the horizontal path: its predecessor is the pixel just done, or the previous strip's last
       prev[0] = j == 0 ? handoff_in : horizontal + ((j - 1) & 1) * block;
       out[0] = j + 1 == count && s + 1 < strips ? handoff_out : horizontal + (j & 1) * block;
       base[0] = horizontal_base;
-      // (the predecessor's minimum plus P2, saturated)
-      cap[0] = xsimd::sadd(horizontal_base, bp(p2[x - x0]));
+      jump[0] = bp(p2[x - x0]);
       TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) {
         // predecessor column in the previous row (-1 and w are the zero guards): the forward
         // sweep reads x-1, x, x+1 (8 paths) or x (4 paths), the backward sweep the mirror image
@@ -463,13 +467,13 @@ class path_aggregation {
         prev[r + 1] = rows[r][0] + (xp + 1) * block;
         out[r + 1] = rows[r][1] + (x + 1) * block;
         base[r + 1] = bp(mins[r][0][xp + 1]);
-        cap[r + 1] = xsimd::sadd(base[r + 1], bp(p2[(r + 1) * w + x - x0]));
+        jump[r + 1] = bp(p2[(r + 1) * w + x - x0]);
       }
       // S_f of the next row comes from memory (the forward sweep streamed it out): asked for a
       // row ahead, into L2, while this row's work hides the wait
       if constexpr (Dir < 0)
         if (next_forward != nullptr) simd::prefetch_l2(next_forward + x * stride_, forward_pixel_bytes);
-      pixel<V, np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, base, cap, vp1, out, low,
+      pixel<V, np, Dir, P, F>(t.costs + (x - x0) * cost_stride, vectors, pad, pad16_, prev, base, jump, vp1, out, low,
                               forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
       // the horizontal minimum is wanted at once (the next pixel): it stays in a vector
       horizontal_base = simd::min_broadcast<A>(low[0]);
