@@ -308,10 +308,17 @@ TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pa
   };
   CHECK(zero(small));
   CHECK(zero(large));
-  aligned_buffer dirty(100);  // a block made again where a dirty one was (the heap reuses it)
-  std::memset(dirty.data(), 0xFF, dirty.size());
-  REQUIRE(dirty.reset(100));
-  CHECK(zero(dirty));
+  // blocks made again where dirty ones were freed: the heap may hand a freed block back as it
+  // was (glibc does, for some of these rounds), and under ASan (make check-sanitize) every new
+  // block up to 4 KiB comes filled with 0xBE, so that there a missing memset fails for certain
+  for (const std::size_t bytes : {std::size_t{100}, std::size_t{4096}, std::size_t{64} << 10})
+    for (int round = 0; round < 4; ++round) {
+      aligned_buffer dirty(bytes);
+      REQUIRE(!dirty.empty());
+      std::memset(dirty.data(), 0xFF, dirty.size());
+      REQUIRE(dirty.reset(bytes));
+      CHECK(zero(dirty));
+    }
   std::memset(large.data(), 1, large.size());  // all of it is ours (ASan checks the bounds)
   // a move keeps the block and its alignment (the sanitizer build checks the aligned delete)
   aligned_buffer moved(std::move(large));

@@ -55,11 +55,12 @@ class aligned_buffer {
     release();
     if (bytes == 0) return true;
     const std::size_t rounded = round_up(bytes, cache_line);
-    const std::size_t allocated = round_up(rounded, alignment(rounded));
-    data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{alignment(rounded)}, std::nothrow));
+    const std::size_t align = alignment(rounded);
+    const std::size_t allocated = round_up(rounded, align);
+    data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{align}, std::nothrow));
     if (data_ == nullptr) return false;
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (alignment(rounded) == huge_page) (void)madvise(data_, allocated, MADV_HUGEPAGE);
+    if (align == huge_page) (void)madvise(data_, allocated, MADV_HUGEPAGE);
 #endif
     std::memset(data_, 0, allocated);
     size_ = rounded;
