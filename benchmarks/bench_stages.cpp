@@ -93,7 +93,7 @@ void sgm_sweep_bench(benchmark::State& state) {
     }
     const std::uint8_t* guide(int y) const noexcept { return p.left.row(y); }
     std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(s.row(y)); }
-    std::uint16_t* total(int y) const noexcept { return s.row(y); }
+    std::uint16_t* total(int y, int) const noexcept { return s.row(y); }
     void row_done(int, int, int, int) const noexcept {}
   } src{costs.view(), p, sums.view()};
   serial_executor serial;

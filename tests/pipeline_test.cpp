@@ -357,19 +357,35 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
   image<std::uint8_t> left, right;
   reference::step_pair(left, right, 150, 70, 60, 120, 12, 3, 9);
   // with and without the left-right check (each strip selects its own pixels; with the check
-  // the strip that completes a row selects it from a ring of rows), compact and exact sums
-  for (int lr : {-1, 1}) for (bool exact : {false, true}) {
-    matcher_parameters p = params(32);
-    p.lr_tolerance = lr;
-    p.exact_sums = exact;
-    binocular<> m(150, 70, p);
+  // the strip that completes a row selects it from a ring of rows), compact and exact sums;
+  // the strips' borders where the host's timing puts them (adaptive), and moved at random
+  // every row (wander), with one level and with three (whose cost rows add upsampled coarse
+  // costs for the strip's pixels)
+  auto check = [&](auto& m, const char* what) {
     image<float> one(150, 70), many(150, 70);
     REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
     for (int threads : {2, 3, 8}) {
-      INFO("lr " << lr << ", exact " << exact << ", threads " << threads);
+      INFO(what << ", threads " << threads);
       thread_pool pool(threads);
       REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
-  }
+  };
+  for (strip_borders borders : {strip_borders::adaptive, strip_borders::wander})
+    for (int lr : {-1, 1})
+      for (bool exact : {false, true}) {
+        matcher_parameters p = params(32);
+        p.lr_tolerance = lr;
+        p.exact_sums = exact;
+        p.borders = borders;
+        const std::string what = std::string(borders == strip_borders::wander ? "wander" : "adaptive") + ", lr " +
+                                 std::to_string(lr) + ", exact " + std::to_string(exact);
+        binocular<> m(150, 70, p);
+        check(m, (what + ", 1 level").c_str());
+        if (lr < 0) {
+          binocular<census_9x7, sgm<8>, levels<3>> m3(150, 70, p);
+          check(m3, (what + ", 3 levels").c_str());
+        }
+      }
 }
+

@@ -52,6 +52,11 @@ int concurrency_of(const E& executor) noexcept {
   }
 }
 
+// Whether counter >= value already.
+inline bool reached(const std::atomic<int>& counter, int value) noexcept {
+  return counter.load(std::memory_order_acquire) >= value;
+}
+
 // Waits until counter >= value: spins briefly (the partner is usually a few microseconds
 // behind), then yields so that an oversubscribed machine still makes progress.
 inline void wait_for(const std::atomic<int>& counter, int value) noexcept {

@@ -1,10 +1,14 @@
 // A small std::thread pool that satisfies the executor interface (see executor.hpp).
 // The calling thread takes part in the work; items are handed out through one atomic counter.
+// Between jobs the workers, and the caller at a job's end, spin for up to 100 us before they
+// sleep: a pipeline runs several parallel_fors back to back (census passes, then the sweeps),
+// and a thread woken through the condition variable joins tens of microseconds late.
 #pragma once
 
 #include "config.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -47,13 +51,15 @@ class thread_pool {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       job_ = &j;
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     work_on(j);
-    // Wait until every worker that joined this job has left it.
+    // Wait until every worker that joined this job has left it (checked again under the lock,
+    // so that no worker joins between the check and job_ = nullptr).
+    spin([&] { return j.finished.load() == j.count && j.active.load() == 0; });
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return j.finished.load() == j.count && j.active == 0; });
+    done_.wait(lock, [&] { return j.finished.load() == j.count && j.active.load() == 0; });
     job_ = nullptr;
   }
 
@@ -64,7 +70,7 @@ class thread_pool {
     int count = 0;
     std::atomic<int> next{0};
     std::atomic<int> finished{0};
-    int active = 0;  // workers inside work_on, guarded by mutex_
+    std::atomic<int> active{0};  // workers inside work_on
   };
 
   static void work_on(job& j) {
@@ -80,9 +86,9 @@ class thread_pool {
     unsigned seen = 0;
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      wake_.wait(lock, [&] { return stopping_ || (job_ != nullptr && generation_ != seen); });
+      wake_.wait(lock, [&] { return stopping_ || (job_ != nullptr && generation_.load() != seen); });
       if (stopping_) return;
-      seen = generation_;
+      seen = generation_.load();
       job* j = job_;
       ++j->active;
       lock.unlock();
@@ -90,15 +96,31 @@ class thread_pool {
       lock.lock();
       --j->active;
       done_.notify_all();
+      lock.unlock();
+      spin([&] { return generation_.load(std::memory_order_relaxed) != seen; });
+      lock.lock();
     }
   }
 
+  // Until done() or 100 us have passed.
+  template <class Done>
+  static void spin(const Done& done) noexcept {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
+    for (int k = 1; !done(); ++k) {
+      if (k % 64 == 0 && std::chrono::steady_clock::now() > until) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#elif defined(__aarch64__)
+      __asm__ __volatile__("yield");
+#endif
+    }
+  }
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
   job* job_ = nullptr;
-  unsigned generation_ = 0;
+  std::atomic<unsigned> generation_{0};
   bool stopping_ = false;
 };
 

@@ -71,6 +71,10 @@ struct matcher_parameters {
   // (pixel, disparity) cell, with saturating byte path costs (needs P2 < 255); true keeps them
   // exact in uint16, twice the memory, and the hierarchy's path costs in uint16
   bool exact_sums = false;
+  // where the SGM sweeps' column strips meet when several threads run them: adaptive moves
+  // them towards the thread the host holds back (the numbers are the same for every choice;
+  // binocular only: the trinocular pipeline makes its vertical costs for fixed strips)
+  strip_borders borders = strip_borders::adaptive;
 
   hierarchy_parameters hierarchy() const noexcept {
     hierarchy_parameters h;
@@ -110,6 +114,7 @@ class matcher_core {
                                   !p.exact_sums);
         !s)
       return s;
+    sgm_.set_borders(p.borders);
     width_ = width;
     height_ = height;
     parameters_ = p;
@@ -120,8 +125,10 @@ class matcher_core {
   bool layout(workspace& ws) noexcept {
     const std::size_t sum_row = static_cast<std::size_t>(width_) * sgm_.sum_stride();
     forward_ = ws.take<std::uint8_t>(sgm_.forward_row_bytes() * height_);
-    // the left-right check with several strips selects whole rows from a ring of totals
-    ring_ = parameters_.lr_tolerance >= 0 && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : 1;
+    // the left-right check with several strips selects whole rows from a ring of totals;
+    // without it each strip selects its own pixels from a row of its own (the strips' borders
+    // move from row to row, so that pixels of a row shared by two strips a row apart could mix)
+    ring_ = parameters_.lr_tolerance >= 0 && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : sgm_.strips();
     total_ = ws.take<std::uint16_t>(sum_row * ring_);
     bool ok = forward_ && total_;
     for (int s = 0; s < sgm_.strips(); ++s) {
@@ -133,6 +140,10 @@ class matcher_core {
   }
 
   const matcher_parameters& parameters() const noexcept { return parameters_; }
+  void set_borders(strip_borders borders) noexcept {
+    parameters_.borders = borders;
+    sgm_.set_borders(borders);
+  }
   std::ptrdiff_t cost_stride() const noexcept { return cost_stride_; }
   // The most strips (threads) a sweep uses: per-strip scratch of the pipelines.
   int strips() const noexcept { return sgm_.strips(); }
@@ -159,8 +170,8 @@ class matcher_core {
       }
       const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
       std::uint8_t* forward(int y) const noexcept { return core.forward_ + static_cast<std::size_t>(y) * core.sgm_.forward_row_bytes(); }
-      std::uint16_t* total(int y) noexcept {
-        if (busy == 0) return core.total_;
+      std::uint16_t* total(int y, int strip) noexcept {
+        if (busy == 0) return core.total_row(strip);
         // the ring slot's previous row must have been selected
         const int step = core.height_ - 1 - y, slot = step % core.ring_;
         wait_for(core.selected_[slot], step - core.ring_);
@@ -168,7 +179,7 @@ class matcher_core {
       }
       void row_done(int y, int x0, int x1, int strip) noexcept {
         if (busy == 0) {
-          core.select_row(core.total_, out.row(y), strip, x0, x1);
+          core.select_row(core.total_row(strip), out.row(y), strip, x0, x1);
           return;
         }
         const int step = core.height_ - 1 - y, slot = step % core.ring_;

@@ -104,6 +104,9 @@ class trinocular {
 
   status configure(int width, int height, const matcher_parameters& p) noexcept {
     if (status s = core_.configure(width, height, p); !s) return s;
+    // the vertical costs are made block_rows rows at a time for a strip's pixels (below), so
+    // a strip's pixels must stay the same from row to row
+    core_.set_borders(strip_borders::fixed);
     if (!(p.vertical_ratio >= 0.125f && p.vertical_ratio <= 8.0f))
       return {errc::bad_parameter, "vertical baseline ratio must be in [0.125, 8]"};
     if (p.weight_regularization < 1) return {errc::bad_parameter, "weight regularization must be at least 1"};

@@ -28,10 +28,14 @@
 //
 // Threads: a sweep can be split into column strips that run as a wavefront, strip s one row
 // behind strip s-1: a row of strip s starts from strip s-1's horizontal path at their border
-// (that row of s-1 done), and its last pixel reads the previous row's state of strip s+1's
-// first pixel (only that pixel of s+1 done, so that neighbours overlap by almost a whole row
-// instead of taking turns). Row state lives in a ring of strips + 2 rows. The numbers do not
-// depend on the number of strips. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
+// (that row of s-1 done), and its last pixels read the previous row's state of strip s+1's
+// first two pixels (only those of s+1 done, so that neighbours overlap by almost a whole row
+// instead of taking turns). Row state lives in a ring of strips + 2 rows. A border may move a
+// pixel from one row to the next (its left strip chooses, before it begins the row, and the
+// two pixels cover a move to the right): strip_borders::adaptive moves it towards the strip
+// that keeps the other waiting, since on a shared host one thread often runs slower than
+// another, and the strips of a wavefront go at the pace of the slowest. The numbers depend
+// neither on the number of strips nor on where their borders lie. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
 // they never win a minimum.
 #pragma once
 
@@ -58,6 +62,15 @@ struct sgm_penalties {
   // max(P1, P2 * s / (s + |dI|)), s = adaptive_scale, because depth edges tend to lie on
   // intensity edges. 0 keeps P2 constant.
   std::uint16_t adaptive_scale = 32;
+};
+
+// Where the column strips of a sweep on several threads meet (see the top of this file).
+enum class strip_borders {
+  adaptive,  // equal strips to begin with; each border then moves a pixel a row towards the
+             // strip that waits for the other (the host decides each thread's speed)
+  fixed,     // equal strips, every row
+  wander,    // a pseudo-random step of a pixel or none each row: for tests (the numbers do not
+             // depend on where the borders lie)
 };
 
 // Whether S fits uint16 with these penalties, paths and largest per-pixel cost.
@@ -117,6 +130,10 @@ class path_aggregation {
     return {};
   }
 
+  // How the strips' borders move (adaptive unless set).
+  void set_borders(strip_borders borders) noexcept { borders_ = borders; }
+  strip_borders borders() const noexcept { return borders_; }
+
   // Whether the path costs run in bytes, and whether S_f is stored compact (see the top).
   bool byte_paths() const noexcept { return bytes_; }
   bool compact() const noexcept { return compact_; }
@@ -126,11 +143,8 @@ class path_aggregation {
   std::size_t forward_row_bytes() const noexcept {
     return static_cast<std::size_t>(width_) * static_cast<std::size_t>(stride_) * (compact_ ? 1 : 2);
   }
-  // The strips that get pixels when a sweep runs with `strips` of them.
-  int busy_strips(int strips) const noexcept {
-    const int sw = strip_width(strips_for(strips));
-    return (width_ + sw - 1) / sw;
-  }
+  // The strips that get pixels when a sweep runs with `strips` of them: all it uses.
+  int busy_strips(int strips) const noexcept { return strips_for(strips); }
   // The strips a sweep would use with this many threads, and the most it can use.
   int strips_for(int threads) const noexcept { return threads < max_strips_ ? (threads < 1 ? 1 : threads) : max_strips_; }
   int strips() const noexcept { return max_strips_; }
@@ -173,11 +187,14 @@ class path_aggregation {
   //   const std::uint8_t* guide(int y)       the base image row (adaptive P2), or nullptr;
   //   std::uint8_t* forward(int y)           the row of S_f (forward_row_bytes()), written by
   //                                          the forward sweep and read by the backward one;
-  //   std::uint16_t* total(int y)            where the backward sweep leaves the row of S (may
-  //                                          be forward(y) itself in exact mode);
+  //   std::uint16_t* total(int y, int strip) where the backward sweep leaves the row of S, pixel
+  //                                          x at total + x * sum_stride() (may be forward(y)
+  //                                          itself in exact mode; strips' borders move from row
+  //                                          to row, so a row shared by strips must be one per
+  //                                          row, or one per strip);
   //   void row_done(int y, int x0, int x1, int strip)
   //                                          the backward sweep has left S of pixels [x0, x1)
-  //                                          of row y in total(y) (called by the strip that did
+  //                                          of row y in total(y, strip) (called by the strip that did
   //                                          them, right after; not by the forward sweep).
   // strips > 1 needs an executor that runs that many items at once (see executor.hpp).
   template <int Dir, class Source, class Executor>
@@ -185,19 +202,47 @@ class path_aggregation {
     strips = strips_for(strips);
     reset(strips);
     if (strips == 1) {
-      for (int i = 0; i < height; ++i) sweep_strip<Dir>(height, i, 0, 1, cost_stride, source);
+      for (int i = 0; i < height; ++i) sweep_strip<Dir>(height, i, 0, 1, 0, width_, width_, cost_stride, source);
       return;
     }
     for (int s = 0; s < strips; ++s) {
       progress_[s].store(0, std::memory_order_relaxed);
       head_[s].store(0, std::memory_order_relaxed);
+      strips_[s].starved.store(0, std::memory_order_relaxed);
     }
     executor.parallel_for(strips, [&](int s) {
+      strip& t = strips_[s];
+      const bool last = s + 1 == strips;
+      // this strip's right border (in sweep order) and the band it may move in
+      const int home = (s + 1) * width_ / strips, reach = (width_ / strips - minimum_width) / 2;
+      int end = last ? width_ : home;
+      bool late = false;  // the next strip had not begun the row before when this one needed it
+      int starved_seen = 0;
       for (int i = 0; i < height; ++i) {
-        // the strip before has done this row (its horizontal path reaches our border); the
-        // strip after is waited for inside the row (see strip_row)
-        if (s > 0) wait_for(progress_[s - 1], i + 1);
-        sweep_strip<Dir>(height, i, s, strips, cost_stride, source);
+        // the strip before has done this row (its horizontal path reaches our border) and
+        // chosen our left border; the strip after is waited for inside the row (see strip_row)
+        int begin = 0;
+        if (s > 0) {
+          if (!reached(progress_[s - 1], i + 1)) {
+            t.starved.store(t.starved.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+            wait_for(progress_[s - 1], i + 1);
+          }
+          begin = strips_[s - 1].border[i & 1];
+        }
+        const int previous_end = end;
+        if (!last) {
+          // adaptive: a pixel more when the next strip kept us waiting, a pixel less when we
+          // kept it waiting; within a band that leaves every strip minimum_width pixels
+          const int starved = strips_[s + 1].starved.load(std::memory_order_relaxed);
+          if (borders_ == strip_borders::adaptive)
+            end += (late ? 1 : 0) - (starved != starved_seen ? 1 : 0);
+          else if (borders_ == strip_borders::wander)
+            end += static_cast<int>(((static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u)) >> 20) % 3 - 1;
+          starved_seen = starved;
+          end = end < home - reach ? home - reach : (end > home + reach ? home + reach : end);
+          t.border[i & 1] = end;
+        }
+        late = sweep_strip<Dir>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
         progress_[s].store(i + 1, std::memory_order_release);
       }
     });
@@ -208,6 +253,8 @@ class path_aggregation {
   static constexpr int lanes16 = static_cast<int>(simd::lanes<std::uint16_t, A>());
   static constexpr std::size_t vector_bytes = simd::lanes<std::uint8_t, A>();
   static constexpr int minimum_strip = 48;
+  // the narrowest a strip gets when the borders move (see sweep)
+  static constexpr int minimum_width = 4;
   // compact S_f is the average of the sweep's paths: S_f / 4 (or / 2)
   static constexpr int compact_shift = sweep_paths == 4 ? 2 : 1;
 
@@ -217,6 +264,8 @@ class path_aggregation {
     std::uint16_t handoff_min[2] = {0, 0};
     std::uint8_t* costs = nullptr;
     std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_p2)
+    int border[2] = {0, 0};      // this strip's end, the next one's begin, per row (2 rows)
+    std::atomic<int> starved{0};  // rows whose start waited for the strip before
   };
 
   // Costs of path type P, read from the uint8 cost row.
@@ -319,8 +368,6 @@ class path_aggregation {
     }
   }
 
-  int strip_width(int strips) const noexcept { return (width_ + strips - 1) / strips; }
-
   // Zero blocks and all-ones guards in every row slot, and the previous row of step 0 as "no
   // predecessor" (all zero).
   void reset(int strips) noexcept {
@@ -350,22 +397,23 @@ class path_aggregation {
   }
 
   template <int Dir, class Source>
-  void sweep_strip(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
+  bool sweep_strip(int height, int i, int s, int strips, int begin, int end, int previous_end, std::ptrdiff_t cost_stride,
+                   Source& source) noexcept {
     if (!compact_) {
       if (bytes_)
-        strip_row<0, Dir, std::uint8_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
-      else
-        strip_row<0, Dir, std::uint16_t, std::uint16_t>(height, i, s, strips, cost_stride, source);
-      return;
+        return strip_row<0, Dir, std::uint8_t, std::uint16_t>(height, i, s, strips, begin, end, previous_end, cost_stride,
+                                                              source);
+      return strip_row<0, Dir, std::uint16_t, std::uint16_t>(height, i, s, strips, begin, end, previous_end, cost_stride,
+                                                             source);
     }
     // the default mode's common vector counts get a pixel loop with the count known at
     // compile time (unrolled, no tail test: about a tenth faster); others take the general one
     // (each more instance costs compile time)
     switch (stride_ / static_cast<std::ptrdiff_t>(vector_bytes)) {
-      case 1: return strip_row<1, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
-      case 2: return strip_row<2, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
-      case 4: return strip_row<4, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
-      default: return strip_row<0, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, cost_stride, source);
+      case 1: return strip_row<1, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
+      case 2: return strip_row<2, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
+      case 4: return strip_row<4, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
+      default: return strip_row<0, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
     }
   }
 
@@ -399,22 +447,18 @@ class path_aggregation {
     for (int r = 0; r < row_paths; ++r) fill(p2 + (r + 1) * w, guide_previous, row_paths == 3 ? (r - 1) * Dir : 0);
   }
 
-  // Step i of the sweep (row y), pixels of strip s; P: path cost type, F: S_f type, V: vectors
-  // per pixel (0: known only at run time).
+  // Step i of the sweep (row y), pixels [first, last) in sweep order of strip s, whose right
+  // border was at `previous` in the row before; P: path cost type, F: S_f type, V: vectors
+  // per pixel (0: known only at run time). Whether the next strip kept it waiting.
   template <int V, int Dir, class P, class F, class Source>
-  void strip_row(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
+  bool strip_row(int height, int i, int s, int strips, int first, int last, int previous, std::ptrdiff_t cost_stride,
+                 Source& source) noexcept {
     using bp = simd::batch<P, A>;
     constexpr int np = sweep_paths;
     constexpr int lanes = static_cast<int>(simd::lanes<P, A>());
     const int w = width_;
     const int y = Dir > 0 ? i : height - 1 - i;
     // strips in sweep order: forward from the left edge, backward from the right edge
-    const int sw = strip_width(strips);
-    const int first = s * sw, last = (s + 1) * sw < w ? (s + 1) * sw : w;  // in sweep order
-    if (first >= last) {
-      head_[s].store(i + 1, std::memory_order_release);
-      return;
-    }
     const int x0 = Dir > 0 ? first : w - last, x1 = Dir > 0 ? last : w - first;  // image columns
     const int count = last - first;
     strip& t = strips_[s];
@@ -423,7 +467,7 @@ class path_aggregation {
     if (penalties_.adaptive_scale != 0)
       fill_p2<Dir>(source.guide(y), i > 0 ? source.guide(y - Dir) : nullptr, x0, x1, p2);
     F* const forward = reinterpret_cast<F*>(source.forward(y));
-    std::uint16_t* const total = Dir < 0 ? source.total(y) : nullptr;
+    std::uint16_t* const total = Dir < 0 ? source.total(y, s) : nullptr;
     const F* const next_forward = Dir < 0 && y > 0 ? reinterpret_cast<const F*>(source.forward(y - 1)) : nullptr;
     const std::size_t forward_pixel_bytes = static_cast<std::size_t>(stride_) * sizeof(F);
 
@@ -448,9 +492,16 @@ class path_aggregation {
     // path starts with L = C), else the previous strip's last pixel
     bp horizontal_base(static_cast<P>(s > 0 ? strips_[s - 1].handoff_min[i & 1] : 0));
 
+    // from this pixel on the row paths read the previous row of the next strip: its first two
+    // pixels (the border moves a pixel at most), waited for also where the border moved left so
+    // that the strips stay within a row of each other (the ring of row state)
+    const int wait_at = s + 1 == strips ? count : (previous - 1 - first < 0 ? 0 : (previous - 1 - first < count ? previous - 1 - first : count - 1));
+    bool late = false;
     for (int j = 0; j < count; ++j) {
-      // the last pixel's row paths read the previous row at the next strip's first pixel
-      if (j + 1 == count && s + 1 < strips) wait_for(head_[s + 1], i);
+      if (j == wait_at) {
+        late = !reached(head_[s + 1], i);
+        wait_for(head_[s + 1], i);
+      }
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
       P* out[np];
@@ -478,13 +529,14 @@ class path_aggregation {
       // the horizontal minimum is wanted at once (the next pixel): it stays in a vector
       horizontal_base = simd::min_broadcast<A>(low[0]);
       TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = simd::reduce_min<A>(low[r + 1]);
-      if (j == 0 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
+      if (j == 1 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
     }
     if (s + 1 < strips) t.handoff_min[i & 1] = simd::reduce_min<A>(horizontal_base);
     if constexpr (Dir > 0)
       simd::stream_fence();
     else
       source.row_done(y, x0, x1, s);
+    return late;
   }
 
   // Lanes of the path type, and a vector's worth of zero lanes of any type.
@@ -526,6 +578,7 @@ class path_aggregation {
   std::uint8_t pad8_[max_lanes] = {};
   std::uint16_t pad16_[max_lanes] = {};
   int max_strips_ = 1;
+  strip_borders borders_ = strip_borders::adaptive;
   int slots_ = 2;
   std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard
   std::uint16_t* mins_[max_strips + 2][3] = {};
@@ -574,7 +627,7 @@ inline status aggregate_paths(const cost_volume_view<const std::uint8_t>& cost, 
     const std::uint8_t* guide(int y) const noexcept { return s.adaptive ? s.guide.row(y) : nullptr; }
     // exact sums, and S in the place of S_f
     std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(s.sum.row(y)); }
-    std::uint16_t* total(int y) const noexcept { return s.sum.row(y); }
+    std::uint16_t* total(int y, int) const noexcept { return s.sum.row(y); }
     void row_done(int, int, int, int) const noexcept {}
   } a{src};
   sgm.template sweep<+1>(cost.height, cost.pixel_stride, a, executor, threads);
