@@ -35,8 +35,8 @@
 // two pixels cover a move to the right): strip_borders::adaptive moves it towards the strip
 // that keeps the other waiting, since on a shared host one thread often runs slower than
 // another, and the strips of a wavefront go at the pace of the slowest. The numbers depend
-// neither on the number of strips nor on where their borders lie. Disparities are padded to whole vectors; padded lanes of L and S hold all ones so
-// they never win a minimum.
+// neither on the number of strips nor on where their borders lie. Disparities are padded to
+// whole vectors; padded lanes of L and S hold all ones so they never win a minimum.
 #pragma once
 
 #include "../core/config.hpp"
@@ -44,6 +44,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "../core/executor.hpp"
 #include "../core/image.hpp"
@@ -194,8 +195,9 @@ class path_aggregation {
   //                                          row, or one per strip);
   //   void row_done(int y, int x0, int x1, int strip)
   //                                          the backward sweep has left S of pixels [x0, x1)
-  //                                          of row y in total(y, strip) (called by the strip that did
-  //                                          them, right after; not by the forward sweep).
+  //                                          of row y in total(y, strip) (called by the strip
+  //                                          that did them, right after; not by the forward
+  //                                          sweep).
   // strips > 1 needs an executor that runs that many items at once (see executor.hpp).
   template <int Dir, class Source, class Executor>
   void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor, int strips) noexcept {
@@ -234,10 +236,12 @@ class path_aggregation {
           // adaptive: a pixel more when the next strip kept us waiting, a pixel less when we
           // kept it waiting; within a band that leaves every strip minimum_width pixels
           const int starved = strips_[s + 1].starved.load(std::memory_order_relaxed);
-          if (borders_ == strip_borders::adaptive)
+          if (borders_ == strip_borders::adaptive) {
             end += (late ? 1 : 0) - (starved != starved_seen ? 1 : 0);
-          else if (borders_ == strip_borders::wander)
-            end += static_cast<int>(((static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u)) >> 20) % 3 - 1;
+          } else if (borders_ == strip_borders::wander) {
+            const unsigned hash = (static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u);
+            end += static_cast<int>((hash >> 20) % 3) - 1;
+          }
           starved_seen = starved;
           end = end < home - reach ? home - reach : (end > home + reach ? home + reach : end);
           t.border[i & 1] = end;
@@ -409,11 +413,15 @@ class path_aggregation {
     // the default mode's common vector counts get a pixel loop with the count known at
     // compile time (unrolled, no tail test: about a tenth faster); others take the general one
     // (each more instance costs compile time)
+    auto row = [&](auto vectors) {
+      return strip_row<decltype(vectors)::value, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end,
+                                                                                  previous_end, cost_stride, source);
+    };
     switch (stride_ / static_cast<std::ptrdiff_t>(vector_bytes)) {
-      case 1: return strip_row<1, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
-      case 2: return strip_row<2, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
-      case 4: return strip_row<4, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
-      default: return strip_row<0, Dir, std::uint8_t, std::uint8_t>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
+      case 1: return row(std::integral_constant<int, 1>{});
+      case 2: return row(std::integral_constant<int, 2>{});
+      case 4: return row(std::integral_constant<int, 4>{});
+      default: return row(std::integral_constant<int, 0>{});
     }
   }
 
@@ -495,7 +503,8 @@ class path_aggregation {
     // from this pixel on the row paths read the previous row of the next strip: its first two
     // pixels (the border moves a pixel at most), waited for also where the border moved left so
     // that the strips stay within a row of each other (the ring of row state)
-    const int wait_at = s + 1 == strips ? count : (previous - 1 - first < 0 ? 0 : (previous - 1 - first < count ? previous - 1 - first : count - 1));
+    const int reach_next = previous - 1 - first;  // the pixel that reads the next strip's first
+    const int wait_at = s + 1 == strips ? count : (reach_next < 0 ? 0 : (reach_next < count ? reach_next : count - 1));
     bool late = false;
     for (int j = 0; j < count; ++j) {
       if (j == wait_at) {
@@ -584,7 +593,7 @@ class path_aggregation {
   std::uint16_t* mins_[max_strips + 2][3] = {};
   strip strips_[max_strips]{};
   std::atomic<int> progress_[max_strips]{};  // rows done, per strip
-  std::atomic<int> head_[max_strips]{};      // rows whose first pixel (in sweep order) is done
+  std::atomic<int> head_[max_strips]{};      // rows whose first two pixels (in sweep order) are done
 };
 
 // Bytes of workspace aggregate_paths needs for these arguments.
