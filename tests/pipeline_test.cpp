@@ -388,4 +388,3 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
         }
       }
 }
-
