@@ -5,6 +5,7 @@
 #include <cstring>
 #include <vector>
 
+#include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
@@ -373,6 +374,81 @@ TEST_CASE("SGM at the worst case does not overflow 16 bits", "[sgm]") {
   CHECK(largest == 8 * (max_cost + p2));  // the bound is reached, and it is below 0xFFFF
   CHECK(largest < 0xFFFF);
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("SGM in column strips on several threads equals the reference, wherever the borders go", "[sgm][threads]") {
+  TRISTEREO_REQUIRE_CPU();
+  // A sweep split into strips that run as a wavefront, with borders that move every row
+  // (wander) or where the threads' timing puts them (adaptive): S must not change, every row
+  // must be covered once by strips of at least a few pixels, and wander must move the borders.
+  const int w = 400, h = 40, n = 48, max_cost = 62;
+  const sgm_penalties pen{10, 120, 20};
+  std::vector<int> flat;
+  const auto costs = random_costs(w, h, n, max_cost, 4242, flat);
+  const cost_volume_view<const std::uint8_t> cv = costs.view();
+  std::vector<std::uint8_t> gs;
+  const auto guide = reference::random_image(gs, w, h, w, 4243);
+  const auto expected = reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2, pen.adaptive_scale, guide);
+  constexpr int most = 8;
+  struct source_type {
+    const cost_volume_view<const std::uint8_t>& costs;
+    image_view<const std::uint8_t> base;
+    const cost_volume_view<std::uint16_t>& sum;
+    std::vector<int>& spans;  // [y][strip]: x0, x1 of the backward sweep's rows
+    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int) const noexcept {
+      std::memcpy(out, costs.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
+    }
+    const std::uint8_t* guide(int y) const noexcept { return base.row(y); }
+    std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(sum.row(y)); }
+    std::uint16_t* total(int y, int) const noexcept { return sum.row(y); }
+    void row_done(int y, int x0, int x1, int strip) const noexcept {
+      spans[(static_cast<std::size_t>(y) * most + strip) * 2] = x0;
+      spans[(static_cast<std::size_t>(y) * most + strip) * 2 + 1] = x1;
+    }
+  };
+  for (strip_borders borders : {strip_borders::wander, strip_borders::adaptive})
+    for (int threads : {2, 3, most}) {
+      path_aggregation<8, A> sgm;
+      REQUIRE(sgm.configure(w, n, pen, max_cost, threads).ok());
+      sgm.set_borders(borders);
+      const int strips = sgm.strips_for(threads);
+      REQUIRE(strips == threads);
+      aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost, threads));
+      workspace ws(memory.data(), memory.size());
+      REQUIRE(sgm.bind(ws, cv.pixel_stride));
+      cost_volume<std::uint16_t> sum;
+      REQUIRE(sum.resize(w, h, n, sgm.sum_stride()).ok());
+      std::vector<int> spans(static_cast<std::size_t>(h) * most * 2, -1);
+      const cost_volume_view<std::uint16_t> sv = sum.view();
+      source_type src{cv, guide, sv, spans};
+      thread_pool pool(threads);
+      for (int round = 0; round < 4; ++round) {  // races, if any, get several chances
+        INFO((borders == strip_borders::wander ? "wander" : "adaptive") << ", " << threads << " threads, round " << round);
+        sgm.sweep<+1>(h, cv.pixel_stride, src, pool, threads);
+        sgm.sweep<-1>(h, cv.pixel_stride, src, pool, threads);
+        long mismatches = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            for (int d = 0; d < n; ++d)
+              mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+        CHECK(mismatches == 0);
+        // the backward sweep's strips from the right edge: strip s begins where strip s + 1 ends
+        int moved = 0, gaps = 0, narrow = 0;
+        for (int y = 0; y < h; ++y) {
+          auto x0 = [&](int s) { return spans[(static_cast<std::size_t>(y) * most + s) * 2]; };
+          auto x1 = [&](int s) { return spans[(static_cast<std::size_t>(y) * most + s) * 2 + 1]; };
+          gaps += x1(0) != w || x0(strips - 1) != 0;
+          for (int s = 0; s < strips; ++s) {
+            if (s > 0) gaps += x1(s) != x0(s - 1);
+            narrow += x1(s) - x0(s) < 4;
+            if (s + 1 < strips) moved += x0(s) != w - (s + 1) * w / strips;
+          }
+        }
+        CHECK(gaps == 0);
+        CHECK(narrow == 0);
+        if (borders == strip_borders::wander) CHECK(moved > (strips - 1) * h / 2);  // most rows
+      }
+    }
 }
 
 TEST_CASE("winner-takes-all, uniqueness, sub-pixel and left-right check equal the reference", "[selection]") {

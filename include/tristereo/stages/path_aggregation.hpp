@@ -30,7 +30,8 @@
 // behind strip s-1: a row of strip s starts from strip s-1's horizontal path at their border
 // (that row of s-1 done), and its last pixels read the previous row's state of strip s+1's
 // first two pixels (only those of s+1 done, so that neighbours overlap by almost a whole row
-// instead of taking turns). Row state lives in a ring of strips + 2 rows. A border may move a
+// instead of taking turns). Row state lives in two rows, written in turn, for any number of
+// strips (strip_row says why that is enough). A border may move a
 // pixel from one row to the next (its left strip chooses, before it begins the row, and the
 // two pixels cover a move to the right): strip_borders::adaptive moves it towards the strip
 // that keeps the other waiting, since on a shared host one thread often runs slower than
@@ -127,7 +128,6 @@ class path_aggregation {
     // strips narrower than a few dozen pixels would spend more time waiting than working
     max_strips_ = strips < (width + minimum_strip - 1) / minimum_strip ? strips : (width + minimum_strip - 1) / minimum_strip;
     if (max_strips_ < 1) max_strips_ = 1;
-    slots_ = max_strips_ == 1 ? 2 : max_strips_ + 2;
     return {};
   }
 
@@ -163,7 +163,7 @@ class path_aggregation {
     const std::size_t blocks = static_cast<std::size_t>(width_) + 2;
     const std::size_t row = guard_bytes() + blocks * static_cast<std::size_t>(block_bytes());
     bool ok = true;
-    for (int k = 0; k < slots_; ++k)
+    for (int k = 0; k < 2; ++k)
       for (int r = 0; r < row_paths; ++r) {
         rows_[k][r] = ws.take<std::uint8_t>(row);
         mins_[k][r] = ws.take<std::uint16_t>(blocks);
@@ -377,7 +377,7 @@ class path_aggregation {
   void reset(int strips) noexcept {
     const int blocks = width_ + 2;
     const std::size_t data = static_cast<std::size_t>(stride_) * path_bytes();
-    for (int k = 0; k < slots_; ++k)
+    for (int k = 0; k < 2; ++k)
       for (int r = 0; r < row_paths; ++r) {
         std::uint8_t* row = rows_[k][r];
         std::memset(row, 0xFF, guard_bytes());
@@ -486,7 +486,14 @@ class path_aggregation {
     P* const zero_block = horizontal + 2 * block;
     P* const handoff_in = s > 0 ? reinterpret_cast<P*>(strips_[s - 1].handoff) + (i & 1) * block : zero_block;
     P* const handoff_out = reinterpret_cast<P*>(t.handoff) + (i & 1) * block;
-    const int slot = i % slots_, previous_slot = (i + slots_ - 1) % slots_;
+    // Two rows of state serve any number of strips. Row i overwrites row i - 2, which the
+    // next strip (a row or two behind: in row i - 1 we waited only for its first two pixels of
+    // row i - 2) may still be writing, in row i - 2, or reading, in row i - 1, but only from
+    // our border of that row minus one on. Until the wait below this row writes left of that
+    // (a border moves a pixel a row); after it the next strip's first two pixels of row i - 1
+    // are done, and the rest of that row reads right of where this row ends. Strips further
+    // apart never touch the same pixels (each keeps minimum_width of its own).
+    const int slot = i & 1, previous_slot = slot ^ 1;
     P* rows[3][2];
     P* mins[3][2];  // each block's minimum, in the path type (broadcast straight from memory)
     for (int r = 0; r < row_paths; ++r) {
@@ -588,9 +595,8 @@ class path_aggregation {
   std::uint16_t pad16_[max_lanes] = {};
   int max_strips_ = 1;
   strip_borders borders_ = strip_borders::adaptive;
-  int slots_ = 2;
-  std::uint8_t* rows_[max_strips + 2][3] = {};  // [ring slot][row path], from the leading guard
-  std::uint16_t* mins_[max_strips + 2][3] = {};
+  std::uint8_t* rows_[2][3] = {};  // [row i & 1][row path], from the leading guard
+  std::uint16_t* mins_[2][3] = {};
   strip strips_[max_strips]{};
   std::atomic<int> progress_[max_strips]{};  // rows done, per strip
   std::atomic<int> head_[max_strips]{};      // rows whose first two pixels (in sweep order) are done
