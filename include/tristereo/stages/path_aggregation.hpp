@@ -158,7 +158,10 @@ class path_aggregation {
   // Takes the row state from ws (a sizing workspace only counts). Call after configure().
   // A row of path state holds width + 2 blocks (a zero block either side stands for "the path
   // starts here"); each block is followed by a vector of all-ones guard lanes, and a guard
-  // vector precedes the first, so that d-1 and d+1 of any block can be loaded directly.
+  // vector precedes the first, so that d-1 and d+1 of any block can be loaded directly. The
+  // block's minimum over d sits in its guard vector's second lane, which no load reads: in the
+  // lines the pixel's loads touch anyway, written only by the strip that owns the pixel (an
+  // array of minima would share a cache line between the strips at each border).
   bool bind(workspace& ws, std::ptrdiff_t cost_stride) noexcept {
     const std::size_t blocks = static_cast<std::size_t>(width_) + 2;
     const std::size_t row = guard_bytes() + blocks * static_cast<std::size_t>(block_bytes());
@@ -166,8 +169,7 @@ class path_aggregation {
     for (int k = 0; k < 2; ++k)
       for (int r = 0; r < row_paths; ++r) {
         rows_[k][r] = ws.take<std::uint8_t>(row);
-        mins_[k][r] = ws.take<std::uint16_t>(blocks);
-        ok = ok && rows_[k][r] != nullptr && mins_[k][r] != nullptr;
+        ok = ok && rows_[k][r] != nullptr;
       }
     for (int s = 0; s < max_strips_; ++s) {
       strip& t = strips_[s];
@@ -208,8 +210,8 @@ class path_aggregation {
       return;
     }
     for (int s = 0; s < strips; ++s) {
-      progress_[s].store(0, std::memory_order_relaxed);
-      head_[s].store(0, std::memory_order_relaxed);
+      strips_[s].progress.store(0, std::memory_order_relaxed);
+      strips_[s].head.store(0, std::memory_order_relaxed);
       strips_[s].starved.store(0, std::memory_order_relaxed);
     }
     executor.parallel_for(strips, [&](int s) {
@@ -225,9 +227,9 @@ class path_aggregation {
         // chosen our left border; the strip after is waited for inside the row (see strip_row)
         int begin = 0;
         if (s > 0) {
-          if (!reached(progress_[s - 1], i + 1)) {
+          if (!reached(strips_[s - 1].progress, i + 1)) {
             t.starved.store(t.starved.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-            wait_for(progress_[s - 1], i + 1);
+            wait_for(strips_[s - 1].progress, i + 1);
           }
           begin = strips_[s - 1].border[i & 1];
         }
@@ -247,7 +249,7 @@ class path_aggregation {
           t.border[i & 1] = end;
         }
         late = sweep_strip<Dir>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
-        progress_[s].store(i + 1, std::memory_order_release);
+        t.progress.store(i + 1, std::memory_order_release);
       }
     });
   }
@@ -256,13 +258,15 @@ class path_aggregation {
   using b16 = simd::batch<std::uint16_t, A>;
   static constexpr int lanes16 = static_cast<int>(simd::lanes<std::uint16_t, A>());
   static constexpr std::size_t vector_bytes = simd::lanes<std::uint8_t, A>();
+  static_assert(vector_bytes >= 3 * sizeof(std::uint16_t), "a guard vector holds the two lanes loads read and a minimum");
   static constexpr int minimum_strip = 48;
   // the narrowest a strip gets when the borders move (see sweep)
   static constexpr int minimum_width = 4;
   // compact S_f is the average of the sweep's paths: S_f / 4 (or / 2)
   static constexpr int compact_shift = sweep_paths == 4 ? 2 : 1;
 
-  struct strip {
+  // A cache line of its own: only its strip writes it (neighbours read it every row).
+  struct alignas(64) strip {
     std::uint8_t* horizontal = nullptr;  // two alternating blocks and a zero block
     std::uint8_t* handoff = nullptr;     // the last horizontal block of a row, for the next strip (2 rows)
     std::uint16_t handoff_min[2] = {0, 0};
@@ -270,7 +274,10 @@ class path_aggregation {
     std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_p2)
     int border[2] = {0, 0};      // this strip's end, the next one's begin, per row (2 rows)
     std::atomic<int> starved{0};  // rows whose start waited for the strip before
+    std::atomic<int> progress{0};  // rows done
+    std::atomic<int> head{0};      // rows whose first two pixels (in sweep order) are done
   };
+  static_assert(sizeof(strip) == 64, "a strip's state fills one cache line");
 
   // Costs of path type P, read from the uint8 cost row.
   template <class P>
@@ -385,8 +392,8 @@ class path_aggregation {
           std::uint8_t* block = row + guard_bytes() + static_cast<std::size_t>(b) * block_bytes();
           std::memset(block, 0, data);
           std::memset(block + data, 0xFF, guard_bytes());
+          std::memset(block + data + path_bytes(), 0, path_bytes());  // the minimum
         }
-        std::memset(mins_[k][r], 0, static_cast<std::size_t>(blocks) * sizeof(std::uint16_t));
       }
     for (int s = 0; s < strips; ++s) {
       std::memset(strips_[s].horizontal, 0, 3 * static_cast<std::size_t>(block_bytes()));
@@ -495,12 +502,10 @@ class path_aggregation {
     // apart never touch the same pixels (each keeps minimum_width of its own).
     const int slot = i & 1, previous_slot = slot ^ 1;
     P* rows[3][2];
-    P* mins[3][2];  // each block's minimum, in the path type (broadcast straight from memory)
+    const std::ptrdiff_t minimum = stride_ + 1;  // in each block (see bind)
     for (int r = 0; r < row_paths; ++r) {
       rows[r][0] = reinterpret_cast<P*>(rows_[previous_slot][r] + guard_bytes());
       rows[r][1] = reinterpret_cast<P*>(rows_[slot][r] + guard_bytes());
-      mins[r][0] = reinterpret_cast<P*>(mins_[previous_slot][r]);
-      mins[r][1] = reinterpret_cast<P*>(mins_[slot][r]);
     }
     const bp vp1(static_cast<P>(penalties_.p1));
     // the horizontal path's predecessor minimum, in every lane: none at the image edge (a
@@ -515,8 +520,8 @@ class path_aggregation {
     bool late = false;
     for (int j = 0; j < count; ++j) {
       if (j == wait_at) {
-        late = !reached(head_[s + 1], i);
-        wait_for(head_[s + 1], i);
+        late = !reached(strips_[s + 1].head, i);
+        wait_for(strips_[s + 1].head, i);
       }
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
@@ -533,7 +538,7 @@ class path_aggregation {
         const int xp = x + (row_paths == 3 ? (r - 1) * Dir : 0);
         prev[r + 1] = rows[r][0] + (xp + 1) * block;
         out[r + 1] = rows[r][1] + (x + 1) * block;
-        base[r + 1] = bp(mins[r][0][xp + 1]);
+        base[r + 1] = bp(prev[r + 1][minimum]);  // broadcast straight from memory
         jump[r + 1] = bp(p2[(r + 1) * w + x - x0]);
       }
       // S_f of the next row comes from memory (the forward sweep streamed it out): asked for a
@@ -544,8 +549,8 @@ class path_aggregation {
                               forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
       // the horizontal minimum is wanted at once (the next pixel): it stays in a vector
       horizontal_base = simd::min_broadcast<A>(low[0]);
-      TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) mins[r][1][x + 1] = simd::reduce_min<A>(low[r + 1]);
-      if (j == 1 && strips > 1) head_[s].store(i + 1, std::memory_order_release);
+      TRISTEREO_UNROLL for (int r = 0; r < row_paths; ++r) out[r + 1][minimum] = simd::reduce_min<A>(low[r + 1]);
+      if (j == 1 && strips > 1) t.head.store(i + 1, std::memory_order_release);
     }
     if (s + 1 < strips) t.handoff_min[i & 1] = simd::reduce_min<A>(horizontal_base);
     if constexpr (Dir > 0)
@@ -596,10 +601,7 @@ class path_aggregation {
   int max_strips_ = 1;
   strip_borders borders_ = strip_borders::adaptive;
   std::uint8_t* rows_[2][3] = {};  // [row i & 1][row path], from the leading guard
-  std::uint16_t* mins_[2][3] = {};
   strip strips_[max_strips]{};
-  std::atomic<int> progress_[max_strips]{};  // rows done, per strip
-  std::atomic<int> head_[max_strips]{};      // rows whose first two pixels (in sweep order) are done
 };
 
 // Bytes of workspace aggregate_paths needs for these arguments.
