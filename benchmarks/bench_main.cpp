@@ -78,6 +78,11 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 // The default pipeline (8 paths, one level) and MODE_SGBM frame by frame in turn, so that both
 // see the same moments of a shared, noisy host: the time of a benchmark run elsewhere drifts by
 // a fifth between minutes here, which a ratio of two separate benchmarks inherits. Counters:
@@ -103,13 +108,41 @@ void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
     sgbm_ms.push_back(cv.milliseconds);
     ratios.push_back(ours / cv.milliseconds);
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
   state.counters["ratio"] = median(ratios);
   state.counters["ours_ms"] = median(ours_ms);
   state.counters["sgbm_ms"] = median(sgbm_ms);
+}
+
+// The default pipeline on one thread and on two, frame by frame in turn (as paired_e2e, for
+// the same reason: the two-thread speed-up of separate runs here moves by a fifth either way).
+// Counters: the median of the frames' speed-ups (one thread's time over two threads') and each
+// side's median time.
+void paired_threads(benchmark::State& state, size2 s, int n) {
+  using clock = std::chrono::steady_clock;
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  auto one = make_e2e_matcher(state, s, n, 8, 1, 1, 2);
+  auto two = make_e2e_matcher(state, s, n, 8, 2, 1, 2);
+  if (!one || !two) return;
+  image<float> out(s.w, s.h);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
+  one->compute(l, r, {}, out.view());
+  two->compute(l, r, {}, out.view());
+  auto timed = [&](tool::any_matcher& m) {
+    const auto t0 = clock::now();
+    m.compute(l, r, {}, out.view());
+    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  };
+  std::vector<double> one_ms, two_ms, speedups;
+  for (auto _ : state) {
+    const double a = timed(*one), b = timed(*two);
+    state.SetIterationTime((a + b) * 1e-3);
+    one_ms.push_back(a);
+    two_ms.push_back(b);
+    speedups.push_back(a / b);
+  }
+  state.counters["ratio"] = median(speedups);
+  state.counters["one_ms"] = median(one_ms);
+  state.counters["two_ms"] = median(two_ms);
 }
 
 // Keeps the median real time of every benchmark for the ratio table.
@@ -141,7 +174,8 @@ class table_reporter : public benchmark::ConsoleReporter {
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
                 "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level | trinocular / binocular |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired |\n"
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -151,10 +185,10 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
           const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f |\n",
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f |\n",
                       s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
                       get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, paired(key("e2e/paired_vs_sgbm", s, n, t)),
-                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81);
+                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, paired(key("e2e/paired_threads", s, n, t)));
         }
   }
 
@@ -180,6 +214,9 @@ int main(int argc, char** argv) {
                                      n, 8, t, 1, 3)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
+        if (t == 2)
+          benchmark::RegisterBenchmark(key("e2e/paired_threads", s, n, t).c_str(), paired_threads, s, n)
+              ->Unit(benchmark::kMillisecond)->UseManualTime();
         if (tool::opencv_available()) {
           benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::sgbm, t)
               ->Unit(benchmark::kMillisecond)->UseRealTime();
