@@ -189,7 +189,7 @@ class matcher_core {
         core.selected_[slot].store(step, std::memory_order_release);
       }
     } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0,
-          strips == 1 || parameters_.lr_tolerance < 0 ? 0 : sgm_.busy_strips(strips)};
+          strips == 1 || parameters_.lr_tolerance < 0 ? 0 : strips};
     for (int k = 0; k < ring_; ++k) {
       finished_[k].store(0, std::memory_order_relaxed);
       selected_[k].store(k - ring_, std::memory_order_relaxed);

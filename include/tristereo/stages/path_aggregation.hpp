@@ -144,8 +144,6 @@ class path_aggregation {
   std::size_t forward_row_bytes() const noexcept {
     return static_cast<std::size_t>(width_) * static_cast<std::size_t>(stride_) * (compact_ ? 1 : 2);
   }
-  // The strips that get pixels when a sweep runs with `strips` of them: all it uses.
-  int busy_strips(int strips) const noexcept { return strips_for(strips); }
   // The strips a sweep would use with this many threads, and the most it can use.
   int strips_for(int threads) const noexcept { return threads < max_strips_ ? (threads < 1 ? 1 : threads) : max_strips_; }
   int strips() const noexcept { return max_strips_; }
