@@ -432,7 +432,7 @@ TEST_CASE("SGM in column strips on several threads equals the reference, whereve
             for (int d = 0; d < n; ++d)
               mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
         CHECK(mismatches == 0);
-        // the backward sweep's strips from the right edge: strip s begins where strip s + 1 ends
+        // the backward sweep's strips from the right edge: strip s + 1 ends where strip s begins
         int moved = 0, gaps = 0, narrow = 0;
         for (int y = 0; y < h; ++y) {
           auto x0 = [&](int s) { return spans[(static_cast<std::size_t>(y) * most + s) * 2]; };
