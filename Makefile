@@ -13,7 +13,7 @@ BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-de
 BENCH_PACKAGES := $(BASE_PACKAGES) libopencv-dev
 
 .PHONY: all build demo test bench deps deps-bench configure clean
-.PHONY: check-sanitize fuzz check-aarch64 deps-fuzz deps-aarch64
+.PHONY: check-sanitize fuzz check-aarch64 check-threads deps-fuzz deps-aarch64
 
 all: build
 
@@ -59,10 +59,12 @@ clean:
 #   make check-sanitize   the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz             libFuzzer harnesses (tests/fuzz), FUZZ_SECONDS each (clang)
 #   make check-aarch64    the portable tests cross-compiled for AArch64 (NEON), run under qemu-user
+#   make check-threads    the thread tests under ThreadSanitizer (x86-64; not in CI)
 # Each in its own build folder, with the packages it needs installed like `deps` does.
 SANITIZE_BUILD ?= build-sanitize
 FUZZ_BUILD     ?= build-fuzz
 AARCH64_BUILD  ?= build-aarch64
+TSAN_BUILD     ?= build-tsan
 FUZZ_SECONDS   ?= 20
 FUZZ_RSS_MB    ?= 2048
 FUZZ_FLAGS     ?=
@@ -117,3 +119,15 @@ check-aarch64: deps-aarch64
 	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_INSTALL=OFF -DTRISTEREO_NATIVE=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
 	cmake --build $(AARCH64_BUILD) -j $(JOBS) --target tristereo_portable_tests
 	cd $(AARCH64_BUILD) && ctest --output-on-failure -j $(JOBS) -L portable
+
+# The tests tagged [threads] (the SGM strips' wavefront, the pipelines on a thread pool) under
+# ThreadSanitizer: the strips share their row state without locks, and a race there would show
+# as a wrong pixel only now and then. A few minutes; run it after touching the sweeps'
+# synchronisation, core/executor.hpp or core/thread_pool.hpp.
+check-threads: deps
+	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" \
+	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target pipeline_test stages_sse2
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/pipeline_test "[threads]"
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/stages_sse2 "[threads]"
