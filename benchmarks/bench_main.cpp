@@ -11,6 +11,10 @@
 #include <memory>
 #include <string>
 #include <vector>
+#ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 #include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
@@ -113,10 +117,41 @@ void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
   state.counters["sgbm_ms"] = median(sgbm_ms);
 }
 
+// The CPUs this process may run on, and pinning the calling thread to one of them or back to
+// all (Linux; elsewhere none are reported and nothing is pinned).
+struct cpu_pinning {
+#ifdef __linux__
+  cpu_set_t all{};
+  std::vector<int> cpus;
+  cpu_pinning() {
+    if (pthread_getaffinity_np(pthread_self(), sizeof all, &all) != 0) return;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &all)) cpus.push_back(c);
+  }
+  bool pin(int cpu) const {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+  }
+  void release() const { pthread_setaffinity_np(pthread_self(), sizeof all, &all); }
+#else
+  std::vector<int> cpus;
+  bool pin(int) const { return false; }
+  void release() const {}
+#endif
+};
+
 // The default pipeline on one thread and on two, frame by frame in turn (as paired_e2e, for
 // the same reason: the two-thread speed-up of separate runs here moves by a fifth either way).
 // Counters: the median of the frames' speed-ups (one thread's time over two threads') and each
-// side's median time.
+// side's median time. Where the process may use exactly two CPUs (`taskset -c 0,1` where it
+// has more), each frame also runs one thread pinned to each of them: the vCPUs of a virtual
+// machine can differ in speed by a third at the same moment (the host's other tenants), and
+// then no two-thread run is twice as fast as one thread on the faster vCPU. `efficiency`: the
+// median of the frames' two-thread speed over the sum of the two pinned speeds (1: all of both
+// CPUs; 0.9 is a speed-up of 1.8 on equal CPUs); `bound`: the median speed-up all of both
+// would give; `cpu_a_ms`, `cpu_b_ms`: the pinned medians.
 void paired_threads(benchmark::State& state, size2 s, int n) {
   using clock = std::chrono::steady_clock;
   const auto& p = bench::pair_of_size(s.w, s.h);
@@ -132,10 +167,29 @@ void paired_threads(benchmark::State& state, size2 s, int n) {
     m.compute(l, r, {}, out.view());
     return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   };
-  std::vector<double> one_ms, two_ms, speedups;
+  const cpu_pinning pinning;
+  bool pinned = pinning.cpus.size() == 2;
+  std::vector<double> one_ms, two_ms, speedups, cpu_ms[2], efficiencies, bounds;
   for (auto _ : state) {
     const double a = timed(*one), b = timed(*two);
-    state.SetIterationTime((a + b) * 1e-3);
+    double frame = a + b;
+    if (pinned) {
+      double c[2];
+      for (int k = 0; k < 2 && pinned; ++k) {
+        pinned = pinning.pin(pinning.cpus[static_cast<std::size_t>(k)]);
+        frame += timed(*one);  // the first frame there fills that CPU's caches
+        c[k] = timed(*one);
+        frame += c[k];
+        cpu_ms[k].push_back(c[k]);
+      }
+      pinning.release();
+      const double both = 1 / c[0] + 1 / c[1];  // frames per ms with all of both CPUs
+      if (pinned) {
+        efficiencies.push_back(1 / b / both);
+        bounds.push_back(a * both);
+      }
+    }
+    state.SetIterationTime(frame * 1e-3);
     one_ms.push_back(a);
     two_ms.push_back(b);
     speedups.push_back(a / b);
@@ -143,6 +197,12 @@ void paired_threads(benchmark::State& state, size2 s, int n) {
   state.counters["ratio"] = median(speedups);
   state.counters["one_ms"] = median(one_ms);
   state.counters["two_ms"] = median(two_ms);
+  if (pinned) {  // every frame pinned
+    state.counters["cpu_a_ms"] = median(cpu_ms[0]);
+    state.counters["cpu_b_ms"] = median(cpu_ms[1]);
+    state.counters["efficiency"] = median(efficiencies);
+    state.counters["bound"] = median(bounds);
+  }
 }
 
 // Keeps the median real time of every benchmark for the ratio table.
@@ -159,6 +219,7 @@ class table_reporter : public benchmark::ConsoleReporter {
             name.erase(name.size() - suffix.size());
         ms_[name] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : 1e-6);
         if (auto it = r.counters.find("ratio"); it != r.counters.end()) paired_[name] = it->second.value;
+        if (auto it = r.counters.find("efficiency"); it != r.counters.end()) efficiency_[name] = it->second.value;
       }
     }
     ConsoleReporter::ReportRuns(runs);
@@ -171,11 +232,15 @@ class table_reporter : public benchmark::ConsoleReporter {
     auto it = paired_.find(name);
     return it == paired_.end() ? NAN : it->second;
   }
+  double efficiency(const std::string& name) const {
+    auto it = efficiency_.find(name);
+    return it == efficiency_.end() ? NAN : it->second;
+  }
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
                 "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired |\n"
-                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both CPUs |\n"
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -185,16 +250,18 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
           const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f |\n",
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f |\n",
                       s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
                       get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, paired(key("e2e/paired_vs_sgbm", s, n, t)),
-                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, paired(key("e2e/paired_threads", s, n, t)));
+                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, paired(key("e2e/paired_threads", s, n, t)),
+                      efficiency(key("e2e/paired_threads", s, n, t)));
         }
   }
 
  private:
   std::map<std::string, double> ms_;
-  std::map<std::string, double> paired_;  // the paired benchmarks' median ratio
+  std::map<std::string, double> paired_;      // the paired benchmarks' median ratio
+  std::map<std::string, double> efficiency_;  // paired_threads: two threads over both CPUs
 };
 
 }  // namespace
