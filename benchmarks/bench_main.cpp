@@ -177,14 +177,15 @@ void paired_threads(benchmark::State& state, size2 s, int n) {
       double c[2];
       for (int k = 0; k < 2 && pinned; ++k) {
         pinned = pinning.pin(pinning.cpus[static_cast<std::size_t>(k)]);
+        if (!pinned) break;
         frame += timed(*one);  // the first frame there fills that CPU's caches
         c[k] = timed(*one);
         frame += c[k];
         cpu_ms[k].push_back(c[k]);
       }
       pinning.release();
-      const double both = 1 / c[0] + 1 / c[1];  // frames per ms with all of both CPUs
       if (pinned) {
+        const double both = 1 / c[0] + 1 / c[1];  // frames per ms with all of both CPUs
         efficiencies.push_back(1 / b / both);
         bounds.push_back(a * both);
       }
