@@ -206,7 +206,7 @@ void paired_threads(benchmark::State& state, size2 s, int n) {
   }
 }
 
-// Keeps the median real time of every benchmark for the ratio table.
+// Keeps the median real time and the counters of every benchmark for the ratio table.
 class table_reporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -219,8 +219,7 @@ class table_reporter : public benchmark::ConsoleReporter {
           if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
             name.erase(name.size() - suffix.size());
         ms_[name] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : 1e-6);
-        if (auto it = r.counters.find("ratio"); it != r.counters.end()) paired_[name] = it->second.value;
-        if (auto it = r.counters.find("efficiency"); it != r.counters.end()) efficiency_[name] = it->second.value;
+        for (const auto& [counter, value] : r.counters) counters_[name][counter] = value.value;
       }
     }
     ConsoleReporter::ReportRuns(runs);
@@ -229,13 +228,12 @@ class table_reporter : public benchmark::ConsoleReporter {
     auto it = ms_.find(name);
     return it == ms_.end() ? NAN : it->second;
   }
-  double paired(const std::string& name) const {
-    auto it = paired_.find(name);
-    return it == paired_.end() ? NAN : it->second;
-  }
-  double efficiency(const std::string& name) const {
-    auto it = efficiency_.find(name);
-    return it == efficiency_.end() ? NAN : it->second;
+  // A counter of a benchmark (the paired ones' "ratio", paired_threads' "efficiency").
+  double counter(const std::string& name, const std::string& which) const {
+    auto it = counters_.find(name);
+    if (it == counters_.end()) return NAN;
+    auto c = it->second.find(which);
+    return c == it->second.end() ? NAN : c->second;
   }
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
@@ -253,16 +251,15 @@ class table_reporter : public benchmark::ConsoleReporter {
           if (std::isnan(t81)) continue;
           std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f |\n",
                       s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
-                      get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, paired(key("e2e/paired_vs_sgbm", s, n, t)),
-                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, paired(key("e2e/paired_threads", s, n, t)),
-                      efficiency(key("e2e/paired_threads", s, n, t)));
+                      get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, counter(key("e2e/paired_vs_sgbm", s, n, t), "ratio"),
+                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, counter(key("e2e/paired_threads", s, n, t), "ratio"),
+                      counter(key("e2e/paired_threads", s, n, t), "efficiency"));
         }
   }
 
  private:
   std::map<std::string, double> ms_;
-  std::map<std::string, double> paired_;      // the paired benchmarks' median ratio
-  std::map<std::string, double> efficiency_;  // paired_threads: two threads over both CPUs
+  std::map<std::string, std::map<std::string, double>> counters_;  // by benchmark, by counter
 };
 
 }  // namespace
