@@ -18,6 +18,7 @@
 #include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
 
+#include "executors.hpp"
 #include "reference/scenes.hpp"
 
 using namespace tristereo;
@@ -360,7 +361,8 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
   // the strip that completes a row selects it from a ring of rows), compact and exact sums;
   // the strips' borders where the host's timing puts them (adaptive), and moved at random
   // every row (wander), with one level and with three (whose cost rows add upsampled coarse
-  // costs for the strip's pixels)
+  // costs for the strip's pixels); on pools, and on executors that leave a strip without a
+  // thread of its own
   auto check = [&](auto& m, const char* what) {
     image<float> one(150, 70), many(150, 70);
     REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
@@ -370,6 +372,19 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
       REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
+    // three strips whose items run one after another, or one of them held back until the
+    // others are done: strips do each other's rows (the ring of totals included)
+    for (bool reverse : {false, true}) {
+      INFO(what << ", one after another" << (reverse ? ", last first" : ""));
+      tristereo_test::one_after_another serial{3, reverse};
+      REQUIRE(m.compute(left.view(), right.view(), many.view(), serial).ok());
+      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+    }
+    thread_pool pool(3);
+    tristereo_test::held_back late{pool, 1};
+    INFO(what << ", strip 1 held back");
+    REQUIRE(m.compute(left.view(), right.view(), many.view(), late).ok());
+    CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
   };
   for (strip_borders borders : {strip_borders::adaptive, strip_borders::wander})
     for (int lr : {-1, 1})

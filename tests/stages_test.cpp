@@ -2,13 +2,20 @@
 // compiled for (one program per arch: stages_sse4_2, stages_avx2, ...), at awkward sizes.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
+#include "executors.hpp"
 #include "reference/census.hpp"
 #include "reference/hierarchy.hpp"
 #include "reference/random.hpp"
@@ -17,6 +24,9 @@
 
 using namespace tristereo;
 using A = test_arch;
+using tristereo_test::current_item;
+using tristereo_test::held_back;
+using tristereo_test::one_after_another;
 
 namespace {
 
@@ -449,6 +459,104 @@ TEST_CASE("SGM in column strips on several threads equals the reference, whereve
         if (borders == strip_borders::wander) CHECK(moved > (strips - 1) * h / 2);  // most rows
       }
     }
+}
+
+TEST_CASE("SGM strips finish and equal the reference when a strip's thread starts late or never", "[sgm][threads]") {
+  TRISTEREO_REQUIRE_CPU();
+  // A strip kept waiting does the row it waits for when no thread has begun it: to the right
+  // (inside its row) and to the left (before its row). The executors below leave strips
+  // without a thread of their own, so a strip's rows are done in other strips' items (counted
+  // from the source's cost(), which says whose row it is), and S must not change.
+  const int w = 300, h = 40, n = 32, max_cost = 62;
+  const sgm_penalties pen{10, 120, 20};
+  std::vector<int> flat;
+  const auto costs = random_costs(w, h, n, max_cost, 777, flat);
+  const cost_volume_view<const std::uint8_t> cv = costs.view();
+  std::vector<std::uint8_t> gs;
+  const auto guide = reference::random_image(gs, w, h, w, 778);
+  const auto expected = reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2, pen.adaptive_scale, guide);
+  constexpr int most = 4;
+  struct source_type {
+    const cost_volume_view<const std::uint8_t>& costs;
+    image_view<const std::uint8_t> base;
+    const cost_volume_view<std::uint16_t>& sum;
+    std::vector<int>& doer;  // [y][strip]: the item that made the row's costs
+    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
+      doer[static_cast<std::size_t>(y) * most + strip] = current_item;
+      std::memcpy(out, costs.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
+    }
+    const std::uint8_t* guide(int y) const noexcept { return base.row(y); }
+    std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(sum.row(y)); }
+    std::uint16_t* total(int y, int) const noexcept { return sum.row(y); }
+    void row_done(int, int, int, int) const noexcept {}
+  };
+  for (int strips : {2, 3, most}) {
+    path_aggregation<8, A> sgm;
+    REQUIRE(sgm.configure(w, n, pen, max_cost, strips).ok());
+    REQUIRE(sgm.strips_for(strips) == strips);
+    aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost, strips));
+    workspace ws(memory.data(), memory.size());
+    REQUIRE(sgm.bind(ws, cv.pixel_stride));
+    cost_volume<std::uint16_t> sum;
+    REQUIRE(sum.resize(w, h, n, sgm.sum_stride()).ok());
+    const cost_volume_view<std::uint16_t> sv = sum.view();
+    std::vector<int> forward_doer(static_cast<std::size_t>(h) * most), backward_doer(forward_doer.size());
+    // rows of strip s that another strip's item did, in the forward and the backward sweep
+    auto done_by_others = [&](const std::vector<int>& doer, int s) {
+      int rows = 0;
+      for (int y = 0; y < h; ++y) rows += doer[static_cast<std::size_t>(y) * most + s] != s;
+      return rows;
+    };
+    auto run = [&](auto& executor, const std::string& what) {
+      INFO(strips << " strips, " << what);
+      for (int y = 0; y < h; ++y)  // rows no strip did would keep the last run's values
+        std::memset(sv.row(y), 0, static_cast<std::size_t>(w) * static_cast<std::size_t>(sv.pixel_stride) * 2);
+      source_type forward_src{cv, guide, sv, forward_doer}, backward_src{cv, guide, sv, backward_doer};
+      // a strip that waited for a row nobody does would wait for ever: fail in a minute instead
+      std::atomic<bool> swept{false};
+      std::thread watchdog([&] {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+        while (!swept.load() && std::chrono::steady_clock::now() < until)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (swept.load()) return;
+        std::fprintf(stderr, "SGM strips, %d strips, %s: the sweeps did not finish in 60 s\n", strips, what.c_str());
+        std::_Exit(1);
+      });
+      sgm.sweep<+1>(h, cv.pixel_stride, forward_src, executor, strips);
+      sgm.sweep<-1>(h, cv.pixel_stride, backward_src, executor, strips);
+      swept.store(true);
+      watchdog.join();
+      long mismatches = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          for (int d = 0; d < n; ++d)
+            mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+      CHECK(mismatches == 0);
+    };
+    // in order: item 0 can finish only by doing the rows of every strip to its right that its
+    // own rows wait for (all but the last strip - 1 rows of each); in reverse: the last item,
+    // by doing every row of every strip to its left
+    for (bool reverse : {false, true}) {
+      one_after_another serial{strips, reverse};
+      run(serial, reverse ? "one after another, last first" : "one after another");
+      for (int s = 0; s < strips; ++s) {
+        INFO("strip " << s << (reverse ? ", last first" : ""));
+        const bool helped = reverse ? s + 1 < strips : s > 0;
+        const int least = !helped ? 0 : (reverse ? h : h - strips);
+        CHECK(done_by_others(forward_doer, s) >= least);
+        CHECK(done_by_others(backward_doer, s) >= least);
+      }
+    }
+    // on threads, with the first, a middle or the last strip's thread held back
+    thread_pool pool(strips);
+    for (int held : {0, strips / 2, strips - 1}) {
+      held_back executor{pool, held};
+      run(executor, "strip " + std::to_string(held) + " held back");
+      const int least = held == 0 ? h : h - strips;
+      CHECK(done_by_others(forward_doer, held) >= least);
+      CHECK(done_by_others(backward_doer, held) >= least);
+    }
+  }
 }
 
 TEST_CASE("winner-takes-all, uniqueness, sub-pixel and left-right check equal the reference", "[selection]") {

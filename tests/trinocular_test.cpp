@@ -9,6 +9,7 @@
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
+#include "executors.hpp"
 #include "reference/census.hpp"
 #include "reference/hierarchy.hpp"
 #include "reference/random.hpp"
@@ -221,5 +222,17 @@ TEST_CASE("trinocular thread counts give bit-identical results", "[trinocular][t
       REQUIRE(m.compute(base, right, top, many.view(), pool).ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
     }
+    // strips that do each other's rows: one after another, or one held back till the rest are done
+    for (bool reverse : {false, true}) {
+      INFO("ratio " << ratio << ", one after another" << (reverse ? ", last first" : ""));
+      tristereo_test::one_after_another serial{4, reverse};
+      REQUIRE(m.compute(base, right, top, many.view(), serial).ok());
+      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
+    }
+    thread_pool pool(4);
+    tristereo_test::held_back late{pool, 0};
+    INFO("ratio " << ratio << ", strip 0 held back");
+    REQUIRE(m.compute(base, right, top, many.view(), late).ok());
+    CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
   }
 }

@@ -9,9 +9,10 @@
 //
 // An executor may also report `int concurrency() const`: how many items of one parallel_for
 // it runs at the same time. With concurrency n >= 2 the SGM sweeps are split into up to n
-// column strips that wait for each other row by row, so such an executor must really run n
-// items of a parallel_for(n) at once (a pool of n threads does; a queue that runs them one
-// after another must report 1 or nothing).
+// column strips that wait for each other row by row. A strip kept waiting longer than a short
+// spin does the row it waits for itself, when no thread has begun it, so an item that starts
+// late (its thread descheduled on a loaded machine), or an executor that runs the items one
+// after another, costs speed, never progress.
 #pragma once
 
 #include "config.hpp"
@@ -57,14 +58,26 @@ inline bool reached(const std::atomic<int>& counter, int value) noexcept {
   return counter.load(std::memory_order_acquire) >= value;
 }
 
-// Waits until counter >= value: spins briefly (the partner is usually a few microseconds
-// behind), then yields so that an oversubscribed machine still makes progress.
-inline void wait_for(const std::atomic<int>& counter, int value) noexcept {
-  for (int spin = 0; counter.load(std::memory_order_acquire) < value; ++spin) {
+// Waits until done(): spins briefly (the partner is usually a few microseconds behind), then
+// calls help(), which may do the partner's work and says whether it did, and yields when it
+// did none, so that an oversubscribed machine still makes progress.
+template <class Done, class Help>
+void wait_until(const Done& done, const Help& help) noexcept {
+  for (int spin = 0; !done();) {
+    if (spin < 256) {
+      ++spin;
+      continue;
+    }
+    if (help()) continue;
 #if __has_include(<thread>)
-    if (spin > 256) std::this_thread::yield();
+    std::this_thread::yield();
 #endif
   }
+}
+
+// Waits until counter >= value, with nothing to help with.
+inline void wait_for(const std::atomic<int>& counter, int value) noexcept {
+  wait_until([&] { return reached(counter, value); }, [] { return false; });
 }
 
 TRISTEREO_NAMESPACE_END

@@ -35,7 +35,9 @@
 // pixel from one row to the next (its left strip chooses, before it begins the row, and the
 // two pixels cover a move to the right): strip_borders::adaptive moves it towards the strip
 // that keeps the other waiting, since on a shared host one thread often runs slower than
-// another, and the strips of a wavefront go at the pace of the slowest. The numbers depend
+// another, and the strips of a wavefront go at the pace of the slowest. A thread kept waiting
+// for a row that no thread has begun does that row itself (try_row), so a thread that the host
+// deschedules holds up the others only while it is inside a row. The numbers depend
 // neither on the number of strips nor on where their borders lie. Disparities are padded to
 // whole vectors; padded lanes of L and S hold all ones so they never win a minimum.
 #pragma once
@@ -208,46 +210,21 @@ class path_aggregation {
       return;
     }
     for (int s = 0; s < strips; ++s) {
-      strips_[s].progress.store(0, std::memory_order_relaxed);
-      strips_[s].head.store(0, std::memory_order_relaxed);
-      strips_[s].starved.store(0, std::memory_order_relaxed);
+      strip& t = strips_[s];
+      t.progress.store(0, std::memory_order_relaxed);
+      t.head.store(0, std::memory_order_relaxed);
+      t.starved.store(0, std::memory_order_relaxed);
+      t.starved_seen = 0;
+      t.late = false;
     }
     executor.parallel_for(strips, [&](int s) {
-      strip& t = strips_[s];
-      const bool last = s + 1 == strips;
-      // this strip's right border (in sweep order) and the band it may move in
-      const int home = (s + 1) * width_ / strips, reach = (width_ / strips - minimum_width) / 2;
-      int end = last ? width_ : home;
-      bool late = false;  // the next strip had not begun the row before when this one needed it
-      int starved_seen = 0;
-      for (int i = 0; i < height; ++i) {
-        // the strip before has done this row (its horizontal path reaches our border) and
-        // chosen our left border; the strip after is waited for inside the row (see strip_row)
-        int begin = 0;
-        if (s > 0) {
-          if (!reached(strips_[s - 1].progress, i + 1)) {
-            t.starved.store(t.starved.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-            wait_for(strips_[s - 1].progress, i + 1);
-          }
-          begin = strips_[s - 1].border[i & 1];
-        }
-        const int previous_end = end;
-        if (!last) {
-          // adaptive: a pixel more when the next strip kept us waiting, a pixel less when we
-          // kept it waiting; within a band that leaves every strip minimum_width pixels
-          const int starved = strips_[s + 1].starved.load(std::memory_order_relaxed);
-          if (borders_ == strip_borders::adaptive) {
-            end += (late ? 1 : 0) - (starved != starved_seen ? 1 : 0);
-          } else if (borders_ == strip_borders::wander) {
-            const unsigned hash = (static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u);
-            end += static_cast<int>((hash >> 20) % 3) - 1;
-          }
-          starved_seen = starved;
-          end = end < home - reach ? home - reach : (end > home + reach ? home + reach : end);
-          t.border[i & 1] = end;
-        }
-        late = sweep_strip<Dir>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
-        t.progress.store(i + 1, std::memory_order_release);
+      // the rows of strip s that no other thread has taken, in order
+      std::atomic<int>& progress = strips_[s].progress;
+      for (int p = progress.load(std::memory_order_acquire); p < 2 * height; p = progress.load(std::memory_order_acquire)) {
+        if (p & 1)  // another thread does our row (it found us late): wait for it
+          wait_until([&] { return progress.load(std::memory_order_acquire) != p; }, [] { return false; });
+        else
+          try_row<Dir>(height, p / 2, s, strips, cost_stride, source);
       }
     });
   }
@@ -267,12 +244,14 @@ class path_aggregation {
   struct alignas(64) strip {
     std::uint8_t* horizontal = nullptr;  // two alternating blocks and a zero block
     std::uint8_t* handoff = nullptr;     // the last horizontal block of a row, for the next strip (2 rows)
-    std::uint16_t handoff_min[2] = {0, 0};
     std::uint8_t* costs = nullptr;
     std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_p2)
+    std::uint16_t handoff_min[2] = {0, 0};
     int border[2] = {0, 0};      // this strip's end, the next one's begin, per row (2 rows)
+    int starved_seen = 0;        // the next strip's starved when this one last moved its border
+    bool late = false;           // the next strip kept this one waiting in the row before
     std::atomic<int> starved{0};  // rows whose start waited for the strip before
-    std::atomic<int> progress{0};  // rows done
+    std::atomic<int> progress{0};  // 2 x rows done, plus 1 while a thread does the next row
     std::atomic<int> head{0};      // rows whose first two pixels (in sweep order) are done
   };
   static_assert(sizeof(strip) == 64, "a strip's state fills one cache line");
@@ -405,6 +384,55 @@ class path_aggregation {
     }
   }
 
+  // Row i of strip s, unless another thread takes it first (false then); the rows before it
+  // are done. Every field of a strip that lasts from row to row lives in strips_[s], so any
+  // thread may do any row: a row is claimed by moving progress from 2i to 2i + 1, after the
+  // strip before has done row i (its horizontal path reaches our border). A thread kept
+  // waiting does the row it waits for itself when no thread has claimed it, here for the strip
+  // before and in strip_row for the next: a strip whose thread is descheduled holds up the
+  // others only while it is inside a row. The waits go one way along the strips (here to the
+  // left, in strip_row to the right), so a thread is never inside two rows of one strip.
+  template <int Dir, class Source>
+  bool try_row(int height, int i, int s, int strips, std::ptrdiff_t cost_stride, Source& source) noexcept {
+    strip& t = strips_[s];
+    bool waited = false;
+    if (s > 0 && !reached(strips_[s - 1].progress, 2 * i + 2)) {
+      waited = true;
+      strip& before = strips_[s - 1];
+      wait_until([&] { return reached(before.progress, 2 * i + 2); },
+                 [&] {
+                   return before.progress.load(std::memory_order_relaxed) == 2 * i &&
+                          try_row<Dir>(height, i, s - 1, strips, cost_stride, source);
+                 });
+    }
+    int unclaimed = 2 * i;
+    if (!t.progress.compare_exchange_strong(unclaimed, 2 * i + 1, std::memory_order_acq_rel)) return false;
+    if (waited) t.starved.store(t.starved.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    const int begin = s > 0 ? strips_[s - 1].border[i & 1] : 0;  // chosen by the strip before
+    // this strip's right border (in sweep order) in the row before, and the band it may move in
+    const bool last = s + 1 == strips;
+    const int home = (s + 1) * width_ / strips, reach = (width_ / strips - minimum_width) / 2;
+    const int previous_end = last ? width_ : (i > 0 ? t.border[(i - 1) & 1] : home);
+    int end = previous_end;
+    if (!last) {
+      // adaptive: a pixel more when the next strip kept us waiting, a pixel less when we kept it
+      // waiting; within a band that leaves every strip minimum_width pixels
+      const int starved = strips_[s + 1].starved.load(std::memory_order_relaxed);
+      if (borders_ == strip_borders::adaptive) {
+        end += (t.late ? 1 : 0) - (starved != t.starved_seen ? 1 : 0);
+      } else if (borders_ == strip_borders::wander) {
+        const unsigned hash = (static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u);
+        end += static_cast<int>((hash >> 20) % 3) - 1;
+      }
+      t.starved_seen = starved;
+      end = end < home - reach ? home - reach : (end > home + reach ? home + reach : end);
+      t.border[i & 1] = end;
+    }
+    t.late = sweep_strip<Dir>(height, i, s, strips, begin, end, previous_end, cost_stride, source);
+    t.progress.store(2 * i + 2, std::memory_order_release);
+    return true;
+  }
+
   template <int Dir, class Source>
   bool sweep_strip(int height, int i, int s, int strips, int begin, int end, int previous_end, std::ptrdiff_t cost_stride,
                    Source& source) noexcept {
@@ -518,8 +546,14 @@ class path_aggregation {
     bool late = false;
     for (int j = 0; j < count; ++j) {
       if (j == wait_at) {
-        late = !reached(strips_[s + 1].head, i);
-        wait_for(strips_[s + 1].head, i);
+        // (row i - 1 of the next strip needs only row i - 1 of this one, done)
+        strip& next = strips_[s + 1];
+        late = !reached(next.head, i);
+        wait_until([&] { return reached(next.head, i); },
+                   [&] {
+                     return next.progress.load(std::memory_order_relaxed) == 2 * (i - 1) &&
+                            try_row<Dir>(height, i - 1, s + 1, strips, cost_stride, source);
+                   });
       }
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       const P* prev[np];
