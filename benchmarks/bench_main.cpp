@@ -4,12 +4,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 #ifdef __linux__
 #include <pthread.h>
@@ -206,6 +208,67 @@ void paired_threads(benchmark::State& state, size2 s, int n) {
   }
 }
 
+// Threads that spin for as long as the object lives, one more than the CPUs this process may
+// use: a host whose every core is taken, as while a build runs beside the matcher.
+class busy_host {
+ public:
+  busy_host() {
+    const std::size_t cpus = cpu_pinning().cpus.size();
+    const std::size_t n = (cpus > 0 ? cpus : std::max(1u, std::thread::hardware_concurrency())) + 1;
+    for (std::size_t k = 0; k < n; ++k)
+      spinners_.emplace_back([this] {
+        while (!stop_.load(std::memory_order_relaxed)) {
+        }
+      });
+  }
+  busy_host(const busy_host&) = delete;
+  busy_host& operator=(const busy_host&) = delete;
+  ~busy_host() {
+    stop_.store(true);
+    for (auto& t : spinners_) t.join();
+  }
+  int threads() const noexcept { return static_cast<int>(spinners_.size()); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> spinners_;
+};
+
+// One thread and two, frame by frame in turn as in paired_threads, on a busy host (busy_host):
+// the threads of a sweep's strips wait for each other row by row, and a thread the scheduler
+// takes off its core must not stall the other. Counters: the median of the frames' speed-ups
+// (one thread's time over two threads'; their fair share of the cores would give 2 (cpus + 2)
+// / (cpus + 3), 1.6 on two CPUs), each side's median time, and the spinning threads.
+void loaded_threads(benchmark::State& state, size2 s, int n) {
+  using clock = std::chrono::steady_clock;
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  auto one = make_e2e_matcher(state, s, n, 8, 1, 1, 2);
+  auto two = make_e2e_matcher(state, s, n, 8, 2, 1, 2);
+  if (!one || !two) return;
+  image<float> out(s.w, s.h);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
+  one->compute(l, r, {}, out.view());
+  two->compute(l, r, {}, out.view());
+  auto timed = [&](tool::any_matcher& m) {
+    const auto t0 = clock::now();
+    m.compute(l, r, {}, out.view());
+    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  };
+  const busy_host busy;
+  std::vector<double> one_ms, two_ms, speedups;
+  for (auto _ : state) {
+    const double a = timed(*one), b = timed(*two);
+    state.SetIterationTime((a + b) * 1e-3);
+    one_ms.push_back(a);
+    two_ms.push_back(b);
+    speedups.push_back(a / b);
+  }
+  state.counters["ratio"] = median(speedups);
+  state.counters["one_ms"] = median(one_ms);
+  state.counters["two_ms"] = median(two_ms);
+  state.counters["spinners"] = busy.threads();
+}
+
 // Keeps the median real time and the counters of every benchmark for the ratio table.
 class table_reporter : public benchmark::ConsoleReporter {
  public:
@@ -238,8 +301,8 @@ class table_reporter : public benchmark::ConsoleReporter {
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
                 "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both CPUs |\n"
-                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both CPUs | 1 / 2 threads, busy host |\n"
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -249,11 +312,12 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
           const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f |\n",
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
                       s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
                       get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, counter(key("e2e/paired_vs_sgbm", s, n, t), "ratio"),
                       t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, counter(key("e2e/paired_threads", s, n, t), "ratio"),
-                      counter(key("e2e/paired_threads", s, n, t), "efficiency"));
+                      counter(key("e2e/paired_threads", s, n, t), "efficiency"),
+                      counter(key("e2e/loaded_threads", s, n, t), "ratio"));
         }
   }
 
@@ -279,9 +343,12 @@ int main(int argc, char** argv) {
                                      n, 8, t, 1, 3)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
-        if (t == 2)
+        if (t == 2) {
           benchmark::RegisterBenchmark(key("e2e/paired_threads", s, n, t).c_str(), paired_threads, s, n)
               ->Unit(benchmark::kMillisecond)->UseManualTime();
+          benchmark::RegisterBenchmark(key("e2e/loaded_threads", s, n, t).c_str(), loaded_threads, s, n)
+              ->Unit(benchmark::kMillisecond)->UseManualTime();
+        }
         if (tool::opencv_available()) {
           benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::sgbm, t)
               ->Unit(benchmark::kMillisecond)->UseRealTime();
