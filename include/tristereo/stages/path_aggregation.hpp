@@ -186,7 +186,8 @@ class path_aggregation {
   // backward. The source supplies, for row y:
   //   void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip)
   //       costs of pixels [x0, x1), pixel x at out + (x - x0) * stride (whole vectors); strip
-  //       says whose scratch to use (strips run at the same time);
+  //       says whose scratch to use (strips run at the same time; a strip's rows come one
+  //       at a time, but not always from the same thread);
   //   const std::uint8_t* guide(int y)       the base image row (adaptive P2), or nullptr;
   //   std::uint8_t* forward(int y)           the row of S_f (forward_row_bytes()), written by
   //                                          the forward sweep and read by the backward one;
@@ -200,7 +201,8 @@ class path_aggregation {
   //                                          of row y in total(y, strip) (called by the strip
   //                                          that did them, right after; not by the forward
   //                                          sweep).
-  // strips > 1 needs an executor that runs that many items at once (see executor.hpp).
+  // strips > 1 gains only with an executor that runs that many items at once; one that runs
+  // them late, or one after another, costs speed (strips do each other's rows), never progress.
   template <int Dir, class Source, class Executor>
   void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor, int strips) noexcept {
     strips = strips_for(strips);
