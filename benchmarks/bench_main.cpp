@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 #ifdef __linux__
 #include <pthread.h>
@@ -119,6 +120,49 @@ void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
   state.counters["sgbm_ms"] = median(sgbm_ms);
 }
 
+// The default pipeline on one thread and on two (made, and a frame of each run), a frame at a
+// time, with the times and speed-ups of the frames next() ran.
+class thread_frames {
+ public:
+  thread_frames(benchmark::State& state, size2 s, int n)
+      : one_(make_e2e_matcher(state, s, n, 8, 1, 1, 2)), two_(make_e2e_matcher(state, s, n, 8, 2, 1, 2)), out_(s.w, s.h) {
+    const auto& p = bench::pair_of_size(s.w, s.h);
+    left_ = image_view<const std::uint8_t>(p.left.data, s.w, s.h, p.left.stride);
+    right_ = image_view<const std::uint8_t>(p.right.data, s.w, s.h, p.right.stride);
+    if (!ready()) return;
+    timed(*one_);
+    timed(*two_);
+  }
+  bool ready() const { return one_ && two_; }
+  // A one-thread frame, not recorded (ms).
+  double one_thread() { return timed(*one_); }
+  // A one-thread frame and a two-thread frame, recorded (ms).
+  std::pair<double, double> next() {
+    const double a = timed(*one_), b = timed(*two_);
+    one_ms_.push_back(a);
+    two_ms_.push_back(b);
+    speedups_.push_back(a / b);
+    return {a, b};
+  }
+  // Counters: the median speed-up (one thread's time over two threads') and each side's median.
+  void report(benchmark::State& state) const {
+    state.counters["ratio"] = median(speedups_);
+    state.counters["one_ms"] = median(one_ms_);
+    state.counters["two_ms"] = median(two_ms_);
+  }
+
+ private:
+  double timed(tool::any_matcher& m) {
+    const auto t0 = std::chrono::steady_clock::now();
+    m.compute(left_, right_, {}, out_.view());
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::unique_ptr<tool::any_matcher> one_, two_;
+  image<float> out_;
+  image_view<const std::uint8_t> left_, right_;
+  std::vector<double> one_ms_, two_ms_, speedups_;
+};
+
 // The CPUs this process may run on, and pinning the calling thread to one of them or back to
 // all (Linux; elsewhere none are reported and nothing is pinned).
 struct cpu_pinning {
@@ -155,33 +199,21 @@ struct cpu_pinning {
 // CPUs; 0.9 is a speed-up of 1.8 on equal CPUs); `bound`: the median speed-up all of both
 // would give; `cpu_a_ms`, `cpu_b_ms`: the pinned medians.
 void paired_threads(benchmark::State& state, size2 s, int n) {
-  using clock = std::chrono::steady_clock;
-  const auto& p = bench::pair_of_size(s.w, s.h);
-  auto one = make_e2e_matcher(state, s, n, 8, 1, 1, 2);
-  auto two = make_e2e_matcher(state, s, n, 8, 2, 1, 2);
-  if (!one || !two) return;
-  image<float> out(s.w, s.h);
-  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
-  one->compute(l, r, {}, out.view());
-  two->compute(l, r, {}, out.view());
-  auto timed = [&](tool::any_matcher& m) {
-    const auto t0 = clock::now();
-    m.compute(l, r, {}, out.view());
-    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-  };
+  thread_frames frames(state, s, n);
+  if (!frames.ready()) return;
   const cpu_pinning pinning;
   bool pinned = pinning.cpus.size() == 2;
-  std::vector<double> one_ms, two_ms, speedups, cpu_ms[2], efficiencies, bounds;
+  std::vector<double> cpu_ms[2], efficiencies, bounds;
   for (auto _ : state) {
-    const double a = timed(*one), b = timed(*two);
+    const auto [a, b] = frames.next();
     double frame = a + b;
     if (pinned) {
       double c[2];
       for (int k = 0; k < 2 && pinned; ++k) {
         pinned = pinning.pin(pinning.cpus[static_cast<std::size_t>(k)]);
         if (!pinned) break;
-        frame += timed(*one);  // the first frame there fills that CPU's caches
-        c[k] = timed(*one);
+        frame += frames.one_thread();  // the first frame there fills that CPU's caches
+        c[k] = frames.one_thread();
         frame += c[k];
         cpu_ms[k].push_back(c[k]);
       }
@@ -193,13 +225,8 @@ void paired_threads(benchmark::State& state, size2 s, int n) {
       }
     }
     state.SetIterationTime(frame * 1e-3);
-    one_ms.push_back(a);
-    two_ms.push_back(b);
-    speedups.push_back(a / b);
   }
-  state.counters["ratio"] = median(speedups);
-  state.counters["one_ms"] = median(one_ms);
-  state.counters["two_ms"] = median(two_ms);
+  frames.report(state);
   if (pinned) {  // every frame pinned
     state.counters["cpu_a_ms"] = median(cpu_ms[0]);
     state.counters["cpu_b_ms"] = median(cpu_ms[1]);
@@ -240,32 +267,14 @@ class busy_host {
 // (one thread's time over two threads'; their fair share of the cores would give 2 (cpus + 2)
 // / (cpus + 3), 1.6 on two CPUs), each side's median time, and the spinning threads.
 void loaded_threads(benchmark::State& state, size2 s, int n) {
-  using clock = std::chrono::steady_clock;
-  const auto& p = bench::pair_of_size(s.w, s.h);
-  auto one = make_e2e_matcher(state, s, n, 8, 1, 1, 2);
-  auto two = make_e2e_matcher(state, s, n, 8, 2, 1, 2);
-  if (!one || !two) return;
-  image<float> out(s.w, s.h);
-  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
-  one->compute(l, r, {}, out.view());
-  two->compute(l, r, {}, out.view());
-  auto timed = [&](tool::any_matcher& m) {
-    const auto t0 = clock::now();
-    m.compute(l, r, {}, out.view());
-    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-  };
+  thread_frames frames(state, s, n);
+  if (!frames.ready()) return;
   const busy_host busy;
-  std::vector<double> one_ms, two_ms, speedups;
   for (auto _ : state) {
-    const double a = timed(*one), b = timed(*two);
+    const auto [a, b] = frames.next();
     state.SetIterationTime((a + b) * 1e-3);
-    one_ms.push_back(a);
-    two_ms.push_back(b);
-    speedups.push_back(a / b);
   }
-  state.counters["ratio"] = median(speedups);
-  state.counters["one_ms"] = median(one_ms);
-  state.counters["two_ms"] = median(two_ms);
+  frames.report(state);
   state.counters["spinners"] = busy.threads();
 }
 
