@@ -386,62 +386,96 @@ TEST_CASE("SGM at the worst case does not overflow 16 bits", "[sgm]") {
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("SGM in column strips on several threads equals the reference, wherever the borders go", "[sgm][threads]") {
-  TRISTEREO_REQUIRE_CPU();
-  // A sweep split into strips that run as a wavefront, with borders that move every row
-  // (wander) or where the threads' timing puts them (adaptive): S must not change, every row
-  // must be covered once by strips of at least a few pixels, and wander must move the borders.
-  const int w = 400, h = 40, n = 48, max_cost = 62;
-  const sgm_penalties pen{10, 120, 20};
+namespace {
+
+// Random costs and a guide for the strip tests, and the reference S.
+struct strip_scene {
+  static constexpr int max_cost = 62;
+  static constexpr int most = 8;  // strips
+  int w, h, n;
+  sgm_penalties pen{10, 120, 20};
   std::vector<int> flat;
-  const auto costs = random_costs(w, h, n, max_cost, 4242, flat);
-  const cost_volume_view<const std::uint8_t> cv = costs.view();
-  std::vector<std::uint8_t> gs;
-  const auto guide = reference::random_image(gs, w, h, w, 4243);
-  const auto expected = reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2, pen.adaptive_scale, guide);
-  constexpr int most = 8;
-  struct source_type {
-    const cost_volume_view<const std::uint8_t>& costs;
+  cost_volume<std::uint8_t> costs;
+  std::vector<std::uint8_t> guide_storage;
+  image_view<const std::uint8_t> guide;
+  std::vector<long> expected;
+  strip_scene(int w_, int h_, int n_, std::uint64_t seed)
+      : w(w_), h(h_), n(n_), costs(random_costs(w, h, n, max_cost, seed, flat)),
+        guide(reference::random_image(guide_storage, w, h, w, seed + 1)),
+        expected(reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2, pen.adaptive_scale, guide)) {}
+  // S_f and S in one volume, and per row and strip what a test records: the pixels of the
+  // backward sweep's rows (spans: x0, x1) or the item that asked for the row's costs (doer)
+  struct source {
+    const cost_volume_view<const std::uint8_t> costs;
     image_view<const std::uint8_t> base;
-    const cost_volume_view<std::uint16_t>& sum;
-    std::vector<int>& spans;  // [y][strip]: x0, x1 of the backward sweep's rows
-    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int) const noexcept {
+    const cost_volume_view<std::uint16_t> sum;
+    std::vector<int>* spans = nullptr;  // [y][strip][2]
+    std::vector<int>* doer = nullptr;   // [y][strip]
+    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
+      if (doer) (*doer)[static_cast<std::size_t>(y) * most + strip] = current_item;
       std::memcpy(out, costs.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
     }
     const std::uint8_t* guide(int y) const noexcept { return base.row(y); }
     std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(sum.row(y)); }
     std::uint16_t* total(int y, int) const noexcept { return sum.row(y); }
     void row_done(int y, int x0, int x1, int strip) const noexcept {
-      spans[(static_cast<std::size_t>(y) * most + strip) * 2] = x0;
-      spans[(static_cast<std::size_t>(y) * most + strip) * 2 + 1] = x1;
+      if (!spans) return;
+      (*spans)[(static_cast<std::size_t>(y) * most + strip) * 2] = x0;
+      (*spans)[(static_cast<std::size_t>(y) * most + strip) * 2 + 1] = x1;
     }
   };
+  source source_for(const cost_volume<std::uint16_t>& sum) const { return {costs.view(), guide, sum.view()}; }
+  // an aggregation for this many strips, bound to memory; sum sized for it and zeroed (rows
+  // no strip did would keep an earlier run's values)
+  void prepare(path_aggregation<8, A>& sgm, int strips, aligned_buffer& memory, cost_volume<std::uint16_t>& sum) const {
+    REQUIRE(sgm.configure(w, n, pen, max_cost, strips).ok());
+    REQUIRE(sgm.strips_for(strips) == strips);
+    REQUIRE(memory.reset(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost, strips)));
+    workspace ws(memory.data(), memory.size());
+    REQUIRE(sgm.bind(ws, costs.view().pixel_stride));
+    REQUIRE(sum.resize(w, h, n, sgm.sum_stride()).ok());
+    clear(sum);
+  }
+  void clear(cost_volume<std::uint16_t>& sum) const {
+    for (int y = 0; y < h; ++y)
+      std::memset(sum.view().row(y), 0, static_cast<std::size_t>(w) * static_cast<std::size_t>(sum.view().pixel_stride) * 2);
+  }
+  long mismatches(const cost_volume<std::uint16_t>& sum) const {
+    long m = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int d = 0; d < n; ++d) m += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+    return m;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("SGM in column strips on several threads equals the reference, wherever the borders go", "[sgm][threads]") {
+  TRISTEREO_REQUIRE_CPU();
+  // A sweep split into strips that run as a wavefront, with borders that move every row
+  // (wander) or where the threads' timing puts them (adaptive): S must not change, every row
+  // must be covered once by strips of at least a few pixels, and wander must move the borders.
+  const strip_scene scene(400, 40, 48, 4242);
+  const int w = scene.w, h = scene.h, most = strip_scene::most;
+  const std::ptrdiff_t pixel_stride = scene.costs.view().pixel_stride;
   for (strip_borders borders : {strip_borders::wander, strip_borders::adaptive})
     for (int threads : {2, 3, most}) {
       path_aggregation<8, A> sgm;
-      REQUIRE(sgm.configure(w, n, pen, max_cost, threads).ok());
-      sgm.set_borders(borders);
-      const int strips = sgm.strips_for(threads);
-      REQUIRE(strips == threads);
-      aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost, threads));
-      workspace ws(memory.data(), memory.size());
-      REQUIRE(sgm.bind(ws, cv.pixel_stride));
+      aligned_buffer memory;
       cost_volume<std::uint16_t> sum;
-      REQUIRE(sum.resize(w, h, n, sgm.sum_stride()).ok());
+      scene.prepare(sgm, threads, memory, sum);
+      sgm.set_borders(borders);
+      const int strips = threads;
       std::vector<int> spans(static_cast<std::size_t>(h) * most * 2, -1);
-      const cost_volume_view<std::uint16_t> sv = sum.view();
-      source_type src{cv, guide, sv, spans};
+      strip_scene::source src = scene.source_for(sum);
+      src.spans = &spans;
       thread_pool pool(threads);
       for (int round = 0; round < 4; ++round) {  // races, if any, get several chances
         INFO((borders == strip_borders::wander ? "wander" : "adaptive") << ", " << threads << " threads, round " << round);
-        sgm.sweep<+1>(h, cv.pixel_stride, src, pool, threads);
-        sgm.sweep<-1>(h, cv.pixel_stride, src, pool, threads);
-        long mismatches = 0;
-        for (int y = 0; y < h; ++y)
-          for (int x = 0; x < w; ++x)
-            for (int d = 0; d < n; ++d)
-              mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
-        CHECK(mismatches == 0);
+        sgm.sweep<+1>(h, pixel_stride, src, pool, threads);
+        sgm.sweep<-1>(h, pixel_stride, src, pool, threads);
+        CHECK(scene.mismatches(sum) == 0);
         // the backward sweep's strips from the right edge: strip s + 1 ends where strip s begins
         int moved = 0, gaps = 0, narrow = 0;
         for (int y = 0; y < h; ++y) {
@@ -467,39 +501,14 @@ TEST_CASE("SGM strips finish and equal the reference when a strip's thread start
   // (inside its row) and to the left (before its row). The executors below leave strips
   // without a thread of their own, so a strip's rows are done in other strips' items (counted
   // from the source's cost(), which says whose row it is), and S must not change.
-  const int w = 300, h = 40, n = 32, max_cost = 62;
-  const sgm_penalties pen{10, 120, 20};
-  std::vector<int> flat;
-  const auto costs = random_costs(w, h, n, max_cost, 777, flat);
-  const cost_volume_view<const std::uint8_t> cv = costs.view();
-  std::vector<std::uint8_t> gs;
-  const auto guide = reference::random_image(gs, w, h, w, 778);
-  const auto expected = reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2, pen.adaptive_scale, guide);
-  constexpr int most = 4;
-  struct source_type {
-    const cost_volume_view<const std::uint8_t>& costs;
-    image_view<const std::uint8_t> base;
-    const cost_volume_view<std::uint16_t>& sum;
-    std::vector<int>& doer;  // [y][strip]: the item that made the row's costs
-    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
-      doer[static_cast<std::size_t>(y) * most + strip] = current_item;
-      std::memcpy(out, costs.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
-    }
-    const std::uint8_t* guide(int y) const noexcept { return base.row(y); }
-    std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(sum.row(y)); }
-    std::uint16_t* total(int y, int) const noexcept { return sum.row(y); }
-    void row_done(int, int, int, int) const noexcept {}
-  };
-  for (int strips : {2, 3, most}) {
+  const strip_scene scene(300, 40, 32, 777);
+  const int h = scene.h, most = strip_scene::most;
+  const std::ptrdiff_t pixel_stride = scene.costs.view().pixel_stride;
+  for (int strips : {2, 3, 4}) {
     path_aggregation<8, A> sgm;
-    REQUIRE(sgm.configure(w, n, pen, max_cost, strips).ok());
-    REQUIRE(sgm.strips_for(strips) == strips);
-    aligned_buffer memory(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost, strips));
-    workspace ws(memory.data(), memory.size());
-    REQUIRE(sgm.bind(ws, cv.pixel_stride));
+    aligned_buffer memory;
     cost_volume<std::uint16_t> sum;
-    REQUIRE(sum.resize(w, h, n, sgm.sum_stride()).ok());
-    const cost_volume_view<std::uint16_t> sv = sum.view();
+    scene.prepare(sgm, strips, memory, sum);
     std::vector<int> forward_doer(static_cast<std::size_t>(h) * most), backward_doer(forward_doer.size());
     // rows of strip s that another strip's item did, in the forward and the backward sweep
     auto done_by_others = [&](const std::vector<int>& doer, int s) {
@@ -509,9 +518,10 @@ TEST_CASE("SGM strips finish and equal the reference when a strip's thread start
     };
     auto run = [&](auto& executor, const std::string& what) {
       INFO(strips << " strips, " << what);
-      for (int y = 0; y < h; ++y)  // rows no strip did would keep the last run's values
-        std::memset(sv.row(y), 0, static_cast<std::size_t>(w) * static_cast<std::size_t>(sv.pixel_stride) * 2);
-      source_type forward_src{cv, guide, sv, forward_doer}, backward_src{cv, guide, sv, backward_doer};
+      scene.clear(sum);
+      strip_scene::source forward_src = scene.source_for(sum), backward_src = forward_src;
+      forward_src.doer = &forward_doer;
+      backward_src.doer = &backward_doer;
       // a strip that waited for a row nobody does would wait for ever: fail in a minute instead
       std::atomic<bool> swept{false};
       std::thread watchdog([&] {
@@ -522,16 +532,11 @@ TEST_CASE("SGM strips finish and equal the reference when a strip's thread start
         std::fprintf(stderr, "SGM strips, %d strips, %s: the sweeps did not finish in 60 s\n", strips, what.c_str());
         std::_Exit(1);
       });
-      sgm.sweep<+1>(h, cv.pixel_stride, forward_src, executor, strips);
-      sgm.sweep<-1>(h, cv.pixel_stride, backward_src, executor, strips);
+      sgm.sweep<+1>(h, pixel_stride, forward_src, executor, strips);
+      sgm.sweep<-1>(h, pixel_stride, backward_src, executor, strips);
       swept.store(true);
       watchdog.join();
-      long mismatches = 0;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          for (int d = 0; d < n; ++d)
-            mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
-      CHECK(mismatches == 0);
+      CHECK(scene.mismatches(sum) == 0);
     };
     // in order: item 0 can finish only by doing the rows of every strip to its right that its
     // own rows wait for (all but the last strip - 1 rows of each); in reverse: the last item,
