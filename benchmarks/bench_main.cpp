@@ -265,7 +265,9 @@ class busy_host {
 // the threads of a sweep's strips wait for each other row by row, and a thread the scheduler
 // takes off its core must not stall the other. Counters: the median of the frames' speed-ups
 // (one thread's time over two threads'; their fair share of the cores would give 2 (cpus + 2)
-// / (cpus + 3), 1.6 on two CPUs), each side's median time, and the spinning threads.
+// / (cpus + 3), 1.6 on two CPUs), each side's median time, and the spinning threads. one_ms
+// also moves with how much the threads slept in the frame before (the scheduler favours a
+// thread that slept), so read two_ms beside the ratio.
 void loaded_threads(benchmark::State& state, size2 s, int n) {
   thread_frames frames(state, s, n);
   if (!frames.ready()) return;
