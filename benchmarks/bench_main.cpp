@@ -302,7 +302,7 @@ class table_reporter : public benchmark::ConsoleReporter {
     auto it = ms_.find(name);
     return it == ms_.end() ? NAN : it->second;
   }
-  // A counter of a benchmark (the paired ones' "ratio", paired_threads' "efficiency").
+  // A counter of a benchmark (the paired ones' and loaded_threads' "ratio", paired_threads' "efficiency").
   double counter(const std::string& name, const std::string& which) const {
     auto it = counters_.find(name);
     if (it == counters_.end()) return NAN;

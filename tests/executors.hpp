@@ -1,10 +1,16 @@
-// Executors that leave SGM strips without a thread of their own, for the thread tests.
+// Executors that leave SGM strips without a thread of their own, and helpers, for the thread
+// tests.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <thread>
 
+#include <tristereo/core/image.hpp>
 #include <tristereo/core/thread_pool.hpp>
 
 namespace tristereo_test {
@@ -27,11 +33,13 @@ struct one_after_another {
   }
 };
 
-// A thread pool whose item `held` begins only once every other item has returned (10 s at
-// most): its thread as if the host had descheduled it for the whole sweep.
+// A thread pool whose item `held` begins only once every other item has returned: its thread
+// as if the host had descheduled it for the whole sweep. After 10 s it begins anyway and sets
+// timed_out (the other items waited for it: no strip did its rows).
 struct held_back {
   tristereo::thread_pool& pool;
   int held;
+  bool timed_out = false;
   int concurrency() const noexcept { return pool.concurrency(); }
   template <class F>
   void parallel_for(int count, const F& f) {
@@ -39,7 +47,13 @@ struct held_back {
     pool.parallel_for(count, [&](int i) {
       if (i == held) {
         const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-        while (returned.load() < count - 1 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+        while (returned.load() < count - 1) {
+          if (std::chrono::steady_clock::now() > until) {
+            timed_out = true;
+            break;
+          }
+          std::this_thread::yield();
+        }
       }
       current_item = i;
       f(i);
@@ -48,5 +62,29 @@ struct held_back {
     });
   }
 };
+
+// Runs f() (which must not throw: no REQUIRE inside), and ends the program with a message if
+// it has not returned within 60 s: a strip that waited for a row nobody does would wait for ever.
+template <class F>
+void finish_within_a_minute(const char* what, const F& f) {
+  std::atomic<bool> finished{false};
+  std::thread watchdog([&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!finished.load() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (finished.load()) return;
+    std::fprintf(stderr, "%s: did not finish in 60 s\n", what);
+    std::_Exit(1);
+  });
+  f();
+  finished.store(true);
+  watchdog.join();
+}
+
+// NaN in every pixel (the rows' padding, which compute() never writes, left as it is), so that
+// a run that leaves pixels unwritten cannot pass on the run before's output.
+inline void poison(tristereo::image<float>& img) {
+  for (int y = 0; y < img.height(); ++y) std::fill(img.row(y), img.row(y) + img.width(), std::nanf(""));
+}
 
 }  // namespace tristereo_test

@@ -366,33 +366,34 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
   auto check = [&](auto& m, const char* what) {
     image<float> one(150, 70), many(150, 70);
     REQUIRE(m.compute(left.view(), right.view(), one.view()).ok());
-    // each run writes every pixel of many: not left over from the run before (the rows'
-    // padding, which compute() leaves alone, stays as it is in both)
-    auto clear = [&] {
-      for (int y = 0; y < 70; ++y) std::fill(many.row(y), many.row(y) + 150, std::nanf(""));
-    };
+    // (many is poisoned before each run: see executors.hpp)
     for (int threads : {2, 3, 8}) {
       INFO(what << ", threads " << threads);
       thread_pool pool(threads);
-      clear();
+      tristereo_test::poison(many);
       REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
-    // three strips whose items run one after another, or one of them held back until the
-    // others are done: strips do each other's rows (the ring of totals included)
+    // three strips with one of them held back until the others are done, or whose items run
+    // one after another: strips do each other's rows (the ring of totals included)
+    {
+      thread_pool pool(3);
+      tristereo_test::held_back late{pool, 1};
+      INFO(what << ", strip 1 held back");
+      tristereo_test::poison(many);
+      REQUIRE(m.compute(left.view(), right.view(), many.view(), late).ok());
+      CHECK_FALSE(late.timed_out);
+      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+    }
     for (bool reverse : {false, true}) {
       INFO(what << ", one after another" << (reverse ? ", last first" : ""));
       tristereo_test::one_after_another serial{3, reverse};
-      clear();
-      REQUIRE(m.compute(left.view(), right.view(), many.view(), serial).ok());
+      tristereo_test::poison(many);
+      status done;
+      tristereo_test::finish_within_a_minute("binocular, strips one after another", [&] { done = m.compute(left.view(), right.view(), many.view(), serial); });
+      REQUIRE(done.ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
-    thread_pool pool(3);
-    tristereo_test::held_back late{pool, 1};
-    INFO(what << ", strip 1 held back");
-    clear();
-    REQUIRE(m.compute(left.view(), right.view(), many.view(), late).ok());
-    CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
   };
   for (strip_borders borders : {strip_borders::adaptive, strip_borders::wander})
     for (int lr : {-1, 1})

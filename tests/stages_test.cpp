@@ -2,13 +2,8 @@
 // compiled for (one program per arch: stages_sse4_2, stages_avx2, ...), at awkward sizes.
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <tristereo/core/thread_pool.hpp>
@@ -522,20 +517,11 @@ TEST_CASE("SGM strips finish and equal the reference when a strip's thread start
       strip_scene::source forward_src = scene.source_for(sum), backward_src = forward_src;
       forward_src.doer = &forward_doer;
       backward_src.doer = &backward_doer;
-      // a strip that waited for a row nobody does would wait for ever: fail in a minute instead
-      std::atomic<bool> swept{false};
-      std::thread watchdog([&] {
-        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-        while (!swept.load() && std::chrono::steady_clock::now() < until)
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        if (swept.load()) return;
-        std::fprintf(stderr, "SGM strips, %d strips, %s: the sweeps did not finish in 60 s\n", strips, what.c_str());
-        std::_Exit(1);
+      const std::string sweeps = "SGM sweeps, " + std::to_string(strips) + " strips, " + what;
+      tristereo_test::finish_within_a_minute(sweeps.c_str(), [&] {
+        sgm.sweep<+1>(h, pixel_stride, forward_src, executor, strips);
+        sgm.sweep<-1>(h, pixel_stride, backward_src, executor, strips);
       });
-      sgm.sweep<+1>(h, pixel_stride, forward_src, executor, strips);
-      sgm.sweep<-1>(h, pixel_stride, backward_src, executor, strips);
-      swept.store(true);
-      watchdog.join();
       CHECK(scene.mismatches(sum) == 0);
     };
     // in order: item 0 can finish only by doing the rows of every strip to its right that its
@@ -557,6 +543,7 @@ TEST_CASE("SGM strips finish and equal the reference when a strip's thread start
     for (int held : {0, strips / 2, strips - 1}) {
       held_back executor{pool, held};
       run(executor, "strip " + std::to_string(held) + " held back");
+      CHECK_FALSE(executor.timed_out);
       const int least = held == 0 ? h : h - strips;
       CHECK(done_by_others(forward_doer, held) >= least);
       CHECK(done_by_others(backward_doer, held) >= least);

@@ -2,7 +2,6 @@
 // compiled for (one program per arch).
 #include <catch2/catch.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -218,31 +217,32 @@ TEST_CASE("trinocular thread counts give bit-identical results", "[trinocular][t
     REQUIRE(m.state().ok());
     image<float> one(w, h), many(w, h);
     REQUIRE(m.compute(base, right, top, one.view()).ok());
-    // each run writes every pixel of many: not left over from the run before (the rows'
-    // padding, which compute() leaves alone, stays as it is in both)
-    auto clear = [&] {
-      for (int y = 0; y < h; ++y) std::fill(many.row(y), many.row(y) + w, std::nanf(""));
-    };
+    // (many is poisoned before each run: see executors.hpp)
     for (int threads : {2, 3, 8}) {
       INFO("ratio " << ratio << ", threads " << threads);
       thread_pool pool(threads);
-      clear();
+      tristereo_test::poison(many);
       REQUIRE(m.compute(base, right, top, many.view(), pool).ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
     }
-    // strips that do each other's rows: one after another, or one held back till the rest are done
+    // strips that do each other's rows: one held back till the rest are done, or one after another
+    {
+      thread_pool pool(4);
+      tristereo_test::held_back late{pool, 0};
+      INFO("ratio " << ratio << ", strip 0 held back");
+      tristereo_test::poison(many);
+      REQUIRE(m.compute(base, right, top, many.view(), late).ok());
+      CHECK_FALSE(late.timed_out);
+      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
+    }
     for (bool reverse : {false, true}) {
       INFO("ratio " << ratio << ", one after another" << (reverse ? ", last first" : ""));
       tristereo_test::one_after_another serial{4, reverse};
-      clear();
-      REQUIRE(m.compute(base, right, top, many.view(), serial).ok());
+      tristereo_test::poison(many);
+      status done;
+      tristereo_test::finish_within_a_minute("trinocular, strips one after another", [&] { done = m.compute(base, right, top, many.view(), serial); });
+      REQUIRE(done.ok());
       CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
     }
-    thread_pool pool(4);
-    tristereo_test::held_back late{pool, 0};
-    INFO("ratio " << ratio << ", strip 0 held back");
-    clear();
-    REQUIRE(m.compute(base, right, top, many.view(), late).ok());
-    CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
   }
 }
