@@ -280,6 +280,48 @@ void loaded_threads(benchmark::State& state, size2 s, int n) {
   state.counters["spinners"] = busy.threads();
 }
 
+// The image's left and right halves on one thread each, at once (two matchers of half the
+// width, each thread on its own): the strips of a two-thread frame without their waits for each
+// other, and so what the two CPUs give this work on this host once caches, memory and the host's
+// other tenants are shared, the bound of any split of a frame into two. Frame by frame in turn
+// with one thread and with two, as in paired_threads. Counters: `ratio` and the times as there;
+// `bound`: the median of one thread's time over the halves' (the speed-up they give);
+// `of_bound`: the median of the halves' time over two threads' (1: the strips lose nothing to
+// each other); `halves_ms`: the halves' median.
+void halves_threads(benchmark::State& state, size2 s, int n) {
+  thread_frames frames(state, s, n);
+  const size2 half{s.w / 2, s.h};
+  std::unique_ptr<tool::any_matcher> halves[2] = {make_e2e_matcher(state, half, n, 8, 1, 1, 2),
+                                                  make_e2e_matcher(state, half, n, 8, 1, 1, 2)};
+  if (!frames.ready() || !halves[0] || !halves[1]) return;
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  image<float> out[2] = {image<float>(half.w, half.h), image<float>(half.w, half.h)};
+  auto frame = [&](int k) {
+    const std::ptrdiff_t x = k * half.w;
+    halves[k]->compute({p.left.data + x, half.w, half.h, p.left.stride}, {p.right.data + x, half.w, half.h, p.right.stride},
+                       {}, out[k].view());
+  };
+  frame(0);
+  frame(1);
+  std::vector<double> halves_ms, bounds, shares;
+  for (auto _ : state) {
+    const auto [a, b] = frames.next();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::thread other(frame, 1);
+    frame(0);
+    other.join();
+    const double h = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime((a + b + h) * 1e-3);
+    halves_ms.push_back(h);
+    bounds.push_back(a / h);
+    shares.push_back(h / b);
+  }
+  frames.report(state);
+  state.counters["halves_ms"] = median(halves_ms);
+  state.counters["bound"] = median(bounds);
+  state.counters["of_bound"] = median(shares);
+}
+
 // Keeps the median real time and the counters of every benchmark for the ratio table.
 class table_reporter : public benchmark::ConsoleReporter {
  public:
@@ -358,6 +400,8 @@ int main(int argc, char** argv) {
           benchmark::RegisterBenchmark(key("e2e/paired_threads", s, n, t).c_str(), paired_threads, s, n)
               ->Unit(benchmark::kMillisecond)->UseManualTime();
           benchmark::RegisterBenchmark(key("e2e/loaded_threads", s, n, t).c_str(), loaded_threads, s, n)
+              ->Unit(benchmark::kMillisecond)->UseManualTime();
+          benchmark::RegisterBenchmark(key("e2e/halves_threads", s, n, t).c_str(), halves_threads, s, n)
               ->Unit(benchmark::kMillisecond)->UseManualTime();
         }
         if (tool::opencv_available()) {
