@@ -280,35 +280,36 @@ void loaded_threads(benchmark::State& state, size2 s, int n) {
   state.counters["spinners"] = busy.threads();
 }
 
-// The image's left and right halves on one thread each, at once (two matchers of half the
-// width, each thread on its own): the strips of a two-thread frame without their waits for each
-// other, and so what the two CPUs give this work on this host once caches, memory and the host's
-// other tenants are shared, the bound of any split of a frame into two. Frame by frame in turn
-// with one thread and with two, as in paired_threads. Counters: `ratio` and the times as there;
-// `bound`: the median of one thread's time over the halves' (the speed-up they give);
-// `of_bound`: the median of the halves' time over two threads' (1: the strips lose nothing to
-// each other); `halves_ms`: the halves' median.
+// The image's left and right halves at once, each on a thread of its own with a one-thread
+// matcher of its width: the strips of a two-thread frame without their waits for each other,
+// and so what the two CPUs give this work at this moment (caches, memory and the host's other
+// tenants shared), the bound of any split of a frame in two. (The second thread is started for
+// each frame: some 50 us, against 10 ms or more.) Frame by frame in turn with one thread and
+// with two, as in paired_threads. Counters: `ratio` and the times as there; `bound`: the median
+// of one thread's time over the halves' (the speed-up they give); `of_bound`: the median of the
+// halves' time over two threads' (1: the strips lose nothing to waiting for each other);
+// `halves_ms`: the halves' median.
 void halves_threads(benchmark::State& state, size2 s, int n) {
   thread_frames frames(state, s, n);
-  const size2 half{s.w / 2, s.h};
-  std::unique_ptr<tool::any_matcher> halves[2] = {make_e2e_matcher(state, half, n, 8, 1, 1, 2),
-                                                  make_e2e_matcher(state, half, n, 8, 1, 1, 2)};
+  const int widths[2] = {s.w / 2, s.w - s.w / 2};
+  std::unique_ptr<tool::any_matcher> halves[2] = {make_e2e_matcher(state, {widths[0], s.h}, n, 8, 1, 1, 2),
+                                                  make_e2e_matcher(state, {widths[1], s.h}, n, 8, 1, 1, 2)};
   if (!frames.ready() || !halves[0] || !halves[1]) return;
   const auto& p = bench::pair_of_size(s.w, s.h);
-  image<float> out[2] = {image<float>(half.w, half.h), image<float>(half.w, half.h)};
-  auto frame = [&](int k) {
-    const std::ptrdiff_t x = k * half.w;
-    halves[k]->compute({p.left.data + x, half.w, half.h, p.left.stride}, {p.right.data + x, half.w, half.h, p.right.stride},
+  image<float> out[2] = {image<float>(widths[0], s.h), image<float>(widths[1], s.h)};
+  auto half = [&](int k) {
+    const std::ptrdiff_t x = k * widths[0];
+    halves[k]->compute({p.left.data + x, widths[k], s.h, p.left.stride}, {p.right.data + x, widths[k], s.h, p.right.stride},
                        {}, out[k].view());
   };
-  frame(0);
-  frame(1);
+  half(0);
+  half(1);
   std::vector<double> halves_ms, bounds, shares;
   for (auto _ : state) {
     const auto [a, b] = frames.next();
     const auto t0 = std::chrono::steady_clock::now();
-    std::thread other(frame, 1);
-    frame(0);
+    std::thread other(half, 1);
+    half(0);
     other.join();
     const double h = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime((a + b + h) * 1e-3);
@@ -344,7 +345,8 @@ class table_reporter : public benchmark::ConsoleReporter {
     auto it = ms_.find(name);
     return it == ms_.end() ? NAN : it->second;
   }
-  // A counter of a benchmark (the paired ones' and loaded_threads' "ratio", paired_threads' "efficiency").
+  // A counter of a benchmark (the paired ones' and loaded_threads' "ratio", paired_threads'
+  // "efficiency", halves_threads' "of_bound").
   double counter(const std::string& name, const std::string& which) const {
     auto it = counters_.find(name);
     if (it == counters_.end()) return NAN;
@@ -354,8 +356,9 @@ class table_reporter : public benchmark::ConsoleReporter {
   void print_ratios() const {
     std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
                 "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both CPUs | 1 / 2 threads, busy host |\n"
-                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both CPUs | 2 threads / halves at once | "
+                "1 / 2 threads, busy host |\n"
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -365,11 +368,12 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
           const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
+          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
                       s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
                       get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, counter(key("e2e/paired_vs_sgbm", s, n, t), "ratio"),
                       t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, counter(key("e2e/paired_threads", s, n, t), "ratio"),
                       counter(key("e2e/paired_threads", s, n, t), "efficiency"),
+                      counter(key("e2e/halves_threads", s, n, t), "of_bound"),
                       counter(key("e2e/loaded_threads", s, n, t), "ratio"));
         }
   }
