@@ -30,3 +30,9 @@ target_include_directories(tristereo_benchmarks PRIVATE "${CMAKE_CURRENT_BINARY_
 target_link_libraries(tristereo_benchmarks PRIVATE tristereo_bench_stages tristereo_tool_support benchmark::benchmark)
 target_compile_options(tristereo_benchmarks PRIVATE ${TRISTEREO_WARNINGS})
 target_compile_definitions(tristereo_benchmarks PRIVATE TRISTEREO_BENCH_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+
+# What this CPU's AVX-512 units give per second (the README's stage limits); x86-64 only.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  add_executable(tristereo_vector_ports vector_ports.cpp)
+  target_compile_options(tristereo_vector_ports PRIVATE ${TRISTEREO_WARNINGS} -O2)
+endif()
