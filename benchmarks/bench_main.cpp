@@ -287,7 +287,7 @@ void loaded_threads(benchmark::State& state, size2 s, int n) {
 // each frame: some 50 us, against 10 ms or more.) Frame by frame in turn with one thread and
 // with two, as in paired_threads. Counters: `ratio` and the times as there; `bound`: the median
 // of one thread's time over the halves' (the speed-up they give); `of_bound`: the median of the
-// halves' time over two threads' (1: the strips lose nothing to waiting for each other);
+// halves' time over two threads' (1: the strips lose nothing to each other);
 // `halves_ms`: the halves' median.
 void halves_threads(benchmark::State& state, size2 s, int n) {
   thread_frames frames(state, s, n);
