@@ -34,5 +34,6 @@ target_compile_definitions(tristereo_benchmarks PRIVATE TRISTEREO_BENCH_DATA="${
 # What this CPU's AVX-512 units give per second (the README's stage limits); x86-64 only.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   add_executable(tristereo_vector_ports vector_ports.cpp)
+  # -O2 whatever the build type: the ops must be inlined into the timed loops
   target_compile_options(tristereo_vector_ports PRIVATE ${TRISTEREO_WARNINGS} -O2)
 endif()

@@ -24,6 +24,7 @@
 
 #include "bench_archs.hpp"
 #include "bench_data.hpp"
+#include "median.hpp"
 #include "matcher.hpp"
 #include "opencv_baseline.hpp"
 
@@ -85,10 +86,7 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
   state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using bench::median;
 
 // The default pipeline (8 paths, one level) and MODE_SGBM frame by frame in turn, so that both
 // see the same moments of a shared, noisy host: the time of a benchmark run elsewhere drifts by

@@ -5,10 +5,11 @@
 // Not a test and not Google Benchmark: a dozen instructions in a loop, nothing to compare.
 #include <immintrin.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <vector>
+
+#include "median.hpp"
 
 namespace {
 
@@ -60,8 +61,7 @@ template <class F>
 double median_of_7(F f) {
   std::vector<double> r;
   for (int i = 0; i < 7; ++i) r.push_back(f());
-  std::nth_element(r.begin(), r.begin() + 3, r.end());
-  return r[3];
+  return bench::median(r);
 }
 
 // The ops, as types (a lambda would not inherit the target attribute).
