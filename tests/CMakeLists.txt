@@ -83,6 +83,31 @@ if(TRISTEREO_INSTALL)
 endif()
 add_test(NAME consumer_add_subdirectory COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh" subdirectory
          "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory")
+# The consumer in a Debug build (-O0 -g, where GCC turns some intrinsics into macros: see
+# simd/compat.hpp) for every arch this CPU runs, and for -march=native; same compiler and launcher.
+set(consumer_debug_archs native)
+foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
+  tristereo_cpu_supports(${arch} consumer_can_run)
+  if(consumer_can_run)
+    list(APPEND consumer_debug_archs ${arch})
+  endif()
+endforeach()
+set(consumer_debug_env "CXX=${CMAKE_CXX_COMPILER}")
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  list(APPEND consumer_debug_env "CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endif()
+foreach(arch IN LISTS consumer_debug_archs)
+  if(arch STREQUAL "native")
+    set(consumer_flags -march=native)
+  else()
+    tristereo_arch_flags(${arch} consumer_flags)
+  endif()
+  string(REPLACE ";" " " consumer_flags "-O0;-g;${consumer_flags}")
+  add_test(NAME consumer_debug.${arch} COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh" subdirectory
+           "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/consumer_debug_${arch}" Debug
+           "${consumer_flags}")
+  set_tests_properties(consumer_debug.${arch} PROPERTIES ENVIRONMENT "${consumer_debug_env}")
+endforeach()
 
 # The trinocular kernels and pipeline, per arch.
 tristereo_add_arch_test(trinocular SOURCES trinocular_test.cpp)

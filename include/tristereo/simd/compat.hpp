@@ -4,6 +4,18 @@
 // (they differ between xsimd versions or do not compile in 8.1): the free load_unaligned<A>,
 // zip_lo/zip_hi, hadd/reduce_*, batch_bool::mask(), slide_*, variadic batch constructors and
 // xsimd::aligned_allocator.
+//
+// The -O0 trap (a Debug build with AVX-512BW, e.g. -march=native on an AVX-512 machine): without
+// __OPTIMIZE__, GCC (12) defines some intrinsics as macros instead of functions, among them
+// _mm512_mask_blend_epi8 / _epi16, whose C casts such as (__v64qi)(x) cannot convert an xsimd
+// batch (it converts only to its register type, __m512i). xsimd 8.1 passes batches to them in
+// its avx512bw select for 8- and 16-bit lanes, and its avx512bw sadd / ssub instantiate that
+// select through a dead switch branch, so those do not compile at -O0; -O1 and up, and -O0 on
+// SSE or AVX2, do. Stage code therefore calls simd::select, simd::sadd and simd::ssub (ops.hpp),
+// never xsimd's: on AVX-512BW they hand the same intrinsics (the same vpblendm / vpadds /
+// vpsubs instructions) plain __m512i and __mmask values, elsewhere they forward to xsimd. Any
+// intrinsic written in ops.hpp gets its operands as __m512i / __m256i / __m128i for the same
+// reason. tests/CMakeLists.txt's consumer_debug.* entries build the consumer at -O0 per arch.
 #pragma once
 
 #include "../core/config.hpp"

@@ -228,6 +228,24 @@ inline batch<float, A> sqrt_f32(const batch<float, A>& x, requires_arch<generic>
   return exact_sqrt<A>(x);
 }
 
+// select: xsimd's own everywhere but AVX-512BW's 8- and 16-bit lanes (see compat.hpp: at -O0
+// GCC's _mm512_mask_blend_epi8/16 are macros that cast xsimd's batch straight to a vector type).
+template <class T, class A>
+inline batch<T, A> select(const batch_bool<T, A>& c, const batch<T, A>& a, const batch<T, A>& b,
+                          requires_arch<generic>) noexcept {
+  return xsimd::select(c, a, b);
+}
+// sadd, ssub: xsimd's own but on AVX-512BW, whose 8- and 16-bit ones have a dead branch that
+// instantiates xsimd's select there (the same trap).
+template <class T, class A>
+inline batch<T, A> sadd(const batch<T, A>& a, const batch<T, A>& b, requires_arch<generic>) noexcept {
+  return xsimd::sadd(a, b);
+}
+template <class T, class A>
+inline batch<T, A> ssub(const batch<T, A>& a, const batch<T, A>& b, requires_arch<generic>) noexcept {
+  return xsimd::ssub(a, b);
+}
+
 // ---------------------------------------------------------------- SSE4.1 / SSE4.2
 #if XSIMD_WITH_SSE4_1
 inline __m128i popcount8_128(__m128i x) noexcept {
@@ -594,6 +612,45 @@ inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& 
 template <class A>
 inline batch<float, A> sqrt_f32(const batch<float, A>& x, requires_arch<xsimd::avx512f>) noexcept {
   return _mm512_maskz_sqrt_ps(0xffff, x);
+}
+// The blend xsimd's select uses (the same vpblendmb / vpblendmw), given plain __m512i and
+// __mmask operands: at -O0 GCC 12 defines these two intrinsics as macros whose C casts cannot
+// convert an xsimd batch (the -O0 trap in compat.hpp). Wider lanes: xsimd's.
+template <class T, class A>
+inline batch<T, A> select(const batch_bool<T, A>& c, const batch<T, A>& a, const batch<T, A>& b,
+                          requires_arch<xsimd::avx512bw>) noexcept {
+  if constexpr (std::is_integral<T>::value && sizeof(T) == 1) {
+    const __mmask64 m = c;
+    const __m512i t = a, f = b;
+    return _mm512_mask_blend_epi8(m, f, t);
+  } else if constexpr (std::is_integral<T>::value && sizeof(T) == 2) {
+    const __mmask32 m = c;
+    const __m512i t = a, f = b;
+    return _mm512_mask_blend_epi16(m, f, t);
+  } else {
+    return xsimd::select(c, a, b);
+  }
+}
+// xsimd 8.1's avx512bw sadd / ssub pick the 8- and 16-bit instruction with a plain switch whose
+// default branch (avx512f's, built on select) is instantiated for every T: the same
+// vpadds / vpaddus / vpsubs / vpsubus here, without that branch.
+template <class T, class A>
+inline batch<T, A> sadd(const batch<T, A>& a, const batch<T, A>& b, requires_arch<xsimd::avx512bw>) noexcept {
+  if constexpr (std::is_integral<T>::value && sizeof(T) == 1)
+    return std::is_signed<T>::value ? _mm512_adds_epi8(a, b) : _mm512_adds_epu8(a, b);
+  else if constexpr (std::is_integral<T>::value && sizeof(T) == 2)
+    return std::is_signed<T>::value ? _mm512_adds_epi16(a, b) : _mm512_adds_epu16(a, b);
+  else
+    return xsimd::sadd(a, b);
+}
+template <class T, class A>
+inline batch<T, A> ssub(const batch<T, A>& a, const batch<T, A>& b, requires_arch<xsimd::avx512bw>) noexcept {
+  if constexpr (std::is_integral<T>::value && sizeof(T) == 1)
+    return std::is_signed<T>::value ? _mm512_subs_epi8(a, b) : _mm512_subs_epu8(a, b);
+  else if constexpr (std::is_integral<T>::value && sizeof(T) == 2)
+    return std::is_signed<T>::value ? _mm512_subs_epi16(a, b) : _mm512_subs_epu16(a, b);
+  else
+    return xsimd::ssub(a, b);
 }
 #endif
 
@@ -1009,6 +1066,22 @@ inline batch<float, A> max(const batch<float, A>& a, const batch<float, A>& b) n
 template <class A>
 inline batch<float, A> floor(const batch<float, A>& x) noexcept {
   return kernel::floor_f<A>(x, A{});
+}
+// Lane i: a[i] where c[i] is set, else b[i] (xsimd::select; stage code calls this one, which
+// also compiles at -O0 on AVX-512BW, see compat.hpp).
+template <class T, class A>
+inline batch<T, A> select(const batch_bool<T, A>& c, const batch<T, A>& a, const batch<T, A>& b) noexcept {
+  return kernel::select<T, A>(c, a, b, A{});
+}
+// Saturating a + b and a - b (xsimd::sadd / ssub, which stage code does not call directly:
+// see compat.hpp).
+template <class T, class A>
+inline batch<T, A> sadd(const batch<T, A>& a, const batch<T, A>& b) noexcept {
+  return kernel::sadd<T, A>(a, b, A{});
+}
+template <class T, class A>
+inline batch<T, A> ssub(const batch<T, A>& a, const batch<T, A>& b) noexcept {
+  return kernel::ssub<T, A>(a, b, A{});
 }
 // Lane i holds i.
 template <class T, class A>

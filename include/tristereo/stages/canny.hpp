@@ -217,9 +217,9 @@ class canny {
     const b16 zero(std::int16_t{0});
     const b16 low(static_cast<std::int16_t>(parameters_.low)),
         high(static_cast<std::int16_t>(parameters_.high));
-    const b16 s = xsimd::select(
+    const b16 s = simd::select(
         keep & (m > low),
-        xsimd::select(m > high, b16(std::int16_t{strong}), b16(std::int16_t{weak})), zero);
+        simd::select(m > high, b16(std::int16_t{strong}), b16(std::int16_t{weak})), zero);
     return xsimd::bitwise_cast<u16>(s);
   }
 
@@ -261,7 +261,7 @@ class canny {
     const b8 strong_v(strong), on(std::uint8_t{255}), off(std::uint8_t{0});
     for (int x = 0; x < width_; x += n8)
       detail::store_part<std::uint8_t, A>(
-          out + x, xsimd::select(simd::load<std::uint8_t, A>(st + x) == strong_v, on, off),
+          out + x, simd::select(simd::load<std::uint8_t, A>(st + x) == strong_v, on, off),
           width_ - x);
   }
 

@@ -166,7 +166,7 @@ inline void census_row(const image_view<std::uint8_t>& padded, const census_view
         const int b = 8 * j + k;
         if (b >= Window::bits) break;
         const std::uint8_t* p = rows[Window::dy(b) + Window::radius_y] + Sign * Window::dx(b) + x;
-        acc = acc | xsimd::select(simd::load<std::uint8_t, A>(p) < c, b8(static_cast<std::uint8_t>(1u << k)), zero);
+        acc = acc | simd::select(simd::load<std::uint8_t, A>(p) < c, b8(static_cast<std::uint8_t>(1u << k)), zero);
       }
       simd::store(dst.row(j, y) + x, acc);
     }

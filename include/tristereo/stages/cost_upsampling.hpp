@@ -115,7 +115,7 @@ inline void scale_bytes(std::uint8_t* data, std::ptrdiff_t bytes, int weight) no
   for (std::ptrdiff_t i = 0; i < bytes; i += n) {
     const b8 v = simd::load<std::uint8_t, A>(data + i);
     b8 sum(std::uint8_t{0});
-    for (int k = 0; k < weight; ++k) sum = xsimd::sadd(sum, v);
+    for (int k = 0; k < weight; ++k) sum = simd::sadd(sum, v);
     simd::store(data + i, sum);
   }
 }

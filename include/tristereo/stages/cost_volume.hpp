@@ -97,7 +97,7 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
         acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
       if (d0 + n - 1 > x) {  // some lanes have d > x: no partner pixel
         const int t = x - d0;
-        acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+        acc = t < 0 ? worst : simd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
       }
       simd::store(o + d0, acc);
     }
@@ -141,7 +141,7 @@ inline void vertical_cost_rows(const census_view& base, const census_view& partn
           acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + y + d0));
         if (d0 + n - 1 > last) {
           const int t = last - d0;
-          acc = t < 0 ? worst : xsimd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+          acc = t < 0 ? worst : simd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
         }
         simd::store(o + d0, acc);
       }

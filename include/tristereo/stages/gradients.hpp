@@ -211,8 +211,8 @@ inline status gradient_direction(image_view<const std::int16_t> h, image_view<co
     const b16 gh = detail::load_part<std::int16_t, A>(hp, count),
               gv = detail::load_part<std::int16_t, A>(vp, count);
     const auto d = detail::gradient_directions<A>(gh, gv);
-    const b16 b = xsimd::select(
-        d.horizontal, hor, xsimd::select(d.vertical, ver, xsimd::select(d.same_sign, diag, anti)));
+    const b16 b = simd::select(
+        d.horizontal, hor, simd::select(d.vertical, ver, simd::select(d.same_sign, diag, anti)));
     return xsimd::bitwise_cast<u16>(b);
   };
   for (int y = 0; y < h.height; ++y) {

@@ -321,11 +321,11 @@ class path_aggregation {
         }
         // (here and the neighbours are at least base; the add saturates only in compact mode
         // and padding)
-        const bp t = xsimd::min(xsimd::min(here, xsimd::sadd(neighbours, vp1)) - base[p], jump[p]);
-        l[p] = xsimd::sadd(c, t);
+        const bp t = xsimd::min(xsimd::min(here, simd::sadd(neighbours, vp1)) - base[p], jump[p]);
+        l[p] = simd::sadd(c, t);
         simd::store_aligned(out[p] + e, l[p]);
         low[p] = xsimd::min(low[p], l[p]);
-        if constexpr (wide) s[0] = xsimd::sadd(s[0], l[p]);
+        if constexpr (wide) s[0] = simd::sadd(s[0], l[p]);
       }
       if constexpr (!wide && !compact) {
         simd::widening_sum<0>(l, bp(P{0}), s[0], s[1]);
@@ -480,7 +480,7 @@ class path_aggregation {
         using b8 = simd::batch<std::uint8_t, A>;
         for (; x + static_cast<int>(vector_bytes) <= hi; x += static_cast<int>(vector_bytes)) {
           const b8 a = simd::load<std::uint8_t, A>(guide + x), b = simd::load<std::uint8_t, A>(other + x + offset);
-          simd::store(out + x - x0, simd::lookup256<A>(step, xsimd::ssub(a, b) | xsimd::ssub(b, a)));
+          simd::store(out + x - x0, simd::lookup256<A>(step, simd::ssub(a, b) | simd::ssub(b, a)));
         }
       }
       for (; x < hi; ++x) out[x - x0] = step[guide[x] - other[x + offset]];

@@ -202,13 +202,13 @@ TRISTEREO_ALWAYS_INLINE void polar_put_stokes(const polarization_plan& plan, int
   if (o.dolp.data) {
     const bf zero(0.0f), one(1.0f);
     const bf ratio = simd::div<A>(simd::sqrt<A>(s1 * s1 + s2 * s2), s0);  // 0/0 lanes are selected away
-    polar_put<A>(o.dolp.row(y) + x, xsimd::select(s0 > zero, simd::min<A>(ratio, one), zero),
+    polar_put<A>(o.dolp.row(y) + x, simd::select(s0 > zero, simd::min<A>(ratio, one), zero),
                  count);
   }
   if (o.aop.data) {
     const bf zero(0.0f);
     const bf angle = xsimd::atan2(s2, s1) * bf(0.5f);  // xsimd's atan2(y, x), like std::atan2
-    polar_put<A>(o.aop.row(y) + x, xsimd::select((s1 != zero) | (s2 != zero), angle, zero), count);
+    polar_put<A>(o.aop.row(y) + x, simd::select((s1 != zero) | (s2 != zero), angle, zero), count);
   }
   if (o.intensity.data) {
     // S0 * 2^(7 - bits) is exact, so a fused multiply-add cannot change the rounding
@@ -288,8 +288,8 @@ TRISTEREO_ALWAYS_INLINE void bilinear_block(const T* u, const T* c, const T* d, 
   polar_put_stokes<A>(plan, x, y, count, s0, s1, s2);
   if (plan.any_angle) {
     const auto odd = bf::load_aligned(polar_lane_parity) != bf(0.0f);
-    const bf slot[4] = {xsimd::select(odd, H, C), xsimd::select(odd, C, H),
-                        xsimd::select(odd, D, V), xsimd::select(odd, V, D)};
+    const bf slot[4] = {simd::select(odd, H, C), simd::select(odd, C, H),
+                        simd::select(odd, D, V), simd::select(odd, V, D)};
     for (int j = 0; j < 4; ++j) {
       const image_view<float>& a = plan.out.angle[w.slot_angle[j]];
       if (a.data) polar_put<A>(a.row(y) + x, slot[j], count);

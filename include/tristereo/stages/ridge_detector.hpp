@@ -425,29 +425,29 @@ class ridge_detector {
         const auto bright = m < zero;
         // the normal's doubled angle (c2, s2) = sign (q, lxy) / r: (q, lxy) / r is that of the
         // eigenvalue m + r. Its bins need no division (r > 0 scales both), the stores do.
-        const bf sign = xsimd::select(bright, -one, one);
+        const bf sign = simd::select(bright, -one, one);
         const bf sq = sign * q, sl = sign * lxy;
         auto weighted = [&](const bf& weight, const bf& v) { return weight * v / (r + tiny); };
         // the samples on either side along the quantised normal
         const auto along_x = sq >= xsimd::abs(sl);
         const auto along_y = -sq >= xsimd::abs(sl);
         const auto down_right = sl > zero;  // normal (1, 1), else (1, -1)
-        const bf a = xsimd::select(
+        const bf a = simd::select(
             along_x, simd::load<float, A>(mid + x - da),
-            xsimd::select(along_y, simd::load<float, A>(rows[-da] + x),
-                          xsimd::select(down_right, simd::load<float, A>(rows[-dd] + x - dd),
-                                        simd::load<float, A>(rows[-dd] + x + dd))));
-        const bf b = xsimd::select(
+            simd::select(along_y, simd::load<float, A>(rows[-da] + x),
+                         simd::select(down_right, simd::load<float, A>(rows[-dd] + x - dd),
+                                      simd::load<float, A>(rows[-dd] + x + dd))));
+        const bf b = simd::select(
             along_x, simd::load<float, A>(mid + x + da),
-            xsimd::select(along_y, simd::load<float, A>(rows[da] + x),
-                          xsimd::select(down_right, simd::load<float, A>(rows[dd] + x + dd),
-                                        simd::load<float, A>(rows[dd] + x - dd))));
+            simd::select(along_y, simd::load<float, A>(rows[da] + x),
+                         simd::select(down_right, simd::load<float, A>(rows[dd] + x + dd),
+                                      simd::load<float, A>(rows[dd] + x - dd))));
         // bright: min(c - a, c - b); dark: min(a - c, b - c)
         const bf bar =
-            sign * (xsimd::select(bright, simd::max_f32<A>(a, b), simd::min_f32<A>(a, b)) - c);
+            sign * (simd::select(bright, simd::max_f32<A>(a, b), simd::min_f32<A>(a, b)) - c);
         bf response = simd::max_f32<A>(zero, simd::min_f32<A>(hessian, two * bar));
-        if (pol == ridge_polarity::bright) response = xsimd::select(bright, response, zero);
-        if (pol == ridge_polarity::dark) response = xsimd::select(bright, zero, response);
+        if (pol == ridge_polarity::bright) response = simd::select(bright, response, zero);
+        if (pol == ridge_polarity::dark) response = simd::select(bright, zero, response);
         const int count = width_ - x;
         // the tensor weights are R^2
         const bf weight = response * response;
@@ -459,12 +459,12 @@ class ridge_detector {
           const bf best = simd::load<float, A>(wr + x);
           const auto better = response > best;
           if (xsimd::any(better)) {
-            detail::store_part<float, A>(wr + x, xsimd::select(better, response, best), count);
+            detail::store_part<float, A>(wr + x, simd::select(better, response, best), count);
             detail::store_part<float, A>(
-                cr + x, xsimd::select(better, weighted(weight, sq), simd::load<float, A>(cr + x)),
+                cr + x, simd::select(better, weighted(weight, sq), simd::load<float, A>(cr + x)),
                 count);
             detail::store_part<float, A>(
-                sr + x, xsimd::select(better, weighted(weight, sl), simd::load<float, A>(sr + x)),
+                sr + x, simd::select(better, weighted(weight, sl), simd::load<float, A>(sr + x)),
                 count);
           }
         } else {

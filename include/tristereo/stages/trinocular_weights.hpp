@@ -122,7 +122,7 @@ inline void combine_pair_costs(const std::uint8_t* horizontal, const std::uint8_
         const int th = x - d0, tv = vertical_last - d0;
         const auto h_ok = th < 0 ? iota > b8(std::uint8_t{255}) : iota <= b8(static_cast<std::uint8_t>(th < n ? th : n));
         const auto v_ok = tv < 0 ? iota > b8(std::uint8_t{255}) : iota <= b8(static_cast<std::uint8_t>(tv < n ? tv : n));
-        lane_weight = xsimd::select(h_ok, xsimd::select(v_ok, w, one), xsimd::select(v_ok, none, w));
+        lane_weight = simd::select(h_ok, simd::select(v_ok, w, one), simd::select(v_ok, none, w));
       }
       simd::store(out + o + d0, simd::weighted_average<A>(simd::load<std::uint8_t, A>(horizontal + o + d0),
                                                           simd::load<std::uint8_t, A>(vertical + o + d0), lane_weight));

@@ -50,11 +50,11 @@ inline void winner_takes_all_row(const std::uint16_t* sum, int width, int dispar
     for (int k = 1; k < vectors; ++k) {
       const b16 v = simd::load_aligned<std::uint16_t, A>(s + k * n);
       lane = lane + step;
-      at = xsimd::select(v < m, lane, at);
+      at = simd::select(v < m, lane, at);
       m = xsimd::min(m, v);
     }
     const std::uint16_t best = simd::reduce_min<A>(m);
-    const int d = simd::reduce_min<A>(xsimd::select(m == b16(best), at, none));
+    const int d = simd::reduce_min<A>(simd::select(m == b16(best), at, none));
     disparity_candidate& c = out[x];
     c.disparity = static_cast<std::uint16_t>(d);
     c.cost = best;
@@ -67,7 +67,7 @@ inline void winner_takes_all_row(const std::uint16_t* sum, int width, int dispar
         if (k * n <= d + 1 && d - 1 < (k + 1) * n) {
           // lane index minus (d - 1), wrapped: below 3 exactly for d-1, d, d+1
           const b16 rel = iota + b16(static_cast<std::uint16_t>(k * n - d + 1));
-          v = xsimd::select(rel < b16(std::uint16_t{3}), none, v);
+          v = simd::select(rel < b16(std::uint16_t{3}), none, v);
         }
         rest = xsimd::min(rest, v);
       }

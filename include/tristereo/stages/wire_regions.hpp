@@ -62,7 +62,7 @@ inline status mask_edges(image_view<const std::uint8_t> edges,
       const b8 ev = detail::load_part<std::uint8_t, A>(e + x, count),
                rv = detail::load_part<std::uint8_t, A>(r + x, count);
       detail::store_part<std::uint8_t, A>(
-          o + x, xsimd::select((ev != zero) & (rv != zero), on, zero), count);
+          o + x, simd::select((ev != zero) & (rv != zero), on, zero), count);
     }
   }
   return {};
@@ -248,7 +248,7 @@ class wire_regions {
         for (int yy = y0 + 1; yy <= y1; ++yy)
           inside = inside | (simd::load<std::uint8_t, A>(distance_.row(yy) + x) <=
                              b8(reach_[yy < y ? y - yy : yy - y]));
-        detail::store_part<std::uint8_t, A>(out + x, xsimd::select(inside, on, off), width_ - x);
+        detail::store_part<std::uint8_t, A>(out + x, simd::select(inside, on, off), width_ - x);
       }
     }
   }
