@@ -1,11 +1,16 @@
 # Support code shared by the tool, the tests and the benchmarks (image files, metrics,
 # scene folders, the run-time matcher choice, the OpenCV baseline).
+# CLI11 parses the tool's command line and nlohmann_json writes and reads its JSON: dependencies
+# of the tool and its support code only, never of the header-only library.
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_library(tristereo_tool_support STATIC
-  tool/image_io.cpp tool/matcher.cpp tool/scene.cpp tool/opencv_baseline.cpp)
+  tool/image_io.cpp tool/matcher.cpp tool/options.cpp tool/scene.cpp tool/opencv_baseline.cpp)
 target_include_directories(tristereo_tool_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/tool" SYSTEM PRIVATE "${STB_INCLUDE_DIR}")
-target_link_libraries(tristereo_tool_support PUBLIC tristereo::tristereo)
+# nlohmann_json is public: the tests parse the JSON the tool writes with it
+target_link_libraries(tristereo_tool_support PUBLIC tristereo::tristereo nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11)
 target_compile_options(tristereo_tool_support PRIVATE ${TRISTEREO_WARNINGS} PUBLIC ${TRISTEREO_MACHINE_FLAGS})
 set_source_files_properties(tool/image_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-missing-field-initializers;-Wno-shadow;-Wno-unused-function")
 if(OpenCV_FOUND)
@@ -27,9 +32,16 @@ add_executable(tristereo_cli tool/main.cpp)
 set_target_properties(tristereo_cli PROPERTIES OUTPUT_NAME tristereo)
 target_link_libraries(tristereo_cli PRIVATE tristereo_tool_support)
 target_compile_options(tristereo_cli PRIVATE ${TRISTEREO_WARNINGS})
-target_compile_definitions(tristereo_cli PRIVATE TRISTEREO_DEMO_SCENE="${PROJECT_SOURCE_DIR}/tests/data/middlebury/cones")
+# `tristereo demo` runs on the source tree's cones when it is there, else on the installed copy
+# (with scenes.tsv one folder up: it gives the scene's number of disparities).
+target_compile_definitions(tristereo_cli PRIVATE
+  TRISTEREO_DEMO_SCENE="${PROJECT_SOURCE_DIR}/tests/data/middlebury/cones"
+  TRISTEREO_DEMO_SCENE_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/tristereo/demo/cones")
 if(TRISTEREO_INSTALL)
   install(TARGETS tristereo_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/tests/data/middlebury/cones/"
+          DESTINATION "${CMAKE_INSTALL_DATADIR}/tristereo/demo/cones")
+  install(FILES "${PROJECT_SOURCE_DIR}/tests/data/middlebury/scenes.tsv" DESTINATION "${CMAKE_INSTALL_DATADIR}/tristereo/demo")
 endif()
 
 # Runtime dispatch: the matcher compiled once per arch, picked at run time by xsimd::dispatch in

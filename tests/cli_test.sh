@@ -37,11 +37,13 @@ expect_error "empty file" "empty" match --left "$work/empty.png" --right "$cones
 expect_error "a folder" "cannot read" match --left "$work/folder.png" --right "$cones/right.png" -d 64 --output "$work/out.pfm"
 # bad sizes and ranges
 expect_error "size mismatch" "450x375 but --right is 384x288" match --left "$cones/left.png" --right "$tsukuba/right.png" -d 16 --output "$work/out.pfm"
-expect_error "N larger than the width" "exceeds the image width" match --left "$tsukuba/left.png" --right "$tsukuba/right.png" -d 400 --output "$work/out.pfm"
+expect_error "N larger than the width" "-d 400 exceeds the image width 384 (use -d at most 384" match --left "$tsukuba/left.png" --right "$tsukuba/right.png" -d 400 --output "$work/out.pfm"
 expect_error "N = 0" "must be in \[1, 4096\]" match --left "$cones/left.png" --right "$cones/right.png" -d 0 --output "$work/out.pfm"
 expect_error "N not a number" "needs an integer" match --left "$cones/left.png" --right "$cones/right.png" -d twelve --output "$work/out.pfm"
 expect_error "P2 below P1" "P2 must be at least P1" "${match[@]}" --p1 50 --p2 20
-expect_error "P2 overflows" "overflow 16 bits" "${match[@]}" --p2 9000
+expect_error "P2 overflows" "overflow 16 bits.*use --p2 at most" "${match[@]}" --p2 9000 --exact-sums
+expect_error "P2 above 254 without --exact-sums" "--p2 300 needs --exact-sums" "${match[@]}" --p2 300
+expect_error "N larger than the width, with the numbers" "-d 1000 exceeds the image width 450 (use -d at most 450" match --left "$cones/left.png" --right "$cones/right.png" -d 1000 --output "$work/out.pfm"
 expect_error "uniqueness out of range" "--uniqueness" "${match[@]}" --uniqueness 1.5
 expect_error "bad census" "--census must be" "${match[@]}" --census 3x3
 expect_error "bad paths" "--paths must be 4 or 8" "${match[@]}" --paths 6
@@ -51,6 +53,12 @@ expect_error "missing -d" "missing -d" match --left "$cones/left.png" --right "$
 expect_error "missing --output" "missing --output" match --left "$cones/left.png" --right "$cones/right.png" -d 64
 expect_error "output not PFM" "must name a .pfm" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/out.png"
 expect_error "unknown option" "unknown option --frobnicate" "${match[@]}" --frobnicate
+expect_error "a typo gets a suggestion" "unknown option --lefft (did you mean --left?)" match --lefft "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/out.pfm"
+expect_error "a typo in --opt=value form" "unknown option --scals (did you mean --scales?)" "${match[@]}" --scals=2
+expect_error "a typo in eval" "did you mean --dataset?" eval --datset "$data/middlebury"
+expect_error "option given twice" "option -d given twice" "${match[@]}" -d 32
+expect_error "stray argument" "unexpected argument stray" "${match[@]}" stray
+expect_error "legend without --color" "--legend needs --color" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/out.pfm" --legend
 expect_error "option without value" "needs a value" match --left
 expect_error "unknown command" "unknown command" frobnicate
 expect_error "no command" "missing command"
@@ -83,7 +91,7 @@ pgm8 >"$work/tiny/a/left.png"
 pgm16 >"$work/tiny/a/right.png"
 # a 16-bit --right is read as documented (shifted to its top 8 bits), not refused
 rm -f "$work"/out.*
-if "$tool" match --left "$work/tiny/a/left.png" --right "$work/tiny/a/right.png" -d 4 --output "$work/out.pfm" 2>"$work/stderr"; then
+if "$tool" match --left "$work/tiny/a/left.png" --right "$work/tiny/a/right.png" -d 4 --output "$work/out.pfm" --quiet 2>"$work/stderr"; then
   [ -s "$work/out.pfm" ] && echo "ok: 16-bit --right with an 8-bit --left is read" || fail "16-bit --right: no output"
 else
   fail "16-bit --right: $(cat "$work/stderr")"
@@ -115,6 +123,118 @@ if "$tool" "${match[@]}" --timing --repeat 2 >"$work/stdout" 2>"$work/stderr"; t
   echo "ok: good run"
 else
   fail "good run failed: $(cat "$work/stderr")"
+fi
+
+# --help: every command's options with their defaults, exit status 0, nothing on stderr
+expect_help() {
+  local name=$1; shift
+  local want=("$@")
+  "$tool" $name --help >"$work/help" 2>"$work/stderr"
+  local rc=$?
+  [ $rc -eq 0 ] || fail "$name --help: exit status $rc"
+  [ -s "$work/stderr" ] && fail "$name --help: wrote to stderr: $(cat "$work/stderr")"
+  for w in "${want[@]}"; do grep -qF -- "$w" "$work/help" || fail "$name --help lacks '$w'"; done
+  echo "ok: tristereo $name --help"
+}
+expect_help "" match eval demo "COMMAND --help"
+expect_help match --left --right --top --output --color --legend "-d N" "--census 5x5|7x7|9x7" "default 9x7" "--paths 4|8" \
+  "default 8" "--p1" "default 24" "--p2" "default 160" "--uniqueness" "--lr-check" "--threads" "--repeat" "--timing" \
+  "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
+  "--no-subpixel" "--exact-sums" "--weighting" "--polar-raw" "--polar-pattern" "--polar-bits" "--dolp" \
+  "--dolp-threshold" "--specular-cleanup" "--span-gap" "--reflection-reach" "--no-plane-fill" "--wires" \
+  "--wire-prob-left" "--wire-prob-right" "--wire-prob-top" "[1, 4096]"
+expect_help eval --dataset --json --baseline --cameras --polarized --wires "-d N" "--census" "--threads" "--polar-bits"
+expect_help demo --scene --out --threads tristereo-demo
+"$tool" match --help >"$work/help"
+legend_rows=$(grep -o 'in [0-9]* extra rows' "$work/help" | grep -o '[0-9]*')
+[ -n "$legend_rows" ] || fail "match --help does not give the legend's rows"
+if "$tool" scene --list >/dev/null 2>&1; then
+  expect_help scene --preset --seed --out --all --list --width --height --threads --baseline-ratio "default 1"
+fi
+
+json_ok() { python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$1" 2>/dev/null; }
+png_size() { python3 -c 'import struct,sys; print(*struct.unpack(">II", open(sys.argv[1],"rb").read(24)[16:24]))' "$1"; }
+
+# --opt=value, the summary line (not with --quiet), the colour legend's rows
+rm -f "$work"/out.*
+if "$tool" match --left="$cones/left.png" --right="$cones/right.png" -d=64 --output="$work/out.pfm" --color="$work/out.png" \
+    >"$work/stdout" 2>"$work/stderr"; then
+  [ -s "$work/out.pfm" ] && echo "ok: --opt=value form" || fail "--opt=value: no output"
+  grep -q "^tristereo match: 450x375, N=64, density [0-9.]* %, [0-9.]* ms, wrote $work/out.pfm and $work/out.png$" "$work/stdout" \
+    && echo "ok: summary line: $(cat "$work/stdout")" || fail "summary line: '$(cat "$work/stdout")'"
+  [ "$(png_size "$work/out.png")" = "450 375" ] || fail "--color without --legend: PNG is $(png_size "$work/out.png")"
+else
+  fail "--opt=value: $(cat "$work/stderr")"
+fi
+rm -f "$work"/out.*
+if "$tool" "${match[@]}" --legend --quiet >"$work/stdout" 2>"$work/stderr"; then
+  [ -s "$work/stdout" ] && fail "--quiet: printed '$(cat "$work/stdout")'"
+  [ "$(png_size "$work/out.png")" = "450 $((375 + legend_rows))" ] && echo "ok: --legend adds $legend_rows rows, --quiet is quiet" \
+    || fail "--legend: PNG is $(png_size "$work/out.png"), want 450 $((375 + legend_rows))"
+else
+  fail "--legend: $(cat "$work/stderr")"
+fi
+
+# every --timing line is JSON
+"$tool" "${match[@]}" --timing --repeat 2 >"$work/timing" 2>/dev/null
+n=0
+while read -r line; do
+  printf '%s\n' "$line" >"$work/line.json"
+  json_ok "$work/line.json" || fail "--timing line is not JSON: $line"
+  n=$((n + 1))
+done <"$work/timing"
+[ $n -eq 2 ] && echo "ok: --timing lines are JSON" || fail "--timing: $n lines"
+
+# eval on one scene folder, with an empty mask (its metrics are null) and a name JSON must escape
+scene_q=$work/'co"ne s'
+mkdir -p "$scene_q" && cp "$cones"/* "$scene_q"/
+printf '{"num_disparities": 64}\n' >"$scene_q/scene.json"
+python3 -c '
+import struct, sys, zlib
+w, h = 450, 375
+def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+raw = b"".join(b"\0" + bytes(w) for _ in range(h))
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) +
+                              chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))' "$scene_q/mask_empty.png"
+if "$tool" eval --dataset "$scene_q" --json "$work/eval.json" >"$work/stdout" 2>"$work/stderr"; then
+  python3 -c '
+import json, sys
+rows = json.load(open(sys.argv[1]))
+assert len(rows) == 1 and rows[0]["scene"] == "co\"ne s", rows
+assert rows[0]["empty"]["pixels"] == 0 and rows[0]["empty"]["bad2"] is None, rows[0]["empty"]
+assert rows[0]["all"]["bad2"] < 20 and rows[0]["nonocc"]["pixels"] > 0, rows[0]' "$work/eval.json" \
+    && echo "ok: eval --json on one scene folder parses, an empty mask gives null" || fail "eval --json: $(cat "$work/eval.json")"
+else
+  fail "eval on one scene folder: $(cat "$work/stderr")"
+fi
+
+# tristereo scene, then eval on its folder; scene.json parses
+if "$tool" scene --list >/dev/null 2>&1; then
+  if "$tool" scene --preset mixed --seed 1 --width 96 --height 64 --out "$work/synthetic" >/dev/null 2>"$work/stderr"; then
+    json_ok "$work/synthetic/scene.json" && echo "ok: scene.json parses" || fail "scene.json is not JSON"
+    if "$tool" eval --dataset "$work/synthetic" --wires --json "$work/synthetic.json" >"$work/stdout" 2>"$work/stderr"; then
+      json_ok "$work/synthetic.json" && grep -q "| synthetic |" "$work/stdout" && echo "ok: eval --dataset on a tristereo scene folder" \
+        || fail "eval on a scene folder: $(cat "$work/stdout")"
+    else
+      fail "eval on a scene folder: $(cat "$work/stderr")"
+    fi
+  else
+    fail "tristereo scene: $(cat "$work/stderr")"
+  fi
+fi
+
+# demo: writes into --out (created), never into the scene folder; refuses --out = the scene
+demo_scene=$work/demo_data/cones  # laid out as installed: scenes.tsv one folder up gives N
+mkdir -p "$demo_scene" && cp "$cones"/* "$demo_scene"/ && cp "$data/middlebury/scenes.tsv" "$work/demo_data/"
+expect_error "demo --out is the scene folder" "is the scene folder" demo --scene "$demo_scene" --out "$demo_scene/"
+if "$tool" demo --scene "$demo_scene" --out "$work/demo/out" >"$work/stdout" 2>"$work/stderr"; then
+  [ -s "$work/demo/out/tristereo_disparity.pfm" ] && [ -s "$work/demo/out/tristereo_disparity.png" ] || fail "demo: no outputs in --out"
+  ls "$demo_scene"/tristereo_* >/dev/null 2>&1 && fail "demo wrote into its scene folder"
+  grep -q "wrote $(cd "$work/demo/out" && pwd)/tristereo_disparity.png" "$work/stdout" || fail "demo: no full paths: $(cat "$work/stdout")"
+  [ "$(png_size "$work/demo/out/tristereo_disparity.png")" = "450 $((375 + legend_rows))" ] || fail "demo: PNG without its legend"
+  echo "ok: demo --out"
+else
+  fail "demo: $(cat "$work/stderr")"
 fi
 
 [ $failures -eq 0 ] && echo "all tool checks passed" || echo "$failures tool checks failed"

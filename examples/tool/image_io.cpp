@@ -1,5 +1,6 @@
 #include "image_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -210,18 +211,45 @@ std::string encode_png16(image_view<const std::uint16_t> img) {
   return png;
 }
 
+namespace {
+
+// Google's Turbo colour map, as a polynomial fit (A. Mikhailov, 2019), from t = 0.05: below that
+// it is nearly black, which would read as invalid.
+void turbo(double t, std::uint8_t* c) {
+  t = 0.05 + 0.95 * (t < 0 ? 0 : (t > 1 ? 1 : t));
+  const double r = 0.13572138 + t * (4.61539260 + t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
+  const double g = 0.09140261 + t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
+  const double b = 0.10667330 + t * (12.64194608 + t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
+  auto q = [](double v) { return static_cast<std::uint8_t>(std::lround((v < 0 ? 0 : (v > 1 ? 1 : v)) * 255.0)); };
+  c[0] = q(r);
+  c[1] = q(g);
+  c[2] = q(b);
+}
+
+// Digits 0-9 in a 3x5 font: one row per entry, bit 2 the left column.
+constexpr std::uint8_t digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
+                                        {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+constexpr int font_scale = 2;                       // each font pixel is 2x2 image pixels
+constexpr int glyph_width = 3 * font_scale, glyph_gap = font_scale;
+constexpr int bar_top = 2, bar_rows = 12, tick_rows = 3, text_top = bar_top + bar_rows + tick_rows + 2;
+static_assert(text_top + 5 * font_scale + 1 <= legend_rows, "the legend's text must fit its rows");
+
+int text_width(const std::string& text) { return static_cast<int>(text.size()) * (glyph_width + glyph_gap) - glyph_gap; }
+
+void draw_text(const std::string& text, int left, int width, std::uint8_t* rgb) {
+  for (std::size_t i = 0; i < text.size(); ++i)
+    for (int row = 0; row < 5 * font_scale; ++row)
+      for (int col = 0; col < glyph_width; ++col) {
+        const int x = left + static_cast<int>(i) * (glyph_width + glyph_gap) + col;
+        if (x < 0 || x >= width || !(digits[text[i] - '0'][row / font_scale] & (4 >> (col / font_scale)))) continue;
+        std::uint8_t* c = rgb + 3 * (static_cast<std::size_t>(text_top + row) * width + x);
+        c[0] = c[1] = c[2] = 255;
+      }
+}
+
+}  // namespace
+
 void colourise(image_view<const float> disparity, float max_disparity, std::uint8_t* rgb) {
-  // Google's Turbo colour map, as a polynomial fit (A. Mikhailov, 2019).
-  auto turbo = [](double t, std::uint8_t* c) {
-    t = t < 0 ? 0 : (t > 1 ? 1 : t);
-    const double r = 0.13572138 + t * (4.61539260 + t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
-    const double g = 0.09140261 + t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
-    const double b = 0.10667330 + t * (12.64194608 + t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
-    auto q = [](double v) { return static_cast<std::uint8_t>(std::lround((v < 0 ? 0 : (v > 1 ? 1 : v)) * 255.0)); };
-    c[0] = q(r);
-    c[1] = q(g);
-    c[2] = q(b);
-  };
   const float scale = max_disparity > 0 ? 1.0f / max_disparity : 1.0f;
   for (int y = 0; y < disparity.height; ++y)
     for (int x = 0; x < disparity.width; ++x) {
@@ -233,6 +261,40 @@ void colourise(image_view<const float> disparity, float max_disparity, std::uint
         turbo(d * scale, c);
       }
     }
+}
+
+void colour_legend(int width, int max_disparity, std::uint8_t* rgb) {
+  std::fill(rgb, rgb + static_cast<std::size_t>(width) * legend_rows * 3, std::uint8_t{0});
+  if (width < 1) return;
+  const double span = std::max(1, max_disparity);
+  auto x_of = [&](double d) { return width == 1 ? 0 : static_cast<int>(std::lround(d / span * (width - 1))); };
+  for (int x = 0; x < width; ++x) {
+    std::uint8_t c[3];
+    turbo(width == 1 ? 0.0 : static_cast<double>(x) / (width - 1), c);
+    for (int y = bar_top; y < bar_top + bar_rows; ++y) std::copy(c, c + 3, rgb + 3 * (static_cast<std::size_t>(y) * width + x));
+  }
+  // A labelled tick at 0, at max_disparity, and at round steps (1, 2 or 5 times a power of ten)
+  // far enough apart for their numbers.
+  const int label_room = text_width(std::to_string(max_disparity)) + 3 * glyph_width;
+  int step = 1;
+  for (int k = 0; step < max_disparity && step * static_cast<double>(width) / span < label_room; ++k)
+    step = k % 3 == 1 ? step * 5 / 2 : step * 2;  // 1, 2, 5, 10, 20, 50, ...
+  std::vector<int> ticks = {0};
+  for (int d = step; d < max_disparity; d += step)
+    if ((x_of(max_disparity) - x_of(d)) >= label_room) ticks.push_back(d);
+  if (max_disparity > 0) ticks.push_back(max_disparity);
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    const int x = x_of(ticks[i]);
+    for (int y = bar_top + bar_rows; y < bar_top + bar_rows + tick_rows; ++y) {
+      std::uint8_t* c = rgb + 3 * (static_cast<std::size_t>(y) * width + x);
+      c[0] = c[1] = c[2] = 255;
+    }
+    const std::string label = std::to_string(ticks[i]);
+    // the first label starts at its tick, the last ends at it, the others are centred
+    const int w = text_width(label);
+    const int left = i == 0 ? x : (i + 1 == ticks.size() ? x - w + 1 : x - w / 2);
+    draw_text(label, std::max(0, std::min(left, width - w)), width, rgb);
+  }
 }
 
 }  // namespace tool

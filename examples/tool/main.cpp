@@ -1,16 +1,24 @@
 // tristereo: the command-line tool (DESIGN.md, "The command-line tool").
-//   tristereo match --left B.png --right R.png -d N [options] --output disp.pfm [--color disp.png] [--timing]
+//   tristereo match --left B.png --right R.png -d N [options] --output disp.pfm [--color disp.png [--legend]]
 //   tristereo eval  --dataset DIR [match options] [--json FILE] [--baseline opencv]
-//   tristereo demo  [--scene DIR]
+//   tristereo scene --preset NAME --seed S --out DIR
+//   tristereo demo  [--scene DIR] [--out DIR] [--threads N]
+// `tristereo COMMAND --help` lists every option with its default and range.
 // Errors: one line on stderr, exit status 2, and no output file.
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
+#include <sys/stat.h>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <tristereo/io/file.hpp>
 #include <tristereo/io/pfm.hpp>
 #include <tristereo/tristereo.hpp>
@@ -27,6 +35,9 @@
 
 #ifndef TRISTEREO_DEMO_SCENE
 #define TRISTEREO_DEMO_SCENE "tests/data/middlebury/cones"
+#endif
+#ifndef TRISTEREO_DEMO_SCENE_INSTALLED
+#define TRISTEREO_DEMO_SCENE_INSTALLED "/usr/local/share/tristereo/demo/cones"
 #endif
 
 namespace {
@@ -76,10 +87,34 @@ class outputs {
   std::vector<file> files_;
 };
 
-std::string colour_png(const image<float>& disparity, int disparities) {
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(disparity.width()) * disparity.height() * 3);
-  colourise(disparity.view(), static_cast<float>(disparities), rgb.data());
-  return encode_png(rgb.data(), disparity.width(), disparity.height(), 3);
+using json = nlohmann::ordered_json;  // keeps the keys in the order written
+
+// A number for JSON rounded to `digits` decimals; null where there is none (NaN: an empty mask).
+json json_number(double v, int digits) {
+  if (!std::isfinite(v)) return nullptr;
+  const double scale = std::pow(10.0, digits);
+  return std::round(v * scale) / scale;
+}
+
+void print_json_line(const json& j) { std::printf("%s\n", j.dump().c_str()); }
+
+bool is_dir(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+std::string absolute(const std::string& path) {
+  char buffer[PATH_MAX];
+  return ::realpath(path.c_str(), buffer) ? std::string(buffer) : path;
+}
+
+// The colour PNG: colourise over [0, N-1], then the legend's rows under it when asked.
+std::string colour_png(const image<float>& disparity, int disparities, bool legend) {
+  const int w = disparity.width(), h = disparity.height(), rows = h + (legend ? legend_rows : 0);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * rows * 3);
+  colourise(disparity.view(), static_cast<float>(std::max(1, disparities - 1)), rgb.data());
+  if (legend) colour_legend(w, disparities - 1, rgb.data() + static_cast<std::size_t>(w) * h * 3);
+  return encode_png(rgb.data(), w, rows, 3);
 }
 
 std::string fmt(double v, int digits = 2) {
@@ -91,44 +126,95 @@ std::string fmt(double v, int digits = 2) {
 
 void print_timing(int run, int width, int height, const match_config& c, const matcher_timing& t) {
   const double mde = static_cast<double>(width) * height * c.parameters.disparities / (t.total * 1e3);
-  std::printf(
-      "{\"run\": %d, \"width\": %d, \"height\": %d, \"disparities\": %d, \"census\": \"%s\", \"paths\": %d, "
-      "\"scales\": %d, \"threads\": %d, \"census_ms\": %.3f, \"hierarchy_ms\": %.3f, \"forward_ms\": %.3f, "
-      "\"backward_ms\": %.3f, \"total_ms\": %.3f, \"mde_per_s\": %.1f}\n",
-      run, width, height, c.parameters.disparities, c.census.c_str(), c.paths, c.scales, c.threads, t.census,
-      t.hierarchy, t.forward, t.backward, t.total, mde);
+  print_json_line({{"run", run},
+                   {"width", width},
+                   {"height", height},
+                   {"disparities", c.parameters.disparities},
+                   {"census", c.census},
+                   {"paths", c.paths},
+                   {"scales", c.scales},
+                   {"threads", c.threads},
+                   {"census_ms", json_number(t.census, 3)},
+                   {"hierarchy_ms", json_number(t.hierarchy, 3)},
+                   {"forward_ms", json_number(t.forward, 3)},
+                   {"backward_ms", json_number(t.backward, 3)},
+                   {"total_ms", json_number(t.total, 3)},
+                   {"mde_per_s", json_number(mde, 1)}});
 }
 
 int usage() {
   std::printf(
-               "usage:\n"
-               "  tristereo match --left B.png --right R.png -d N --output disp.pfm [--color disp.png]\n"
-               "                  [--census 5x5|7x7|9x7] [--scales 1|2|3] [--paths 4|8] [--p1 N] [--p2 N]\n"
-               "                  [--upsample unbiased|paper] [--spatial nearest|bilinear] [--level-weights W0,W1,W2]\n"
-               "                  [--adaptive-p2 S] [--uniqueness R] [--lr-check N] [--no-subpixel]\n"
-               "                  [--exact-sums] [--threads N] [--repeat N] [--timing]\n"
-               "                  [--top T.png [--weighting structure|sum] [--vertical-ratio R]]\n"
-               "                  [--polar-raw P.png (instead of --left) [--polar-pattern A,B,C,D] [--polar-bits N]\n"
-               "                   [--dolp dolp.png] [--dolp-threshold T] [--specular-cleanup R] [--span-gap N]\n"
-               "                   [--reflection-reach N] [--no-plane-fill]]\n"
-               "                  [--wires [--wire-prob-left L.png] [--wire-prob-right R.png] [--wire-prob-top T.png]]\n"
-               "  tristereo eval  --dataset DIR [-d N] [--cameras 2|3] [--polarized] [--wires] [match options] [--json FILE]\n"
-               "                  [--baseline opencv]\n"
-               "  tristereo scene --preset NAME --seed S --out DIR | --all --out DIR | --list\n"
-               "  tristereo demo  [--scene DIR]\n");
+      "tristereo: census + SGM stereo matching, with a third camera, a polarization camera and wires\n"
+      "\n"
+      "usage: tristereo COMMAND [OPTIONS]      (tristereo COMMAND --help lists the command's options)\n"
+      "\n"
+      "commands:\n"
+      "  match   match one rectified pair (or triple) into a disparity PFM, optionally a colour PNG\n"
+      "  eval    match every scene folder of a dataset, or one scene folder, and print bad-N metrics\n"
+#if TRISTEREO_WITH_RENDER
+      "  scene   render a synthetic scene folder with exact ground truth\n"
+#endif
+      "  demo    match the built-in cones scene; its outputs go to --out (default ./tristereo-demo)\n"
+      "\n"
+      "options:\n"
+      "  -h, --help   this help\n"
+      "  --version    the version and the SIMD architecture it was built for\n"
+      "\n"
+      "Errors: one line on stderr and exit status 2, with no output file; help exits 0.\n");
   return 0;
 }
 
+// The polarized pipeline's intensity image, copied out (the matcher reuses its own).
+image<std::uint8_t> intensity_of(const any_polarized& matcher) {
+  const image_view<const std::uint8_t> v = matcher.intensity();
+  image<std::uint8_t> out(v.width, v.height);
+  for (int y = 0; y < v.height; ++y)
+    for (int x = 0; x < v.width; ++x) out(x, y) = v(x, y);
+  return out;
+}
+
+// Wire triangulation merged into disparity; adds its time to ms.
+status run_wires(const match_config& c, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
+                 image_view<float> disparity, long& wire_pixels, double& ms) {
+  const auto start = std::chrono::steady_clock::now();
+  const status s = apply_wires(c, base, right, top, probabilities, disparity, wire_pixels);
+  ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
 int cmd_match(const std::vector<std::string>& args) {
-  std::set<std::string> valued = match_valued_options();
-  valued.insert({"--left", "--right", "--top", "--polar-raw", "--output", "--color", "--repeat", "--dolp",
-                 "--polar-pattern", "--polar-bits", "--wire-prob-left", "--wire-prob-right", "--wire-prob-top"});
-  valued.insert(polar_valued_options().begin(), polar_valued_options().end());
-  std::set<std::string> flags = match_flag_options();
-  flags.insert({"--timing", "--wires", "--no-plane-fill"});
-  arguments a;
+  arguments a("match", "Match a rectified base and right image (and optionally a top image) into a disparity map.");
+  a.set_group("Files");
+  a.add_text("--left", "FILE", "base image (PNG, PGM or PPM, 8 or 16 bit); required unless --polar-raw");
+  a.add_text("--right", "FILE", "right image, the base's size; required");
+  a.add_text("--top", "FILE", "top image, the base's size: trinocular matching");
+  a.add_text("--output", "FILE.pfm", "disparity map, +inf where invalid; required");
+  a.add_text("--color", "FILE.png",
+             "the disparity in colour: Turbo from dark blue (0) to dark red (N-1), pure black = invalid");
+  a.add_flag("--legend", "with --color: a colour bar labelled 0 ... N-1 in " + std::to_string(legend_rows) +
+                             " extra rows at the PNG's bottom (off by default)");
+  a.set_group("Matching");
+  add_match_options(a, true);
+  a.set_group("Output");
+  a.add_int("--repeat", 1, 100000, "runs of the matcher (for timing)", "1");
+  a.add_flag("--timing", "one JSON object per run on stdout (stage and total ms); no summary line then");
+  a.add_flag("--quiet", "no summary line");
+  a.set_group("Polarization camera");
+  a.add_text("--polar-raw", "FILE", "micropolarizer mosaic (8- or 16-bit PNG) as the base image, instead of --left");
+  add_polar_options(a);
+  a.add_text("--dolp", "FILE.png", "with --polar-raw: the degree of linear polarization as 8-bit grey");
+  a.set_group("Wires");
+  a.add_flag("--wires", "merge semantic wire triangulation into the result");
+  a.add_text("--wire-prob-left", "FILE", "with --wires: the base image's wire probability (8 bit, 255 = 1.0)");
+  a.add_text("--wire-prob-right", "FILE", "with --wires: the right image's wire probability");
+  a.add_text("--wire-prob-top", "FILE", "with --wires and --top: the top image's wire probability");
+  a.set_footer(
+      "On success, one summary line on stdout (size, N, density, time, output) unless --quiet or --timing\n"
+      "(--timing keeps stdout pure JSON lines). Errors: one line on stderr, exit status 2, no output file.");
   std::string error;
-  if (!a.parse(args, valued, flags, error)) return fail(error);
+  int rc = 0;
+  if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   match_config c;
   if (!read_match_config(a, true, c, error)) return fail(error);
   const bool wires = a.has("--wires");
@@ -147,8 +233,9 @@ int cmd_match(const std::vector<std::string>& args) {
   const std::string output = a.get("--output"), colour = a.get("--color");
   if (!ends_with(output, ".pfm")) return fail("--output must name a .pfm file, got '" + output + "'");
   if (a.has("--color") && !ends_with(colour, ".png")) return fail("--color must name a .png file, got '" + colour + "'");
-  long repeat = 1;
-  if (!a.get_int("--repeat", 1, 100000, repeat, error)) return fail(error);
+  if (a.has("--legend") && !a.has("--color")) return fail("--legend needs --color FILE.png");
+  const long repeat = a.get_int("--repeat", 1);
+  const bool timing = a.has("--timing");
 
   image<std::uint8_t> left, right;
   decoded raw;
@@ -179,8 +266,10 @@ int cmd_match(const std::vector<std::string>& args) {
       return fail(base_option + " is " + size_text(bw, bh) + " but --top is " + size_text(top.width(), top.height()));
     c.cameras = 3;
   }
+  if (!check_match_config(c, bw, error)) return fail(error);
   status st;
   image<float> disparity(bw, bh);
+  double ms = 0;  // the last run's
   std::string dolp_png;
   image<std::uint8_t> polar_intensity;
   if (polar) {
@@ -188,18 +277,22 @@ int cmd_match(const std::vector<std::string>& args) {
     if (!matcher) return fail(st.message());
     for (long run = 1; run <= repeat; ++run) {
       if (status s = matcher->compute(raw.grey.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
-      if (a.has("--timing")) {
-        const polarized_timing& t = matcher->timing();
-        std::printf("{\"run\": %ld, \"width\": %d, \"height\": %d, \"disparities\": %d, \"cameras\": %d, "
-                    "\"demosaic_ms\": %.3f, \"match_ms\": %.3f, \"plane_fill_ms\": %.3f, \"total_ms\": %.3f, "
-                    "\"specular_regions\": %d, \"filled_regions\": %d}\n",
-                    run, bw, bh, c.parameters.disparities, c.cameras, t.demosaic, t.match, t.fill, t.total,
-                    matcher->regions(), matcher->filled_regions());
-      }
+      const polarized_timing& t = matcher->timing();
+      ms = t.total;
+      if (timing)
+        print_json_line({{"run", run},
+                         {"width", bw},
+                         {"height", bh},
+                         {"disparities", c.parameters.disparities},
+                         {"cameras", c.cameras},
+                         {"demosaic_ms", json_number(t.demosaic, 3)},
+                         {"match_ms", json_number(t.match, 3)},
+                         {"plane_fill_ms", json_number(t.fill, 3)},
+                         {"total_ms", json_number(t.total, 3)},
+                         {"specular_regions", matcher->regions()},
+                         {"filled_regions", matcher->filled_regions()}});
     }
-    polar_intensity.resize(bw, bh);
-    for (int y = 0; y < bh; ++y)
-      for (int x = 0; x < bw; ++x) polar_intensity(x, y) = matcher->intensity()(x, y);
+    polar_intensity = intensity_of(*matcher);
     if (a.has("--dolp")) {
       const image_view<const float> d = matcher->dolp();
       std::vector<std::uint8_t> grey(static_cast<std::size_t>(bw) * bh);
@@ -212,7 +305,8 @@ int cmd_match(const std::vector<std::string>& args) {
     if (!matcher) return fail(st.message());
     for (long run = 1; run <= repeat; ++run) {
       if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
-      if (a.has("--timing")) print_timing(static_cast<int>(run), bw, bh, c, matcher->timing());
+      ms = matcher->timing().total;
+      if (timing) print_timing(static_cast<int>(run), bw, bh, c, matcher->timing());
     }
   }
   if (wires) {
@@ -229,15 +323,20 @@ int cmd_match(const std::vector<std::string>& args) {
     }
     long wire_pixels = 0;
     const image_view<const std::uint8_t> base = polar ? polar_intensity.view() : left.view();
-    if (status s = apply_wires(c, base, right.view(), top.view(), probabilities, disparity.view(), wire_pixels); !s)
+    if (status s = run_wires(c, base, right.view(), top.view(), probabilities, disparity.view(), wire_pixels, ms); !s)
       return fail(std::string("wires: ") + s.message());
-    if (a.has("--timing")) std::printf("{\"wire_pixels\": %ld}\n", wire_pixels);
+    if (timing) print_json_line({{"wire_pixels", wire_pixels}});
   }
   outputs out;
   out.add(output, io::encode_pfm(disparity.view()));
-  if (a.has("--color")) out.add(colour, colour_png(disparity, c.parameters.disparities));
+  if (a.has("--color")) out.add(colour, colour_png(disparity, c.parameters.disparities, a.has("--legend")));
   if (a.has("--dolp")) out.add(a.get("--dolp"), dolp_png);
   if (!out.commit(error)) return fail(error);
+  if (!timing && !a.has("--quiet")) {
+    const std::string wrote = output + (a.has("--color") ? " and " + colour : "") + (a.has("--dolp") ? " and " + a.get("--dolp") : "");
+    std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", bw, bh, c.parameters.disparities,
+                density(disparity.view()), ms, wrote.c_str());
+  }
   return 0;
 }
 
@@ -298,40 +397,46 @@ void print_table(const std::vector<scene_row>& rows, const std::vector<std::stri
 
 std::string json_rows(const std::vector<scene_row>& rows) {
   auto acc = [](const accuracy& a) {
-    return "{\"pixels\": " + std::to_string(a.pixels) + ", \"bad1\": " + fmt(a.bad1(), 4) + ", \"bad2\": " + fmt(a.bad2(), 4) +
-           ", \"bad4\": " + fmt(a.bad4(), 4) + "}";
+    return json{{"pixels", a.pixels}, {"bad1", json_number(a.bad1(), 4)}, {"bad2", json_number(a.bad2(), 4)},
+                {"bad4", json_number(a.bad4(), 4)}};
   };
-  std::string s = "[\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& r = rows[i];
-    s += "  {\"scene\": \"" + r.name + "\", \"method\": \"" + r.method + "\", \"disparities\": " +
-         std::to_string(r.disparities) + ", \"all\": " + acc(r.all);
-    for (const auto& m : r.masks) s += ", \"" + m.first + "\": " + acc(m.second);
-    s += ", \"density\": " + fmt(r.density, 4) + ", \"ms\": " + fmt(r.ms, 3) + "}";
-    s += i + 1 < rows.size() ? ",\n" : "\n";
+  json all = json::array();
+  for (const auto& r : rows) {
+    json row = {{"scene", r.name}, {"method", r.method}, {"disparities", r.disparities}, {"all", acc(r.all)}};
+    for (const auto& m : r.masks) row[m.first] = acc(m.second);
+    row["density"] = json_number(r.density, 4);
+    row["ms"] = json_number(r.ms, 3);
+    all.push_back(row);
   }
-  return s + "]\n";
+  return all.dump(2) + "\n";
 }
 
 int cmd_eval(const std::vector<std::string>& args) {
-  std::set<std::string> valued = match_valued_options();
-  valued.insert({"--dataset", "--json", "--baseline", "--cameras"});
-  valued.insert(polar_valued_options().begin(), polar_valued_options().end());
-  std::set<std::string> flags = match_flag_options();
-  flags.insert({"--polarized", "--no-plane-fill", "--wires"});
-  arguments a;
+  arguments a("eval", "Match every scene folder under --dataset (or the one scene folder it names) and print a table of\n"
+                      "bad-1/2/4 on all known pixels and on each mask, wire recall, density and time.");
+  a.set_group("Dataset");
+  a.add_text("--dataset", "DIR",
+             "a scene folder (left.png, right.png, gt.pfm, ...) or a folder of scene folders; required");
+  a.add_choice("--cameras", {"2", "3"}, "2: binocular, 3: trinocular (every scene needs a top.png)", "2");
+  a.add_flag("--polarized", "match each scene's polar_raw.png as the base (polarization pipeline)");
+  a.add_flag("--wires", "merge semantic wire triangulation into each result");
+  a.add_text("--json", "FILE", "also write the rows as JSON (metrics without pixels are null)");
+  a.add_choice("--baseline", {"opencv"}, "also run OpenCV's StereoSGBM on each scene (builds with OpenCV)", "none");
+  a.set_group("Matching");
+  add_match_options(a, false);
+  a.set_group("Polarization (with --polarized)");
+  add_polar_options(a);
+  a.set_footer("The table goes to stdout, one progress line per scene to stderr.");
   std::string error;
-  if (!a.parse(args, valued, flags, error)) return fail(error);
+  int rc = 0;
+  if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   if (!a.has("--dataset")) return fail("missing --dataset DIR");
   match_config base;
   if (!read_match_config(a, false, base, error)) return fail(error);
-  long cameras = 2;
-  if (!a.get_int("--cameras", 2, 3, cameras, error)) return fail(error);
-  base.cameras = static_cast<int>(cameras);
-  const bool polar = a.has("--polarized");
+  base.cameras = static_cast<int>(a.get_int("--cameras", 2));
+  const bool polar = a.has("--polarized"), wires = a.has("--wires");
   if (polar && !read_polar_config(a, base, error)) return fail(error);
   const bool opencv = a.has("--baseline");
-  if (opencv && a.get("--baseline") != "opencv") return fail("--baseline must be 'opencv'");
   if (opencv && !opencv_available()) return fail("--baseline opencv: this tristereo was built without OpenCV");
   const auto folders = list_scenes(a.get("--dataset"));
   if (folders.empty()) return fail("no scene folders (with a left.png) under '" + a.get("--dataset") + "'");
@@ -348,14 +453,15 @@ int cmd_eval(const std::vector<std::string>& args) {
     if (!a.has("--vertical-ratio")) c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
     if (!a.has("-d")) {
       if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities; pass -d N");
-      const matcher_parameters d = match_config::default_parameters(s.disparities);
-      c.parameters.disparities = d.disparities;
+      c.parameters.disparities = match_config::default_parameters(s.disparities).disparities;
     }
+    if (!check_match_config(c, s.left.width(), error)) return fail("scene '" + s.name + "': " + error);
     for (const auto& m : s.masks)
       if (std::find(labels.begin(), labels.end(), m.first) == labels.end()) labels.push_back(m.first);
     status st;
     image<float> disparity(s.left.width(), s.left.height());
     double elapsed = 0;
+    image<std::uint8_t> intensity;  // the polarized pipeline's base image, for the wires
     if (polar) {
       if (s.polar_bits != 0) c.mosaic.bits = s.polar_bits;
       for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = s.polar_pattern[i];
@@ -364,35 +470,22 @@ int cmd_eval(const std::vector<std::string>& args) {
       if (status r = matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view()); !r)
         return fail("scene '" + s.name + "': " + r.message());
       elapsed = matcher->timing().total;
-      if (a.has("--wires")) {
-        image<std::uint8_t> intensity(s.left.width(), s.left.height());
-        for (int y = 0; y < intensity.height(); ++y)
-          for (int x = 0; x < intensity.width(); ++x) intensity(x, y) = matcher->intensity()(x, y);
-        const image_view<const std::uint8_t> none[3] = {};
-        long n = 0;
-        const auto tw = std::chrono::steady_clock::now();
-        if (status r = apply_wires(c, intensity.view(), s.right.view(), c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{},
-                                   none, disparity.view(), n);
-            !r)
-          return fail("scene '" + s.name + "': wires: " + r.message());
-        elapsed += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
-      }
+      if (wires) intensity = intensity_of(*matcher);
     } else {
       auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
       if (!matcher) return fail("scene '" + s.name + "': " + st.message());
       if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r)
         return fail("scene '" + s.name + "': " + r.message());
       elapsed = matcher->timing().total;
-      if (a.has("--wires")) {
-        const image_view<const std::uint8_t> none[3] = {};
-        long n = 0;
-        const auto tw = std::chrono::steady_clock::now();
-        if (status r = apply_wires(c, s.left.view(), s.right.view(), c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{},
-                                   none, disparity.view(), n);
-            !r)
-          return fail("scene '" + s.name + "': wires: " + r.message());
-        elapsed += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
-      }
+    }
+    if (wires) {
+      const image_view<const std::uint8_t> none[3] = {};
+      long n = 0;
+      if (status r = run_wires(c, polar ? intensity.view() : s.left.view(), s.right.view(),
+                               c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{}, none, disparity.view(), n,
+                               elapsed);
+          !r)
+        return fail("scene '" + s.name + "': wires: " + r.message());
     }
     auto score = [&](const image<float>& d, double ms, const std::string& name) {
       scene_row row;
@@ -438,19 +531,47 @@ int cmd_eval(const std::vector<std::string>& args) {
   return 0;
 }
 
+// The demo's scene: the source tree's cones when present, else the installed copy.
+std::string default_demo_scene() {
+  for (const char* folder : {TRISTEREO_DEMO_SCENE, TRISTEREO_DEMO_SCENE_INSTALLED})
+    if (is_dir(folder)) return folder;
+  return std::string();
+}
+
+// mkdir -p; false (errno set) when a part cannot be made or is not a folder.
+bool make_folders(const std::string& path) {
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string part = path.substr(0, slash);
+    if (!part.empty() && !is_dir(part) && ::mkdir(part.c_str(), 0777) != 0 && errno != EEXIST) return false;
+    if (slash == std::string::npos) return is_dir(path);
+  }
+}
+
 int cmd_demo(const std::vector<std::string>& args) {
-  arguments a;
+  arguments a("demo", "Match the built-in cones scene (Middlebury 2003), print its accuracy and speed, and write the\n"
+                      "disparity (PFM) and its colour picture with a legend (PNG) into --out.");
+  a.add_text("--scene", "DIR", "the scene folder to match",
+             "the source tree's cones (" TRISTEREO_DEMO_SCENE "), else the installed copy (" TRISTEREO_DEMO_SCENE_INSTALLED ")");
+  a.add_text("--out", "DIR", "folder for the outputs, created if missing; never the scene folder", "./tristereo-demo");
+  a.add_int("--threads", 1, 256, "worker threads", "1");
   std::string error;
-  if (!a.parse(args, {"--scene", "--threads"}, {}, error)) return fail(error);
-  const std::string folder = a.get("--scene", TRISTEREO_DEMO_SCENE);
+  int rc = 0;
+  if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
+  const std::string folder = a.has("--scene") ? a.get("--scene") : default_demo_scene();
+  if (folder.empty())
+    return fail("no demo scene: neither " TRISTEREO_DEMO_SCENE " nor " TRISTEREO_DEMO_SCENE_INSTALLED
+                " exists; pass --scene DIR");
+  std::string out_dir = a.get("--out", "tristereo-demo");
+  while (out_dir.size() > 1 && out_dir.back() == '/') out_dir.pop_back();
+  if (is_dir(out_dir) && absolute(out_dir) == absolute(folder))
+    return fail("--out " + out_dir + " is the scene folder; the demo writes its outputs elsewhere (pick another --out)");
   scene s;
   if (!load_scene(folder, s, error)) return fail(error);
   if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities");
   match_config c;
   c.parameters = match_config::default_parameters(s.disparities);
-  long threads = 1;
-  if (!a.get_int("--threads", 1, 256, threads, error)) return fail(error);
-  c.threads = static_cast<int>(threads);
+  c.threads = static_cast<int>(a.get_int("--threads", 1));
+  if (!check_match_config(c, s.left.width(), error)) return fail(error);
   status st;
   auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
   if (!matcher) return fail(st.message());
@@ -461,10 +582,11 @@ int cmd_demo(const std::vector<std::string>& args) {
     matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
     best = std::min(best, matcher->timing().total);
   }
-  const std::string png = folder + "/tristereo_disparity.png", pfm = folder + "/tristereo_disparity.pfm";
+  if (!make_folders(out_dir)) return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));
+  const std::string png = absolute(out_dir) + "/tristereo_disparity.png", pfm = absolute(out_dir) + "/tristereo_disparity.pfm";
   outputs out;
   out.add(pfm, io::encode_pfm(disparity.view()));
-  out.add(png, colour_png(disparity, s.disparities));
+  out.add(png, colour_png(disparity, s.disparities, true));
   if (!out.commit(error)) return fail(error);
   std::printf("tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths, %d pyramid levels\n", s.name.c_str(),
               s.left.width(), s.left.height(), s.disparities, c.census.c_str(), c.paths, c.scales);
@@ -495,7 +617,7 @@ int cmd_demo(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return fail("missing command: match, eval or demo (try tristereo --help)");
+  if (argc < 2) return fail("missing command: match, eval, scene or demo (try tristereo --help)");
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "match") return cmd_match(args);
@@ -510,5 +632,9 @@ int main(int argc, char** argv) {
                 tristereo::simd::default_arch::name());
     return 0;
   }
-  return fail("unknown command '" + command + "': use match, eval, scene or demo (try tristereo --help)");
+  std::string near;
+  for (const char* known : {"match", "eval", "scene", "demo", "--help", "--version"})
+    if (edit_distance(command, known) <= 2) near = known;
+  return fail("unknown command '" + command + "': use match, eval, scene or demo" +
+              (near.empty() ? std::string(" (try tristereo --help)") : " (did you mean " + near + "?)"));
 }

@@ -18,60 +18,70 @@ matcher_parameters match_config::default_parameters(int disparities) {
   return p;
 }
 
-const std::set<std::string>& match_valued_options() {
-  static const std::set<std::string> s = {"-d", "--census", "--scales", "--paths", "--p1", "--p2", "--adaptive-p2",
-                                          "--uniqueness", "--lr-check", "--threads", "--upsample", "--spatial",
-                                          "--level-weights", "--weighting", "--vertical-ratio", "--weight-regularization"};
-  return s;
+void add_match_options(arguments& a, bool require_disparities) {
+  const match_config c;
+  const matcher_parameters p = match_config::default_parameters(64);
+  a.add_int("-d", 1, 4096,
+            std::string("number of disparities searched (0 to N-1), at most the image width") +
+                (require_disparities ? "; required" : ""),
+            require_disparities ? "" : "the scene's num_disparities");
+  a.add_choice("--census", {"5x5", "7x7", "9x7"}, "census window", c.census);
+  a.add_choice("--paths", {"4", "8"}, "SGM aggregation paths", std::to_string(c.paths));
+  a.add_int("--scales", 1, 3, "pyramid levels (the paper's hierarchy)", std::to_string(c.scales));
+  a.add_int("--p1", 0, 65535, "SGM penalty for a disparity step of 1", std::to_string(p.penalties.p1));
+  a.add_int("--p2", 0, 65535, "SGM penalty for larger steps; at least --p1, above 254 needs --exact-sums",
+            std::to_string(p.penalties.p2));
+  a.add_int("--adaptive-p2", 0, 255, "P2 scaling by the image gradient (0: constant P2)",
+            std::to_string(p.penalties.adaptive_scale));
+  a.add_number("--uniqueness", 0.0, 0.99, "uniqueness ratio (0: off)", "0");
+  a.add_int("--lr-check", -1, 4096, "left-right check tolerance in px (-1: off)", std::to_string(p.lr_tolerance));
+  a.add_int("--threads", 1, 256, "worker threads", std::to_string(c.threads));
+  a.add_choice("--upsample", {"unbiased", "paper"}, "disparity upsampling between pyramid levels", "unbiased");
+  a.add_choice("--spatial", {"nearest", "bilinear"}, "spatial upsampling between pyramid levels", "nearest");
+  a.add_text("--level-weights", "W0,W1,W2", "cost weight per pyramid level; W0 in [1, 4], W1, W2 in [0, 4]",
+             std::to_string(p.level_weights[0]) + "," + std::to_string(p.level_weights[1]) + "," +
+                 std::to_string(p.level_weights[2]));
+  a.add_flag("--no-subpixel", "integer disparities (no parabola fit)");
+  a.add_flag("--exact-sums", "16-bit SGM path sums (needed for --p2 above 254; slower)");
+  a.add_choice("--weighting", {"structure", "sum"}, "trinocular cost weighting (with a top camera)", "structure");
+  a.add_int("--weight-regularization", 1, 65535, "structure-tensor weighting regularisation (trinocular)",
+            std::to_string(p.weight_regularization));
+  a.add_number("--vertical-ratio", 0.125, 8.0, "top baseline over right baseline (trinocular)",
+               require_disparities ? "1" : "the scene's baseline_ratio");
 }
-const std::set<std::string>& polar_valued_options() {
-  static const std::set<std::string> s = {"--dolp-threshold", "--specular-cleanup", "--span-gap", "--reflection-reach"};
-  return s;
-}
-const std::set<std::string>& match_flag_options() {
-  static const std::set<std::string> s = {"--no-subpixel", "--exact-sums"};
-  return s;
+
+void add_polar_options(arguments& a) {
+  const match_config c;
+  char threshold[32];
+  std::snprintf(threshold, sizeof threshold, "%g", c.dolp_threshold);
+  a.add_text("--polar-pattern", "A,B,C,D", "polarizer angles for (x%2, y%2) = (0,0), (1,0), (0,1), (1,1)",
+             std::to_string(c.mosaic.pattern.angles[0]) + "," + std::to_string(c.mosaic.pattern.angles[1]) + "," +
+                 std::to_string(c.mosaic.pattern.angles[2]) + "," + std::to_string(c.mosaic.pattern.angles[3]));
+  a.add_int("--polar-bits", 8, 16, "significant bits of the mosaic samples",
+            "8 for an 8-bit PNG, 12 for a 16-bit one (a scene's scene.json in eval)");
+  a.add_number("--dolp-threshold", 0.01, 1.0, "degree of linear polarization that marks a specular pixel", threshold);
+  a.add_int("--specular-cleanup", 0, 16, "specular mask clean-up radius in px", std::to_string(c.cleanup_radius));
+  a.add_int("--span-gap", 0, 65535, "largest gap in px a specular span fill bridges (0: no span fill)",
+            std::to_string(c.span_gap));
+  a.add_int("--reflection-reach", 0, 4096, "reflection search reach in px (0: no reflections step)",
+            std::to_string(c.reflection_reach));
+  a.add_flag("--no-plane-fill", "leave specular regions as matched (no plane fill)");
 }
 
 bool read_match_config(const arguments& args, bool require_disparities, match_config& c, std::string& error) {
-  long n = 0;
   if (require_disparities && !args.has("-d")) {
     error = "missing -d N (number of disparities)";
     return false;
   }
-  if (args.has("-d")) {
-    if (!args.get_int("-d", 1, 4096, n, error)) return false;
-    const matcher_parameters defaults = match_config::default_parameters(static_cast<int>(n));
-    c.parameters = defaults;
-  }
+  if (args.has("-d")) c.parameters = match_config::default_parameters(static_cast<int>(args.get_int("-d", 64)));
   matcher_parameters& p = c.parameters;
   c.census = args.get("--census", c.census);
-  if (c.census != "5x5" && c.census != "7x7" && c.census != "9x7") {
-    error = "--census must be 5x5, 7x7 or 9x7, got '" + c.census + "'";
-    return false;
-  }
-  long v = c.paths;
-  if (!args.get_int("--paths", 4, 8, v, error)) return false;
-  if (v != 4 && v != 8) {
-    error = "--paths must be 4 or 8";
-    return false;
-  }
-  c.paths = static_cast<int>(v);
-  v = c.scales;
-  if (!args.get_int("--scales", 1, 3, v, error)) return false;
-  c.scales = static_cast<int>(v);
-  const std::string up = args.get("--upsample", "unbiased");
-  if (up != "unbiased" && up != "paper") {
-    error = "--upsample must be 'unbiased' or 'paper', got '" + up + "'";
-    return false;
-  }
-  p.upsample.disparity = up == "paper" ? disparity_interpolation::paper : disparity_interpolation::unbiased;
-  const std::string spatial = args.get("--spatial", "nearest");
-  if (spatial != "nearest" && spatial != "bilinear") {
-    error = "--spatial must be 'nearest' or 'bilinear', got '" + spatial + "'";
-    return false;
-  }
-  p.upsample.spatial = spatial == "bilinear" ? spatial_interpolation::bilinear : spatial_interpolation::nearest;
+  c.paths = static_cast<int>(args.get_int("--paths", c.paths));
+  c.scales = static_cast<int>(args.get_int("--scales", c.scales));
+  p.upsample.disparity =
+      args.get("--upsample") == "paper" ? disparity_interpolation::paper : disparity_interpolation::unbiased;
+  p.upsample.spatial =
+      args.get("--spatial") == "bilinear" ? spatial_interpolation::bilinear : spatial_interpolation::nearest;
   if (args.has("--level-weights")) {
     const std::string w = args.get("--level-weights");
     int a = -1, b = -1, d = -1;
@@ -85,38 +95,55 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
     p.level_weights[1] = static_cast<std::uint8_t>(b);
     p.level_weights[2] = static_cast<std::uint8_t>(d);
   }
-  v = p.penalties.p1;
-  if (!args.get_int("--p1", 0, 65535, v, error)) return false;
-  p.penalties.p1 = static_cast<std::uint16_t>(v);
-  v = p.penalties.p2;
-  if (!args.get_int("--p2", 0, 65535, v, error)) return false;
-  p.penalties.p2 = static_cast<std::uint16_t>(v);
-  v = p.penalties.adaptive_scale;
-  if (!args.get_int("--adaptive-p2", 0, 255, v, error)) return false;
-  p.penalties.adaptive_scale = static_cast<std::uint16_t>(v);
-  double u = p.uniqueness;
-  if (!args.get_double("--uniqueness", 0.0, 0.99, u, error)) return false;
-  p.uniqueness = static_cast<float>(u);
-  v = p.lr_tolerance;
-  if (!args.get_int("--lr-check", -1, 4096, v, error)) return false;
-  p.lr_tolerance = static_cast<int>(v);
-  v = c.threads;
-  if (!args.get_int("--threads", 1, 256, v, error)) return false;
-  c.threads = static_cast<int>(v);
+  p.penalties.p1 = static_cast<std::uint16_t>(args.get_int("--p1", p.penalties.p1));
+  p.penalties.p2 = static_cast<std::uint16_t>(args.get_int("--p2", p.penalties.p2));
+  p.penalties.adaptive_scale = static_cast<std::uint16_t>(args.get_int("--adaptive-p2", p.penalties.adaptive_scale));
+  p.uniqueness = static_cast<float>(args.get_double("--uniqueness", p.uniqueness));
+  p.lr_tolerance = static_cast<int>(args.get_int("--lr-check", p.lr_tolerance));
+  c.threads = static_cast<int>(args.get_int("--threads", c.threads));
   if (args.has("--no-subpixel")) p.subpixel = false;
   if (args.has("--exact-sums")) p.exact_sums = true;
-  const std::string weighting = args.get("--weighting", "structure");
-  if (weighting != "structure" && weighting != "sum") {
-    error = "--weighting must be 'structure' or 'sum', got '" + weighting + "'";
+  p.weighting = args.get("--weighting") == "sum" ? trinocular_weighting::sum : trinocular_weighting::structure_tensor;
+  p.weight_regularization =
+      static_cast<std::uint16_t>(args.get_int("--weight-regularization", p.weight_regularization));
+  p.vertical_ratio = static_cast<float>(args.get_double("--vertical-ratio", p.vertical_ratio));
+  return true;
+}
+
+namespace {
+int census_max_cost(const std::string& census) {
+  return census == "5x5" ? census_5x5::max_cost : census == "7x7" ? census_7x7::max_cost : census_9x7::max_cost;
+}
+}  // namespace
+
+bool check_match_config(const match_config& c, int width, std::string& error) {
+  const matcher_parameters& p = c.parameters;
+  const std::string n = std::to_string(p.disparities), p2 = std::to_string(p.penalties.p2);
+  if (p.disparities > width) {
+    error = "-d " + n + " exceeds the image width " + std::to_string(width) + " (use -d at most " +
+            std::to_string(width) + ", or a wider image)";
     return false;
   }
-  p.weighting = weighting == "sum" ? trinocular_weighting::sum : trinocular_weighting::structure_tensor;
-  v = p.weight_regularization;
-  if (!args.get_int("--weight-regularization", 1, 65535, v, error)) return false;
-  p.weight_regularization = static_cast<std::uint16_t>(v);
-  double ratio = p.vertical_ratio;
-  if (!args.get_double("--vertical-ratio", 0.125, 8.0, ratio, error)) return false;
-  p.vertical_ratio = static_cast<float>(ratio);
+  if (p.penalties.p2 < p.penalties.p1) {
+    error = "--p2 " + p2 + " is below --p1 " + std::to_string(p.penalties.p1) + ": P2 must be at least P1";
+    return false;
+  }
+  int weight = 0;
+  for (int l = 0; l < c.scales; ++l) weight += p.level_weights[l];
+  const int max_cost = weight * census_max_cost(c.census);
+  if (!sgm_sum_fits(c.paths, max_cost, p.penalties.p2)) {
+    int most = p.penalties.p2;
+    while (most > 0 && !sgm_sum_fits(c.paths, max_cost, most)) --most;
+    error = "--p2 " + p2 + " would overflow 16 bits in the path sums with --census " + c.census + ", --paths " +
+            std::to_string(c.paths) + " and --scales " + std::to_string(c.scales) + " (use --p2 at most " +
+            std::to_string(most) + ")";
+    return false;
+  }
+  if (!p.exact_sums && p.penalties.p2 >= 0xFF) {
+    error = "--p2 " + p2 + " needs --exact-sums: the compact path sums hold P2 up to 254 (add --exact-sums, or use --p2 "
+            "at most 254)";
+    return false;
+  }
   return true;
 }
 
@@ -284,15 +311,11 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
     }
     for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = a[i];
   }
-  c.mosaic.bits = 0;  // 0: the caller takes it from the file
-  if (!args.get_int("--polar-bits", 8, 16, c.mosaic.bits, error)) return false;
-  double t = c.dolp_threshold;
-  if (!args.get_double("--dolp-threshold", 0.01, 1.0, t, error)) return false;
-  c.dolp_threshold = static_cast<float>(t);
-  if (!args.get_int("--specular-cleanup", 0, 16, c.cleanup_radius, error) ||
-      !args.get_int("--span-gap", 0, 65535, c.span_gap, error) ||
-      !args.get_int("--reflection-reach", 0, 4096, c.reflection_reach, error))
-    return false;
+  c.mosaic.bits = static_cast<int>(args.get_int("--polar-bits", 0));  // 0: the caller takes it from the file
+  c.dolp_threshold = static_cast<float>(args.get_double("--dolp-threshold", c.dolp_threshold));
+  c.cleanup_radius = static_cast<int>(args.get_int("--specular-cleanup", c.cleanup_radius));
+  c.span_gap = static_cast<int>(args.get_int("--span-gap", c.span_gap));
+  c.reflection_reach = static_cast<int>(args.get_int("--reflection-reach", c.reflection_reach));
   if (args.has("--no-plane-fill")) c.fill_planes = false;
   if (status s = check_mosaic_format(c.mosaic); !s && c.mosaic.bits != 0) {
     error = std::string("--polar-pattern: ") + s.message();

@@ -34,13 +34,16 @@ struct match_config {
   static matcher_parameters default_parameters(int disparities);
 };
 
-// Options every matching command accepts (besides its own).
-const std::set<std::string>& match_valued_options();
-const std::set<std::string>& match_flag_options();
-// The specular-region and plane-fill options of read_polar_config that match and eval share.
-const std::set<std::string>& polar_valued_options();
+// Declares the options every matching command accepts (besides its own); -d is required when
+// require_disparities (else its default is the scene's).
+void add_match_options(arguments& args, bool require_disparities);
+// The polarization options that match and eval share (--polar-pattern ... --no-plane-fill).
+void add_polar_options(arguments& args);
 // Reads them from parsed arguments; -d is required when require_disparities.
 bool read_match_config(const arguments& args, bool require_disparities, match_config& config, std::string& error);
+// The checks of the library that a user fixes with a flag, said with the numbers and the flag:
+// -d against the image width, --p2 against --p1, 16-bit path sums and --exact-sums.
+bool check_match_config(const match_config& config, int width, std::string& error);
 
 // A pipeline chosen at run time.
 class any_matcher {
@@ -77,6 +80,7 @@ status apply_wires(const match_config& config, image_view<const std::uint8_t> ba
                    image_view<float> disparity, long& wire_pixels);
 
 // --polar-pattern / --polar-bits / --no-plane-fill / --dolp-threshold (bits: 0 = from the file)
+// (declared by add_polar_options)
 bool read_polar_config(const arguments& args, match_config& config, std::string& error);
 
 }  // namespace tool

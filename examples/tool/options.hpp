@@ -1,98 +1,77 @@
-// Command-line parsing for the tristereo tool: --name value pairs and flags, nothing clever.
+// Command-line parsing for the tristereo tool, on CLI11 (a dependency of the tool, never of the
+// library). A command declares its options with their help, default and range; parse() checks
+// every given value once, so the getters cannot fail. CLI11 stays out of this header: only
+// options.cpp compiles it.
 #pragma once
 
-#include <cerrno>
-#include <climits>
-#include <cstdio>
-#include <cstdlib>
-#include <map>
-#include <set>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace tristereo {
 namespace tool {
 
-// Thrown-free error reporting: parse functions return false and fill `error`.
 class arguments {
  public:
-  // valued: options that take a value; flags: options that do not.
-  bool parse(const std::vector<std::string>& args, const std::set<std::string>& valued,
-             const std::set<std::string>& flags, std::string& error) {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (valued.count(a)) {
-        if (i + 1 >= args.size()) {
-          error = "option " + a + " needs a value";
-          return false;
-        }
-        if (values_.count(a)) {
-          error = "option " + a + " given twice";
-          return false;
-        }
-        values_[a] = args[++i];
-      } else if (flags.count(a)) {
-        flags_.insert(a);
-      } else {
-        error = (a.size() > 1 && a[0] == '-' ? "unknown option " : "unexpected argument ") + a;
-        return false;
-      }
-    }
-    return true;
-  }
+  // command: "match", "eval", ... (the help's title is "tristereo <command>")
+  arguments(const std::string& command, const std::string& description);
+  ~arguments();
+  arguments(const arguments&) = delete;
+  arguments& operator=(const arguments&) = delete;
 
-  bool has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
-  std::string get(const std::string& name, const std::string& fallback = std::string()) const {
-    auto it = values_.find(name);
-    return it == values_.end() ? fallback : it->second;
-  }
+  // value: the help's name for the value (FILE, N, ...); fallback: the default as the help
+  // states it ("" for none).
+  void add_text(const std::string& name, const std::string& value, const std::string& description,
+                const std::string& fallback = "");
+  // One of choices (compared as text; "4", "8" works for integers too).
+  void add_choice(const std::string& name, const std::vector<std::string>& choices,
+                  const std::string& description, const std::string& fallback);
+  // An integer / a number in [lo, hi].
+  void add_int(const std::string& name, long lo, long hi, const std::string& description,
+               const std::string& fallback);
+  void add_number(const std::string& name, double lo, double hi, const std::string& description,
+                  const std::string& fallback);
+  void add_flag(const std::string& name, const std::string& description);
+  // Text after the option list (notes, examples).
+  void set_footer(const std::string& text);
+  // The help's heading for the options added from now on.
+  void set_group(const std::string& heading) { group_ = heading; }
 
-  // Integer in [lo, hi]; fills error on a malformed or out-of-range value.
-  bool get_int(const std::string& name, long lo, long hi, long& value, std::string& error) const {
-    auto it = values_.find(name);
-    if (it == values_.end()) return true;
-    const char* s = it->second.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(s, &end, 10);
-    if (errno != 0 || end == s || *end != '\0') {
-      error = "option " + name + " needs an integer, got '" + it->second + "'";
-      return false;
-    }
-    if (v < lo || v > hi) {
-      error = "option " + name + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + it->second;
-      return false;
-    }
-    value = v;
-    return true;
-  }
-  bool get_int(const std::string& name, int lo, int hi, int& value, std::string& error) const {
-    long v = value;
-    if (!get_int(name, lo, hi, v, error)) return false;
-    value = static_cast<int>(v);
-    return true;
-  }
-  bool get_double(const std::string& name, double lo, double hi, double& value, std::string& error) const {
-    auto it = values_.find(name);
-    if (it == values_.end()) return true;
-    const char* s = it->second.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s, &end);
-    if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {
-      char range[96];
-      std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
-      error = "option " + name + " must be a number in " + range + ", got '" + it->second + "'";
-      return false;
-    }
-    value = v;
-    return true;
-  }
+  // false: stop, with status 0 (the help was printed) or 2 (error holds one line for stderr).
+  bool parse(const std::vector<std::string>& args, int& status, std::string& error);
+
+  bool has(const std::string& name) const;
+  std::string get(const std::string& name, const std::string& fallback = std::string()) const;
+  long get_int(const std::string& name, long fallback) const;
+  double get_double(const std::string& name, double fallback) const;
 
  private:
-  std::map<std::string, std::string> values_;
-  std::set<std::string> flags_;
+  enum class kind { text, choice, integer, number, flag };
+  struct spec {
+    std::string name;
+    kind type;
+    std::vector<std::string> choices;
+    double lo = 0, hi = 0;
+    CLI::Option* option = nullptr;  // owned by app_
+  };
+  const spec* find(const std::string& name) const;
+  bool check(const spec& s, const std::string& value, std::string& error) const;
+  std::string suggestion(const std::string& unknown) const;
+
+  void add(spec s, const std::string& value);
+
+  std::unique_ptr<CLI::App> app_;
+  std::vector<spec> specs_;
+  std::string group_ = "Options";
 };
+
+// The edit distance of a and b (insertions, deletions, substitutions, adjacent swaps).
+int edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace tool
 }  // namespace tristereo

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <sys/stat.h>
 
+#include <nlohmann/json.hpp>
 #include <tristereo/io/pfm.hpp>
 
 #include "image_io.hpp"
@@ -25,14 +26,6 @@ std::string basename_of(const std::string& folder) {
   while (f.size() > 1 && f.back() == '/') f.pop_back();
   const auto slash = f.find_last_of('/');
   return slash == std::string::npos ? f : f.substr(slash + 1);
-}
-// "num_disparities": 64 in scene.json
-int json_int(const std::string& text, const std::string& key) {
-  const auto k = text.find("\"" + key + "\"");
-  if (k == std::string::npos) return 0;
-  const auto colon = text.find(':', k);
-  if (colon == std::string::npos) return 0;
-  return std::atoi(text.c_str() + colon + 1);
 }
 int tsv_disparities(const std::string& dataset, const std::string& name) {
   std::ifstream in(dataset + "/scenes.tsv");
@@ -113,28 +106,25 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
     if (label.rfind("mask_", 0) == 0) label = label.substr(5);
     s.masks.emplace_back(label, std::move(m));
   }
-  std::ifstream json(folder + "/scene.json");
-  if (json) {
-    std::stringstream ss;
-    ss << json.rdbuf();
-    s.disparities = json_int(ss.str(), "num_disparities");
-    const std::string text = ss.str();
-    const auto pol = text.find("\"polarization\"");
-    if (pol != std::string::npos) {
-      const std::string tail = text.substr(pol);
-      s.polar_bits = json_int(tail, "bits");
-      const auto pk = tail.find("\"pattern\"");
-      if (pk != std::string::npos) {
-        const auto open = tail.find('[', pk);
-        if (open != std::string::npos)
-          std::sscanf(tail.c_str() + open, "[%d,%d,%d,%d", &s.polar_pattern[0], &s.polar_pattern[1], &s.polar_pattern[2],
-                      &s.polar_pattern[3]);
-      }
+  std::ifstream file(folder + "/scene.json");
+  if (file) {
+    // the keys eval needs; a missing key keeps its default, a malformed file is an error
+    const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      error = "cannot read '" + folder + "/scene.json': not a JSON object";
+      return false;
     }
-    const auto k = text.find("\"baseline_ratio\"");
-    if (k != std::string::npos) {
-      const auto colon = text.find(':', k);
-      if (colon != std::string::npos) s.baseline_ratio = std::atof(text.c_str() + colon + 1);
+    try {
+      s.disparities = j.value("num_disparities", 0);
+      s.baseline_ratio = j.value("baseline_ratio", s.baseline_ratio);
+      if (const auto p = j.find("polarization"); p != j.end() && p->is_object()) {
+        s.polar_bits = p->value("bits", 0);
+        if (const auto pattern = p->find("pattern"); pattern != p->end() && pattern->is_array() && pattern->size() == 4)
+          for (int i = 0; i < 4; ++i) s.polar_pattern[i] = (*pattern)[static_cast<std::size_t>(i)].get<int>();
+      }
+    } catch (const nlohmann::json::exception& e) {
+      error = "cannot read '" + folder + "/scene.json': " + e.what();
+      return false;
     }
   }
   if (s.disparities == 0) {
@@ -146,6 +136,7 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
 
 std::vector<std::string> list_scenes(const std::string& dir) {
   std::vector<std::string> out;
+  if (exists(dir + "/left.png")) return {dir};  // a scene folder itself
   if (DIR* d = ::opendir(dir.c_str())) {
     while (dirent* e = ::readdir(d)) {
       const std::string n = e->d_name;

@@ -26,7 +26,8 @@ struct scene {
 
 // Loads one scene folder; error names the file that failed.
 bool load_scene(const std::string& folder, scene& s, std::string& error);
-// Scene folders directly under dir (those holding a left.png), sorted by name.
+// dir itself when it is a scene folder (holds a left.png), else the scene folders directly
+// under it, sorted by name.
 std::vector<std::string> list_scenes(const std::string& dir);
 
 }  // namespace tool

@@ -2,11 +2,13 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
 #include <tristereo/io/pfm.hpp>
 
 #include "image_io.hpp"
@@ -16,28 +18,19 @@ namespace render {
 
 namespace {
 
-std::string num(double v) {
+using json = nlohmann::ordered_json;  // keeps the keys in the order written
+
+// Six significant digits, as the scene's parameters are known (and floats print without noise).
+double num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
+  return std::strtod(b, nullptr);
 }
 
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
+json vec(vec3 v) { return {num(v.x), num(v.y), num(v.z)}; }
 
-std::string vec(vec3 v) {
-  return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]";
-}
-
-std::string camera_json(const char* file, const radiometry& r) {
-  return std::string("{\"file\": \"") + file + "\", \"gain\": " + num(r.gain) +
-         ", \"offset\": " + num(r.offset) + ", \"noise_sigma\": " + num(r.noise) + "}";
+json camera_json(const char* file, const radiometry& r) {
+  return {{"file", file}, {"gain", num(r.gain)}, {"offset", num(r.offset)}, {"noise_sigma", num(r.noise)}};
 }
 
 bool is_dir(const std::string& p) {
@@ -102,62 +95,58 @@ std::string mask_png(const image<std::uint8_t>& m) {
 std::string scene_json(const scene_setup& s, const render_output& out) {
   const rig& r = s.cameras;
   const polar_sensor& p = s.polar;
-  std::string j = "{\n";
-  j += "  \"format\": \"tristereo scene 1\",\n";
-  j += "  \"preset\": " + quoted(s.preset) + ",\n";
-  j += "  \"description\": " + quoted(s.description) + ",\n";
-  j += "  \"seed\": " + std::to_string(s.seed) + ",\n";
-  j += "  \"width\": " + std::to_string(out.width) + ",\n";
-  j += "  \"height\": " + std::to_string(out.height) + ",\n";
-  j += "  \"num_disparities\": " + std::to_string(out.num_disparities) + ",\n";
-  j += "  \"max_disparity\": " + num(out.max_disparity) + ",\n";
-  j += "  \"focal_px\": " + num(r.focal) + ",\n";
-  j += "  \"principal_point\": [" + num(0.5 * (r.width - 1)) + ", " + num(0.5 * (r.height - 1)) +
-       "],\n";
-  j += "  \"baseline_m\": " + num(r.baseline) + ",\n";
-  j += "  \"baseline_vertical_m\": " + num(r.baseline * r.ratio) + ",\n";
-  j += "  \"baseline_ratio\": " + num(r.ratio) + ",\n";
-  j += "  \"disparity\": \"d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and "
-       "top(x, y + "
-       "baseline_ratio * d); gt.pfm: first surface hit at the pixel centre (glass, not its "
-       "reflection), a wire's "
-       "own disparity inside mask_wire, +inf for the sky\",\n";
-  j += "  \"intensity_model\": \"value = gain * 255 * (exposure * radiance)^(1 / gamma) + offset + "
-       "N(0, "
-       "noise_sigma^2), rounded, clipped to [0, 255]\",\n";
-  j += "  \"exposure\": " + num(s.exposure) + ",\n";
-  j += "  \"gamma\": " + num(s.gamma) + ",\n";
-  j += "  \"cameras\": {\n";
-  j += "    \"base\": " + camera_json("left.png", s.base) + ",\n";
-  j += "    \"right\": " + camera_json("right.png", s.right) + ",\n";
-  j += "    \"top\": " + camera_json("top.png", s.top) + "\n  },\n";
-  j += "  \"polarization\": {\"file\": \"polar_raw.png\", \"pattern\": [" +
-       std::to_string(p.angles[0]) + ", " + std::to_string(p.angles[1]) + ", " +
-       std::to_string(p.angles[2]) + ", " + std::to_string(p.angles[3]) +
-       "], \"pattern_order\": \"(x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1); degrees from "
-       "image +x towards "
-       "image +y\", \"bits\": " +
-       std::to_string(p.bits) +
-       ", \"black_level\": 0, \"model\": \"dn = gain * full_scale * exposure * (S0 + S1 cos "
-       "2phi + S2 sin 2phi) / 2 + shot and read noise\", \"gain\": " +
-       num(p.gain) + ", \"full_scale\": " + num(p.full_scale) +
-       ", \"electrons_per_dn\": " + num(p.electrons_per_dn) +
-       ", \"read_noise_dn\": " + num(p.read_noise) +
-       ", \"glass_ior\": 1.5, \"truth\": [\"dolp_truth.pfm\", "
-       "\"aop_truth.pfm\"]},\n";
-  j += "  \"rig\": {\"position\": " + vec(r.position) + ", \"yaw\": " + num(r.yaw) +
-       ", \"pitch\": " + num(r.pitch) + ", \"world\": \"x east, y up, z north, metres\"},\n";
-  j += "  \"sun\": " + vec(s.scene.environment.sun) + ",\n";
-  j += "  \"supersampling\": \"4x4 stratified per pixel (2x2 first, all 16 at edges, wires and "
-       "fine detail)\",\n";
-  j += "  \"rays\": " + std::to_string(out.rays) + ",\n";
-  j += "  \"masks\": {\"nonocc\": \"known and visible from the right camera\", \"wire\": \"a wire "
-       "covers >= 1/4 of "
-       "the pixel\", \"specular\": \"glass at the pixel centre\", \"occluded\": \"known, not "
-       "visible from the right "
-       "camera\", \"occluded_top\": \"known, not visible from the top camera\"}\n";
-  j += "}\n";
-  return j;
+  json j;
+  j["format"] = "tristereo scene 1";
+  j["preset"] = s.preset;
+  j["description"] = s.description;
+  j["seed"] = s.seed;
+  j["width"] = out.width;
+  j["height"] = out.height;
+  j["num_disparities"] = out.num_disparities;
+  j["max_disparity"] = num(out.max_disparity);
+  j["focal_px"] = num(r.focal);
+  j["principal_point"] = {num(0.5 * (r.width - 1)), num(0.5 * (r.height - 1))};
+  j["baseline_m"] = num(r.baseline);
+  j["baseline_vertical_m"] = num(r.baseline * r.ratio);
+  j["baseline_ratio"] = num(r.ratio);
+  j["disparity"] =
+      "d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and top(x, y + baseline_ratio * d); gt.pfm: "
+      "first surface hit at the pixel centre (glass, not its reflection), a wire's own disparity inside mask_wire, +inf "
+      "for the sky";
+  j["intensity_model"] =
+      "value = gain * 255 * (exposure * radiance)^(1 / gamma) + offset + N(0, noise_sigma^2), rounded, clipped to "
+      "[0, 255]";
+  j["exposure"] = num(s.exposure);
+  j["gamma"] = num(s.gamma);
+  j["cameras"] = {{"base", camera_json("left.png", s.base)},
+                  {"right", camera_json("right.png", s.right)},
+                  {"top", camera_json("top.png", s.top)}};
+  j["polarization"] = {
+      {"file", "polar_raw.png"},
+      {"pattern", {p.angles[0], p.angles[1], p.angles[2], p.angles[3]}},
+      {"pattern_order", "(x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1); degrees from image +x towards image +y"},
+      {"bits", p.bits},
+      {"black_level", 0},
+      {"model", "dn = gain * full_scale * exposure * (S0 + S1 cos 2phi + S2 sin 2phi) / 2 + shot and read noise"},
+      {"gain", num(p.gain)},
+      {"full_scale", num(p.full_scale)},
+      {"electrons_per_dn", num(p.electrons_per_dn)},
+      {"read_noise_dn", num(p.read_noise)},
+      {"glass_ior", 1.5},
+      {"truth", {"dolp_truth.pfm", "aop_truth.pfm"}}};
+  j["rig"] = {{"position", vec(r.position)},
+              {"yaw", num(r.yaw)},
+              {"pitch", num(r.pitch)},
+              {"world", "x east, y up, z north, metres"}};
+  j["sun"] = vec(s.scene.environment.sun);
+  j["supersampling"] = "4x4 stratified per pixel (2x2 first, all 16 at edges, wires and fine detail)";
+  j["rays"] = out.rays;
+  j["masks"] = {{"nonocc", "known and visible from the right camera"},
+                {"wire", "a wire covers >= 1/4 of the pixel"},
+                {"specular", "glass at the pixel centre"},
+                {"occluded", "known, not visible from the right camera"},
+                {"occluded_top", "known, not visible from the top camera"}};
+  return j.dump(2) + "\n";
 }
 
 std::vector<named_file> encode_scene(const scene_setup& s, const render_output& out) {
