@@ -175,15 +175,18 @@ else
   fail "--legend: $(cat "$work/stderr")"
 fi
 
-# every --timing line is JSON
-"$tool" "${match[@]}" --timing --repeat 2 >"$work/timing" 2>/dev/null
-n=0
-while read -r line; do
-  printf '%s\n' "$line" >"$work/line.json"
-  json_ok "$work/line.json" || fail "--timing line is not JSON: $line"
-  n=$((n + 1))
-done <"$work/timing"
-[ $n -eq 2 ] && echo "ok: --timing lines are JSON" || fail "--timing: $n lines"
+# every --timing line is JSON (binocular with wires here, polarized below)
+json_lines() {  # json_lines FILE COUNT NAME
+  local n=0 line
+  while read -r line; do
+    printf '%s\n' "$line" >"$work/line.json"
+    json_ok "$work/line.json" || fail "$3: --timing line is not JSON: $line"
+    n=$((n + 1))
+  done <"$1"
+  [ $n -eq "$2" ] && echo "ok: $3: --timing lines are JSON" || fail "$3 --timing: $n lines, want $2"
+}
+"$tool" "${match[@]}" --wires --timing --repeat 2 >"$work/timing" 2>/dev/null
+json_lines "$work/timing" 3 "match --wires"
 
 # eval on one scene folder, with an empty mask (its metrics are null) and a name JSON must escape
 scene_q=$work/'co"ne s'
@@ -212,6 +215,10 @@ fi
 if "$tool" scene --list >/dev/null 2>&1; then
   if "$tool" scene --preset mixed --seed 1 --width 96 --height 64 --out "$work/synthetic" >/dev/null 2>"$work/stderr"; then
     json_ok "$work/synthetic/scene.json" && echo "ok: scene.json parses" || fail "scene.json is not JSON"
+    syn=$work/synthetic
+    "$tool" match --polar-raw "$syn/polar_raw.png" --right "$syn/right.png" --top "$syn/top.png" -d 16 --wires \
+      --output "$work/out.pfm" --timing >"$work/timing" 2>/dev/null
+    json_lines "$work/timing" 2 "match --polar-raw --wires"
     if "$tool" eval --dataset "$work/synthetic" --wires --json "$work/synthetic.json" >"$work/stdout" 2>"$work/stderr"; then
       json_ok "$work/synthetic.json" && grep -q "| synthetic |" "$work/stdout" && echo "ok: eval --dataset on a tristereo scene folder" \
         || fail "eval on a scene folder: $(cat "$work/stdout")"
