@@ -96,7 +96,10 @@ json json_number(double v, int digits) {
   return std::round(v * scale) / scale;
 }
 
-void print_json_line(const json& j) { std::printf("%s\n", j.dump().c_str()); }
+// Text that is not UTF-8 (a folder's name) is written with U+FFFD, not thrown at.
+std::string dump(const json& j, int indent = -1) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
+
+void print_json_line(const json& j) { std::printf("%s\n", dump(j).c_str()); }
 
 bool is_dir(const std::string& path) {
   struct stat st;
@@ -408,7 +411,7 @@ std::string json_rows(const std::vector<scene_row>& rows) {
     row["ms"] = json_number(r.ms, 3);
     all.push_back(row);
   }
-  return all.dump(2) + "\n";
+  return dump(all, 2) + "\n";
 }
 
 int cmd_eval(const std::vector<std::string>& args) {

@@ -3,6 +3,7 @@
 //                   [--baseline-ratio R]          # vertical / horizontal baseline, default 1
 //   tristereo scene --all --out DIR [...]         # the standard set, one sub-folder per scene
 //   tristereo scene --list
+//   tristereo scene --help                        # every option with its default and range
 // Errors: one line `tristereo: <message>` on stderr, exit status 2, nothing written.
 #pragma once
 
