@@ -1,5 +1,6 @@
 # tristereo — the two commands of the README, and a few more.
-#   make demo    build and run the main job on built-in data (Middlebury cones)
+#   make demo    build the tool alone and run the main job on built-in data (Middlebury cones);
+#                its outputs go to $(BUILD)/demo (DEMO_OUT=DIR for another folder)
 #   make test    build everything and run the whole test suite
 #   make bench   the benchmarks, with OpenCV's StereoSGBM in the same run
 # Each installs the Debian packages it needs when they are missing (apt-get when root,
@@ -9,7 +10,8 @@ BUILD   ?= build
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-dev catch2 libbenchmark-dev
+BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-dev catch2 libbenchmark-dev \
+                  libcli11-dev nlohmann-json3-dev
 BENCH_PACKAGES := $(BASE_PACKAGES) libopencv-dev
 
 .PHONY: all build demo test bench deps deps-bench configure clean
@@ -42,8 +44,11 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
-	$(BUILD)/examples/tristereo demo
+DEMO_OUT ?= $(BUILD)/demo
+
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target tristereo_cli
+	$(BUILD)/examples/tristereo demo --out $(DEMO_OUT)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -84,10 +89,13 @@ deps-aarch64:
 # -Og: builds three times faster than -O1 with the sanitizers (the per-arch test programs
 # dominate) and runs the suite fast enough. GCC's -Wmaybe-uninitialized gives false positives in
 # sanitized code at low optimization (in Eigen's and GCC's own AVX-512 headers): off here only.
+# Left out as they would only repeat the Release build: the benchmarks, the consumer projects
+# (built with their own flags) and the per-arch programs of arches this CPU cannot run.
 check-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS) -Wno-maybe-uninitialized" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
-	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
+	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF -DTRISTEREO_CONSUMER_TESTS=OFF \
+	  -DTRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
 

@@ -8,6 +8,21 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_library(tristereo_tool_support STATIC
   tool/image_io.cpp tool/matcher.cpp tool/options.cpp tool/scene.cpp tool/opencv_baseline.cpp)
+# The pipelines the tool chooses among at run time: tool/pipelines.cpp once per family (census
+# window and camera count), so that they compile in parallel (see tool/matcher_pipelines.hpp).
+foreach(census 5x5 7x7 9x7)
+  foreach(cameras 2 3)
+    set(family "${CMAKE_CURRENT_BINARY_DIR}/tool_pipelines/pipelines_${census}_${cameras}.cpp")
+    set(polarized 0)
+    if(census STREQUAL "9x7")
+      set(polarized 1)  # the polarized pipeline is offered over the 9x7 census
+    endif()
+    string(CONCAT content "#define TRISTEREO_TOOL_CENSUS census_${census}\n#define TRISTEREO_TOOL_CAMERAS ${cameras}\n"
+           "#define TRISTEREO_TOOL_POLARIZED ${polarized}\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/tool/pipelines.cpp\"\n")
+    file(CONFIGURE OUTPUT "${family}" CONTENT "${content}" @ONLY)
+    target_sources(tristereo_tool_support PRIVATE "${family}")
+  endforeach()
+endforeach()
 target_include_directories(tristereo_tool_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/tool" SYSTEM PRIVATE "${STB_INCLUDE_DIR}")
 # nlohmann_json is public: the tests parse the JSON the tool writes with it
 target_link_libraries(tristereo_tool_support PUBLIC tristereo::tristereo nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11)

@@ -31,9 +31,17 @@ endif()
 
 # tristereo_add_arch_test(<name> SOURCES ... [LIBS ...]): programs <name>_<arch> compiled with
 # that arch's flags and TRISTEREO_TEST_ARCH (see arch.hpp), and ctest entries <name>.<arch>.
+# TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON (the sanitizer build) leaves out the arches this CPU
+# cannot run instead of building them.
+option(TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS "Build the per-arch tests only for the arches this CPU runs" OFF)
 function(tristereo_add_arch_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
+    tristereo_cpu_supports(${arch} can_run)
+    if(TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS AND NOT can_run)
+      message(STATUS "tristereo: this CPU cannot run ${arch}; ${name}_${arch} is not built")
+      continue()
+    endif()
     tristereo_arch_flags(${arch} flags)
     tristereo_arch_type(${arch} type)
     add_executable(${name}_${arch} ${ARG_SOURCES})
@@ -42,7 +50,6 @@ function(tristereo_add_arch_test name)
     target_compile_options(${name}_${arch} PRIVATE ${TRISTEREO_WARNINGS} ${flags})
     target_compile_definitions(${name}_${arch} PRIVATE TRISTEREO_TEST_ARCH=${type}
                                TRISTEREO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-    tristereo_cpu_supports(${arch} can_run)
     if(can_run)
       add_test(NAME ${name}.${arch} COMMAND ${name}_${arch})
     else()
@@ -76,7 +83,11 @@ add_test(NAME cli_test COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh" $<
          "${CMAKE_CURRENT_SOURCE_DIR}/data" "${CMAKE_CURRENT_BINARY_DIR}/cli_work")
 
 # Consumers: against the installed package (find_package) and through add_subdirectory, both
-# built with -fno-exceptions -fno-rtti and running in caller memory.
+# built with -fno-exceptions -fno-rtti and running in caller memory. They are builds of their
+# own with their own flags: the sanitizer and cross builds, which would repeat them as they
+# are, turn them off (TRISTEREO_CONSUMER_TESTS=OFF).
+option(TRISTEREO_CONSUMER_TESTS "Build and run tests/consumer as a user's project would" ON)
+if(TRISTEREO_CONSUMER_TESTS)
 if(TRISTEREO_INSTALL)
   add_test(NAME consumer_find_package COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh" install
            "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/consumer_install")
@@ -108,6 +119,7 @@ foreach(arch IN LISTS consumer_debug_archs)
            "${consumer_flags}")
   set_tests_properties(consumer_debug.${arch} PROPERTIES ENVIRONMENT "${consumer_debug_env}")
 endforeach()
+endif()
 
 # The trinocular kernels and pipeline, per arch.
 tristereo_add_arch_test(trinocular SOURCES trinocular_test.cpp)

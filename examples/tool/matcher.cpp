@@ -1,4 +1,5 @@
 #include "matcher.hpp"
+#include "matcher_pipelines.hpp"
 
 #include <cstdio>
 
@@ -147,139 +148,6 @@ bool check_match_config(const match_config& c, int width, std::string& error) {
   return true;
 }
 
-namespace {
-
-// Pipeline: binocular<...> or trinocular<...>.
-template <class Pipeline, bool Trinocular>
-class pipeline_matcher final : public any_matcher {
- public:
-  pipeline_matcher(int width, int height, const match_config& c)
-      : matcher_(width, height, c.parameters), pool_(c.threads), bytes_(Pipeline::required_bytes(width, height, c.parameters)) {}
-  status state() const { return matcher_.state(); }
-  status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                 image_view<const std::uint8_t> top, image_view<float> disparity) override {
-    if constexpr (Trinocular)
-      return matcher_.compute(base, right, top, disparity, pool_);
-    else
-      return matcher_.compute(base, right, disparity, pool_);
-  }
-  const matcher_timing& timing() const override { return matcher_.timing(); }
-  std::size_t memory_bytes() const override { return bytes_; }
-
- private:
-  Pipeline matcher_;
-  thread_pool pool_;
-  std::size_t bytes_;
-};
-
-template <class Census, int Paths, int Levels>
-std::unique_ptr<any_matcher> build(const match_config& c, int width, int height, status& error) {
-  std::unique_ptr<any_matcher> m;
-  status st;
-  if (c.cameras == 3) {
-    auto t = std::make_unique<pipeline_matcher<trinocular<Census, sgm<Paths>, levels<Levels>>, true>>(width, height, c);
-    st = t->state();
-    m = std::move(t);
-  } else {
-    auto b = std::make_unique<pipeline_matcher<binocular<Census, sgm<Paths>, levels<Levels>>, false>>(width, height, c);
-    st = b->state();
-    m = std::move(b);
-  }
-  if (!st) {
-    error = st;
-    return nullptr;
-  }
-  return m;
-}
-
-template <class Census, int Paths>
-std::unique_ptr<any_matcher> build_levels(const match_config& c, int width, int height, status& error) {
-  if (c.scales == 1) return build<Census, Paths, 1>(c, width, height, error);
-  if (c.scales == 2) return build<Census, Paths, 2>(c, width, height, error);
-  return build<Census, Paths, 3>(c, width, height, error);
-}
-
-template <class Census>
-std::unique_ptr<any_matcher> build_paths(const match_config& c, int width, int height, status& error) {
-  return c.paths == 4 ? build_levels<Census, 4>(c, width, height, error) : build_levels<Census, 8>(c, width, height, error);
-}
-
-}  // namespace
-
-namespace {
-
-template <class Dense>
-class polarized_matcher final : public any_polarized {
- public:
-  polarized_matcher(int w, int h, const polarized_parameters& p, int threads) : m_(w, h, p), pool_(threads) {}
-  status state() const { return m_.state(); }
-  status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
-                 image_view<const std::uint8_t> top, image_view<float> disparity) override {
-    if constexpr (Dense::cameras == 3)
-      return m_.compute(raw, right, top, disparity, pool_);
-    else
-      return m_.compute(raw, right, disparity, pool_);
-  }
-  image_view<const float> dolp() const override { return m_.dolp(); }
-  image_view<const std::uint8_t> intensity() const override { return m_.intensity(); }
-  image_view<const std::uint8_t> filled() const override { return m_.filled(); }
-  int regions() const override { return m_.region_count(); }
-  int filled_regions() const override {
-    int n = 0;
-    for (int i = 0; i < m_.region_count(); ++i) n += m_.fill_results()[i].outcome == fill_outcome::filled;
-    return n;
-  }
-  const polarized_timing& timing() const override { return m_.timing(); }
-
- private:
-  polarized<Dense> m_;
-  thread_pool pool_;
-};
-
-template <class Dense>
-std::unique_ptr<any_polarized> build_polarized(const match_config& c, int w, int h, status& error) {
-  polarized_parameters p;
-  p.matcher = c.parameters;
-  p.mosaic = c.mosaic;
-  p.fill_planes = c.fill_planes;
-  p.specular.dolp_threshold = c.dolp_threshold;
-  p.specular.cleanup_radius = c.cleanup_radius;
-  p.specular.fill_spans = c.span_gap > 0;
-  if (c.span_gap > 0) p.specular.max_span_gap = c.span_gap;
-  p.fill.reflection_reach = c.reflection_reach;
-  auto m = std::make_unique<polarized_matcher<Dense>>(w, h, p, c.threads);
-  if (!m->state()) {
-    error = m->state();
-    return nullptr;
-  }
-  return m;
-}
-
-template <template <class, class, class, class> class Pipeline, int Levels>
-std::unique_ptr<any_polarized> build_polarized_levels(const match_config& c, int w, int h, status& error) {
-  // the tool offers the 9x7 census with 8 or 4 paths here
-  return c.paths == 4 ? build_polarized<Pipeline<census_9x7, sgm<4>, levels<Levels>, simd::default_arch>>(c, w, h, error)
-                      : build_polarized<Pipeline<census_9x7, sgm<8>, levels<Levels>, simd::default_arch>>(c, w, h, error);
-}
-
-template <template <class, class, class, class> class Pipeline>
-std::unique_ptr<any_polarized> build_polarized_pipeline(const match_config& c, int w, int h, status& error) {
-  if (c.scales == 1) return build_polarized_levels<Pipeline, 1>(c, w, h, error);
-  if (c.scales == 2) return build_polarized_levels<Pipeline, 2>(c, w, h, error);
-  return build_polarized_levels<Pipeline, 3>(c, w, h, error);
-}
-
-}  // namespace
-
-std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height, status& error) {
-  if (c.census != "9x7") {
-    error = {errc::bad_parameter, "the polarized pipeline in the tool uses the 9x7 census"};
-    return nullptr;
-  }
-  return c.cameras == 3 ? build_polarized_pipeline<trinocular>(c, raw_width, raw_height, error)
-                        : build_polarized_pipeline<binocular>(c, raw_width, raw_height, error);
-}
-
 status apply_wires(const match_config& c, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
                    image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
                    image_view<float> disparity, long& wire_pixels) {
@@ -325,9 +193,26 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
 }
 
 std::unique_ptr<any_matcher> make_matcher(const match_config& c, int width, int height, status& error) {
-  if (c.census == "5x5") return build_paths<census_5x5>(c, width, height, error);
-  if (c.census == "7x7") return build_paths<census_7x7>(c, width, height, error);
-  return build_paths<census_9x7>(c, width, height, error);
+  using pipelines::make_dense;
+  using maker = std::unique_ptr<any_matcher> (*)(const match_config&, int, int, status&);
+  // [census 5x5, 7x7, 9x7][cameras 2, 3][paths 4, 8]
+  static constexpr maker makers[3][2][2] = {
+      {{make_dense<census_5x5, 2, 4>, make_dense<census_5x5, 2, 8>}, {make_dense<census_5x5, 3, 4>, make_dense<census_5x5, 3, 8>}},
+      {{make_dense<census_7x7, 2, 4>, make_dense<census_7x7, 2, 8>}, {make_dense<census_7x7, 3, 4>, make_dense<census_7x7, 3, 8>}},
+      {{make_dense<census_9x7, 2, 4>, make_dense<census_9x7, 2, 8>}, {make_dense<census_9x7, 3, 4>, make_dense<census_9x7, 3, 8>}}};
+  const int census = c.census == "5x5" ? 0 : c.census == "7x7" ? 1 : 2;
+  return makers[census][c.cameras == 3][c.paths == 8](c, width, height, error);
+}
+
+std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height, status& error) {
+  if (c.census != "9x7") {
+    error = {errc::bad_parameter, "the polarized pipeline in the tool uses the 9x7 census"};
+    return nullptr;
+  }
+  using pipelines::make_polarized;
+  using maker = std::unique_ptr<any_polarized> (*)(const match_config&, int, int, status&);
+  static constexpr maker makers[2][2] = {{make_polarized<2, 4>, make_polarized<2, 8>}, {make_polarized<3, 4>, make_polarized<3, 8>}};
+  return makers[c.cameras == 3][c.paths == 8](c, raw_width, raw_height, error);
 }
 
 }  // namespace tool
