@@ -5,13 +5,20 @@ include(Catch)
 add_library(tristereo_catch_main STATIC main.cpp)
 target_link_libraries(tristereo_catch_main PUBLIC Catch2::Catch2)
 
+# Test programs build at -O2 in Release, whose own flags are -O3 (kept for the tool and the
+# benchmarks): they prove the same bits at either level, and at -O3 most of their build time
+# went to vectorizing the scalar references. TRISTEREO_TEST_OPTIMIZATION= (empty) builds them
+# with the build type's flags.
+set(TRISTEREO_TEST_OPTIMIZATION "-O2" CACHE STRING "Optimization of the test programs in Release builds")
+set(TRISTEREO_TEST_OPTIONS "$<$<CONFIG:Release>:${TRISTEREO_TEST_OPTIMIZATION}>")
+
 # tristereo_add_test(<name> SOURCES ... [LIBS ...] [OPTIONS ...]): a test program and its ctest entry.
 function(tristereo_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE tristereo_catch_main tristereo::tristereo ${ARG_LIBS})
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_options(${name} PRIVATE ${TRISTEREO_WARNINGS} ${ARG_OPTIONS})
+  target_compile_options(${name} PRIVATE ${TRISTEREO_WARNINGS} ${ARG_OPTIONS} ${TRISTEREO_TEST_OPTIONS})
   target_compile_definitions(${name} PRIVATE TRISTEREO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
@@ -47,7 +54,7 @@ function(tristereo_add_arch_test name)
     add_executable(${name}_${arch} ${ARG_SOURCES})
     target_link_libraries(${name}_${arch} PRIVATE tristereo_catch_main tristereo::tristereo ${ARG_LIBS})
     target_include_directories(${name}_${arch} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-    target_compile_options(${name}_${arch} PRIVATE ${TRISTEREO_WARNINGS} ${flags})
+    target_compile_options(${name}_${arch} PRIVATE ${TRISTEREO_WARNINGS} ${flags} ${TRISTEREO_TEST_OPTIONS})
     target_compile_definitions(${name}_${arch} PRIVATE TRISTEREO_TEST_ARCH=${type}
                                TRISTEREO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
     if(can_run)

@@ -17,7 +17,8 @@ set(TRISTEREO_FUZZ_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 
 add_executable(hardening_firmware hardening_firmware.cpp)
 target_link_libraries(hardening_firmware PRIVATE tristereo::tristereo)
-target_compile_options(hardening_firmware PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} -fno-exceptions -fno-rtti)
+target_compile_options(hardening_firmware PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} -fno-exceptions -fno-rtti
+                       ${TRISTEREO_TEST_OPTIONS})
 add_test(NAME hardening_firmware COMMAND hardening_firmware)
 
 tristereo_add_test(hardening_allocations SOURCES hardening_allocations_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
@@ -26,6 +27,8 @@ tristereo_add_arch_test(hardening_overflow SOURCES hardening_overflow_test.cpp)
 tristereo_add_arch_test(hardening_checksum SOURCES hardening_checksum_test.cpp)
 
 # Replays: the harness sources with a main of their own instead of libFuzzer (any compiler).
+# They check statuses and invariants over a corpus, not speed: -O1 in Release, where the
+# pipeline harnesses (every census x paths x levels) took two minutes each to build at -O3.
 find_path(TRISTEREO_STB_INCLUDE_DIR stb/stb_image.h)
 set(tristereo_fuzz_harnesses fuzz_binocular fuzz_trinocular fuzz_polarized fuzz_pfm fuzz_pgm)
 if(TRISTEREO_STB_INCLUDE_DIR)
@@ -36,7 +39,7 @@ foreach(harness IN LISTS tristereo_fuzz_harnesses)
   add_executable(${replay} "${TRISTEREO_FUZZ_DIR}/${harness}.cpp" "${TRISTEREO_FUZZ_DIR}/replay_main.cpp")
   target_link_libraries(${replay} PRIVATE tristereo::tristereo)
   target_include_directories(${replay} PRIVATE "${TRISTEREO_FUZZ_DIR}")
-  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS})
+  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} $<$<CONFIG:Release>:-O1>)
   add_test(NAME ${replay} COMMAND ${replay} "${TRISTEREO_FUZZ_DIR}/corpus/${harness}" "${TRISTEREO_FUZZ_DIR}/regressions/${harness}")
 endforeach()
 if(TRISTEREO_STB_INCLUDE_DIR)
