@@ -14,8 +14,9 @@
 // SSE or AVX2, do. Stage code therefore calls simd::select, simd::sadd and simd::ssub (ops.hpp),
 // never xsimd's: on AVX-512BW they hand the same intrinsics (the same vpblendm / vpadds /
 // vpsubs instructions) plain __m512i and __mmask values, elsewhere they forward to xsimd. Any
-// intrinsic written in ops.hpp gets its operands as __m512i / __m256i / __m128i for the same
-// reason. tests/CMakeLists.txt's consumer_debug.* entries build the consumer at -O0 per arch.
+// intrinsic written in simd/ (ops.hpp and its per-ISA kernel files) gets its operands as
+// __m512i / __m256i / __m128i for the same reason. tests/CMakeLists.txt's consumer_debug.*
+// entries build the consumer at -O0 per arch.
 #pragma once
 
 #include "../core/config.hpp"
