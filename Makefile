@@ -3,6 +3,7 @@
 #                its outputs go to $(BUILD)/demo (DEMO_OUT=DIR for another folder)
 #   make test    build everything and run the whole test suite
 #   make bench   the benchmarks, with OpenCV's StereoSGBM in the same run
+#   make format  clang-format every C++ file (make test fails on an unformatted one)
 # Each installs the Debian packages it needs when they are missing (apt-get when root,
 # otherwise it prints the one apt line to run), then configures and builds in Release.
 
@@ -11,10 +12,10 @@ JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
 BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-dev catch2 libbenchmark-dev \
-                  libcli11-dev nlohmann-json3-dev
+                  libcli11-dev nlohmann-json3-dev clang-format
 BENCH_PACKAGES := $(BASE_PACKAGES) libopencv-dev
 
-.PHONY: all build demo test bench deps deps-bench configure clean
+.PHONY: all build demo test bench deps deps-bench configure clean format
 .PHONY: check-sanitize fuzz check-aarch64 check-threads deps-fuzz deps-aarch64
 
 all: build
@@ -59,6 +60,11 @@ bench: deps-bench configure
 
 clean:
 	rm -rf $(BUILD)
+
+# clang-format over every C++ file of the project (make test checks that nothing changes).
+format:
+	$(call ensure_packages,clang-format)
+	git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
 
 # ---------------------------------------------------------------- hardening (issue 9)
 #   make check-sanitize   the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer

@@ -85,6 +85,15 @@ target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CU
 # Accuracy on the Middlebury scenes of tests/data.
 tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support)
 
+# Every C++ file as clang-format writes it (`make format`).
+find_program(TRISTEREO_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(TRISTEREO_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh" "${TRISTEREO_CLANG_FORMAT}"
+           "${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "tristereo: clang-format not found; the format check is left out")
+endif()
+
 # The tool on good and bad command lines and files.
 add_test(NAME cli_test COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh" $<TARGET_FILE:tristereo_cli>
          "${CMAKE_CURRENT_SOURCE_DIR}/data" "${CMAKE_CURRENT_BINARY_DIR}/cli_work")
