@@ -52,6 +52,9 @@ function(tristereo_add_arch_test name)
     tristereo_arch_flags(${arch} flags)
     tristereo_arch_type(${arch} type)
     add_executable(${name}_${arch} ${ARG_SOURCES})
+    # a program's test files (one per stage) compile as one translation unit: each would
+    # otherwise parse the same headers and instantiate the same kernels again
+    set_target_properties(${name}_${arch} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
     target_link_libraries(${name}_${arch} PRIVATE tristereo_catch_main tristereo::tristereo ${ARG_LIBS})
     target_include_directories(${name}_${arch} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
     target_compile_options(${name}_${arch} PRIVATE ${TRISTEREO_WARNINGS} ${flags} ${TRISTEREO_TEST_OPTIONS})
