@@ -95,13 +95,14 @@ deps-aarch64:
 # -Og: builds three times faster than -O1 with the sanitizers (the per-arch test programs
 # dominate) and runs the suite fast enough. GCC's -Wmaybe-uninitialized gives false positives in
 # sanitized code at low optimization (in Eigen's and GCC's own AVX-512 headers): off here only.
-# Left out as they would only repeat the Release build: the benchmarks, the consumer projects
-# (built with their own flags) and the per-arch programs of arches this CPU cannot run.
+# Left out as they would only repeat another step: the benchmarks, the consumer projects (built
+# with their own flags), the per-arch programs of arches this CPU cannot run, and the fuzz
+# replays (`make fuzz` runs every seed and regression first, under the same sanitizers).
 check-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS) -Wno-maybe-uninitialized" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
 	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF -DTRISTEREO_CONSUMER_TESTS=OFF \
-	  -DTRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON $(CMAKE_FLAGS)
+	  -DTRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON -DTRISTEREO_FUZZ_REPLAYS=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
 

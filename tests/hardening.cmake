@@ -29,10 +29,16 @@ tristereo_add_arch_test(hardening_checksum SOURCES hardening_checksum_test.cpp)
 # Replays: the harness sources with a main of their own instead of libFuzzer (any compiler).
 # They check statuses and invariants over a corpus, not speed: -O1 in Release, where the
 # pipeline harnesses (every census x paths x levels) took two minutes each to build at -O3.
+# The sanitizer build leaves them out (TRISTEREO_FUZZ_REPLAYS=OFF): in CI, `make fuzz` runs the
+# same seeds and regressions first, under AddressSanitizer and UndefinedBehaviorSanitizer.
+option(TRISTEREO_FUZZ_REPLAYS "Replay the fuzz corpus and regressions in ctest" ON)
 find_path(TRISTEREO_STB_INCLUDE_DIR stb/stb_image.h)
-set(tristereo_fuzz_harnesses fuzz_binocular fuzz_trinocular fuzz_polarized fuzz_pfm fuzz_pgm)
-if(TRISTEREO_STB_INCLUDE_DIR)
-  list(APPEND tristereo_fuzz_harnesses fuzz_image)
+set(tristereo_fuzz_harnesses "")
+if(TRISTEREO_FUZZ_REPLAYS)
+  set(tristereo_fuzz_harnesses fuzz_binocular fuzz_trinocular fuzz_polarized fuzz_pfm fuzz_pgm)
+  if(TRISTEREO_STB_INCLUDE_DIR)
+    list(APPEND tristereo_fuzz_harnesses fuzz_image)
+  endif()
 endif()
 foreach(harness IN LISTS tristereo_fuzz_harnesses)
   string(REPLACE "fuzz_" "fuzz_replay_" replay ${harness})
@@ -42,7 +48,7 @@ foreach(harness IN LISTS tristereo_fuzz_harnesses)
   target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} $<$<CONFIG:Release>:-O1>)
   add_test(NAME ${replay} COMMAND ${replay} "${TRISTEREO_FUZZ_DIR}/corpus/${harness}" "${TRISTEREO_FUZZ_DIR}/regressions/${harness}")
 endforeach()
-if(TRISTEREO_STB_INCLUDE_DIR)
+if(TARGET fuzz_replay_image)
   # the tool's image reader, from its source (it holds stb's implementation)
   set(tristereo_image_io "${PROJECT_SOURCE_DIR}/examples/tool/image_io.cpp")
   target_sources(fuzz_replay_image PRIVATE "${tristereo_image_io}")
