@@ -8,6 +8,7 @@
 #include "config.hpp"
 
 #include <cstddef>
+#include <cstdint>
 
 #include "memory.hpp"
 #include "status.hpp"
@@ -39,5 +40,30 @@ class workspace {
   std::size_t capacity_ = 0;
   std::size_t used_ = 0;
 };
+
+namespace detail {
+
+// One allocation (or caller memory) for a stage object whose layout(workspace&) describes its
+// buffers: sized by a first pass over a sizing workspace, placed by a second. Every stage with
+// a constructor that allocates (or one that takes caller memory) uses these two.
+template <class Stage>
+status allocate_stage(Stage& stage, aligned_buffer& memory, const char* what) noexcept {
+  workspace sizing;
+  stage.layout(sizing);
+  if (!memory.reset(sizing.used())) return {errc::out_of_memory, what};
+  workspace ws(memory.data(), memory.size());
+  stage.layout(ws);
+  return {};
+}
+template <class Stage>
+status place_stage(Stage& stage, std::byte* memory, std::size_t bytes, const char* what) noexcept {
+  if (reinterpret_cast<std::uintptr_t>(memory) % cache_line != 0)
+    return {errc::bad_parameter, "stage memory must be aligned to 64 bytes"};
+  workspace ws(memory, bytes);
+  if (!stage.layout(ws) || ws.overflowed()) return {errc::out_of_memory, what};
+  return {};
+}
+
+}  // namespace detail
 
 TRISTEREO_NAMESPACE_END

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "../core/workspace.hpp"
 #include "gradients.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN

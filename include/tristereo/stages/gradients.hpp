@@ -28,7 +28,6 @@
 #include "../core/image.hpp"
 #include "../core/memory.hpp"
 #include "../core/status.hpp"
-#include "../core/workspace.hpp"
 #include "../simd/ops.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
@@ -230,27 +229,4 @@ inline status gradient_direction(image_view<const std::int16_t> h, image_view<co
   return {};
 }
 
-namespace detail {
-
-// One allocation (or caller memory) for a stage object whose layout(workspace&) describes its
-// buffers: sized by a first pass over a sizing workspace, placed by a second.
-template <class Stage>
-status allocate_stage(Stage& stage, aligned_buffer& memory, const char* what) noexcept {
-  workspace sizing;
-  stage.layout(sizing);
-  if (!memory.reset(sizing.used())) return {errc::out_of_memory, what};
-  workspace ws(memory.data(), memory.size());
-  stage.layout(ws);
-  return {};
-}
-template <class Stage>
-status place_stage(Stage& stage, std::byte* memory, std::size_t bytes, const char* what) noexcept {
-  if (reinterpret_cast<std::uintptr_t>(memory) % cache_line != 0)
-    return {errc::bad_parameter, "stage memory must be aligned to 64 bytes"};
-  workspace ws(memory, bytes);
-  if (!stage.layout(ws) || ws.overflowed()) return {errc::out_of_memory, what};
-  return {};
-}
-
-}  // namespace detail
 TRISTEREO_NAMESPACE_END

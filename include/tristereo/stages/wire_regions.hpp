@@ -22,6 +22,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include "../core/workspace.hpp"
 #include "gradients.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
