@@ -31,8 +31,8 @@ void fill(image<float>& img, const rect& r, float v) {
 }
 
 specular_regions configured(int w, int h, const specular_parameters& p) {
-  specular_regions s;
-  REQUIRE(s.configure(w, h, p).ok());
+  specular_regions s(w, h, p);
+  REQUIRE(s.state().ok());
   return s;
 }
 
@@ -207,21 +207,18 @@ TEST_CASE("specular regions: fill_spans closes a window across weakly polarized 
 
 TEST_CASE("specular regions: caller memory and bad input", "[polarization][specular][errors]") {
   specular_parameters p;
-  const std::size_t bytes = specular_regions::workspace_bytes(50, 40, p);
+  const std::size_t bytes = specular_regions::required_bytes(50, 40, p);
   REQUIRE(bytes > 0);
   aligned_buffer memory(bytes);
-  workspace ws(memory.data(), memory.size());
-  specular_regions s;
   image<float> dolp(50, 40);
   image<std::int32_t> labels(50, 40);
-  CHECK(s.compute(dolp.view(), labels.view()).code() == errc::not_initialized);
-  REQUIRE(s.configure(50, 40, p, ws).ok());
+  specular_regions s(50, 40, p, memory.data(), memory.size());
+  REQUIRE(s.state().ok());
   fill(dolp, {10, 10, 30, 30}, 0.9f);
   REQUIRE(s.compute(dolp.view(), labels.view()).ok());
   CHECK(s.count() == 1);
-  workspace small(memory.data(), bytes / 2);
-  specular_regions t;
-  CHECK(t.configure(50, 40, p, small).code() == errc::out_of_memory);
+  specular_regions t(50, 40, p, memory.data(), bytes / 2);
+  CHECK(t.state().code() == errc::out_of_memory);
   CHECK(t.compute(dolp.view(), labels.view()).code() == errc::not_initialized);
 
   image<float> other(51, 40);
@@ -232,14 +229,16 @@ TEST_CASE("specular regions: caller memory and bad input", "[polarization][specu
   auto refused = [&](void (*change)(specular_parameters&)) {
     specular_parameters bad = p;
     change(bad);
-    return t.configure(50, 40, bad).code() == errc::bad_parameter;
+    return specular_regions::validate(50, 40, bad).code() == errc::bad_parameter &&
+           specular_regions(50, 40, bad).state().code() == errc::bad_parameter &&
+           specular_regions::required_bytes(50, 40, bad) == 0;
   };
   CHECK(refused([](specular_parameters& q) { q.dolp_threshold = 0.0f; }));
   CHECK(refused([](specular_parameters& q) { q.min_area = 0; }));
   CHECK(refused([](specular_parameters& q) { q.cleanup_radius = -1; }));
   CHECK(refused([](specular_parameters& q) { q.max_span_gap = 0; }));
   CHECK(refused([](specular_parameters& q) { q.span_min_dolp = NAN; }));
-  CHECK(t.configure(0, 40, p).code() == errc::empty_image);
+  CHECK(specular_regions(0, 40, p).state().code() == errc::empty_image);
 }
 
 TEST_CASE("the robust plane fit recovers a known plane among 40 % outliers",
@@ -357,8 +356,8 @@ struct fill_run {
     specular_regions regions = configured(fill_scene::w, fill_scene::h, specular_parameters{});
     REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
     REQUIRE(regions.count() == 4);
-    plane_fill filler;
-    REQUIRE(filler.configure(fill_scene::w, fill_scene::h, p).ok());
+    plane_fill filler(fill_scene::w, fill_scene::h, p);
+    REQUIRE(filler.state().ok());
     REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
                 .ok());
     REQUIRE(results[1].outcome == fill_outcome::filled);
@@ -384,8 +383,8 @@ TEST_CASE("plane fill: a window inside a plane is filled, sparse and poor rings 
            b.y1 == order[i]->y1));
   }
 
-  plane_fill filler;
-  REQUIRE(filler.configure(fill_scene::w, fill_scene::h, plane_fill_parameters{}).ok());
+  plane_fill filler(fill_scene::w, fill_scene::h, plane_fill_parameters{});
+  REQUIRE(filler.state().ok());
   plane_fill_result results[4];
   image<std::uint8_t> filled(fill_scene::w, fill_scene::h);
   REQUIRE(filler
@@ -519,21 +518,19 @@ TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][erro
   image<std::int32_t> labels(fill_scene::w, fill_scene::h);
   REQUIRE(regions.compute(s.dolp.view(), labels.view()).ok());
   plane_fill_parameters p;
-  const std::size_t bytes = plane_fill::workspace_bytes(fill_scene::w, fill_scene::h, p);
+  const std::size_t bytes = plane_fill::required_bytes(fill_scene::w, fill_scene::h, p);
   REQUIRE(bytes > 0);
   aligned_buffer memory(bytes);
-  workspace ws(memory.data(), memory.size());
-  plane_fill f;
   plane_fill_result results[4];
-  CHECK(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results)
-            .code() == errc::not_initialized);
-  REQUIRE(f.configure(fill_scene::w, fill_scene::h, p, ws).ok());
+  plane_fill f(fill_scene::w, fill_scene::h, p, memory.data(), memory.size());
+  REQUIRE(f.state().ok());
   REQUIRE(f.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results)
               .ok());
   CHECK(results[1].outcome == fill_outcome::filled);
-  workspace small(memory.data(), bytes - 64);
-  plane_fill g;
-  CHECK(g.configure(fill_scene::w, fill_scene::h, p, small).code() == errc::out_of_memory);
+  plane_fill g(fill_scene::w, fill_scene::h, p, memory.data(), bytes - 64);
+  CHECK(g.state().code() == errc::out_of_memory);
+  CHECK(g.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results)
+            .code() == errc::not_initialized);
 
   image<float> other(10, 10);
   CHECK(
@@ -550,7 +547,9 @@ TEST_CASE("plane fill: caller memory and bad input", "[polarization][plane][erro
   auto refused = [&](void (*change)(plane_fill_parameters&)) {
     plane_fill_parameters bad = p;
     change(bad);
-    return g.configure(10, 10, bad).code() == errc::bad_parameter;
+    return plane_fill::validate(10, 10, bad).code() == errc::bad_parameter &&
+           plane_fill(10, 10, bad).state().code() == errc::bad_parameter &&
+           plane_fill::required_bytes(10, 10, bad) == 0;
   };
   CHECK(refused([](plane_fill_parameters& q) { q.ring_width = 0; }));
   CHECK(refused([](plane_fill_parameters& q) { q.ransac.inlier_threshold = 0.0f; }));

@@ -8,8 +8,8 @@
 //     tristereo::polarized<tristereo::binocular<>> m(raw_width, raw_height, params);
 //     m.compute(raw_mosaic, right, disparity);                 // trinocular<>: raw, right, top
 //
-// The dense matcher keeps its own workspace; this pipeline's buffers are one more block, both
-// allocated at construction. Output is float disparity (+inf invalid) at the demosaiced size.
+// The dense matcher, the specular-region stage and the plane fill keep their own memory; this
+// pipeline's images are one more block, all allocated at construction. Output is float disparity (+inf invalid) at the demosaiced size.
 #pragma once
 
 #include "../core/config.hpp"
@@ -67,7 +67,9 @@ class polarized {
       : params_(p),
         width_(demosaiced_width(raw_width, p.demosaic)),
         height_(demosaiced_height(raw_height, p.demosaic)),
-        dense_(width_ > 0 ? width_ : 1, height_ > 0 ? height_ : 1, p.matcher) {
+        dense_(width_ > 0 ? width_ : 1, height_ > 0 ? height_ : 1, p.matcher),
+        specular_(width_, height_, p.specular),
+        fill_(width_, height_, p.fill) {
     state_ = configure(raw_width, raw_height);
   }
 
@@ -120,8 +122,8 @@ class polarized {
     if (raw_width % 2 != 0 || raw_height % 2 != 0) return {errc::bad_format, "mosaic width and height must be even"};
     if (status s = check_demosaic_mode(params_.demosaic); !s) return s;
     if (status s = check_mosaic_format(params_.mosaic); !s) return s;
-    if (status s = specular_regions::check(width_, height_, params_.specular); !s) return s;
-    if (status s = plane_fill::check(width_, height_, params_.fill); !s) return s;
+    if (!specular_.state()) return specular_.state();
+    if (!fill_.state()) return fill_.state();
     if (!dense_.state()) return dense_.state();
     raw_width_ = raw_width;
     raw_height_ = raw_height;
@@ -146,16 +148,8 @@ class polarized {
     labels_ = take_image<std::int32_t>(ws, width_, height_);
     filled_ = take_image<std::uint8_t>(ws, width_, height_);
     results_ = ws.take<plane_fill_result>(region_capacity_);
-    const std::size_t sb = specular_regions::workspace_bytes(width_, height_, params_.specular);
-    const std::size_t fb = plane_fill::workspace_bytes(width_, height_, params_.fill);
-    std::byte* sm = ws.take<std::byte>(sb);
-    std::byte* fm = ws.take<std::byte>(fb);
-    if (ws.sizing() || ws.overflowed() || !intensity_.data || !dolp_.data || !labels_.data || !filled_.data ||
-        !results_ || !sm || !fm)
-      return false;
-    workspace s(sm, sb), f(fm, fb);
-    return specular_.configure(width_, height_, params_.specular, s).ok() &&
-           fill_.configure(width_, height_, params_.fill, f).ok();
+    return !ws.sizing() && !ws.overflowed() && intensity_.data && dolp_.data && labels_.data &&
+           filled_.data && results_;
   }
 
   template <class T, class Executor>
@@ -206,8 +200,8 @@ class polarized {
   image_view<std::int32_t> labels_{};
   image_view<std::uint8_t> filled_{};
   plane_fill_result* results_ = nullptr;
-  specular_regions specular_{};
-  plane_fill fill_{};
+  specular_regions specular_;
+  plane_fill fill_;
 };
 
 TRISTEREO_NAMESPACE_END

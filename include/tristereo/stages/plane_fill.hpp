@@ -33,8 +33,9 @@
 //            border of other surfaces and stays.
 //
 // It needs only a float disparity image (+inf or NaN invalid), the DoLP image and the labels of
-// specular_regions, so it works after any dense matcher. A plane_fill object is configured once
-// for an image size and takes all its memory then; compute() never allocates.
+// specular_regions, so it works after any dense matcher. A plane_fill object is built for one
+// image size: its constructor checks the parameters and takes all its memory (its own, or the
+// caller's: required_bytes()), and compute() never allocates. The fit is plane_fit.hpp.
 #pragma once
 
 #include "../core/config.hpp"
@@ -43,163 +44,16 @@
 #include <cstddef>
 #include <cstdint>
 
-#include <Eigen/Dense>
-
 #include "../core/image.hpp"
 #include "../core/memory.hpp"
 #include "../core/status.hpp"
 #include "../core/workspace.hpp"
+#include "binary_morphology.hpp"
+#include "plane_fit.hpp"
+#include "plane_reflections.hpp"
 #include "specular_regions.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
-
-// d = a x + b y + c, x and y in pixels of the disparity image.
-struct disparity_plane {
-  double a = 0, b = 0, c = 0;
-  double at(double x, double y) const noexcept { return a * x + b * y + c; }
-};
-
-struct ransac_parameters {
-  int iterations = 200;           // triples tried; 1..1000000
-  float inlier_threshold = 1.0f;  // px of disparity, > 0
-  float min_spread = 1.0f;  // px: the inliers' standard deviation across their thinnest direction
-  std::uint64_t seed = 0x5eed;
-};
-
-struct plane_fit {
-  bool ok = false;  // false: fewer than 3 points, no usable triple, or inliers (nearly) on a line
-  disparity_plane plane;
-  int inliers = 0;   // points within the threshold of the final plane
-  float rms = 0.0f;  // RMS residual of those inliers, px
-};
-
-namespace detail {
-
-// splitmix64: small, fast, and the same sequence on every machine.
-class plane_rng {
- public:
-  explicit plane_rng(std::uint64_t seed) noexcept : state_(seed) {}
-  std::uint64_t next() noexcept {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  int below(int n) noexcept { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
-
- private:
-  std::uint64_t state_;
-};
-
-inline bool is_inlier(const disparity_plane& m, float x, float y, float d,
-                      double threshold) noexcept {
-  return std::fabs(m.at(x, y) - d) <= threshold;  // NaN is never an inlier
-}
-
-inline int count_inliers(const float* xs, const float* ys, const float* ds, int n,
-                         const disparity_plane& m, double threshold) noexcept {
-  int count = 0;
-  for (int i = 0; i < n; ++i) count += is_inlier(m, xs[i], ys[i], ds[i], threshold);
-  return count;
-}
-
-// Least squares plane through the inliers of `model`; false when they do not span a plane.
-inline bool refit_plane(const float* xs, const float* ys, const float* ds, int n,
-                        const disparity_plane& model, double threshold, double min_spread,
-                        disparity_plane& out) noexcept {
-  // centred coordinates keep the normal equations well conditioned
-  double sx = 0, sy = 0;
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    if (is_inlier(model, xs[i], ys[i], ds[i], threshold)) {
-      sx += xs[i];
-      sy += ys[i];
-      ++k;
-    }
-  if (k < 3) return false;
-  const double mx = sx / k, my = sy / k;
-  // DontAlign: 3x3 systems gain nothing from packets, and Eigen's AVX-512 reductions trip
-  // GCC 12's -Wmaybe-uninitialized when inlined here
-  using matrix3 = Eigen::Matrix<double, 3, 3, Eigen::DontAlign>;
-  using vector3 = Eigen::Matrix<double, 3, 1, Eigen::DontAlign>;
-  matrix3 ata = matrix3::Zero();
-  vector3 atb = vector3::Zero();
-  for (int i = 0; i < n; ++i)
-    if (is_inlier(model, xs[i], ys[i], ds[i], threshold)) {
-      const vector3 r(xs[i] - mx, ys[i] - my, 1.0);
-      ata.noalias() += r * r.transpose();
-      atb.noalias() += r * static_cast<double>(ds[i]);
-    }
-  // smallest eigenvalue of the inliers' 2x2 position covariance: their spread across a line
-  const double cxx = ata(0, 0) / k, cyy = ata(1, 1) / k, cxy = ata(0, 1) / k;
-  const double half = 0.5 * (cxx - cyy);
-  const double smallest = 0.5 * (cxx + cyy) - std::sqrt(half * half + cxy * cxy);
-  if (!(smallest >= min_spread * min_spread)) return false;
-  const Eigen::LDLT<matrix3> ldlt(ata);
-  if (ldlt.info() != Eigen::Success) return false;
-  const vector3 s = ldlt.solve(atb);
-  if (!s.allFinite()) return false;
-  out.a = s(0);
-  out.b = s(1);
-  out.c = s(2) - s(0) * mx - s(1) * my;
-  return true;
-}
-
-}  // namespace detail
-
-// Robust plane fit of d over (x, y): RANSAC, then least squares on the inliers (twice).
-inline plane_fit fit_plane(const float* xs, const float* ys, const float* ds, int n,
-                           const ransac_parameters& p) noexcept {
-  plane_fit fit;
-  if (n < 3 || p.iterations < 1 || !(p.inlier_threshold > 0.0f)) return fit;
-  const double threshold = p.inlier_threshold;
-  detail::plane_rng rng(p.seed);
-  disparity_plane best;
-  int best_count = 0;
-  for (int it = 0; it < p.iterations; ++it) {
-    // three distinct indices, without rejection loops
-    const int i = rng.below(n);
-    int j = rng.below(n - 1);
-    j += j >= i;
-    int k = rng.below(n - 2);
-    const int lo = i < j ? i : j, hi = i < j ? j : i;
-    k += k >= lo;
-    k += k >= hi;
-    const double x0 = xs[i], y0 = ys[i], d0 = ds[i];
-    const double ux = xs[j] - x0, uy = ys[j] - y0, ud = ds[j] - d0;
-    const double vx = xs[k] - x0, vy = ys[k] - y0, vd = ds[k] - d0;
-    const double det = ux * vy - vx * uy;
-    if (!(std::fabs(det) > 1e-9)) continue;  // collinear in the image: no plane
-    disparity_plane m;
-    m.a = (ud * vy - vd * uy) / det;
-    m.b = (ux * vd - vx * ud) / det;
-    m.c = d0 - m.a * x0 - m.b * y0;
-    const int count = detail::count_inliers(xs, ys, ds, n, m, threshold);
-    if (count > best_count) {
-      best = m;
-      best_count = count;
-      if (count == n) break;
-    }
-  }
-  if (best_count < 3) return fit;
-  disparity_plane plane = best;
-  for (int round = 0; round < 2; ++round)
-    if (!detail::refit_plane(xs, ys, ds, n, plane, threshold, p.min_spread, plane)) return fit;
-  double sum = 0;
-  int inliers = 0;
-  for (int i = 0; i < n; ++i)
-    if (detail::is_inlier(plane, xs[i], ys[i], ds[i], threshold)) {
-      const double r = plane.at(xs[i], ys[i]) - ds[i];
-      sum += r * r;
-      ++inliers;
-    }
-  if (inliers < 3) return fit;
-  fit.ok = true;
-  fit.plane = plane;
-  fit.inliers = inliers;
-  fit.rms = static_cast<float>(std::sqrt(sum / inliers));
-  return fit;
-}
 
 struct plane_fill_parameters {
   int ring_width = 3;                   // px, 1..32
@@ -256,13 +110,107 @@ struct plane_fill_result {
 
 class plane_fill {
  public:
-  plane_fill() noexcept = default;
+  // Checks the parameters and allocates everything compute() needs; state() says how it went.
+  plane_fill(int width, int height, const plane_fill_parameters& parameters = {}) noexcept {
+    state_ = configure(width, height, parameters);
+    if (state_) state_ = detail::allocate_stage(*this, memory_, "plane fill: cannot allocate");
+  }
+  // Runs in caller memory (at least required_bytes(), cache-line aligned).
+  plane_fill(int width, int height, const plane_fill_parameters& parameters, std::byte* memory,
+             std::size_t bytes) noexcept {
+    state_ = configure(width, height, parameters);
+    if (state_)
+      state_ = detail::place_stage(*this, memory, bytes,
+                                   "plane fill: memory smaller than required_bytes()");
+  }
   plane_fill(const plane_fill&) = delete;
   plane_fill& operator=(const plane_fill&) = delete;
+  // Movable: every pointer it holds points into its heap block or the caller's memory.
   plane_fill(plane_fill&&) noexcept = default;
   plane_fill& operator=(plane_fill&&) noexcept = default;
 
-  static status check(int width, int height, const plane_fill_parameters& p) noexcept {
+  // Bytes of caller memory the second constructor needs (0 when the arguments are invalid).
+  static std::size_t required_bytes(int width, int height,
+                                    const plane_fill_parameters& parameters = {}) noexcept {
+    plane_fill probe;
+    if (!probe.configure(width, height, parameters)) return 0;
+    workspace sizing;
+    probe.layout(sizing);
+    return sizing.used();
+  }
+  static status validate(int width, int height, const plane_fill_parameters& parameters) noexcept {
+    plane_fill probe;
+    return probe.configure(width, height, parameters);
+  }
+
+  const status& state() const noexcept { return state_; }
+  const plane_fill_parameters& parameters() const noexcept { return params_; }
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+
+  // Fills the regions (as found by specular_regions on the same image) in `disparity`.
+  // results: `count` entries, one per region in the given order. filled, when not empty, is set
+  // to 255 at every filled pixel and 0 elsewhere.
+  status compute(image_view<float> disparity, image_view<const float> dolp,
+                 image_view<const std::int32_t> labels, const specular_region* regions, int count,
+                 plane_fill_result* results, image_view<std::uint8_t> filled = {}) noexcept {
+    if (!state_) return {errc::not_initialized, state_.message()};
+    if (status s = check_images(disparity, dolp, labels, filled); !s) return s;
+    if (status s = check_regions(regions, count, results); !s) return s;
+    if (filled.data != nullptr)
+      for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) filled(x, y) = 0;
+    for (int i = 0; i < count; ++i)
+      results[i] = fill_region(disparity, dolp, labels, regions[i], filled);
+    if (params_.reflection_reach > 0) {
+      const std::size_t pixels =
+          static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+      for (std::size_t k = 0; k < pixels; ++k) visited_by_[k] = 0;
+      const detail::plane_reflections reflections{width_,
+                                                   height_,
+                                                   params_.reflection_reach,
+                                                   params_.reflection_margin,
+                                                   params_.reflection_support,
+                                                   visited_by_,
+                                                   component_};
+      for (int i = 0; i < count; ++i)
+        if (results[i].outcome == fill_outcome::filled)
+          results[i].reflection_pixels =
+              reflections.fill(disparity, labels, regions[i], results[i].plane, i + 1, filled);
+    }
+    return {};
+  }
+
+  // For detail::allocate_stage / place_stage.
+  bool layout(workspace& ws) noexcept {
+    const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+    const std::size_t points = static_cast<std::size_t>(params_.max_ring_points);
+    region_band_ = ws.take<std::uint8_t>(pixels);
+    morph_scratch_ = ws.take<std::uint8_t>(pixels);
+    morph_row_scratch_ =
+        ws.take<std::uint8_t>(static_cast<std::size_t>(width_ + 2 * params_.ring_width));
+    ring_x_ = ws.take<float>(points);
+    ring_y_ = ws.take<float>(points);
+    ring_d_ = ws.take<float>(points);
+    if (params_.reflection_reach > 0) {
+      visited_by_ = ws.take<std::int32_t>(pixels);
+      component_ = ws.take<std::int32_t>(pixels);
+      if (!visited_by_ || !component_) return false;
+    }
+    return region_band_ && morph_scratch_ && morph_row_scratch_ && ring_x_ && ring_y_ && ring_d_;
+  }
+
+ private:
+  plane_fill() noexcept = default;
+
+  status configure(int width, int height, const plane_fill_parameters& p) noexcept {
+    if (status s = check_parameters(width, height, p); !s) return s;
+    width_ = width;
+    height_ = height;
+    params_ = p;
+    return {};
+  }
+  static status check_parameters(int width, int height, const plane_fill_parameters& p) noexcept {
     if (width < 1 || height < 1)
       return {errc::empty_image, "plane fill: image size must be positive"};
     if (p.ring_width < 1 || p.ring_width > 32)
@@ -278,57 +226,29 @@ class plane_fill {
     if (!(p.min_inlier_share >= 0.0f && p.min_inlier_share <= 1.0f))
       return {errc::bad_parameter, "plane fill: inlier share must be in [0, 1]"};
     if (!(p.max_rms >= 0.0f)) return {errc::bad_parameter, "plane fill: RMS limit must be >= 0"};
+    return check_fit_and_reflections(p);
+  }
+  static status check_fit_and_reflections(const plane_fill_parameters& p) noexcept {
     if (p.ransac.iterations < 1 || p.ransac.iterations > 1000000)
       return {errc::bad_parameter, "plane fill: RANSAC iterations must be 1 to 1000000"};
     if (!(p.ransac.inlier_threshold > 0.0f))
       return {errc::bad_parameter, "plane fill: inlier threshold must be positive"};
     if (!(p.ransac.min_spread >= 0.0f))
       return {errc::bad_parameter, "plane fill: minimum spread must be >= 0"};
-    if (std::isnan(p.keep_in_front)) return {errc::bad_parameter, "plane fill: keep-in-front margin is NaN"};
+    if (std::isnan(p.keep_in_front))
+      return {errc::bad_parameter, "plane fill: keep-in-front margin is NaN"};
     if (p.reflection_reach < 0 || p.reflection_reach > 4096)
       return {errc::bad_parameter, "plane fill: reflection reach must be 0 to 4096"};
-    if (!(p.reflection_margin > 0.0f)) return {errc::bad_parameter, "plane fill: reflection margin must be positive"};
+    if (!(p.reflection_margin > 0.0f))
+      return {errc::bad_parameter, "plane fill: reflection margin must be positive"};
     if (!(p.reflection_support >= 0.0f && p.reflection_support <= 1.0f))
       return {errc::bad_parameter, "plane fill: reflection support must be in [0, 1]"};
     return {};
   }
 
-  // Bytes of workspace configure(..., ws) takes (0 when the arguments are invalid).
-  static std::size_t workspace_bytes(int width, int height,
-                                     const plane_fill_parameters& p) noexcept {
-    if (!check(width, height, p)) return 0;
-    plane_fill probe;
-    workspace sizing;
-    probe.layout(width, height, p, sizing);
-    return sizing.used();
-  }
-
-  status configure(int width, int height, const plane_fill_parameters& p) noexcept {
-    state_ = check(width, height, p);
-    if (!state_) return state_;
-    memory_.release();
-    if (!memory_.reset(workspace_bytes(width, height, p)))
-      return state_ = {errc::out_of_memory, "plane fill: cannot allocate"};
-    workspace ws(memory_.data(), memory_.size());
-    return configure(width, height, p, ws);
-  }
-  status configure(int width, int height, const plane_fill_parameters& p, workspace& ws) noexcept {
-    state_ = check(width, height, p);
-    if (!state_) return state_;
-    if (!layout(width, height, p, ws) || ws.overflowed())
-      return state_ = {errc::out_of_memory, "plane fill: workspace too small"};
-    return state_;
-  }
-  const status& state() const noexcept { return state_; }
-  const plane_fill_parameters& parameters() const noexcept { return params_; }
-
-  // Fills the regions (as found by specular_regions on the same image) in `disparity`.
-  // results: `count` entries, one per region in the given order. filled, when not empty, is set
-  // to 255 at every filled pixel and 0 elsewhere.
-  status compute(image_view<float> disparity, image_view<const float> dolp,
-                 image_view<const std::int32_t> labels, const specular_region* regions, int count,
-                 plane_fill_result* results, image_view<std::uint8_t> filled = {}) noexcept {
-    if (!state_) return {errc::not_initialized, "plane fill: not configured"};
+  status check_images(image_view<float> disparity, image_view<const float> dolp,
+                      image_view<const std::int32_t> labels,
+                      image_view<std::uint8_t> filled) const noexcept {
     const int w = width_, h = height_;
     if (status s = check_view(disparity, "plane fill: empty disparity image",
                               "plane fill: disparity stride smaller than width");
@@ -350,164 +270,62 @@ class plane_fill {
       if (filled.stride < filled.width)
         return {errc::bad_stride, "plane fill: filled mask stride smaller than width"};
     }
+    return {};
+  }
+  status check_regions(const specular_region* regions, int count,
+                       const plane_fill_result* results) const noexcept {
     if (count < 0 || (count > 0 && (regions == nullptr || results == nullptr)))
       return {errc::bad_parameter, "plane fill: regions and results must hold count entries"};
     for (int i = 0; i < count; ++i) {
       const pixel_box& b = regions[i].box;
-      if (regions[i].label < 1 || b.x0 < 0 || b.y0 < 0 || b.x1 >= w || b.y1 >= h || b.x0 > b.x1 ||
-          b.y0 > b.y1)
+      if (regions[i].label < 1 || b.x0 < 0 || b.y0 < 0 || b.x1 >= width_ || b.y1 >= height_ ||
+          b.x0 > b.x1 || b.y0 > b.y1)
         return {errc::bad_parameter, "plane fill: a region's label or box is outside the image"};
-    }
-    if (filled.data != nullptr)
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) filled(x, y) = 0;
-    for (int i = 0; i < count; ++i)
-      results[i] = fill_region(disparity, dolp, labels, regions[i], filled);
-    if (params_.reflection_reach > 0) {
-      for (std::size_t k = 0, n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h); k < n; ++k) seen_[k] = 0;
-      for (int i = 0; i < count; ++i)
-        if (results[i].outcome == fill_outcome::filled)
-          results[i].reflection_pixels = fill_reflections(disparity, labels, regions[i], results[i].plane, i + 1, filled);
     }
     return {};
   }
 
- private:
-  bool layout(int width, int height, const plane_fill_parameters& p, workspace& ws) noexcept {
-    width_ = width;
-    height_ = height;
-    params_ = p;
-    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    const std::size_t points = static_cast<std::size_t>(p.max_ring_points);
-    band_ = ws.take<std::uint8_t>(pixels);
-    tmp_ = ws.take<std::uint8_t>(pixels);
-    pad_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width + 2 * p.ring_width));
-    xs_ = ws.take<float>(points);
-    ys_ = ws.take<float>(points);
-    ds_ = ws.take<float>(points);
-    if (p.reflection_reach > 0) {
-      seen_ = ws.take<std::int32_t>(pixels);
-      queue_ = ws.take<std::int32_t>(pixels);
-      if (!seen_ || !queue_) return false;
+  // The usable ring pixels of one region: in its dilated band (over `window`), in no region,
+  // matte, with a disparity.
+  struct ring_pixels {
+    image_view<const float> disparity, dolp;
+    image_view<const std::int32_t> labels;
+    image_view<const std::uint8_t> band;
+    pixel_box window;
+    float max_dolp;
+    bool usable(int x, int y) const noexcept {
+      return band(x - window.x0, y - window.y0) && labels(x, y) == 0 && dolp(x, y) < max_dolp &&
+             std::isfinite(disparity(x, y));
     }
-    return band_ && tmp_ && pad_ && xs_ && ys_ && ds_;
-  }
+    int count() const noexcept {
+      int n = 0;
+      for (int y = window.y0; y <= window.y1; ++y)
+        for (int x = window.x0; x <= window.x1; ++x) n += usable(x, y);
+      return n;
+    }
+  };
 
-  // The reflections step for one filled region (see the top); stamp marks the pixels this
-  // region has visited in seen_. Returns the pixels given the plane.
-  int fill_reflections(image_view<float> disparity, image_view<const std::int32_t> labels, const specular_region& region,
-                       const disparity_plane& plane, std::int32_t stamp, image_view<std::uint8_t> filled) noexcept {
-    const plane_fill_parameters& p = params_;
-    const int w = width_, h = height_, reach = p.reflection_reach;
-    const float margin = p.reflection_margin;
-    const pixel_box& b = region.box;
-    const int x0 = b.x0 - reach < 0 ? 0 : b.x0 - reach, x1 = b.x1 + reach >= w ? w - 1 : b.x1 + reach;
-    const int y0 = b.y0 - reach < 0 ? 0 : b.y0 - reach, y1 = b.y1 + reach >= h ? h - 1 : b.y1 + reach;
-    auto inside = [&](int x, int y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
-    auto seen = [&](int x, int y) -> std::int32_t& { return seen_[static_cast<std::size_t>(y) * w + x]; };
-    // unlabelled, not given a plane yet (-1), and behind the plane (NaN and +inf compare
-    // false), where it is not negative
-    auto behind = [&](int x, int y) {
-      const float d = static_cast<float>(plane.at(x, y));
-      return labels(x, y) == 0 && seen(x, y) >= 0 && d >= 0.0f && disparity(x, y) < d - margin;
-    };
-    int given = 0;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        if (seen(x, y) == stamp || !behind(x, y)) continue;
-        // breadth first over the component; queue_[0, n) ends up holding all of it
-        int n = 0, head = 0;
-        long support = 0, other = 0;
-        queue_[n++] = y * w + x;
-        seen(x, y) = stamp;
-        while (head < n) {
-          const int q = queue_[head++], qx = q % w, qy = q / w;
-          const int nx[4] = {qx - 1, qx + 1, qx, qx}, ny[4] = {qy, qy, qy - 1, qy + 1};
-          for (int k = 0; k < 4; ++k) {
-            const int u = nx[k], v = ny[k];
-            if (u < 0 || v < 0 || u >= w || v >= h) continue;  // the image's edge says nothing
-            if (inside(u, v) && behind(u, v)) {
-              if (seen(u, v) != stamp) {
-                seen(u, v) = stamp;
-                queue_[n++] = v * w + u;
-              }
-              continue;
-            }
-            const float d = disparity(u, v);
-            const bool on_plane = std::fabs(d - static_cast<float>(plane.at(u, v))) <= margin;  // NaN: false
-            if (inside(u, v) && (labels(u, v) == region.label || on_plane))
-              ++support;
-            else
-              ++other;
-          }
-        }
-        if (support + other == 0 || static_cast<double>(support) < static_cast<double>(p.reflection_support) * (support + other))
-          continue;
-        for (int i = 0; i < n; ++i) {
-          const int qx = queue_[i] % w, qy = queue_[i] / w;
-          disparity(qx, qy) = static_cast<float>(plane.at(qx, qy));
-          seen(qx, qy) = -1;
-          if (filled.data != nullptr) filled(qx, qy) = 255;
-        }
-        given += n;
-      }
-    return given;
-  }
-
+  // One region: ring, fit, check and fill (see the top).
   plane_fill_result fill_region(image_view<float> disparity, image_view<const float> dolp,
                                 image_view<const std::int32_t> labels,
                                 const specular_region& region,
                                 image_view<std::uint8_t> filled) noexcept {
     const plane_fill_parameters& p = params_;
-    const int w = width_, h = height_, r = p.ring_width;
-    const std::int32_t id = region.label;
-    const pixel_box& b = region.box;
     plane_fill_result out;
-    out.label = id;
-    // the window that holds the region and its band
-    const int x0 = b.x0 - r < 0 ? 0 : b.x0 - r, x1 = b.x1 + r >= w ? w - 1 : b.x1 + r;
-    const int y0 = b.y0 - r < 0 ? 0 : b.y0 - r, y1 = b.y1 + r >= h ? h - 1 : b.y1 + r;
-    const int bw = x1 - x0 + 1, bh = y1 - y0 + 1;
-    const image_view<std::uint8_t> band(band_, bw, bh, bw), tmp(tmp_, bw, bh, bw);
-    int perimeter = 0;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const bool in = labels(x, y) == id;
-        band(x - x0, y - y0) = in;
-        if (in && ((x > 0 && labels(x - 1, y) != id) || (x + 1 < w && labels(x + 1, y) != id) ||
-                   (y > 0 && labels(x, y - 1) != id) || (y + 1 < h && labels(x, y + 1) != id)))
-          ++perimeter;
-      }
-    out.perimeter = perimeter;
-    detail::binary_morph_square(band, band, tmp, r, false, pad_);
-    // usable ring pixels: in the band, in no region, matte, with a disparity
-    auto usable = [&](int x, int y) {
-      return band(x - x0, y - y0) && labels(x, y) == 0 && dolp(x, y) < p.ring_max_dolp &&
-             std::isfinite(disparity(x, y));
-    };
-    int ring = 0;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) ring += usable(x, y);
-    out.ring_pixels = ring;
-    if (ring < p.min_ring_pixels ||
-        static_cast<double>(ring) < static_cast<double>(p.min_ring_per_perimeter) * perimeter) {
+    out.label = region.label;
+    const ring_pixels ring = find_ring(disparity, dolp, labels, region, out.perimeter);
+    out.ring_pixels = ring.count();
+    if (out.ring_pixels < p.min_ring_pixels ||
+        static_cast<double>(out.ring_pixels) <
+            static_cast<double>(p.min_ring_per_perimeter) * out.perimeter) {
       out.outcome = fill_outcome::sparse_ring;
       return out;
     }
-    const int step = (ring + p.max_ring_points - 1) / p.max_ring_points;
-    int n = 0, seen = 0;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if (usable(x, y) && seen++ % step == 0) {
-          xs_[n] = static_cast<float>(x);
-          ys_[n] = static_cast<float>(y);
-          ds_[n] = disparity(x, y);
-          ++n;
-        }
+    const int n = sample_ring(ring, out.ring_pixels);
     out.fit_points = n;
     ransac_parameters rp = p.ransac;
-    rp.seed ^= static_cast<std::uint64_t>(id) * 0xd1b54a32d192ed03ull;
-    const plane_fit fit = fit_plane(xs_, ys_, ds_, n, rp);
+    rp.seed ^= static_cast<std::uint64_t>(region.label) * 0xd1b54a32d192ed03ull;
+    const plane_fit fit = fit_plane(ring_x_, ring_y_, ring_d_, n, rp);
     out.outcome = fill_outcome::poor_fit;
     if (!fit.ok) return out;
     out.plane = fit.plane;
@@ -515,40 +333,95 @@ class plane_fill {
     out.inlier_share = static_cast<float>(fit.inliers) / static_cast<float>(n);
     out.rms = fit.rms;
     if (out.inlier_share < p.min_inlier_share || fit.rms > p.max_rms) return out;
-    for (int y = b.y0; y <= b.y1; ++y)
-      for (int x = b.x0; x <= b.x1; ++x)
-        if (labels(x, y) == id && fit.plane.at(x, y) < 0.0) {
-          out.outcome = fill_outcome::negative_disparity;
-          return out;
-        }
-    int pixels = 0;
-    for (int y = b.y0; y <= b.y1; ++y)
-      for (int x = b.x0; x <= b.x1; ++x)
-        if (labels(x, y) == id) {
-          const float d = static_cast<float>(fit.plane.at(x, y));
-          const float own = disparity(x, y);
-          if (p.keep_in_front >= 0.0f && std::isfinite(own) && own > d + p.keep_in_front) continue;
-          disparity(x, y) = d;
-          if (filled.data != nullptr) filled(x, y) = 255;
-          ++pixels;
-        }
-    out.filled_pixels = pixels;
+    if (negative_inside(fit.plane, labels, region)) {
+      out.outcome = fill_outcome::negative_disparity;
+      return out;
+    }
+    out.filled_pixels = write_plane(fit.plane, disparity, labels, region, filled);
     out.outcome = fill_outcome::filled;
     return out;
   }
 
-  aligned_buffer memory_;
-  status state_{errc::not_initialized, "plane fill: not configured"};
+  // Marks the region in region_band_ over its window (the box grown by ring_width), counts its
+  // perimeter and dilates the mark into the band the ring comes from.
+  ring_pixels find_ring(image_view<const float> disparity, image_view<const float> dolp,
+                        image_view<const std::int32_t> labels, const specular_region& region,
+                        int& perimeter) noexcept {
+    const int w = width_, h = height_, r = params_.ring_width;
+    const std::int32_t id = region.label;
+    const pixel_box window = detail::grown(region.box, r, w, h);
+    const int bw = window.x1 - window.x0 + 1, bh = window.y1 - window.y0 + 1;
+    const image_view<std::uint8_t> band(region_band_, bw, bh, bw),
+        scratch(morph_scratch_, bw, bh, bw);
+    perimeter = 0;
+    for (int y = window.y0; y <= window.y1; ++y)
+      for (int x = window.x0; x <= window.x1; ++x) {
+        const bool in = labels(x, y) == id;
+        band(x - window.x0, y - window.y0) = in;
+        if (in && ((x > 0 && labels(x - 1, y) != id) || (x + 1 < w && labels(x + 1, y) != id) ||
+                   (y > 0 && labels(x, y - 1) != id) || (y + 1 < h && labels(x, y + 1) != id)))
+          ++perimeter;
+      }
+    detail::binary_morph_square(band, band, scratch, r, false, morph_row_scratch_);
+    return {disparity, dolp, labels, band, window, params_.ring_max_dolp};
+  }
+
+  // The fit's points: every step-th usable ring pixel in raster order, at most max_ring_points.
+  int sample_ring(const ring_pixels& ring, int usable) noexcept {
+    const int step = (usable + params_.max_ring_points - 1) / params_.max_ring_points;
+    int n = 0, seen = 0;
+    for (int y = ring.window.y0; y <= ring.window.y1; ++y)
+      for (int x = ring.window.x0; x <= ring.window.x1; ++x)
+        if (ring.usable(x, y) && seen++ % step == 0) {
+          ring_x_[n] = static_cast<float>(x);
+          ring_y_[n] = static_cast<float>(y);
+          ring_d_[n] = ring.disparity(x, y);
+          ++n;
+        }
+    return n;
+  }
+
+  static bool negative_inside(const disparity_plane& plane, image_view<const std::int32_t> labels,
+                              const specular_region& region) noexcept {
+    const pixel_box& b = region.box;
+    for (int y = b.y0; y <= b.y1; ++y)
+      for (int x = b.x0; x <= b.x1; ++x)
+        if (labels(x, y) == region.label && plane.at(x, y) < 0.0) return true;
+    return false;
+  }
+
+  // The plane's disparity at the region's pixels but those kept in front; returns how many.
+  int write_plane(const disparity_plane& plane, image_view<float> disparity,
+                  image_view<const std::int32_t> labels, const specular_region& region,
+                  image_view<std::uint8_t> filled) const noexcept {
+    const float keep_in_front = params_.keep_in_front;
+    const pixel_box& b = region.box;
+    int pixels = 0;
+    for (int y = b.y0; y <= b.y1; ++y)
+      for (int x = b.x0; x <= b.x1; ++x)
+        if (labels(x, y) == region.label) {
+          const float d = static_cast<float>(plane.at(x, y));
+          const float own = disparity(x, y);
+          if (keep_in_front >= 0.0f && std::isfinite(own) && own > d + keep_in_front) continue;
+          disparity(x, y) = d;
+          if (filled.data != nullptr) filled(x, y) = 255;
+          ++pixels;
+        }
+    return pixels;
+  }
+
+  status state_{errc::not_initialized, "plane fill: not constructed"};
   plane_fill_parameters params_;
   int width_ = 0, height_ = 0;
-  std::uint8_t* band_ = nullptr;
-  std::uint8_t* tmp_ = nullptr;
-  std::uint8_t* pad_ = nullptr;
-  float* xs_ = nullptr;
-  float* ys_ = nullptr;
-  float* ds_ = nullptr;
-  std::int32_t* seen_ = nullptr;   // reflections step: the last region that visited a pixel
-  std::int32_t* queue_ = nullptr;  // reflections step: a component's pixels
+  std::uint8_t* region_band_ = nullptr;    // one region's mark, dilated into its band
+  std::uint8_t* morph_scratch_ = nullptr;  // the dilation's intermediate image
+  std::uint8_t* morph_row_scratch_ = nullptr;  // one row with the square's reach
+  float* ring_x_ = nullptr;  // the fit's points: ring pixel columns,
+  float* ring_y_ = nullptr;  // rows
+  float* ring_d_ = nullptr;  // and disparities
+  std::int32_t* visited_by_ = nullptr;  // reflections step: the last region that visited a pixel
+  std::int32_t* component_ = nullptr;   // reflections step: a component's pixels
+  aligned_buffer memory_{};
 };
 
 TRISTEREO_NAMESPACE_END

@@ -17,8 +17,9 @@
 //      leaves a window in fragments that a plane fit cannot use.
 // Labels are 1..count in the raster order of each region's first pixel; 0 is not specular.
 //
-// A specular_regions object is configured once for an image size: it takes all its memory then
-// (its own, or carved from a caller's workspace) and compute() never allocates.
+// A specular_regions object is built for one image size: its constructor checks the parameters
+// and takes all its memory (its own, or the caller's: required_bytes()), and compute() never
+// allocates.
 #pragma once
 
 #include "../core/config.hpp"
@@ -31,6 +32,7 @@
 #include "../core/memory.hpp"
 #include "../core/status.hpp"
 #include "../core/workspace.hpp"
+#include "binary_morphology.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
 
@@ -59,53 +61,6 @@ struct specular_region {
 
 namespace detail {
 
-// Erosion (AND) or dilation (OR) of 0/1 bytes over the window [x - r, x + r] of a row, clipped
-// at the ends: outside counts as set for an erosion and as unset for a dilation, so it never
-// decides. pad: n + 2r bytes of scratch. Whole-row AND/OR loops, which the compiler vectorises.
-inline void binary_morph_row(const std::uint8_t* src, std::uint8_t* dst, int n, int r, bool erode,
-                             std::uint8_t* pad) noexcept {
-  const std::size_t rs = static_cast<std::size_t>(r), ns = static_cast<std::size_t>(n);
-  std::memset(pad, erode ? 1 : 0, rs);
-  std::memcpy(pad + rs, src, ns);
-  std::memset(pad + rs + ns, erode ? 1 : 0, rs);
-  std::memcpy(dst, pad, ns);
-  for (int k = 1; k <= 2 * r; ++k) {
-    const std::uint8_t* p = pad + k;
-    if (erode)
-      for (int x = 0; x < n; ++x) dst[x] = static_cast<std::uint8_t>(dst[x] & p[x]);
-    else
-      for (int x = 0; x < n; ++x) dst[x] = static_cast<std::uint8_t>(dst[x] | p[x]);
-  }
-}
-
-// The same along columns: row y of dst combines rows y - r .. y + r of src (clipped).
-inline void binary_morph_columns(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst,
-                                 int r, bool erode) noexcept {
-  const int w = src.width, h = src.height;
-  for (int y = 0; y < h; ++y) {
-    const int lo = y - r < 0 ? 0 : y - r, hi = y + r >= h ? h - 1 : y + r;
-    std::uint8_t* d = dst.row(y);
-    std::memcpy(d, src.row(lo), static_cast<std::size_t>(w));
-    for (int yy = lo + 1; yy <= hi; ++yy) {
-      const std::uint8_t* a = src.row(yy);
-      if (erode)
-        for (int x = 0; x < w; ++x) d[x] = static_cast<std::uint8_t>(d[x] & a[x]);
-      else
-        for (int x = 0; x < w; ++x) d[x] = static_cast<std::uint8_t>(d[x] | a[x]);
-    }
-  }
-}
-
-// Square (2r+1)^2 erosion or dilation of a 0/1 image, clipped at the border; tmp: same size,
-// pad: width + 2r bytes. src and dst may be the same image.
-inline void binary_morph_square(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst,
-                                image_view<std::uint8_t> tmp, int r, bool erode,
-                                std::uint8_t* pad) noexcept {
-  for (int y = 0; y < src.height; ++y)
-    binary_morph_row(src.row(y), tmp.row(y), src.width, r, erode, pad);
-  binary_morph_columns(tmp, dst, r, erode);
-}
-
 // Union-find over provisional labels: parent[i] <= i, so a forward pass resolves every root.
 inline std::int32_t region_find_root(std::int32_t* parent, std::int32_t i) noexcept {
   while (parent[i] != i) {
@@ -129,13 +84,104 @@ inline std::int32_t region_unite(std::int32_t* parent, std::int32_t a, std::int3
 
 class specular_regions {
  public:
-  specular_regions() noexcept = default;
+  // Checks the parameters and allocates everything compute() needs; state() says how it went.
+  specular_regions(int width, int height, const specular_parameters& parameters = {}) noexcept {
+    state_ = configure(width, height, parameters);
+    if (state_)
+      state_ = detail::allocate_stage(*this, memory_, "specular regions: cannot allocate");
+  }
+  // Runs in caller memory (at least required_bytes(), cache-line aligned).
+  specular_regions(int width, int height, const specular_parameters& parameters,
+                   std::byte* memory, std::size_t bytes) noexcept {
+    state_ = configure(width, height, parameters);
+    if (state_)
+      state_ = detail::place_stage(*this, memory, bytes,
+                                   "specular regions: memory smaller than required_bytes()");
+  }
   specular_regions(const specular_regions&) = delete;
   specular_regions& operator=(const specular_regions&) = delete;
+  // Movable: every pointer it holds points into its heap block or the caller's memory.
   specular_regions(specular_regions&&) noexcept = default;
   specular_regions& operator=(specular_regions&&) noexcept = default;
 
-  static status check(int width, int height, const specular_parameters& p) noexcept {
+  // Bytes of caller memory the second constructor needs (0 when the arguments are invalid).
+  static std::size_t required_bytes(int width, int height,
+                                    const specular_parameters& parameters = {}) noexcept {
+    specular_regions probe;
+    if (!probe.configure(width, height, parameters)) return 0;
+    workspace sizing;
+    probe.layout(sizing);
+    return sizing.used();
+  }
+  static status validate(int width, int height, const specular_parameters& parameters) noexcept {
+    specular_regions probe;
+    return probe.configure(width, height, parameters);
+  }
+
+  const status& state() const noexcept { return state_; }
+  const specular_parameters& parameters() const noexcept { return params_; }
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+
+  // Finds the regions of a DoLP image; labels receives 0 or the region's label per pixel.
+  status compute(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
+    if (!state_) return {errc::not_initialized, state_.message()};
+    count_ = 0;
+    if (status s = check_images(dolp, labels); !s) return s;
+    threshold(dolp);
+    if (const int r = params_.cleanup_radius; r > 0) clean_up(r);
+    label_components(labels);
+    if (params_.fill_spans && count_ > 0) {
+      fill_spans(dolp, labels);
+      mask_of(labels);
+      count_ = 0;
+      label_components(labels);
+    }
+    return {};
+  }
+
+  // The regions of the last compute(), in label order (regions()[i].label == i + 1).
+  const specular_region* regions() const noexcept { return regions_; }
+  int count() const noexcept { return count_; }
+  // The cleaned candidate mask of the last compute() (1 = specular, before the area filter).
+  image_view<const std::uint8_t> cleaned_mask() const noexcept { return candidates_; }
+
+  // For detail::allocate_stage / place_stage.
+  bool layout(workspace& ws) noexcept {
+    const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+    std::uint8_t* candidates = ws.take<std::uint8_t>(pixels);
+    std::uint8_t* morph_scratch = ws.take<std::uint8_t>(pixels);
+    morph_row_scratch_ =
+        ws.take<std::uint8_t>(static_cast<std::size_t>(width_ + 2 * params_.cleanup_radius));
+    parent_ = ws.take<std::int32_t>(labels_capacity_);
+    area_then_label_ = ws.take<std::int32_t>(labels_capacity_);
+    regions_ = ws.take<specular_region>(region_capacity_);
+    column_label_ = ws.take<std::int32_t>(static_cast<std::size_t>(width_));
+    column_y_ = ws.take<std::int32_t>(static_cast<std::size_t>(width_));
+    column_polarized_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width_));
+    candidates_ = {candidates, width_, height_, width_};
+    morph_scratch_ = {morph_scratch, width_, height_, width_};
+    return candidates && morph_scratch && morph_row_scratch_ && parent_ && area_then_label_ &&
+           regions_ && column_label_ && column_y_ && column_polarized_;
+  }
+
+ private:
+  specular_regions() noexcept = default;
+
+  status configure(int width, int height, const specular_parameters& p) noexcept {
+    if (status s = check_parameters(width, height, p); !s) return s;
+    width_ = width;
+    height_ = height;
+    params_ = p;
+    // a new provisional label needs a background pixel on its left: at most ceil(w / 2) per row
+    labels_capacity_ =
+        static_cast<std::size_t>(height) * static_cast<std::size_t>((width + 1) / 2) + 1;
+    region_capacity_ = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) /
+                           static_cast<std::size_t>(p.min_area) +
+                       1;
+    return {};
+  }
+  static status check_parameters(int width, int height, const specular_parameters& p) noexcept {
     if (width < 1 || height < 1)
       return {errc::empty_image, "specular regions: image size must be positive"};
     if (!(p.dolp_threshold > 0.0f && p.dolp_threshold <= 1.0f))
@@ -153,40 +199,8 @@ class specular_regions {
     return {};
   }
 
-  // Bytes of workspace configure(..., ws) takes (0 when the arguments are invalid).
-  static std::size_t workspace_bytes(int width, int height, const specular_parameters& p) noexcept {
-    if (!check(width, height, p)) return 0;
-    specular_regions probe;
-    workspace sizing;
-    probe.layout(width, height, p, sizing);
-    return sizing.used();
-  }
-
-  // Checks the parameters and allocates everything compute() needs.
-  status configure(int width, int height, const specular_parameters& p) noexcept {
-    state_ = check(width, height, p);
-    if (!state_) return state_;
-    memory_.release();
-    if (!memory_.reset(workspace_bytes(width, height, p)))
-      return state_ = {errc::out_of_memory, "specular regions: cannot allocate"};
-    workspace ws(memory_.data(), memory_.size());
-    return configure(width, height, p, ws);
-  }
-  // The same in caller memory (ws must hold workspace_bytes()).
-  status configure(int width, int height, const specular_parameters& p, workspace& ws) noexcept {
-    state_ = check(width, height, p);
-    if (!state_) return state_;
-    if (!layout(width, height, p, ws) || ws.overflowed())
-      return state_ = {errc::out_of_memory, "specular regions: workspace too small"};
-    count_ = 0;
-    return state_;
-  }
-  const status& state() const noexcept { return state_; }
-
-  // Finds the regions of a DoLP image; labels receives 0 or the region's label per pixel.
-  status compute(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
-    if (!state_) return {errc::not_initialized, "specular regions: not configured"};
-    count_ = 0;
+  status check_images(image_view<const float> dolp,
+                      image_view<std::int32_t> labels) const noexcept {
     if (status s = check_view(dolp, "specular regions: empty DoLP image",
                               "specular regions: DoLP stride smaller than width");
         !s)
@@ -195,92 +209,70 @@ class specular_regions {
       return {errc::size_mismatch, "specular regions: images differ from the configured size"};
     if (labels.data == nullptr || labels.stride < labels.width)
       return {errc::bad_stride, "specular regions: label stride smaller than width"};
-    const int w = width_, h = height_;
-    const float t = params_.dolp_threshold;
-    for (int y = 0; y < h; ++y) {
-      const float* d = dolp.row(y);
-      std::uint8_t* m = mask_.row(y);
-      for (int x = 0; x < w; ++x) m[x] = static_cast<std::uint8_t>(d[x] >= t);
-    }
-    if (const int r = params_.cleanup_radius; r > 0) {
-      detail::binary_morph_square(mask_, mask_, tmp_, r, true, pad_);  // opening: speckles go
-      detail::binary_morph_square(mask_, mask_, tmp_, r, false, pad_);
-      detail::binary_morph_square(mask_, mask_, tmp_, r, false, pad_);  // closing: holes fill
-      detail::binary_morph_square(mask_, mask_, tmp_, r, true, pad_);
-    }
-    label_components(labels);
-    if (params_.fill_spans && count_ > 0) {
-      fill_spans(dolp, labels);
-      for (int y = 0; y < h; ++y) {
-        const std::int32_t* l = labels.row(y);
-        std::uint8_t* m = mask_.row(y);
-        for (int x = 0; x < w; ++x) m[x] = static_cast<std::uint8_t>(l[x] != 0);
-      }
-      count_ = 0;
-      label_components(labels);
-    }
     return {};
   }
 
-  // The regions of the last compute(), in label order (regions()[i].label == i + 1).
-  const specular_region* regions() const noexcept { return regions_; }
-  int count() const noexcept { return count_; }
-  // The cleaned candidate mask of the last compute() (1 = specular, before the area filter).
-  image_view<const std::uint8_t> cleaned_mask() const noexcept { return mask_; }
-  const specular_parameters& parameters() const noexcept { return params_; }
-
- private:
-  bool layout(int width, int height, const specular_parameters& p, workspace& ws) noexcept {
-    width_ = width;
-    height_ = height;
-    params_ = p;
-    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    // a new provisional label needs a background pixel on its left: at most ceil(w / 2) per row
-    labels_capacity_ =
-        static_cast<std::size_t>(height) * static_cast<std::size_t>((width + 1) / 2) + 1;
-    region_capacity_ = pixels / static_cast<std::size_t>(p.min_area) + 1;
-    std::uint8_t* m = ws.take<std::uint8_t>(pixels);
-    std::uint8_t* t = ws.take<std::uint8_t>(pixels);
-    pad_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width + 2 * p.cleanup_radius));
-    parent_ = ws.take<std::int32_t>(labels_capacity_);
-    area_ = ws.take<std::int32_t>(labels_capacity_);
-    regions_ = ws.take<specular_region>(region_capacity_);
-    column_label_ = ws.take<std::int32_t>(static_cast<std::size_t>(width));
-    column_y_ = ws.take<std::int32_t>(static_cast<std::size_t>(width));
-    column_polarized_ = ws.take<std::uint8_t>(static_cast<std::size_t>(width));
-    mask_ = {m, width, height, width};
-    tmp_ = {t, width, height, width};
-    return m && t && pad_ && parent_ && area_ && regions_ && column_label_ && column_y_ && column_polarized_;
+  // Step 1: candidates where DoLP >= the threshold.
+  void threshold(image_view<const float> dolp) noexcept {
+    const float t = params_.dolp_threshold;
+    for (int y = 0; y < height_; ++y) {
+      const float* d = dolp.row(y);
+      std::uint8_t* m = candidates_.row(y);
+      for (int x = 0; x < width_; ++x) m[x] = static_cast<std::uint8_t>(d[x] >= t);
+    }
+  }
+  // Step 2: opening (speckles go), then closing (holes fill).
+  void clean_up(int r) noexcept {
+    auto morph = [&](bool erode) {
+      detail::binary_morph_square(candidates_, candidates_, morph_scratch_, r, erode,
+                                  morph_row_scratch_);
+    };
+    morph(true);
+    morph(false);
+    morph(false);
+    morph(true);
+  }
+  // The candidates again from labels (after step 4).
+  void mask_of(image_view<const std::int32_t> labels) noexcept {
+    for (int y = 0; y < height_; ++y) {
+      const std::int32_t* l = labels.row(y);
+      std::uint8_t* m = candidates_.row(y);
+      for (int x = 0; x < width_; ++x) m[x] = static_cast<std::uint8_t>(l[x] != 0);
+    }
   }
 
   // Step 4 on final labels: rows first, then columns (which see the rows' fill).
   void fill_spans(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
-    const int w = width_, h = height_, gap = params_.max_span_gap;
+    for (int y = 0; y < height_; ++y) fill_row_spans(dolp.row(y), labels.row(y));
+    fill_column_spans(dolp, labels);
+  }
+  void fill_row_spans(const float* d, std::int32_t* l) const noexcept {
+    const int gap = params_.max_span_gap;
     const float low = params_.span_min_dolp;
-    for (int y = 0; y < h; ++y) {
-      std::int32_t* l = labels.row(y);
-      const float* d = dolp.row(y);
-      int last = -1;  // the previous labelled pixel of the row
-      bool polarized = true;  // every pixel since then has DoLP >= low (NaN has not)
-      for (int x = 0; x < w; ++x) {
-        if (!l[x]) {
-          polarized = polarized && d[x] >= low;
-          continue;
-        }
-        if (last >= 0 && l[last] == l[x] && x - last - 1 <= gap && polarized)
-          for (int k = last + 1; k < x; ++k) l[k] = l[x];
-        last = x;
-        polarized = true;
+    int last = -1;          // the previous labelled pixel of the row
+    bool polarized = true;  // every pixel since then has DoLP >= low (NaN has not)
+    for (int x = 0; x < width_; ++x) {
+      if (!l[x]) {
+        polarized = polarized && d[x] >= low;
+        continue;
       }
+      if (last >= 0 && l[last] == l[x] && x - last - 1 <= gap && polarized)
+        for (int k = last + 1; k < x; ++k) l[k] = l[x];
+      last = x;
+      polarized = true;
     }
-    for (int x = 0; x < w; ++x) {
+  }
+  void fill_column_spans(image_view<const float> dolp, image_view<std::int32_t> labels) noexcept {
+    const int gap = params_.max_span_gap;
+    const float low = params_.span_min_dolp;
+    for (int x = 0; x < width_; ++x) {
       column_y_[x] = -1;
       column_polarized_[x] = 1;
     }
-    for (int y = 0; y < h; ++y) {
+    for (int y = 0; y < height_; ++y) {
       const std::int32_t* l = labels.row(y);
       const float* d = dolp.row(y);
-      for (int x = 0; x < w; ++x) {
+      for (int x = 0; x < width_; ++x) {
         if (!l[x]) {
           column_polarized_[x] = static_cast<std::uint8_t>(column_polarized_[x] && d[x] >= low);
           continue;
@@ -295,17 +287,25 @@ class specular_regions {
     }
   }
 
+  // Step 3: pass 1 gives provisional labels, then each component's area decides its final
+  // label (or 0), and pass 2 writes those and the boxes.
   void label_components(image_view<std::int32_t> labels) noexcept {
-    const int w = width_, h = height_;
+    const std::int32_t next = provisional_labels(labels);
+    count_root_areas(labels, next);
+    number_regions(next);
+    final_labels(labels);
+  }
+
+  // Pass 1: provisional labels, their equivalences in parent_. Returns one past the last label.
+  std::int32_t provisional_labels(image_view<std::int32_t> labels) noexcept {
     const bool eight = params_.neighbours == connectivity::eight;
     std::int32_t next = 1;
     parent_[0] = 0;
-    // pass 1: provisional labels, equivalences in parent_
-    for (int y = 0; y < h; ++y) {
-      const std::uint8_t* m = mask_.row(y);
+    for (int y = 0; y < height_; ++y) {
+      const std::uint8_t* m = candidates_.row(y);
       std::int32_t* l = labels.row(y);
       const std::int32_t* up = y > 0 ? labels.row(y - 1) : nullptr;
-      for (int x = 0; x < w; ++x) {
+      for (int x = 0; x < width_; ++x) {
         if (!m[x]) {
           l[x] = 0;
           continue;
@@ -321,7 +321,7 @@ class specular_regions {
           join(up[x]);
           if (eight) {
             if (x > 0) join(up[x - 1]);
-            if (x + 1 < w) join(up[x + 1]);
+            if (x + 1 < width_) join(up[x + 1]);
           }
         }
         if (id == 0) {
@@ -331,35 +331,43 @@ class specular_regions {
         l[x] = id;
       }
     }
-    // resolve roots (parent <= self) and count each component's area
+    return next;
+  }
+  // Resolves the roots (parent <= self) and counts each component's area at its root.
+  void count_root_areas(image_view<const std::int32_t> labels, std::int32_t next) noexcept {
     for (std::int32_t i = 1; i < next; ++i) {
       parent_[i] = parent_[parent_[i]];
-      area_[i] = 0;
+      area_then_label_[i] = 0;
     }
-    for (int y = 0; y < h; ++y) {
+    for (int y = 0; y < height_; ++y) {
       const std::int32_t* l = labels.row(y);
-      for (int x = 0; x < w; ++x)
-        if (l[x]) ++area_[parent_[l[x]]];
+      for (int x = 0; x < width_; ++x)
+        if (l[x]) ++area_then_label_[parent_[l[x]]];
     }
-    // final labels: roots in increasing order are in the raster order of their first pixel
+  }
+  // Each root's area becomes its final label (0: too small). Roots in increasing order are in
+  // the raster order of their first pixel.
+  void number_regions(std::int32_t next) noexcept {
     for (std::int32_t i = 1; i < next; ++i) {
       if (parent_[i] != i) continue;
-      if (area_[i] >= params_.min_area) {
+      if (area_then_label_[i] >= params_.min_area) {
         specular_region& r = regions_[count_];
         r.label = ++count_;
-        r.area = area_[i];
-        r.box = {w, h, -1, -1};
-        area_[i] = r.label;
+        r.area = area_then_label_[i];
+        r.box = {width_, height_, -1, -1};
+        area_then_label_[i] = r.label;
       } else {
-        area_[i] = 0;
+        area_then_label_[i] = 0;
       }
     }
-    // pass 2: final labels and boxes
-    for (int y = 0; y < h; ++y) {
+  }
+  // Pass 2: final labels and boxes.
+  void final_labels(image_view<std::int32_t> labels) noexcept {
+    for (int y = 0; y < height_; ++y) {
       std::int32_t* l = labels.row(y);
-      for (int x = 0; x < w; ++x) {
+      for (int x = 0; x < width_; ++x) {
         if (!l[x]) continue;
-        const std::int32_t f = area_[parent_[l[x]]];
+        const std::int32_t f = area_then_label_[parent_[l[x]]];
         l[x] = f;
         if (f) {
           pixel_box& b = regions_[f - 1].box;
@@ -372,20 +380,23 @@ class specular_regions {
     }
   }
 
-  aligned_buffer memory_;
-  status state_{errc::not_initialized, "specular regions: not configured"};
+  status state_{errc::not_initialized, "specular regions: not constructed"};
   specular_parameters params_;
   int width_ = 0, height_ = 0;
   std::size_t labels_capacity_ = 0, region_capacity_ = 0;
-  image_view<std::uint8_t> mask_, tmp_;
-  std::uint8_t* pad_ = nullptr;
-  std::int32_t* parent_ = nullptr;
-  std::int32_t* area_ = nullptr;
+  image_view<std::uint8_t> candidates_;     // steps 1, 2: 1 where specular
+  image_view<std::uint8_t> morph_scratch_;  // step 2: between the row and the column pass
+  std::uint8_t* morph_row_scratch_ = nullptr;  // step 2: one row with the square's reach
+  std::int32_t* parent_ = nullptr;  // step 3: union-find over provisional labels
+  // step 3, per provisional root: its area (pixels) while counting, then its final label
+  // (0: smaller than min_area)
+  std::int32_t* area_then_label_ = nullptr;
   specular_region* regions_ = nullptr;
   std::int32_t* column_label_ = nullptr;  // step 4: per column, the last labelled pixel's label
   std::int32_t* column_y_ = nullptr;      // and row (-1: none yet)
   std::uint8_t* column_polarized_ = nullptr;  // and whether the DoLP stayed >= span_min_dolp since
   int count_ = 0;
+  aligned_buffer memory_{};
 };
 
 TRISTEREO_NAMESPACE_END
