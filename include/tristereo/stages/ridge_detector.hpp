@@ -62,11 +62,11 @@
 #include <cstring>
 
 #include "../core/executor.hpp"
+#include "../core/workspace.hpp"
 #include "gradients.hpp"
+#include "ridge_filters.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
-
-enum class ridge_polarity : std::uint8_t { both, bright, dark };
 
 struct ridge_parameters {
   static constexpr int max_scales = 8;
@@ -150,86 +150,77 @@ class ridge_detector {
   // The line response R of the last compute() (after the width guard, before coherence and the
   // probability mapping), grey levels; for tuning and tests.
   image_view<const float> response() const noexcept {
-    return {row_of(channel(0), 0), width_, height_, stride_};
+    return {row_of(tensor(0), 0), width_, height_, stride_};
   }
 
   // For detail::allocate_stage / place_stage.
   bool layout(workspace& ws) noexcept {
     const std::size_t image_floats =
         static_cast<std::size_t>(stride_) * static_cast<std::size_t>(height_);
-    float* a = ws.take<float>(image_floats);
-    float* b = ws.take<float>(image_floats);
-    float* c = ws.take<float>(3 * image_floats);
+    const std::size_t work_floats =
+        (4 * static_cast<std::size_t>(bands_) + 1) * static_cast<std::size_t>(stride_);
+    float* smoothed0 = ws.take<float>(image_floats);
+    float* smoothed1 = ws.take<float>(image_floats);
+    float* tensor = ws.take<float>(3 * image_floats);
     // per band 4 working rows and the row pointers; one zero row
-    float* r = ws.take<float>((4 * static_cast<std::size_t>(bands_) + 1) *
-                              static_cast<std::size_t>(stride_));
-    const float** ptrs =
+    float* work_rows = ws.take<float>(work_floats);
+    const float** pointers =
         ws.take<const float*>(static_cast<std::size_t>(bands_) * pointers_per_band);
     if (ws.sizing() || ws.overflowed()) return false;
-    smooth_[0] = a;
-    smooth_[1] = b;
-    channels_ = c;
-    rows_ = r;
-    row_ptrs_ = ptrs;
+    smoothed_[0] = smoothed0;
+    smoothed_[1] = smoothed1;
+    tensor_ = tensor;
+    work_rows_ = work_rows;
+    row_pointers_ = pointers;
     // zero: the padding of the tensor channels and the zero row stay so
-    std::memset(a, 0, image_floats * sizeof(float));
-    std::memset(b, 0, image_floats * sizeof(float));
-    std::memset(c, 0, 3 * image_floats * sizeof(float));
-    std::memset(r, 0,
-                (4 * static_cast<std::size_t>(bands_) + 1) * static_cast<std::size_t>(stride_) *
-                    sizeof(float));
+    std::memset(smoothed0, 0, image_floats * sizeof(float));
+    std::memset(smoothed1, 0, image_floats * sizeof(float));
+    std::memset(tensor, 0, 3 * image_floats * sizeof(float));
+    std::memset(work_rows, 0, work_floats * sizeof(float));
     return true;
   }
 
  private:
   using bf = simd::batch<float, A>;
+  using kernel = detail::ridge_kernel;
   static constexpr int n = static_cast<int>(simd::lanes<float, A>());
   // Columns of replicated border on either side of every float row (the reach of the widest
   // smoothing kernel and of the two-sided samples).
   static constexpr int pad = 32;
-  static constexpr int max_radius = 24;  // ceil(3 x 8)
-  static constexpr int max_reach = 24;   // rows either side any pass reads
+  static constexpr int max_reach = 24;  // rows either side any pass reads
   static constexpr int pointers_per_band = 2 * max_reach + 1;
   static constexpr int max_bands = 16;  // independent row ranges, each with its own working rows
+  static_assert(detail::ridge_max_radius <= max_reach && max_reach <= pad, "rows and columns");
 
   ridge_detector() noexcept = default;
 
-  // 1 / (1 + exp(-z)). exp(u) for u = -z clamped to [-16, 16] (p within 1.2e-7 of 0 or 1 beyond)
-  // as exp(u / 32)^32, a degree-7 Taylor polynomial squared five times: relative error below
-  // 1e-5, arithmetic only (xsimd's exp trips GCC 12's maybe-uninitialized on AVX-512).
-  static bf logistic(const bf& z) noexcept {
-    const bf v = simd::min_f32<A>(bf(16.0f), simd::max_f32<A>(bf(-16.0f), -z)) * bf(1.0f / 32.0f);
-    bf e = bf(1.0f / 5040.0f);
-    e = xsimd::fma(e, v, bf(1.0f / 720.0f));
-    e = xsimd::fma(e, v, bf(1.0f / 120.0f));
-    e = xsimd::fma(e, v, bf(1.0f / 24.0f));
-    e = xsimd::fma(e, v, bf(1.0f / 6.0f));
-    e = xsimd::fma(e, v, bf(0.5f));
-    e = xsimd::fma(e, v, bf(1.0f));
-    e = xsimd::fma(e, v, bf(1.0f));
-    for (int i = 0; i < 5; ++i) e = e * e;
-    return bf(1.0f) / (bf(1.0f) + e);
-  }
-
-  struct kernel {
-    int radius = 0;
-    float taps[max_radius + 1] = {};
-  };
-  static kernel gaussian(float sigma) noexcept {
-    kernel k;
-    k.radius = static_cast<int>(std::ceil(3.0f * sigma));
-    k.radius = k.radius < 1 ? 1 : (k.radius > max_radius ? max_radius : k.radius);
-    double sum = 0;
-    double t[max_radius + 1];
-    for (int i = 0; i <= k.radius; ++i) {
-      t[i] = std::exp(-0.5 * i * i / (static_cast<double>(sigma) * sigma));
-      sum += i == 0 ? t[i] : 2 * t[i];
-    }
-    for (int i = 0; i <= k.radius; ++i) k.taps[i] = static_cast<float>(t[i] / sum);
-    return k;
-  }
-
   status configure(int width, int height, const ridge_parameters& p) noexcept {
+    if (status s = check_parameters(width, height, p); !s) return s;
+    width_ = width;
+    height_ = height;
+    parameters_ = p;
+    bands_ = height < max_bands ? height : max_bands;
+    rows_per_band_ = (height + bands_ - 1) / bands_;
+    stride_ =
+        static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width) + 2 * pad + 16, 16));
+    float previous = 0.0f;
+    for (int i = 0; i <= p.scale_count; ++i) {
+      // index scale_count is the guard
+      const float s = i < p.scale_count ? p.scales[i] : p.guard_scale;
+      if (s <= 0.0f) break;
+      sigma_[i] = s;
+      smoothing_steps_[i] = detail::ridge_gaussian(std::sqrt(s * s - previous * previous));
+      previous = s;
+      // the two-sided samples: D = max(2, 2 s) along an axis, D / sqrt 2 per axis on a diagonal
+      const float d = 2.0f * s > 2.0f ? 2.0f * s : 2.0f;
+      side_axis_[i] = static_cast<int>(std::lround(d));
+      side_diagonal_[i] = static_cast<int>(std::lround(d / 1.41421356f));
+      side_diagonal_[i] = side_diagonal_[i] < 1 ? 1 : side_diagonal_[i];
+    }
+    if (p.coherence_sigma > 0.0f) coherence_kernel_ = detail::ridge_gaussian(p.coherence_sigma);
+    return {};
+  }
+  static status check_parameters(int width, int height, const ridge_parameters& p) noexcept {
     if (width <= 0 || height <= 0)
       return {errc::empty_image, "ridge detector: image size must be positive"};
     if (p.scale_count < 1 || p.scale_count > ridge_parameters::max_scales)
@@ -249,28 +240,6 @@ class ridge_detector {
       return {errc::bad_parameter, "ridge detector: coherence sigma must be 0 or in [0.5, 8] px"};
     if (!std::isfinite(p.midpoint) || !(p.softness > 0.0f) || !std::isfinite(p.softness))
       return {errc::bad_parameter, "ridge detector: midpoint must be finite and softness positive"};
-    width_ = width;
-    height_ = height;
-    parameters_ = p;
-    bands_ = height < max_bands ? height : max_bands;
-    rows_per_band_ = (height + bands_ - 1) / bands_;
-    stride_ =
-        static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width) + 2 * pad + 16, 16));
-    float previous = 0.0f;
-    for (int i = 0; i <= p.scale_count; ++i) {
-      // index scale_count is the guard
-      const float s = i < p.scale_count ? p.scales[i] : p.guard_scale;
-      if (s <= 0.0f) break;
-      sigma_[i] = s;
-      increments_[i] = gaussian(std::sqrt(s * s - previous * previous));
-      previous = s;
-      // the two-sided samples: D = max(2, 2 s) along an axis, D / sqrt 2 per axis on a diagonal
-      const float d = 2.0f * s > 2.0f ? 2.0f * s : 2.0f;
-      axis_[i] = static_cast<int>(std::lround(d));
-      diagonal_[i] = static_cast<int>(std::lround(d / 1.41421356f));
-      diagonal_[i] = diagonal_[i] < 1 ? 1 : diagonal_[i];
-    }
-    if (p.coherence_sigma > 0.0f) coherence_ = gaussian(p.coherence_sigma);
     return {};
   }
 
@@ -293,15 +262,18 @@ class ridge_detector {
   // Row y (0 ... height-1) of a padded float image; column 0 is `pad` floats in.
   float* row_of(float* base, int y) const noexcept { return base + y * stride_ + pad; }
   const float* row_of(const float* base, int y) const noexcept { return base + y * stride_ + pad; }
-  float* channel(int c) const noexcept { return channels_ + c * stride_ * height_; }
+  // Channel c of the tensor: 0 R, 1 R^2 cos 2t, 2 R^2 sin 2t.
+  float* tensor(int c) const noexcept { return tensor_ + c * stride_ * height_; }
   int clamp_row(int y) const noexcept { return y < 0 ? 0 : (y >= height_ ? height_ - 1 : y); }
 
   float* band_rows(int b) const noexcept {
-    return rows_ + 4 * static_cast<std::ptrdiff_t>(b) * stride_;
+    return work_rows_ + 4 * static_cast<std::ptrdiff_t>(b) * stride_;
   }
-  const float** band_pointers(int b) const noexcept { return row_ptrs_ + b * pointers_per_band; }
+  const float** band_pointers(int b) const noexcept {
+    return row_pointers_ + b * pointers_per_band;
+  }
   const float* zero_row() const noexcept {
-    return rows_ + 4 * static_cast<std::ptrdiff_t>(bands_) * stride_ + pad;
+    return work_rows_ + 4 * static_cast<std::ptrdiff_t>(bands_) * stride_ + pad;
   }
 
   // f(band, first row, end row) for every band, on the executor.
@@ -322,39 +294,44 @@ class ridge_detector {
     }
   }
 
+  using pass = detail::ridge_pass;
+
+  // The passes up to the tensor: the image as float, then per scale (the guard last) the
+  // smoothing from the previous scale and the response.
   template <class Executor>
   void run(image_view<const std::uint8_t> image, Executor& executor) noexcept {
-    // the image as float, borders replicated
     for_bands(executor, [&](int, int y0, int y1) {
-      for (int y = y0; y < y1; ++y) {
-        const std::uint8_t* src = image.row(y);
-        float* dst = row_of(smooth_[0], y);
-        for (int x = 0; x < width_; x += n) {
-          bf v;
-          if (x + n <= width_) {
-            v = simd::load_as_float<A>(src + x);
-          } else {
-            alignas(64) std::uint8_t tail[64] = {};
-            std::memcpy(tail, src + x, static_cast<std::size_t>(width_ - x));
-            v = simd::load_as_float<A>(tail);
-          }
-          simd::store(dst + x, v);
-        }
-        replicate(dst);
-      }
+      for (int y = y0; y < y1; ++y) convert_row(image.row(y), row_of(smoothed_[0], y));
     });
     int current = 0;
     const int count = parameters_.scale_count;
     for (int i = 0; i <= count; ++i) {
       if (i == count && !(parameters_.guard_scale > 0.0f)) break;
-      float* src = smooth_[current];
-      float* dst = smooth_[1 - current];
+      float* src = smoothed_[current];
+      float* dst = smoothed_[1 - current];
       const pass mode = i == count ? pass::guard : (i == 0 ? pass::first : pass::better);
-      for_bands(executor,
-                [&](int b, int y0, int y1) { smooth(b, y0, y1, src, dst, increments_[i]); });
+      for_bands(executor, [&](int b, int y0, int y1) {
+        smooth(b, y0, y1, src, dst, smoothing_steps_[i]);
+      });
       for_bands(executor, [&](int b, int y0, int y1) { respond(b, y0, y1, dst, i, mode); });
       current = 1 - current;
     }
+  }
+
+  // One row of the image as float, borders replicated.
+  void convert_row(const std::uint8_t* src, float* dst) const noexcept {
+    for (int x = 0; x < width_; x += n) {
+      bf v;
+      if (x + n <= width_) {
+        v = simd::load_as_float<A>(src + x);
+      } else {
+        alignas(64) std::uint8_t tail[64] = {};
+        std::memcpy(tail, src + x, static_cast<std::size_t>(width_ - x));
+        v = simd::load_as_float<A>(tail);
+      }
+      simd::store(dst + x, v);
+    }
+    replicate(dst);
   }
 
   // dst = src smoothed by k, vertically then horizontally; rows clamped, columns replicated.
@@ -366,181 +343,80 @@ class ridge_detector {
     for (int y = y0; y < y1; ++y) {
       for (int j = -r; j <= r; ++j) rows[j + r] = row_of(src, clamp_row(y + j));
       // vertical, over the padded columns too (the horizontal pass reads them)
-      for (int x = -pad; x < width_ + pad; x += n) {
-        bf acc = bf(k.taps[0]) * simd::load<float, A>(rows[r] + x);
-        for (int j = 1; j <= r; ++j)
-          acc = xsimd::fma(
-              bf(k.taps[j]),
-              simd::load<float, A>(rows[r - j] + x) + simd::load<float, A>(rows[r + j] + x), acc);
-        simd::store(tmp + pad + x, acc);
-      }
+      for (int x = -pad; x < width_ + pad; x += n)
+        simd::store(tmp + pad + x, detail::ridge_smooth_column<A>(rows, k, x));
       const float* t = tmp + pad;
       float* out = row_of(dst, y);
-      for (int x = 0; x < width_; x += n) {
-        bf acc = bf(k.taps[0]) * simd::load<float, A>(t + x);
-        for (int j = 1; j <= r; ++j)
-          acc = xsimd::fma(bf(k.taps[j]),
-                           simd::load<float, A>(t + x - j) + simd::load<float, A>(t + x + j), acc);
-        simd::store(out + x, acc);
-      }
+      for (int x = 0; x < width_; x += n) simd::store(out + x, detail::ridge_smooth_row<A>(t, k, x));
       replicate(out);
     }
   }
 
-  enum class pass : std::uint8_t { first, better, guard };
-
-  // The response of scale i on the smoothed image L. first: sets the channels; better: keeps
+  // The response of scale i on the smoothed image L. first: sets the tensor; better: keeps
   // the best over the scales so far; guard: scales the best by the width guard.
   void respond(int band, int y0, int y1, float* L, int i, pass mode) const noexcept {
     const float s = sigma_[i];
-    const int da = axis_[i], dd = diagonal_[i];
+    const int da = side_axis_[i], dd = side_diagonal_[i];
     const int reach = da > dd ? da : dd;
     const float** rows = band_pointers(band) + max_reach;  // rows[j]: row y + j, clamped
-    const bf s2x2(2.0f * (s * s + 0.25f)), half(0.5f), quarter(0.25f), zero(0.0f), one(1.0f),
-        two(2.0f), tiny(1e-20f);
-    const ridge_polarity pol = parameters_.polarity;
-    float* w_ch = channel(0);
-    float* c_ch = channel(1);
-    float* s_ch = channel(2);
+    const bf scale2(2.0f * (s * s + 0.25f));
     for (int y = y0; y < y1; ++y) {
       for (int j = -reach; j <= reach; ++j) rows[j] = row_of(L, clamp_row(y + j));
-      const float* up = rows[-1];
-      const float* mid = rows[0];
-      const float* down = rows[1];
-      float* wr = row_of(w_ch, y);
-      float* cr = row_of(c_ch, y);
-      float* sr = row_of(s_ch, y);
+      float* best = row_of(tensor(0), y);
+      float* cos2 = row_of(tensor(1), y);
+      float* sin2 = row_of(tensor(2), y);
       for (int x = 0; x < width_; x += n) {
-        const bf c = simd::load<float, A>(mid + x);
-        const bf lxx =
-            simd::load<float, A>(mid + x - 1) + simd::load<float, A>(mid + x + 1) - two * c;
-        const bf lyy = simd::load<float, A>(up + x) + simd::load<float, A>(down + x) - two * c;
-        const bf lxy =
-            quarter * (simd::load<float, A>(down + x + 1) + simd::load<float, A>(up + x - 1) -
-                       simd::load<float, A>(up + x + 1) - simd::load<float, A>(down + x - 1));
-        const bf m = half * (lxx + lyy);
-        const bf q = half * (lxx - lyy);
-        const bf r = simd::sqrt_f32<A>(q * q + lxy * lxy);
-        const bf hessian = s2x2 * simd::min_f32<A>(xsimd::abs(m), r);
-        const auto bright = m < zero;
-        // the normal's doubled angle (c2, s2) = sign (q, lxy) / r: (q, lxy) / r is that of the
-        // eigenvalue m + r. Its bins need no division (r > 0 scales both), the stores do.
-        const bf sign = simd::select(bright, -one, one);
-        const bf sq = sign * q, sl = sign * lxy;
-        auto weighted = [&](const bf& weight, const bf& v) { return weight * v / (r + tiny); };
-        // the samples on either side along the quantised normal
-        const auto along_x = sq >= xsimd::abs(sl);
-        const auto along_y = -sq >= xsimd::abs(sl);
-        const auto down_right = sl > zero;  // normal (1, 1), else (1, -1)
-        const bf a = simd::select(
-            along_x, simd::load<float, A>(mid + x - da),
-            simd::select(along_y, simd::load<float, A>(rows[-da] + x),
-                         simd::select(down_right, simd::load<float, A>(rows[-dd] + x - dd),
-                                      simd::load<float, A>(rows[-dd] + x + dd))));
-        const bf b = simd::select(
-            along_x, simd::load<float, A>(mid + x + da),
-            simd::select(along_y, simd::load<float, A>(rows[da] + x),
-                         simd::select(down_right, simd::load<float, A>(rows[dd] + x + dd),
-                                      simd::load<float, A>(rows[dd] + x - dd))));
-        // bright: min(c - a, c - b); dark: min(a - c, b - c)
-        const bf bar =
-            sign * (simd::select(bright, simd::max_f32<A>(a, b), simd::min_f32<A>(a, b)) - c);
-        bf response = simd::max_f32<A>(zero, simd::min_f32<A>(hessian, two * bar));
-        if (pol == ridge_polarity::bright) response = simd::select(bright, response, zero);
-        if (pol == ridge_polarity::dark) response = simd::select(bright, zero, response);
-        const int count = width_ - x;
-        // the tensor weights are R^2
-        const bf weight = response * response;
-        if (mode == pass::first) {
-          detail::store_part<float, A>(wr + x, response, count);
-          detail::store_part<float, A>(cr + x, weighted(weight, sq), count);
-          detail::store_part<float, A>(sr + x, weighted(weight, sl), count);
-        } else if (mode == pass::better) {
-          const bf best = simd::load<float, A>(wr + x);
-          const auto better = response > best;
-          if (xsimd::any(better)) {
-            detail::store_part<float, A>(wr + x, simd::select(better, response, best), count);
-            detail::store_part<float, A>(
-                cr + x, simd::select(better, weighted(weight, sq), simd::load<float, A>(cr + x)),
-                count);
-            detail::store_part<float, A>(
-                sr + x, simd::select(better, weighted(weight, sl), simd::load<float, A>(sr + x)),
-                count);
-          }
-        } else {
-          const bf best = simd::load<float, A>(wr + x);
-          const bf f = simd::min_f32<A>(
-              one, simd::max_f32<A>(zero, bf(4.0f) * (one - response / (best + tiny))));
-          const bf f2 = f * f;
-          detail::store_part<float, A>(wr + x, best * f, count);
-          detail::store_part<float, A>(cr + x, simd::load<float, A>(cr + x) * f2, count);
-          detail::store_part<float, A>(sr + x, simd::load<float, A>(sr + x) * f2, count);
-        }
+        const detail::ridge_vector<A> v =
+            detail::ridge_response<A>(rows, x, da, dd, scale2, parameters_.polarity);
+        detail::ridge_keep<A>(mode, v, best + x, cos2 + x, sin2 + x, width_ - x);
       }
     }
   }
 
   // Coherence and probability of row y into out (width floats, any alignment).
   void output_row(int band, int y, float* out) const noexcept {
-    const float* w_row = row_of(channel(0), y);
+    const float* r_row = row_of(tensor(0), y);
     const bf mid(parameters_.midpoint), inv_soft(1.0f / parameters_.softness), one(1.0f),
         tiny(1e-20f);
     if (parameters_.coherence_sigma <= 0.0f) {
       for (int x = 0; x < width_; x += n) {
-        const bf f = simd::load<float, A>(w_row + x);
-        detail::store_part<float, A>(out + x, logistic((f - mid) * inv_soft), width_ - x);
+        const bf f = simd::load<float, A>(r_row + x);
+        detail::store_part<float, A>(out + x, detail::ridge_logistic<A>((f - mid) * inv_soft),
+                                     width_ - x);
       }
       return;
     }
-    const kernel& k = coherence_;
-    const int r = k.radius;
-    const float* zero = zero_row();
-    const float** rows = band_pointers(band);
     float* const base_rows = band_rows(band);
     float* sums[3] = {base_rows + pad, base_rows + stride_ + pad, base_rows + 2 * stride_ + pad};
-    for (int c = 0; c < 3; ++c) {
-      float* base = channel(c);
-      // outside the image there is no response
-      for (int j = -r; j <= r; ++j)
-        rows[j + r] = (y + j < 0 || y + j >= height_) ? zero : row_of(base, y + j);
-      if (c == 0) {
-        // R^2, the weight the other two channels carry
-        for (int x = -pad; x < width_ + pad; x += n) {
-          const bf v0 = simd::load<float, A>(rows[r] + x);
-          bf acc = bf(k.taps[0]) * v0 * v0;
-          for (int j = 1; j <= r; ++j) {
-            const bf a = simd::load<float, A>(rows[r - j] + x),
-                     b = simd::load<float, A>(rows[r + j] + x);
-            acc = xsimd::fma(bf(k.taps[j]), xsimd::fma(a, a, b * b), acc);
-          }
-          simd::store(sums[c] + x, acc);
-        }
-        continue;
-      }
-      for (int x = -pad; x < width_ + pad; x += n) {
-        bf acc = bf(k.taps[0]) * simd::load<float, A>(rows[r] + x);
-        for (int j = 1; j <= r; ++j)
-          acc = xsimd::fma(
-              bf(k.taps[j]),
-              simd::load<float, A>(rows[r - j] + x) + simd::load<float, A>(rows[r + j] + x), acc);
-        simd::store(sums[c] + x, acc);
-      }
-    }
+    smooth_tensor_columns(band, y, sums);
+    const kernel& k = coherence_kernel_;
     for (int x = 0; x < width_; x += n) {
       bf s[3];
-      for (int c = 0; c < 3; ++c) {
-        const float* t = sums[c];
-        bf acc = bf(k.taps[0]) * simd::load<float, A>(t + x);
-        for (int j = 1; j <= r; ++j)
-          acc = xsimd::fma(bf(k.taps[j]),
-                           simd::load<float, A>(t + x - j) + simd::load<float, A>(t + x + j), acc);
-        s[c] = acc;
-      }
+      for (int c = 0; c < 3; ++c) s[c] = detail::ridge_smooth_row<A>(sums[c], k, x);
       // C^2 = |(R^2 cos, R^2 sin)|^2 / (R^2)^2, no square root needed
       const bf coherence2 =
           simd::min_f32<A>(one, (s[1] * s[1] + s[2] * s[2]) / (s[0] * s[0] + tiny));
-      const bf f = simd::load<float, A>(w_row + x) * coherence2;
-      detail::store_part<float, A>(out + x, logistic((f - mid) * inv_soft), width_ - x);
+      const bf f = simd::load<float, A>(r_row + x) * coherence2;
+      detail::store_part<float, A>(out + x, detail::ridge_logistic<A>((f - mid) * inv_soft),
+                                   width_ - x);
+    }
+  }
+
+  // The vertical pass of the coherence smoothing at row y into sums[c] (R^2 for channel 0,
+  // the weight the other two carry), over the padded columns; zero outside the image.
+  void smooth_tensor_columns(int band, int y, float* const* sums) const noexcept {
+    const kernel& k = coherence_kernel_;
+    const int r = k.radius;
+    const float* zero = zero_row();
+    const float** rows = band_pointers(band);
+    for (int c = 0; c < 3; ++c) {
+      float* base = tensor(c);
+      // outside the image there is no response
+      for (int j = -r; j <= r; ++j)
+        rows[j + r] = (y + j < 0 || y + j >= height_) ? zero : row_of(base, y + j);
+      for (int x = -pad; x < width_ + pad; x += n)
+        simd::store(sums[c] + x, c == 0 ? detail::ridge_smooth_column_squares<A>(rows, k, x)
+                                        : detail::ridge_smooth_column<A>(rows, k, x));
     }
   }
 
@@ -549,16 +425,17 @@ class ridge_detector {
   int width_ = 0, height_ = 0;
   std::ptrdiff_t stride_ = 0;
   int bands_ = 1, rows_per_band_ = 1;
-  // per scale, and at index scale_count the guard
+  // per scale, and at index scale_count the guard: its sigma, the Gaussian that smooths the
+  // previous scale's image into its own, and the offsets of its two-sided samples
   float sigma_[ridge_parameters::max_scales + 1]{};
-  kernel increments_[ridge_parameters::max_scales + 1]{};
-  kernel coherence_{};
-  int axis_[ridge_parameters::max_scales + 1]{};
-  int diagonal_[ridge_parameters::max_scales + 1]{};
-  float* smooth_[2] = {nullptr, nullptr};
-  float* channels_ = nullptr;
-  float* rows_ = nullptr;
-  const float** row_ptrs_ = nullptr;
+  kernel smoothing_steps_[ridge_parameters::max_scales + 1]{};
+  int side_axis_[ridge_parameters::max_scales + 1]{};
+  int side_diagonal_[ridge_parameters::max_scales + 1]{};
+  kernel coherence_kernel_{};
+  float* smoothed_[2] = {nullptr, nullptr};  // the image at the last two scales
+  float* tensor_ = nullptr;                  // R, R^2 cos 2t, R^2 sin 2t
+  float* work_rows_ = nullptr;               // per band 4 rows, then the zero row
+  const float** row_pointers_ = nullptr;     // per band, the rows a pass reads
   aligned_buffer memory_{};
 };
 
