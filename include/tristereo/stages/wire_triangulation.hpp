@@ -86,7 +86,7 @@ class wire_triangulation {
   const wire_parameters& parameters() const noexcept { return params_; }
   // The last frame's products: the wire disparity at matched chain pixels (+inf elsewhere), the
   // wire edge pixels of image k (0 base, 1 right, 2 top) and its probability map.
-  image_view<const float> wire_disparity() const noexcept { return wire_; }
+  image_view<const float> wire_disparity() const noexcept { return wire_disparity_; }
   image_view<const std::uint8_t> wire_edges(int k) const noexcept { return edges_[k]; }
   image_view<const std::uint8_t> probability(int k) const noexcept { return probability_[k]; }
   int chain_count() const noexcept { return chains_.chain_count(); }
@@ -117,7 +117,7 @@ class wire_triangulation {
     }
     if (status s = chains_.compute(edges_[0]); !s) return s;
     for (int y = 0; y < height_; ++y)
-      for (int x = 0; x < width_; ++x) wire_(x, y) = invalid;
+      for (int x = 0; x < width_; ++x) wire_disparity_(x, y) = invalid;
     matched_ = 0;
     for (int c = 0; c < chains_.chain_count(); ++c) {
       const edge_chain& chain = chains_.chain(c);
@@ -160,12 +160,12 @@ class wire_triangulation {
       edges_[k] = take8();
     }
     canny_edges_ = take8();
-    wire_ = image_view<float>(ws.take<float>(planef), width_, height_, sf);
-    painted_ = image_view<float>(ws.take<float>(planef), width_, height_, sf);
-    cost_ = ws.take<float>(cells);
-    forward_ = ws.take<float>(cells);
-    backward_ = ws.take<float>(cells);
-    straight_ = ws.take<std::uint8_t>(static_cast<std::size_t>(params_.max_chain));
+    wire_disparity_ = image_view<float>(ws.take<float>(planef), width_, height_, sf);
+    painted_wires_ = image_view<float>(ws.take<float>(planef), width_, height_, sf);
+    chain_costs_ = ws.take<float>(cells);
+    forward_sums_ = ws.take<float>(cells);
+    backward_sums_ = ws.take<float>(cells);
+    straight_points_ = ws.take<std::uint8_t>(static_cast<std::size_t>(params_.max_chain));
     if (ws.overflowed()) return {errc::out_of_memory, "wires: workspace too small"};
     return {};
   }
@@ -214,7 +214,7 @@ class wire_triangulation {
       const int ib = images[0](x, y);
       const float gh = static_cast<float>(std::abs(hb(x, y))), gv = cameras_ == 3 ? static_cast<float>(std::abs(vb(x, y))) : 0.0f;
       const float norm = 1.0f / (gh + gv + 1.0f);
-      float* c = cost_ + static_cast<std::size_t>(i) * nd;
+      float* c = chain_costs_ + static_cast<std::size_t>(i) * nd;
       for (int d = 0; d < nd; ++d) {
         float h = params_.missing;
         const int xr = x - d;
@@ -230,21 +230,21 @@ class wire_triangulation {
         c[d] = (h * gh + v * gv) * norm;
       }
     }
-    run_paths(n, cost_, forward_, +1);
-    run_paths(n, cost_, backward_, -1);
+    run_paths(n, chain_costs_, forward_sums_, +1);
+    run_paths(n, chain_costs_, backward_sums_, -1);
     // straight stretches: a point qualifies when some window of the chain around it is straight
     const int win = params_.straight_window < n ? params_.straight_window : n;
-    for (int i = 0; i < n; ++i) straight_[i] = 0;
+    for (int i = 0; i < n; ++i) straight_points_[i] = 0;
     for (int a = 0; a + win <= n; ++a) {
       const double dx = points[a + win - 1].x - points[a].x, dy = points[a + win - 1].y - points[a].y;
       if (std::sqrt(dx * dx + dy * dy) >= params_.min_straightness * (win - 1))
-        for (int i = a; i < a + win; ++i) straight_[i] = 1;
+        for (int i = a; i < a + win; ++i) straight_points_[i] = 1;
     }
     for (int i = 0; i < n; ++i) {
-      if (!straight_[i]) continue;
-      const float* f = forward_ + static_cast<std::size_t>(i) * nd;
-      const float* b = backward_ + static_cast<std::size_t>(i) * nd;
-      float* s = cost_ + static_cast<std::size_t>(i) * nd;  // the costs are no longer needed
+      if (!straight_points_[i]) continue;
+      const float* f = forward_sums_ + static_cast<std::size_t>(i) * nd;
+      const float* b = backward_sums_ + static_cast<std::size_t>(i) * nd;
+      float* s = chain_costs_ + static_cast<std::size_t>(i) * nd;  // the costs are no longer needed
       int best = 0;
       for (int d = 0; d < nd; ++d) {
         s[d] = f[d] + b[d];
@@ -259,7 +259,7 @@ class wire_triangulation {
         const float denominator = 2.0f * (s[best - 1] - 2.0f * s[best] + s[best + 1]);
         if (denominator > 0) refined += (s[best - 1] - s[best + 1]) / denominator;
       }
-      wire_(points[i].x, points[i].y) = refined;
+      wire_disparity_(points[i].x, points[i].y) = refined;
       ++matched_;
     }
   }
@@ -293,22 +293,22 @@ class wire_triangulation {
   void merge(image_view<float>& disparity, image_view<std::uint8_t>& from_wires) noexcept {
     const int r = params_.regions.dilation_radius;
     for (int y = 0; y < height_; ++y)
-      for (int x = 0; x < width_; ++x) painted_(x, y) = -1.0f;
+      for (int x = 0; x < width_; ++x) painted_wires_(x, y) = -1.0f;
     for (int y = 0; y < height_; ++y)
       for (int x = 0; x < width_; ++x) {
-        const float d = wire_(x, y);
+        const float d = wire_disparity_(x, y);
         if (d == invalid) continue;
         for (int dy = -r; dy <= r; ++dy)
           for (int dx = -r; dx <= r; ++dx) {
             const int px = x + dx, py = y + dy;
             if (px < 0 || py < 0 || px >= width_ || py >= height_ || dx * dx + dy * dy > r * r) continue;
             if (!inside_wire(px, py)) continue;
-            if (d > painted_(px, py)) painted_(px, py) = d;
+            if (d > painted_wires_(px, py)) painted_wires_(px, py) = d;
           }
       }
     for (int y = 0; y < height_; ++y)
       for (int x = 0; x < width_; ++x) {
-        const float w = painted_(x, y);
+        const float w = painted_wires_(x, y);
         float& out = disparity(x, y);
         const bool use = w >= 0 && (!std::isfinite(out) || w > out);
         if (use) out = w;
@@ -330,11 +330,14 @@ class wire_triangulation {
   status state_{errc::not_initialized, "wires: not constructed"};
   aligned_buffer memory_;
   image_view<std::uint8_t> probability_[3]{}, edges_[3]{}, canny_edges_{};
-  image_view<float> wire_{}, painted_{};
-  float* cost_ = nullptr;
-  float* forward_ = nullptr;
-  float* backward_ = nullptr;
-  std::uint8_t* straight_ = nullptr;
+  image_view<float> wire_disparity_{};  // at matched chain pixels, +inf elsewhere
+  image_view<float> painted_wires_{};   // the wire disparities spread over the wire region
+  // per chain point and disparity: the matching costs, then (once the sweeps have read them)
+  // the sums of the two sweeps
+  float* chain_costs_ = nullptr;
+  float* forward_sums_ = nullptr;   // 1-D SGM from the chain's first point
+  float* backward_sums_ = nullptr;  // and from its last
+  std::uint8_t* straight_points_ = nullptr;  // per chain point: 1 where the chain runs straight
   int matched_ = 0;
 };
 
