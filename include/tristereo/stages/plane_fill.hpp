@@ -35,7 +35,8 @@
 // It needs only a float disparity image (+inf or NaN invalid), the DoLP image and the labels of
 // specular_regions, so it works after any dense matcher. A plane_fill object is built for one
 // image size: its constructor checks the parameters and takes all its memory (its own, or the
-// caller's: required_bytes()), and compute() never allocates. The fit is plane_fit.hpp.
+// caller's: required_bytes()), and compute() never allocates. The fit is plane_fit.hpp, the
+// reflections step plane_reflections.hpp.
 #pragma once
 
 #include "../core/config.hpp"
