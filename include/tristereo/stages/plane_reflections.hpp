@@ -59,7 +59,8 @@ struct plane_reflections {
     // a border pixel of a component that frames it: the region, or on the plane
     auto frames = [&](int x, int y) {
       const float d = disparity(x, y);
-      const bool on_plane = std::fabs(d - static_cast<float>(plane.at(x, y))) <= margin;  // NaN: false
+      // NaN: false
+      const bool on_plane = std::fabs(d - static_cast<float>(plane.at(x, y))) <= margin;
       return inside(x, y) && (labels(x, y) == region.label || on_plane);
     };
     int given = 0;

@@ -347,7 +347,8 @@ class ridge_detector {
         simd::store(tmp + pad + x, detail::ridge_smooth_column<A>(rows, k, x));
       const float* t = tmp + pad;
       float* out = row_of(dst, y);
-      for (int x = 0; x < width_; x += n) simd::store(out + x, detail::ridge_smooth_row<A>(t, k, x));
+      for (int x = 0; x < width_; x += n)
+        simd::store(out + x, detail::ridge_smooth_row<A>(t, k, x));
       replicate(out);
     }
   }
