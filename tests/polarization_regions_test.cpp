@@ -8,8 +8,8 @@
 
 #include <tristereo/core/memory.hpp>
 #include <tristereo/core/workspace.hpp>
-#include <tristereo/stages/plane_fill.hpp>
-#include <tristereo/stages/specular_regions.hpp>
+#include <tristereo/polarization/plane_fill.hpp>
+#include <tristereo/polarization/specular_regions.hpp>
 
 #include "reference/polarization.hpp"
 #include "reference/random.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <tristereo/core/thread_pool.hpp>
-#include <tristereo/stages/polarization.hpp>
+#include <tristereo/polarization/stokes.hpp>
 
 #include "arch.hpp"
 #include "reference/polarization.hpp"

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include <tristereo/stages/edge_chains.hpp>
+#include <tristereo/wires/edge_chains.hpp>
 
 #include "reference/random.hpp"
 

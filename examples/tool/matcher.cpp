@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include <tristereo/core/thread_pool.hpp>
-#include <tristereo/stages/wire_triangulation.hpp>
+#include <tristereo/wires/wire_triangulation.hpp>
 
 namespace tristereo {
 namespace tool {

@@ -1,4 +1,4 @@
-// Scalar polarization references, straight from the rules of stages/polarization.hpp and
+// Scalar polarization references, straight from the rules of polarization/stokes.hpp and
 // specular_regions.hpp, in double precision and with no SIMD: bilinear and superpixel
 // demosaicing, the Stokes products, and brute-force morphology and flood-fill labelling.
 #pragma once

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <tristereo/core/image.hpp>
-#include <tristereo/stages/ridge_detector.hpp>  // ridge_parameters only
+#include <tristereo/wires/ridge_detector.hpp>  // ridge_parameters only
 
 #include "random.hpp"
 

@@ -21,9 +21,9 @@
 #include "../core/executor.hpp"
 #include "../core/image.hpp"
 #include "../core/workspace.hpp"
-#include "../stages/plane_fill.hpp"
-#include "../stages/polarization.hpp"
-#include "../stages/specular_regions.hpp"
+#include "../polarization/plane_fill.hpp"
+#include "../polarization/stokes.hpp"
+#include "../polarization/specular_regions.hpp"
 #include "matcher_core.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN

@@ -45,7 +45,7 @@
 #include "../core/image.hpp"
 #include "../core/status.hpp"
 #include "../simd/ops.hpp"
-#include "polarization_mosaic.hpp"
+#include "mosaic.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
 
