@@ -99,23 +99,34 @@ class binocular {
     return {};
   }
 
+  // The stages in order (DESIGN.md): census -> cost volume / hierarchy -> aggregation ->
+  // selection -> consistency check.
   template <class T, class Executor>
   status run(const image_view<const std::uint8_t>& left, const image_view<const std::uint8_t>& right,
              const image_view<T>& out, Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = detail::check_images(width_, height_, {left, right}, out); !s) return s;
     const auto t0 = detail::clock::now();
+    // census of both images, and the coarse levels' cost volumes (the hierarchy) with it
     pair_.build(left, right, executor);
     timing_.census = detail::ms_since(t0);
     timing_.hierarchy = 0;  // inside census: the coarse levels are built with it
-    const std::size_t scratch = pair_.row_scratch_bytes();
-    core_.run(
-        [&](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) {
-          pair_.cost_row(y, x0, x1, row, stride, scratch_ + strip * scratch);
-        },
-        left, out, timing_, executor);
+    // the full-resolution costs (plus the coarse levels'), a row at a time as the sweeps ask
+    auto cost_rows = [this](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
+      cost_row(y, x0, x1, row, stride, strip);
+    };
+    // SGM: the forward half of the paths, into S_f
+    core_.aggregate_forward(cost_rows, left, executor, timing_);
+    // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
+    // and the left-right check into out
+    core_.aggregate_backward_and_select(cost_rows, left, out, executor, timing_);
     timing_.total = detail::ms_since(t0);
     return {};
+  }
+
+  // Costs of pixels [x0, x1) of row y (see matcher_core::aggregate_forward), in strip's scratch.
+  void cost_row(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
+    pair_.cost_row(y, x0, x1, row, stride, scratch_ + strip * pair_.row_scratch_bytes());
   }
 
   status state_{errc::not_initialized, "matcher not constructed"};

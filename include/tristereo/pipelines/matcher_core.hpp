@@ -1,6 +1,7 @@
-// What every SGM pipeline shares: the parameters, the forward path sums, the two sweeps and
-// the selection. A pipeline supplies the cost row of each image row (from one camera pair, or
-// several combined) and the guide image for the adaptive P2.
+// What every SGM pipeline shares: the forward path sums, the two sweeps and the selection
+// (the parameters are in parameters.hpp). A pipeline supplies the cost row of each image row
+// (from one camera pair, or several combined) and the guide image for the adaptive P2, and
+// runs the stages in order: aggregate_forward, then aggregate_backward_and_select.
 #pragma once
 
 #include "../core/config.hpp"
@@ -11,7 +12,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
-#include <limits>
 #include <type_traits>
 
 #include "../core/executor.hpp"
@@ -23,71 +23,10 @@
 #include "../stages/subpixel.hpp"
 #include "../stages/trinocular_weights.hpp"
 #include "../stages/winner_takes_all.hpp"
+#include "parameters.hpp"
 #include "stereo_pair.hpp"
 
 TRISTEREO_NAMESPACE_BEGIN
-
-// Aggregation tag: semi-global matching over 4 or 8 paths.
-template <int Paths>
-struct sgm {
-  static_assert(Paths == 4 || Paths == 8, "SGM aggregates 4 or 8 paths");
-  static constexpr int paths = Paths;
-};
-
-// Hierarchy tag: the number of pyramid levels whose costs are summed (1 = no hierarchy).
-template <int Levels>
-struct levels {
-  static_assert(Levels >= 1 && Levels <= 3, "1 to 3 pyramid levels");
-  static constexpr int count = Levels;
-};
-
-// Fixed-point disparities: int16 with 4 fractional bits; invalid pixels hold this sentinel
-// (-1.0, the value OpenCV's StereoSGBM uses with minDisparity = 0).
-inline constexpr int disparity_fraction_bits = 4;
-inline constexpr std::int16_t invalid_fixed_disparity = -16;
-inline constexpr float invalid_disparity = std::numeric_limits<float>::infinity();
-
-struct matcher_parameters {
-  int disparities = 64;            // N: disparities 0 .. N-1 are searched
-  sgm_penalties penalties{};       // P1, P2 and the adaptive P2 scale
-  float uniqueness = 0.0f;         // in [0, 1): see is_unique()
-  int lr_tolerance = -1;           // left-right check tolerance in pixels; < 0 turns it off
-  bool subpixel = true;            // parabola fit; false gives integer disparities
-  upsampling upsample{};           // hierarchy: disparity and spatial interpolation
-  // hierarchy: the weight of each level's own costs (full resolution first; unused levels are
-  // ignored) in w0 C0 + up(w1 C1 + up(w2 C2)); the sum must fit a byte: census bits x
-  // (sum of the used weights) <= 255, and w0 >= 1
-  std::uint8_t level_weights[3] = {1, 1, 1};
-  // trinocular only: how the two pairs' costs are combined, the vertical baseline over the
-  // horizontal one (the top camera's disparity is ratio x d), and the regularization e of the
-  // structure-tensor weights per window pixel (trinocular_weights.hpp)
-  trinocular_weighting weighting = trinocular_weighting::structure_tensor;
-  float vertical_ratio = 1.0f;
-  std::uint16_t weight_regularization = 256;
-  // the most threads compute() will use (the row state is sized for them); an executor with
-  // fewer uses fewer, one with more is held to this
-  int max_threads = 8;
-  // SGM storage (path_aggregation.hpp): false keeps the forward path sums compact, a byte per
-  // (pixel, disparity) cell, with saturating byte path costs (needs P2 < 255); true keeps them
-  // exact in uint16, twice the memory, and the hierarchy's path costs in uint16
-  bool exact_sums = false;
-  // where the SGM sweeps' column strips meet when several threads run them: adaptive moves
-  // them towards the thread the host holds back (the numbers are the same for every choice;
-  // binocular only: the trinocular pipeline makes its vertical costs for fixed strips)
-  strip_borders borders = strip_borders::adaptive;
-
-  hierarchy_parameters hierarchy() const noexcept {
-    hierarchy_parameters h;
-    h.upsample = upsample;
-    for (int i = 0; i < 3; ++i) h.level_weights[i] = level_weights[i];
-    return h;
-  }
-};
-
-// Milliseconds spent in each part of the last compute().
-struct matcher_timing {
-  double census = 0, hierarchy = 0, forward = 0, backward = 0, total = 0;
-};
 
 namespace detail {
 
@@ -148,68 +87,93 @@ class matcher_core {
   // The most strips (threads) a sweep uses: per-strip scratch of the pipelines.
   int strips() const noexcept { return sgm_.strips(); }
 
-  // Both sweeps and the selection. make_cost_row(y, x0, x1, out, stride, strip) fills the
-  // costs of pixels [x0, x1) of row y; guide is the base image (for the adaptive P2).
-  // The selection runs on the totals as the backward sweep leaves them, each strip on its own
-  // pixels (the totals of a row never reach memory). The left-right check needs whole rows:
-  // with more than one strip the backward sweep leaves them in a ring, and the strip that
-  // completes a row selects it.
-  template <class CostRow, class T, class Executor>
-  void run(CostRow&& make_cost_row, image_view<const std::uint8_t> guide, const image_view<T>& out,
-           matcher_timing& timing, Executor& executor) noexcept {
+  // SGM aggregation, the forward sweep: S_f of every cell. cost_rows(y, x0, x1, out, stride,
+  // strip) fills the costs of pixels [x0, x1) of row y (pixel x at out + (x - x0) * stride,
+  // strip's scratch); guide is the base image (for the adaptive P2).
+  template <class CostRows, class Executor>
+  void aggregate_forward(CostRows& cost_rows, image_view<const std::uint8_t> guide, Executor& executor,
+                         matcher_timing& timing) noexcept {
     const int strips = sgm_.strips_for(concurrency_of(executor));
-    struct source {
-      matcher_core& core;
-      CostRow& make;
-      image_view<const std::uint8_t> guide_image;
-      const image_view<T>& out;
-      bool adaptive;
-      int busy;  // strips that complete a row; 0: each selects its own pixels
-      void cost(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
-        make(y, x0, x1, row, stride, strip);
-      }
-      const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
-      std::uint8_t* forward(int y) const noexcept { return core.forward_ + static_cast<std::size_t>(y) * core.sgm_.forward_row_bytes(); }
-      std::uint16_t* total(int y, int strip) noexcept {
-        if (busy == 0) return core.total_row(strip);
-        // the ring slot's previous row must have been selected
-        const int step = core.height_ - 1 - y, slot = step % core.ring_;
-        wait_for(core.selected_[slot], step - core.ring_);
-        return core.total_row(slot);
-      }
-      void row_done(int y, int x0, int x1, int strip) noexcept {
-        if (busy == 0) {
-          core.select_row(core.total_row(strip), out.row(y), strip, x0, x1);
-          return;
-        }
-        const int step = core.height_ - 1 - y, slot = step % core.ring_;
-        if (core.finished_[slot].fetch_add(1, std::memory_order_acq_rel) + 1 < busy) return;
-        core.finished_[slot].store(0, std::memory_order_relaxed);
-        core.select_row(core.total_row(slot), out.row(y), strip, 0, core.width_);
-        core.selected_[slot].store(step, std::memory_order_release);
-      }
-    } src{*this, make_cost_row, guide, out, parameters_.penalties.adaptive_scale != 0,
-          strips == 1 || parameters_.lr_tolerance < 0 ? 0 : strips};
+    pipeline_rows<CostRows, float> rows{*this, cost_rows, guide, {}, adaptive(), 0};  // (no selection)
+    const auto t0 = clock::now();
+    sgm_.template sweep<+1>(height_, cost_stride_, rows, executor, strips);
+    timing.forward = ms_since(t0);
+  }
+
+  // SGM aggregation, the backward sweep, with selection and the left-right check: the other
+  // half of the paths plus S_f give S a row at a time, and each row of S goes straight to
+  // select_row, into out. Each strip selects its own pixels (the totals of a row never reach
+  // memory); the left-right check needs whole rows: with more than one strip the backward
+  // sweep leaves them in a ring, and the strip that completes a row selects it.
+  template <class CostRows, class T, class Executor>
+  void aggregate_backward_and_select(CostRows& cost_rows, image_view<const std::uint8_t> guide,
+                                     const image_view<T>& out, Executor& executor, matcher_timing& timing) noexcept {
+    const int strips = sgm_.strips_for(concurrency_of(executor));
+    const int sharing_strips = strips == 1 || parameters_.lr_tolerance < 0 ? 0 : strips;
+    pipeline_rows<CostRows, T> rows{*this, cost_rows, guide, out, adaptive(), sharing_strips};
     for (int k = 0; k < ring_; ++k) {
       finished_[k].store(0, std::memory_order_relaxed);
       selected_[k].store(k - ring_, std::memory_order_relaxed);
     }
-
-    const auto t1 = clock::now();
-    sgm_.template sweep<+1>(height_, cost_stride_, src, executor, strips);
-    timing.forward = ms_since(t1);
-    const auto t2 = clock::now();
-    sgm_.template sweep<-1>(height_, cost_stride_, src, executor, strips);
-    timing.backward = ms_since(t2);
+    const auto t0 = clock::now();
+    sgm_.template sweep<-1>(height_, cost_stride_, rows, executor, strips);
+    timing.backward = ms_since(t0);
   }
 
  private:
   static constexpr int max_ring = 2 * path_aggregation<Paths, A>::max_strips + 2;
+
+  // The sweep source (path_aggregation.hpp) of a pipeline: its cost rows, the guide, S_f in the
+  // core's memory and the rows of S that the backward sweep leaves for selection: one per
+  // strip (sharing_strips == 0), or the ring of whole rows (see aggregate_backward_and_select).
+  template <class CostRows, class T>
+  struct pipeline_rows {
+    matcher_core& core;
+    CostRows& cost_rows;
+    image_view<const std::uint8_t> guide_image;
+    image_view<T> out;
+    bool adaptive;       // the adaptive P2 reads the guide
+    int sharing_strips;  // strips that complete each row of the ring; 0: no ring
+    void cost(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
+      cost_rows(y, x0, x1, row, stride, strip);
+    }
+    const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
+    std::uint8_t* forward(int y) const noexcept {
+      return core.forward_ + static_cast<std::size_t>(y) * core.sgm_.forward_row_bytes();
+    }
+    std::uint16_t* total(int y, int strip) noexcept {
+      return sharing_strips == 0 ? core.total_row(strip) : core.ring_row_to_fill(y);
+    }
+    void row_done(int y, int x0, int x1, int strip) noexcept {
+      if (sharing_strips == 0)
+        core.select_row(core.total_row(strip), out.row(y), strip, x0, x1);
+      else
+        core.ring_row_done(y, strip, sharing_strips, out.row(y));
+    }
+  };
+
+  bool adaptive() const noexcept { return parameters_.penalties.adaptive_scale != 0; }
   std::uint16_t* total_row(int slot) const noexcept {
     return total_ + static_cast<std::ptrdiff_t>(slot) * width_ * sgm_.sum_stride();
   }
+  // The ring slot for row y of the backward sweep, once the slot's previous row is selected.
+  std::uint16_t* ring_row_to_fill(int y) noexcept {
+    const int step = height_ - 1 - y, slot = step % ring_;
+    wait_for(selected_[slot], step - ring_);
+    return total_row(slot);
+  }
+  // A strip has left its pixels of row y in the ring: the last of the sharing strips selects it.
+  template <class T>
+  void ring_row_done(int y, int strip, int sharing_strips, T* out_row) noexcept {
+    const int step = height_ - 1 - y, slot = step % ring_;
+    if (finished_[slot].fetch_add(1, std::memory_order_acq_rel) + 1 < sharing_strips) return;
+    finished_[slot].store(0, std::memory_order_relaxed);
+    select_row(total_row(slot), out_row, strip, 0, width_);
+    selected_[slot].store(step, std::memory_order_release);
+  }
 
-  // Selects pixels [x0, x1) of a row of totals (the whole row with the left-right check).
+  // Selection on pixels [x0, x1) of a row of totals (the whole row with the left-right check):
+  // winner-takes-all with the uniqueness test, the sub-pixel parabola, the left-right check.
   template <class T>
   void select_row(const std::uint16_t* total, T* out, int strip, int x0, int x1) noexcept {
     const int n = parameters_.disparities;
@@ -224,13 +188,16 @@ class matcher_core {
       const bool valid = is_unique(c, parameters_.uniqueness) &&
                          (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance));
       const float d = parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
-      if constexpr (std::is_same<T, float>::value) {
-        out[x] = valid ? d : invalid_disparity;
-      } else {
-        out[x] = valid ? static_cast<std::int16_t>(std::lround(d * (1 << disparity_fraction_bits)))
-                       : invalid_fixed_disparity;
-      }
+      out[x] = encoded<T>(valid, d);
     }
+  }
+  // A disparity as the output type holds it: float (+inf where invalid) or fixed point.
+  template <class T>
+  static T encoded(bool valid, float d) noexcept {
+    if constexpr (std::is_same<T, float>::value)
+      return valid ? d : invalid_disparity;
+    else
+      return valid ? static_cast<std::int16_t>(std::lround(d * (1 << disparity_fraction_bits))) : invalid_fixed_disparity;
   }
 
   matcher_parameters parameters_{};

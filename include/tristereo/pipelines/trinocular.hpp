@@ -213,14 +213,38 @@ class trinocular {
     }
   }
 
+  // The stages in order (DESIGN.md): census -> cost volumes / hierarchy (both pairs) ->
+  // trinocular weights -> aggregation -> selection -> consistency check.
   template <class T, class Executor>
   status run(const image_view<const std::uint8_t>& base, const image_view<const std::uint8_t>& right,
              const image_view<const std::uint8_t>& top, const image_view<T>& out, Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = detail::check_images(width_, height_, {base, right, top}, out); !s) return s;
     const auto t0 = detail::clock::now();
+    // census of the three images, and each pair's coarse cost volumes (the hierarchy) with it
     horizontal_.build(base, right, executor);
     vertical_.build(base, top, executor);
+    // how much each pair's costs count at each pixel
+    weigh_pairs(base);
+    timing_.census = detail::ms_since(t0);
+    timing_.hierarchy = 0;
+    // the combined costs of both pairs, a row at a time as the sweeps ask
+    for (auto& b : blocks_) b = vertical_blocks{};  // new images
+    auto cost_rows = [this](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
+      cost_row(y, x0, x1, row, stride, strip);
+    };
+    // SGM: the forward half of the paths, into S_f
+    core_.aggregate_forward(cost_rows, base, executor, timing_);
+    // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
+    // and the left-right check into out
+    core_.aggregate_backward_and_select(cost_rows, base, out, executor, timing_);
+    timing_.total = detail::ms_since(t0);
+    return {};
+  }
+
+  // The per-pixel weights of the horizontal pair (weights_): from the structure tensor over
+  // the census window, or equal.
+  void weigh_pairs(const image_view<const std::uint8_t>& base) noexcept {
     const matcher_parameters& p = core_.parameters();
     if (p.weighting == trinocular_weighting::structure_tensor) {
       structure_tensor_weights(base, weights_, Census::width, Census::height, p.weight_regularization,
@@ -229,14 +253,6 @@ class trinocular {
       for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) weights_(x, y) = weight_one / 2;
     }
-    timing_.census = detail::ms_since(t0);
-    timing_.hierarchy = 0;
-    for (auto& b : blocks_) b = vertical_blocks{};  // new images
-    core_.run([&](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
-                  int strip) { cost_row(y, x0, x1, row, stride, strip); },
-              base, out, timing_, executor);
-    timing_.total = detail::ms_since(t0);
-    return {};
   }
 
   status state_{errc::not_initialized, "matcher not constructed"};

@@ -1,0 +1,81 @@
+// The public parameters of the SGM pipelines (binocular, trinocular, polarized): the
+// compile-time tags that shape a matcher, the runtime parameters it checks once at
+// construction, the disparity encodings of its output and the timing of its last compute().
+#pragma once
+
+#include "../core/config.hpp"
+
+#include <cstdint>
+#include <limits>
+
+#include "../stages/cost_upsampling.hpp"     // upsampling
+#include "../stages/path_aggregation.hpp"    // sgm_penalties
+#include "../stages/trinocular_weights.hpp"  // trinocular_weighting
+#include "../stages/wavefront.hpp"           // strip_borders
+#include "stereo_pair.hpp"                   // hierarchy_parameters
+
+TRISTEREO_NAMESPACE_BEGIN
+
+// Aggregation tag: semi-global matching over 4 or 8 paths.
+template <int Paths>
+struct sgm {
+  static_assert(Paths == 4 || Paths == 8, "SGM aggregates 4 or 8 paths");
+  static constexpr int paths = Paths;
+};
+
+// Hierarchy tag: the number of pyramid levels whose costs are summed (1 = no hierarchy).
+template <int Levels>
+struct levels {
+  static_assert(Levels >= 1 && Levels <= 3, "1 to 3 pyramid levels");
+  static constexpr int count = Levels;
+};
+
+// Fixed-point disparities: int16 with 4 fractional bits; invalid pixels hold this sentinel
+// (-1.0, the value OpenCV's StereoSGBM uses with minDisparity = 0).
+inline constexpr int disparity_fraction_bits = 4;
+inline constexpr std::int16_t invalid_fixed_disparity = -16;
+inline constexpr float invalid_disparity = std::numeric_limits<float>::infinity();
+
+struct matcher_parameters {
+  int disparities = 64;            // N: disparities 0 .. N-1 are searched
+  sgm_penalties penalties{};       // P1, P2 and the adaptive P2 scale
+  float uniqueness = 0.0f;         // in [0, 1): see is_unique()
+  int lr_tolerance = -1;           // left-right check tolerance in pixels; < 0 turns it off
+  bool subpixel = true;            // parabola fit; false gives integer disparities
+  upsampling upsample{};           // hierarchy: disparity and spatial interpolation
+  // hierarchy: the weight of each level's own costs (full resolution first; unused levels are
+  // ignored) in w0 C0 + up(w1 C1 + up(w2 C2)); the sum must fit a byte: census bits x
+  // (sum of the used weights) <= 255, and w0 >= 1
+  std::uint8_t level_weights[3] = {1, 1, 1};
+  // trinocular only: how the two pairs' costs are combined, the vertical baseline over the
+  // horizontal one (the top camera's disparity is ratio x d), and the regularization e of the
+  // structure-tensor weights per window pixel (trinocular_weights.hpp)
+  trinocular_weighting weighting = trinocular_weighting::structure_tensor;
+  float vertical_ratio = 1.0f;
+  std::uint16_t weight_regularization = 256;
+  // the most threads compute() will use (the row state is sized for them); an executor with
+  // fewer uses fewer, one with more is held to this
+  int max_threads = 8;
+  // SGM storage (path_aggregation.hpp): false keeps the forward path sums compact, a byte per
+  // (pixel, disparity) cell, with saturating byte path costs (needs P2 < 255); true keeps them
+  // exact in uint16, twice the memory, and the hierarchy's path costs in uint16
+  bool exact_sums = false;
+  // where the SGM sweeps' column strips meet when several threads run them: adaptive moves
+  // them towards the thread the host holds back (the numbers are the same for every choice;
+  // binocular only: the trinocular pipeline makes its vertical costs for fixed strips)
+  strip_borders borders = strip_borders::adaptive;
+
+  hierarchy_parameters hierarchy() const noexcept {
+    hierarchy_parameters h;
+    h.upsample = upsample;
+    for (int i = 0; i < 3; ++i) h.level_weights[i] = level_weights[i];
+    return h;
+  }
+};
+
+// Milliseconds spent in each part of the last compute().
+struct matcher_timing {
+  double census = 0, hierarchy = 0, forward = 0, backward = 0, total = 0;
+};
+
+TRISTEREO_NAMESPACE_END
