@@ -289,14 +289,6 @@ class path_aggregation {
     }
   }
 
-  // Where the paths of a strip's row read and write (strip_row).
-  template <class P>
-  struct row_state {
-    P* horizontal;   // two alternating blocks, then a zero block
-    P* handoff_in;   // the previous strip's last horizontal block of this row, or the zero block
-    P* handoff_out;  // this strip's, for the next strip
-    P* rows[3][2];   // [row path][0: the previous row, 1: this row], past the leading guard
-  };
   // Two rows of state serve any number of strips. Row i overwrites row i - 2, which the next
   // strip (a row or two behind: in row i - 1 we waited only for its first two pixels of row
   // i - 2) may still be writing, in row i - 2, or reading, in row i - 1, but only from our
@@ -305,10 +297,17 @@ class path_aggregation {
   // the rest of that row reads right of where this row ends. Strips further apart never touch
   // the same pixels (each keeps minimum_width of its own).
   template <class P>
-  row_state<P> row_state_of(int i, int s) const noexcept {
+  detail::path_row_state<P> row_state_of(int i, int s, int strips, int x0, int count, const P* p2) const noexcept {
     const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const strip_buffers& t = buffers_[s];
-    row_state<P> r{};
+    detail::path_row_state<P> r{};
+    r.block = block;
+    r.minimum = stride_ + 1;  // in each block (see bind)
+    r.width = width_;
+    r.x0 = x0;
+    r.count = count;
+    r.hand_off = s + 1 < strips;
+    r.p2 = p2;
     r.horizontal = reinterpret_cast<P*>(t.horizontal);
     r.handoff_in = s > 0 ? reinterpret_cast<P*>(buffers_[s - 1].handoff) + (i & 1) * block : r.horizontal + 2 * block;
     r.handoff_out = reinterpret_cast<P*>(t.handoff) + (i & 1) * block;
@@ -318,30 +317,6 @@ class path_aggregation {
       r.rows[k][1] = reinterpret_cast<P*>(rows_[slot][k] + guard_bytes());
     }
     return r;
-  }
-
-  // Points pixel j (column x) of a strip's row at its predecessors and outputs: the horizontal
-  // path's predecessor is the pixel just done, or the previous strip's last; the row paths'
-  // are in the previous row (-1 and w are the zero guards): the forward sweep reads x-1, x,
-  // x+1 (8 paths) or x (4 paths), the backward sweep the mirror image.
-  template <int Dir, class P>
-  TRISTEREO_ALWAYS_INLINE void aim_paths(detail::path_pixel<sweep_paths, P, A>& px, const row_state<P>& r, int j,
-                                         int count, bool hand_off, int x, const P* p2, int x0,
-                                         const simd::batch<P, A>& horizontal_base) const noexcept {
-    using bp = simd::batch<P, A>;
-    const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));
-    const std::ptrdiff_t minimum = stride_ + 1;  // in each block (see bind)
-    px.previous[0] = j == 0 ? r.handoff_in : r.horizontal + ((j - 1) & 1) * block;
-    px.out[0] = j + 1 == count && hand_off ? r.handoff_out : r.horizontal + (j & 1) * block;
-    px.base[0] = horizontal_base;
-    px.jump[0] = bp(p2[x - x0]);
-    TRISTEREO_UNROLL for (int k = 0; k < row_paths; ++k) {
-      const int xp = x + (row_paths == 3 ? (k - 1) * Dir : 0);
-      px.previous[k + 1] = r.rows[k][0] + (xp + 1) * block;
-      px.out[k + 1] = r.rows[k][1] + (x + 1) * block;
-      px.base[k + 1] = bp(px.previous[k + 1][minimum]);  // broadcast straight from memory
-      px.jump[k + 1] = bp(p2[(k + 1) * width_ + x - x0]);
-    }
   }
 
   // Row i of the sweep (image row y) over span of strip s; P: path cost type, F: S_f type, V:
@@ -362,7 +337,7 @@ class path_aggregation {
     F* const forward = reinterpret_cast<F*>(rows.source.forward(y));
     std::uint16_t* const total = Dir < 0 ? rows.source.total(y, s) : nullptr;
     const F* const next_forward = Dir < 0 && y > 0 ? reinterpret_cast<const F*>(rows.source.forward(y - 1)) : nullptr;
-    const row_state<P> state = row_state_of<P>(i, s);
+    const detail::path_row_state<P> state = row_state_of<P>(i, s, strips, x0, count, p2);
     const detail::path_row_constants<P, A> constants{
         static_cast<int>(stride_ / static_cast<std::ptrdiff_t>(simd::lanes<P, A>())),
         reinterpret_cast<const P*>(sizeof(P) == 1 ? pad8_ : reinterpret_cast<const std::uint8_t*>(pad16_)), pad16_,
@@ -375,7 +350,7 @@ class path_aggregation {
       if (j == span.wait_at) late = wavefront_.wait_for_next(i, s, strips, rows);
       const int x = Dir > 0 ? x0 + j : x1 - 1 - j;
       detail::path_pixel<sweep_paths, P, A> px;
-      aim_paths<Dir, P>(px, state, j, count, s + 1 < strips, x, p2, x0, horizontal_base);
+      detail::aim_path_pixel<Dir, row_paths>(px, state, j, x, horizontal_base);
       // S_f of the next row comes from memory (the forward sweep streamed it out): asked for a
       // row ahead, into L2, while this row's work hides the wait
       if constexpr (Dir < 0)

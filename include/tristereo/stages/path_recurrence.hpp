@@ -84,6 +84,41 @@ struct path_pixel {
   simd::batch<P, A> low[NP];     // left holding the minima of the new costs (lane-wise, over the vectors)
 };
 
+// Where the paths of a strip's row read and write (path_aggregation's strip_row).
+template <class P>
+struct path_row_state {
+  P* horizontal;         // two alternating blocks, then a zero block
+  P* handoff_in;         // the previous strip's last horizontal block of this row, or the zero block
+  P* handoff_out;        // this strip's, for the next strip
+  P* rows[3][2];         // [row path][0: the previous row, 1: this row], past the leading guard
+  const P* p2;           // the P2 of each path and pixel (path k, pixel x at p2[k * width + x - x0])
+  std::ptrdiff_t block;  // elements from a pixel's block to the next
+  std::ptrdiff_t minimum;  // where a block holds its minimum over d
+  int width, x0, count;  // the image's width, the row's first column and its pixels
+  bool hand_off;         // a strip follows: the row's last horizontal block goes to handoff_out
+};
+
+// Points pixel j (column x) of a strip's row at its predecessors and outputs: the horizontal
+// path's predecessor is the pixel just done, or the previous strip's last; the row paths'
+// are in the previous row (-1 and w are the zero guards): the forward sweep reads x-1, x,
+// x+1 (8 paths) or x (4 paths), the backward sweep the mirror image.
+template <int Dir, int RowPaths, class P, class A>
+TRISTEREO_ALWAYS_INLINE void aim_path_pixel(path_pixel<RowPaths + 1, P, A>& px, const path_row_state<P>& r, int j, int x,
+                                            const simd::batch<P, A>& horizontal_base) noexcept {
+  using bp = simd::batch<P, A>;
+  px.previous[0] = j == 0 ? r.handoff_in : r.horizontal + ((j - 1) & 1) * r.block;
+  px.out[0] = j + 1 == r.count && r.hand_off ? r.handoff_out : r.horizontal + (j & 1) * r.block;
+  px.base[0] = horizontal_base;
+  px.jump[0] = bp(r.p2[x - r.x0]);
+  TRISTEREO_UNROLL for (int k = 0; k < RowPaths; ++k) {
+    const int xp = x + (RowPaths == 3 ? (k - 1) * Dir : 0);
+    px.previous[k + 1] = r.rows[k][0] + (xp + 1) * r.block;
+    px.out[k + 1] = r.rows[k][1] + (x + 1) * r.block;
+    px.base[k + 1] = bp(px.previous[k + 1][r.minimum]);  // broadcast straight from memory
+    px.jump[k + 1] = bp(r.p2[(k + 1) * r.width + x - r.x0]);
+  }
+}
+
 // The sums of the sweep's paths l[] of vector k (d = e ...) that path_vector computed: the
 // forward sweep stores S_f (uint16, or the compact average), the backward sweep adds S_f and
 // stores S in total. s[0] holds the uint16 paths' running sum (exact uint16 mode).
