@@ -28,7 +28,7 @@
 //
 // Threads: a sweep can be split into column strips that run as a wavefront (wavefront.hpp:
 // who does which row, where the borders lie). Row state lives in two rows, written in turn, for
-// any number of strips (strip_row says why that is enough). The numbers depend neither on the
+// any number of strips (row_state_of says why that is enough). The numbers depend neither on the
 // number of strips nor on where their borders lie. Disparities are padded to whole vectors;
 // padded lanes of L and S hold all ones so they never win a minimum. The arithmetic of a pixel
 // is in path_recurrence.hpp.
@@ -245,7 +245,7 @@ class path_aggregation {
     std::uint8_t* horizontal = nullptr;  // two alternating blocks and a zero block
     std::uint8_t* handoff = nullptr;     // the last horizontal block of a row, for the next strip (2 rows)
     std::uint8_t* costs = nullptr;
-    std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_p2)
+    std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_adaptive_p2)
     std::uint16_t handoff_min[2] = {0, 0};
   };
 
