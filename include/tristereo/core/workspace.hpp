@@ -43,9 +43,10 @@ class workspace {
 
 namespace detail {
 
-// One allocation (or caller memory) for a stage object whose layout(workspace&) describes its
-// buffers: sized by a first pass over a sizing workspace, placed by a second. Every stage with
-// a constructor that allocates (or one that takes caller memory) uses these two.
+// One allocation (or caller memory) for a stage or pipeline object whose layout(workspace&)
+// describes its buffers: sized by a first pass over a sizing workspace, placed by a second.
+// Every constructor that allocates (or takes caller memory) uses these two; `what` is the
+// status message when the memory is missing or too small.
 template <class Stage>
 status allocate_stage(Stage& stage, aligned_buffer& memory, const char* what) noexcept {
   workspace sizing;
@@ -58,7 +59,7 @@ status allocate_stage(Stage& stage, aligned_buffer& memory, const char* what) no
 template <class Stage>
 status place_stage(Stage& stage, std::byte* memory, std::size_t bytes, const char* what) noexcept {
   if (reinterpret_cast<std::uintptr_t>(memory) % cache_line != 0)
-    return {errc::bad_parameter, "stage memory must be aligned to 64 bytes"};
+    return {errc::bad_parameter, "memory must be aligned to 64 bytes (cache_line)"};
   workspace ws(memory, bytes);
   if (!stage.layout(ws) || ws.overflowed()) return {errc::out_of_memory, what};
   return {};

@@ -39,12 +39,12 @@ class binocular {
 
   binocular(int width, int height, const matcher_parameters& parameters) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::allocate(*this, memory_);
+    if (state_) state_ = detail::allocate_stage(*this, memory_, "cannot allocate the matcher's workspace");
   }
   // Runs in caller memory (at least required_bytes(), cache-line aligned): no heap at all.
   binocular(int width, int height, const matcher_parameters& parameters, std::byte* memory, std::size_t bytes) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::place(*this, memory, bytes);
+    if (state_) state_ = detail::place_stage(*this, memory, bytes, "matcher memory smaller than required_bytes()");
   }
 
   // Bytes of workspace for this size and parameters (0 when they are invalid).
@@ -80,7 +80,7 @@ class binocular {
     return run(left, right, disparity, executor);
   }
 
-  // For detail::allocate / place.
+  // For detail::allocate_stage / place_stage.
   bool layout(workspace& ws) noexcept {
     const bool core = core_.layout(ws);  // both, also when sizing (where each reports false)
     const bool pair = pair_.layout(ws);

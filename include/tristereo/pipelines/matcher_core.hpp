@@ -227,24 +227,5 @@ status check_images(int width, int height, std::initializer_list<image_view<cons
   return {};
 }
 
-// One allocation (or caller memory) for a pipeline whose layout(workspace&) describes it.
-template <class Pipeline>
-status allocate(Pipeline& p, aligned_buffer& memory) noexcept {
-  workspace sizing;
-  p.layout(sizing);
-  if (!memory.reset(sizing.used())) return {errc::out_of_memory, "cannot allocate the matcher's workspace"};
-  workspace ws(memory.data(), memory.size());
-  p.layout(ws);
-  return {};
-}
-template <class Pipeline>
-status place(Pipeline& p, std::byte* memory, std::size_t bytes) noexcept {
-  if (reinterpret_cast<std::uintptr_t>(memory) % cache_line != 0)
-    return {errc::bad_parameter, "matcher memory must be aligned to 64 bytes"};
-  workspace ws(memory, bytes);
-  if (!p.layout(ws) || ws.overflowed()) return {errc::out_of_memory, "matcher memory smaller than required_bytes()"};
-  return {};
-}
-
 }  // namespace detail
 TRISTEREO_NAMESPACE_END

@@ -38,11 +38,11 @@ class trinocular {
 
   trinocular(int width, int height, const matcher_parameters& parameters) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::allocate(*this, memory_);
+    if (state_) state_ = detail::allocate_stage(*this, memory_, "cannot allocate the matcher's workspace");
   }
   trinocular(int width, int height, const matcher_parameters& parameters, std::byte* memory, std::size_t bytes) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::place(*this, memory, bytes);
+    if (state_) state_ = detail::place_stage(*this, memory, bytes, "matcher memory smaller than required_bytes()");
   }
   static std::size_t required_bytes(int width, int height, const matcher_parameters& parameters) noexcept {
     trinocular probe;
