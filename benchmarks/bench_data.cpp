@@ -40,14 +40,16 @@ const stereo_pair& pair_of_size(int width, int height) {
   if (it != cache.end()) return it->second.view;
   tristereo::image<std::uint8_t> l, r;
   const std::string dir = TRISTEREO_BENCH_DATA "/middlebury/cones";
-  if (!tristereo::tool::load_grey8(dir + "/left.png", l) || !tristereo::tool::load_grey8(dir + "/right.png", r)) {
+  if (!tristereo::tool::load_grey8(dir + "/left.png", l) ||
+      !tristereo::tool::load_grey8(dir + "/right.png", r)) {
     std::fprintf(stderr, "benchmark data missing under %s\n", dir.c_str());
     std::exit(2);
   }
   stored_pair& p = cache[{width, height}];
   p.left = resample(l, width, height);
   p.right = resample(r, width, height);
-  p.view = {{p.left.data(), width, height, p.left.stride()}, {p.right.data(), width, height, p.right.stride()}};
+  p.view = {{p.left.data(), width, height, p.left.stride()},
+            {p.right.data(), width, height, p.right.stride()}};
   return p.view;
 }
 

@@ -42,14 +42,15 @@ const size2 sizes[] = {{640, 480}, {1280, 720}};
 const int ranges[] = {64, 128, 256};
 
 std::string key(const char* method, size2 s, int n, int threads) {
-  return std::string(method) + "/" + std::to_string(s.w) + "x" + std::to_string(s.h) + "/N:" + std::to_string(n) +
-         "/threads:" + std::to_string(threads);
+  return std::string(method) + "/" + std::to_string(s.w) + "x" + std::to_string(s.h) +
+         "/N:" + std::to_string(n) + "/threads:" + std::to_string(threads);
 }
 
 // The tool's matcher with the default parameters for N; nullptr (the benchmark skipped with
 // the reason) where it cannot be made.
-std::unique_ptr<tool::any_matcher> make_e2e_matcher(benchmark::State& state, size2 s, int n, int paths, int threads,
-                                                    int scales, int cameras) {
+std::unique_ptr<tool::any_matcher> make_e2e_matcher(benchmark::State& state, size2 s, int n,
+                                                    int paths, int threads, int scales,
+                                                    int cameras) {
   tool::match_config c;
   c.parameters = tool::match_config::default_parameters(n);
   c.paths = paths;
@@ -64,16 +65,19 @@ std::unique_ptr<tool::any_matcher> make_e2e_matcher(benchmark::State& state, siz
 
 // cameras 3: the trinocular pipeline, with the right image standing in for the top one (the
 // time of census and SGM does not depend on the content).
-void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales, int cameras) {
+void tristereo_e2e(benchmark::State& state, size2 s, int n, int paths, int threads, int scales,
+                   int cameras) {
   const auto& p = bench::pair_of_size(s.w, s.h);
   auto m = make_e2e_matcher(state, s, n, paths, threads, scales, cameras);
   if (!m) return;
   image<float> out(s.w, s.h);
-  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride),
+      r(p.right.data, s.w, s.h, p.right.stride);
   const image_view<const std::uint8_t> top = cameras == 3 ? r : image_view<const std::uint8_t>{};
   m->compute(l, r, top, out.view());  // first touch of the workspace
   for (auto _ : state) m->compute(l, r, top, out.view());
-  state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6,
+                                               benchmark::Counter::kIsIterationInvariantRate);
   state.counters["bytes/cell"] = double(m->memory_bytes()) / (double(s.w) * s.h * n);
 }
 
@@ -81,9 +85,11 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
   const auto& p = bench::pair_of_size(s.w, s.h);
   image<float> out(s.w, s.h);
   tool::opencv_result r;
-  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), rr(p.right.data, s.w, s.h, p.right.stride);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride),
+      rr(p.right.data, s.w, s.h, p.right.stride);
   for (auto _ : state) tool::opencv_sgbm(l, rr, n, out.view(), r, mode, threads);
-  state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MDE/s"] = benchmark::Counter(double(s.w) * s.h * n * 1e-6,
+                                               benchmark::Counter::kIsIterationInvariantRate);
 }
 
 using bench::median;
@@ -98,7 +104,8 @@ void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
   auto m = make_e2e_matcher(state, s, n, 8, threads, 1, 2);
   if (!m) return;
   image<float> out(s.w, s.h), theirs(s.w, s.h);
-  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride), r(p.right.data, s.w, s.h, p.right.stride);
+  const image_view<const std::uint8_t> l(p.left.data, s.w, s.h, p.left.stride),
+      r(p.right.data, s.w, s.h, p.right.stride);
   tool::opencv_result cv;
   m->compute(l, r, {}, out.view());
   tool::opencv_sgbm(l, r, n, theirs.view(), cv, tool::sgbm_mode::sgbm, threads);
@@ -123,7 +130,9 @@ void paired_e2e(benchmark::State& state, size2 s, int n, int threads) {
 class thread_frames {
  public:
   thread_frames(benchmark::State& state, size2 s, int n)
-      : one_(make_e2e_matcher(state, s, n, 8, 1, 1, 2)), two_(make_e2e_matcher(state, s, n, 8, 2, 1, 2)), out_(s.w, s.h) {
+      : one_(make_e2e_matcher(state, s, n, 8, 1, 1, 2)),
+        two_(make_e2e_matcher(state, s, n, 8, 2, 1, 2)),
+        out_(s.w, s.h) {
     const auto& p = bench::pair_of_size(s.w, s.h);
     left_ = image_view<const std::uint8_t>(p.left.data, s.w, s.h, p.left.stride);
     right_ = image_view<const std::uint8_t>(p.right.data, s.w, s.h, p.right.stride);
@@ -178,10 +187,14 @@ struct cpu_pinning {
     CPU_SET(cpu, &one);
     return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
   }
-  void release() const { pthread_setaffinity_np(pthread_self(), sizeof all, &all); }
+  void release() const {
+    pthread_setaffinity_np(pthread_self(), sizeof all, &all);
+  }
 #else
   std::vector<int> cpus;
-  bool pin(int) const { return false; }
+  bool pin(int) const {
+    return false;
+  }
   void release() const {}
 #endif
 };
@@ -290,15 +303,16 @@ void loaded_threads(benchmark::State& state, size2 s, int n) {
 void halves_threads(benchmark::State& state, size2 s, int n) {
   thread_frames frames(state, s, n);
   const int widths[2] = {s.w / 2, s.w - s.w / 2};
-  std::unique_ptr<tool::any_matcher> halves[2] = {make_e2e_matcher(state, {widths[0], s.h}, n, 8, 1, 1, 2),
-                                                  make_e2e_matcher(state, {widths[1], s.h}, n, 8, 1, 1, 2)};
+  std::unique_ptr<tool::any_matcher> halves[2] = {
+      make_e2e_matcher(state, {widths[0], s.h}, n, 8, 1, 1, 2),
+      make_e2e_matcher(state, {widths[1], s.h}, n, 8, 1, 1, 2)};
   if (!frames.ready() || !halves[0] || !halves[1]) return;
   const auto& p = bench::pair_of_size(s.w, s.h);
   image<float> out[2] = {image<float>(widths[0], s.h), image<float>(widths[1], s.h)};
   auto half = [&](int k) {
     const std::ptrdiff_t x = k * widths[0];
-    halves[k]->compute({p.left.data + x, widths[k], s.h, p.left.stride}, {p.right.data + x, widths[k], s.h, p.right.stride},
-                       {}, out[k].view());
+    halves[k]->compute({p.left.data + x, widths[k], s.h, p.left.stride},
+                       {p.right.data + x, widths[k], s.h, p.right.stride}, {}, out[k].view());
   };
   half(0);
   half(1);
@@ -309,7 +323,8 @@ void halves_threads(benchmark::State& state, size2 s, int n) {
     std::thread other(half, 1);
     half(0);
     other.join();
-    const double h = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double h =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime((a + b + h) * 1e-3);
     halves_ms.push_back(h);
     bounds.push_back(a / h);
@@ -331,7 +346,8 @@ class table_reporter : public benchmark::ConsoleReporter {
       if (median || single) {
         std::string name = r.run_name.str();
         for (const std::string suffix : {"/real_time", "/manual_time"})
-          if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+          if (name.size() > suffix.size() &&
+              name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
             name.erase(name.size() - suffix.size());
         ms_[name] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : 1e-6);
         for (const auto& [counter, value] : r.counters) counters_[name][counter] = value.value;
@@ -352,11 +368,14 @@ class table_reporter : public benchmark::ConsoleReporter {
     return c == it->second.end() ? NAN : c->second;
   }
   void print_ratios() const {
-    std::printf("\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
-                "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 levels | 4 paths, 1 level | "
-                "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both CPUs | 2 threads / halves at once | "
-                "1 / 2 threads, busy host |\n"
-                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf(
+        "\nTime ratio against OpenCV StereoSGBM MODE_SGBM in this run (median ms in brackets):\n\n"
+        "| size | N | threads | SGBM | SGBM_3WAY | HH | 8 paths, 1 level | paired | 8 paths, 3 "
+        "levels | 4 paths, 1 level | "
+        "3 levels / 1 level | trinocular / binocular | 1 / 2 threads, paired | 2 threads / both "
+        "CPUs | 2 threads / halves at once | "
+        "1 / 2 threads, busy host |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& s : sizes)
       for (int n : ranges)
         for (int t : {1, 2}) {
@@ -366,13 +385,16 @@ class table_reporter : public benchmark::ConsoleReporter {
           const double t41 = get(key("e2e/tristereo_4_paths_1_levels", s, n, t));
           const double tri = get(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t));
           if (std::isnan(t81)) continue;
-          std::printf("| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f (%.1f) | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
-                      s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
-                      get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81, counter(key("e2e/paired_vs_sgbm", s, n, t), "ratio"),
-                      t83 / cv, t83, t41 / cv, t41, t83 / t81, tri / t81, counter(key("e2e/paired_threads", s, n, t), "ratio"),
-                      counter(key("e2e/paired_threads", s, n, t), "efficiency"),
-                      counter(key("e2e/halves_threads", s, n, t), "of_bound"),
-                      counter(key("e2e/loaded_threads", s, n, t), "ratio"));
+          std::printf(
+              "| %dx%d | %d | %d | (%.1f) | %.2f | %.2f | %.2f (%.1f) | %.2f | %.2f (%.1f) | %.2f "
+              "(%.1f) | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
+              s.w, s.h, n, t, cv, get(key("e2e/opencv_sgbm_3way", s, n, t)) / cv,
+              get(key("e2e/opencv_hh", s, n, t)) / cv, t81 / cv, t81,
+              counter(key("e2e/paired_vs_sgbm", s, n, t), "ratio"), t83 / cv, t83, t41 / cv, t41,
+              t83 / t81, tri / t81, counter(key("e2e/paired_threads", s, n, t), "ratio"),
+              counter(key("e2e/paired_threads", s, n, t), "efficiency"),
+              counter(key("e2e/halves_threads", s, n, t), "of_bound"),
+              counter(key("e2e/loaded_threads", s, n, t), "ratio"));
         }
   }
 
@@ -389,37 +411,54 @@ int main(int argc, char** argv) {
       for (int t : {1, 2}) {
         for (int levels : {1, 2, 3})
           for (int paths : {4, 8}) {
-            const std::string name = "e2e/tristereo_" + std::to_string(paths) + "_paths_" + std::to_string(levels) + "_levels";
-            benchmark::RegisterBenchmark(key(name.c_str(), s, n, t).c_str(), tristereo_e2e, s, n, paths, t, levels, 2)
+            const std::string name = "e2e/tristereo_" + std::to_string(paths) + "_paths_" +
+                                     std::to_string(levels) + "_levels";
+            benchmark::RegisterBenchmark(key(name.c_str(), s, n, t).c_str(), tristereo_e2e, s, n,
+                                         paths, t, levels, 2)
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime();
           }
-        benchmark::RegisterBenchmark(key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t).c_str(), tristereo_e2e, s,
-                                     n, 8, t, 1, 3)
+        benchmark::RegisterBenchmark(
+            key("e2e/tristereo_trinocular_8_paths_1_levels", s, n, t).c_str(), tristereo_e2e, s, n,
+            8, t, 1, 3)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
         if (t == 2) {
-          benchmark::RegisterBenchmark(key("e2e/paired_threads", s, n, t).c_str(), paired_threads, s, n)
-              ->Unit(benchmark::kMillisecond)->UseManualTime();
-          benchmark::RegisterBenchmark(key("e2e/loaded_threads", s, n, t).c_str(), loaded_threads, s, n)
-              ->Unit(benchmark::kMillisecond)->UseManualTime();
-          benchmark::RegisterBenchmark(key("e2e/halves_threads", s, n, t).c_str(), halves_threads, s, n)
-              ->Unit(benchmark::kMillisecond)->UseManualTime();
+          benchmark::RegisterBenchmark(key("e2e/paired_threads", s, n, t).c_str(), paired_threads,
+                                       s, n)
+              ->Unit(benchmark::kMillisecond)
+              ->UseManualTime();
+          benchmark::RegisterBenchmark(key("e2e/loaded_threads", s, n, t).c_str(), loaded_threads,
+                                       s, n)
+              ->Unit(benchmark::kMillisecond)
+              ->UseManualTime();
+          benchmark::RegisterBenchmark(key("e2e/halves_threads", s, n, t).c_str(), halves_threads,
+                                       s, n)
+              ->Unit(benchmark::kMillisecond)
+              ->UseManualTime();
         }
         if (tool::opencv_available()) {
-          benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::sgbm, t)
-              ->Unit(benchmark::kMillisecond)->UseRealTime();
-          benchmark::RegisterBenchmark(key("e2e/opencv_sgbm_3way", s, n, t).c_str(), opencv_e2e, s, n,
-                                       tool::sgbm_mode::sgbm_3way, t)
-              ->Unit(benchmark::kMillisecond)->UseRealTime();
-          benchmark::RegisterBenchmark(key("e2e/opencv_hh", s, n, t).c_str(), opencv_e2e, s, n, tool::sgbm_mode::hh, t)
-              ->Unit(benchmark::kMillisecond)->UseRealTime();
-          benchmark::RegisterBenchmark(key("e2e/paired_vs_sgbm", s, n, t).c_str(), paired_e2e, s, n, t)
-              ->Unit(benchmark::kMillisecond)->UseManualTime();
+          benchmark::RegisterBenchmark(key("e2e/opencv_sgbm", s, n, t).c_str(), opencv_e2e, s, n,
+                                       tool::sgbm_mode::sgbm, t)
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+          benchmark::RegisterBenchmark(key("e2e/opencv_sgbm_3way", s, n, t).c_str(), opencv_e2e, s,
+                                       n, tool::sgbm_mode::sgbm_3way, t)
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+          benchmark::RegisterBenchmark(key("e2e/opencv_hh", s, n, t).c_str(), opencv_e2e, s, n,
+                                       tool::sgbm_mode::hh, t)
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+          benchmark::RegisterBenchmark(key("e2e/paired_vs_sgbm", s, n, t).c_str(), paired_e2e, s, n,
+                                       t)
+              ->Unit(benchmark::kMillisecond)
+              ->UseManualTime();
         }
       }
-#define TRISTEREO_BENCH_REGISTER(arch)                                         \
-  if (tristereo::simd::cpu_supports<TRISTEREO_BENCH_ARCH_TYPE_##arch>()) register_stage_benchmarks_##arch();
+#define TRISTEREO_BENCH_REGISTER(arch)                                   \
+  if (tristereo::simd::cpu_supports<TRISTEREO_BENCH_ARCH_TYPE_##arch>()) \
+    register_stage_benchmarks_##arch();
   TRISTEREO_BENCH_ARCH_LIST(TRISTEREO_BENCH_REGISTER)
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

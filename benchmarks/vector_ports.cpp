@@ -16,7 +16,9 @@ namespace {
 #define TRISTEREO_AVX512 __attribute__((target("avx512f,avx512bw,avx512bitalg")))
 
 double now_ns() {
-  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::nano>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 #define TRISTEREO_12(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11)
@@ -29,7 +31,9 @@ TRISTEREO_AVX512 double ops_per_ns(Op op, long rounds) {
   TRISTEREO_12(TRISTEREO_DECL)
   const double t0 = now_ns();
   for (long i = 0; i < rounds; ++i) {
-#define TRISTEREO_STEP(k) v##k = op(v##k); asm volatile("" : "+v"(v##k));
+#define TRISTEREO_STEP(k) \
+  v##k = op(v##k);        \
+  asm volatile("" : "+v"(v##k));
     TRISTEREO_12(TRISTEREO_STEP)
   }
   const double t1 = now_ns();
@@ -65,11 +69,29 @@ double median_of_7(F f) {
 }
 
 // The ops, as types (a lambda would not inherit the target attribute).
-struct add_op { TRISTEREO_AVX512 __m512i operator()(__m512i v) const { return _mm512_add_epi8(v, _mm512_set1_epi8(3)); } };
-struct min_op { TRISTEREO_AVX512 __m512i operator()(__m512i v) const { return _mm512_min_epu8(v, _mm512_set1_epi8(3)); } };
-struct xor_op { TRISTEREO_AVX512 __m512i operator()(__m512i v) const { return _mm512_xor_si512(v, _mm512_set1_epi8(3)); } };
-struct adds_op { TRISTEREO_AVX512 __m512i operator()(__m512i v) const { return _mm512_adds_epu8(v, _mm512_set1_epi8(3)); } };
-struct popcnt_op { TRISTEREO_AVX512 __m512i operator()(__m512i v) const { return _mm512_popcnt_epi8(v); } };
+struct add_op {
+  TRISTEREO_AVX512 __m512i operator()(__m512i v) const {
+    return _mm512_add_epi8(v, _mm512_set1_epi8(3));
+  }
+};
+struct min_op {
+  TRISTEREO_AVX512 __m512i operator()(__m512i v) const {
+    return _mm512_min_epu8(v, _mm512_set1_epi8(3));
+  }
+};
+struct xor_op {
+  TRISTEREO_AVX512 __m512i operator()(__m512i v) const {
+    return _mm512_xor_si512(v, _mm512_set1_epi8(3));
+  }
+};
+struct adds_op {
+  TRISTEREO_AVX512 __m512i operator()(__m512i v) const {
+    return _mm512_adds_epu8(v, _mm512_set1_epi8(3));
+  }
+};
+struct popcnt_op {
+  TRISTEREO_AVX512 __m512i operator()(__m512i v) const { return _mm512_popcnt_epi8(v); }
+};
 
 int run() {
   const long n = 20'000'000;
@@ -93,7 +115,8 @@ int run() {
 
 int main() {
   if (!__builtin_cpu_supports("avx512bw") || !__builtin_cpu_supports("avx512bitalg")) {
-    std::fprintf(stderr, "tristereo_vector_ports: this CPU lacks AVX-512BW or BITALG; nothing to measure\n");
+    std::fprintf(
+        stderr, "tristereo_vector_ports: this CPU lacks AVX-512BW or BITALG; nothing to measure\n");
     return 1;
   }
   return run();

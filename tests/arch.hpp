@@ -10,10 +10,10 @@
 
 using test_arch = TRISTEREO_TEST_ARCH;
 
-#define TRISTEREO_REQUIRE_CPU()                                                     \
-  do {                                                                              \
-    if (!tristereo::simd::cpu_supports<test_arch>()) {                              \
-      WARN("this CPU cannot run " << test_arch::name() << "; test skipped");         \
-      return;                                                                       \
-    }                                                                               \
+#define TRISTEREO_REQUIRE_CPU()                                              \
+  do {                                                                       \
+    if (!tristereo::simd::cpu_supports<test_arch>()) {                       \
+      WARN("this CPU cannot run " << test_arch::name() << "; test skipped"); \
+      return;                                                                \
+    }                                                                        \
   } while (false)

@@ -84,7 +84,8 @@ void finish_within_a_minute(const char* what, const F& f) {
 // NaN in every pixel (the rows' padding, which compute() never writes, left as it is), so that
 // a run that leaves pixels unwritten cannot pass on the run before's output.
 inline void poison(tristereo::image<float>& img) {
-  for (int y = 0; y < img.height(); ++y) std::fill(img.row(y), img.row(y) + img.width(), std::nanf(""));
+  for (int y = 0; y < img.height(); ++y)
+    std::fill(img.row(y), img.row(y) + img.width(), std::nanf(""));
 }
 
 }  // namespace tristereo_test

@@ -32,7 +32,8 @@ __attribute__((noinline)) void* allocate(std::size_t size, std::size_t alignment
 }
 __attribute__((noinline)) void release(void* p) noexcept {
   if (p == nullptr) return;
-  if (counting.load(std::memory_order_relaxed)) deallocations.fetch_add(1, std::memory_order_relaxed);
+  if (counting.load(std::memory_order_relaxed))
+    deallocations.fetch_add(1, std::memory_order_relaxed);
   std::free(p);
 }
 }  // namespace
@@ -46,8 +47,12 @@ void* operator new[](std::size_t n) {
   if (void* p = allocate(n, 0)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return allocate(n, 0); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return allocate(n, 0); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return allocate(n, 0);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return allocate(n, 0);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   if (void* p = allocate(n, static_cast<std::size_t>(a))) return p;
   throw std::bad_alloc();
@@ -62,18 +67,42 @@ void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noe
 void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return allocate(n, static_cast<std::size_t>(a));
 }
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
+void operator delete(void* p) noexcept {
+  release(p);
+}
+void operator delete[](void* p) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  release(p);
+}
 
 using namespace tristereo;
 
@@ -89,7 +118,9 @@ struct images {
   images() {
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) {
-        auto texture = [](int u, int v) { return static_cast<std::uint8_t>((u * 37 + v * 91 + (u * u * v) % 61) % 251); };
+        auto texture = [](int u, int v) {
+          return static_cast<std::uint8_t>((u * 37 + v * 91 + (u * u * v) % 61) % 251);
+        };
         base(x, y) = texture(x, y);
         right(x, y) = texture(x + 6, y);
         top(x, y) = texture(x, y > 6 ? y - 6 : 0);
@@ -130,7 +161,9 @@ void check_binocular(images& im, Executor& executor) {
   REQUIRE(t.ok());
   CHECK(calls == 0);
   // a failing compute() does not allocate either
-  CHECK(heap_calls([&] { s = m.compute(im.base.view(), image_view<const std::uint8_t>{}, im.out.view(), executor); }) == 0);
+  CHECK(heap_calls([&] {
+          s = m.compute(im.base.view(), image_view<const std::uint8_t>{}, im.out.view(), executor);
+        }) == 0);
   CHECK(s.code() == errc::empty_image);
 }
 

@@ -35,18 +35,31 @@ std::uint32_t hash(std::uint32_t a, std::uint32_t b, std::uint32_t seed) {
 }
 std::uint8_t texture(int u, int v, std::uint32_t seed) {
   const int cu = u >> 3, cv = v >> 3, fu = u & 7, fv = v & 7;
-  auto lattice = [&](int i, int j) { return static_cast<int>(hash(static_cast<std::uint32_t>(i + 1000), static_cast<std::uint32_t>(j + 1000), seed) % 180) + 30; };
+  auto lattice = [&](int i, int j) {
+    return static_cast<int>(hash(static_cast<std::uint32_t>(i + 1000),
+                                 static_cast<std::uint32_t>(j + 1000), seed) %
+                            180) +
+           30;
+  };
   const int top = lattice(cu, cv) * (8 - fu) + lattice(cu + 1, cv) * fu;
   const int bottom = lattice(cu, cv + 1) * (8 - fu) + lattice(cu + 1, cv + 1) * fu;
-  const int value = (top * (8 - fv) + bottom * fv + 32) / 64 + static_cast<int>(hash(static_cast<std::uint32_t>(u + 5000), static_cast<std::uint32_t>(v + 5000), seed + 1) % 7) - 3;
+  const int value = (top * (8 - fv) + bottom * fv + 32) / 64 +
+                    static_cast<int>(hash(static_cast<std::uint32_t>(u + 5000),
+                                          static_cast<std::uint32_t>(v + 5000), seed + 1) %
+                                     7) -
+                    3;
   return static_cast<std::uint8_t>(value < 0 ? 0 : (value > 255 ? 255 : value));
 }
 
 // A background plane at disparity 5 and a foreground box at disparity 12 (base-image columns
 // [50, 110), rows [30, 70)), seen by the base, right (+x) and top (-y) cameras.
 constexpr int background = 5, foreground = 12;
-bool in_box(int x, int y) { return x >= 50 && x < 110 && y >= 30 && y < 70; }
-std::uint8_t base_at(int x, int y) { return in_box(x, y) ? texture(x, y, 2) : texture(x, y, 1); }
+bool in_box(int x, int y) {
+  return x >= 50 && x < 110 && y >= 30 && y < 70;
+}
+std::uint8_t base_at(int x, int y) {
+  return in_box(x, y) ? texture(x, y, 2) : texture(x, y, 1);
+}
 std::uint8_t right_at(int x, int y) {  // base(x, y) matches right(x - d, y)
   return in_box(x + foreground, y) ? texture(x + foreground, y, 2) : texture(x + background, y, 1);
 }
@@ -73,7 +86,8 @@ class fnv {
   void add(image_view<const T> img) {
     for (int y = 0; y < img.height; ++y) {
       const auto* p = reinterpret_cast<const unsigned char*>(img.row(y));
-      for (std::size_t i = 0; i < sizeof(T) * static_cast<std::size_t>(img.width); ++i) h_ = (h_ ^ p[i]) * 0x100000001B3ull;
+      for (std::size_t i = 0; i < sizeof(T) * static_cast<std::size_t>(img.width); ++i)
+        h_ = (h_ ^ p[i]) * 0x100000001B3ull;
     }
   }
   std::uint64_t value() const { return h_; }
@@ -83,7 +97,8 @@ class fnv {
 };
 
 template <class M>
-std::uint64_t binocular_hash(const scene_images& s, const matcher_parameters& p, long& right_answers) {
+std::uint64_t binocular_hash(const scene_images& s, const matcher_parameters& p,
+                             long& right_answers) {
   M m(width, height, p);
   REQUIRE(m.state().ok());
   image<float> out(width, height);
@@ -92,7 +107,8 @@ std::uint64_t binocular_hash(const scene_images& s, const matcher_parameters& p,
   REQUIRE(m.compute(s.base.view(), s.right.view(), fixed.view()).ok());
   right_answers = 0;
   for (int y = 8; y < height - 8; ++y)
-    for (int x = 30; x < width - 8; ++x) right_answers += std::fabs(out(x, y) - (in_box(x, y) ? foreground : background)) < 1.0f;
+    for (int x = 30; x < width - 8; ++x)
+      right_answers += std::fabs(out(x, y) - (in_box(x, y) ? foreground : background)) < 1.0f;
   fnv h;
   h.add<float>(out.view());
   h.add<std::int16_t>(fixed.view());
@@ -126,13 +142,15 @@ TEST_CASE("disparities of a fixed scene are the same bits on every arch", "[chec
   matcher_parameters p;
   p.disparities = 32;
   long right_answers = 0;
-  report("binocular 9x7 8 paths 1 level", binocular_hash<binocular<census_9x7, sgm<8>, levels<1>, A>>(s, p, right_answers),
+  report("binocular 9x7 8 paths 1 level",
+         binocular_hash<binocular<census_9x7, sgm<8>, levels<1>, A>>(s, p, right_answers),
          0xf445a5f2ad7d7616ull);
   CHECK(right_answers > (width - 38) * (height - 16) * 9 / 10);  // the scene is matched, not noise
   matcher_parameters e = p;
   e.exact_sums = true;
   report("binocular 9x7 8 paths 1 level exact sums",
-         binocular_hash<binocular<census_9x7, sgm<8>, levels<1>, A>>(s, e, right_answers), 0x8b6bd534352263c6ull);
+         binocular_hash<binocular<census_9x7, sgm<8>, levels<1>, A>>(s, e, right_answers),
+         0x8b6bd534352263c6ull);
 
   matcher_parameters q = p;
   q.penalties = {10, 120, 0};
@@ -140,29 +158,37 @@ TEST_CASE("disparities of a fixed scene are the same bits on every arch", "[chec
   q.lr_tolerance = 1;
   q.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
   q.level_weights[0] = 2;
-  report("binocular 5x5 4 paths 3 levels", binocular_hash<binocular<census_5x5, sgm<4>, levels<3>, A>>(s, q, right_answers),
+  report("binocular 5x5 4 paths 3 levels",
+         binocular_hash<binocular<census_5x5, sgm<4>, levels<3>, A>>(s, q, right_answers),
          0x9f16a1facc060b05ull);
   matcher_parameters r = p;
   r.subpixel = false;
   r.penalties = {24, 300, 32};  // uint16 path costs (exact sums, max cost + P2 >= 255)
   r.exact_sums = true;
-  report("binocular 7x7 8 paths 2 levels", binocular_hash<binocular<census_7x7, sgm<8>, levels<2>, A>>(s, r, right_answers),
+  report("binocular 7x7 8 paths 2 levels",
+         binocular_hash<binocular<census_7x7, sgm<8>, levels<2>, A>>(s, r, right_answers),
          0x245a35ec00689febull);
 
-  report("trinocular 9x7 8 paths 1 level", trinocular_hash<trinocular<census_9x7, sgm<8>, levels<1>, A>>(s, p), 0xf3b17f013a649b69ull);
+  report("trinocular 9x7 8 paths 1 level",
+         trinocular_hash<trinocular<census_9x7, sgm<8>, levels<1>, A>>(s, p),
+         0xf3b17f013a649b69ull);
   matcher_parameters t = p;
   t.vertical_ratio = 1.5f;  // resampled vertical costs
   t.upsample.spatial = spatial_interpolation::bilinear;
-  report("trinocular 7x7 4 paths 2 levels ratio 1.5", trinocular_hash<trinocular<census_7x7, sgm<4>, levels<2>, A>>(s, t),
+  report("trinocular 7x7 4 paths 2 levels ratio 1.5",
+         trinocular_hash<trinocular<census_7x7, sgm<4>, levels<2>, A>>(s, t),
          0x85d6e0836925dfc3ull);
   matcher_parameters u = p;
   u.weighting = trinocular_weighting::sum;
-  report("trinocular 9x7 8 paths 3 levels summed", trinocular_hash<trinocular<census_9x7, sgm<8>, levels<3>, A>>(s, u),
+  report("trinocular 9x7 8 paths 3 levels summed",
+         trinocular_hash<trinocular<census_9x7, sgm<8>, levels<3>, A>>(s, u),
          0xd9fb6aec6f571bebull);
 }
 
-TEST_CASE("the polarized pipeline's intensity, regions and dense disparities are the same bits on every arch",
-          "[checksum][polarized]") {
+TEST_CASE(
+    "the polarized pipeline's intensity, regions and dense disparities are the same bits on every "
+    "arch",
+    "[checksum][polarized]") {
   TRISTEREO_REQUIRE_CPU();
   // A 12-bit mosaic of the base image; inside the box the 0-degree filter sees 1.6 times the
   // light and the 90-degree one 0.4 times (DoLP 0.6, far from the 0.1 threshold).

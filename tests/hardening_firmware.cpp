@@ -25,7 +25,9 @@ std::uint8_t base[height][width], right[height][width], top[height][width];
 std::uint16_t raw[height][width];
 float disparity[height][width];
 
-int texture(int u, int v) { return (u * 37 + v * 91 + (u * u * v) % 61) % 251; }
+int texture(int u, int v) {
+  return (u * 37 + v * 91 + (u * u * v) % 61) % 251;
+}
 
 // Share of the inner pixels within half a pixel of the true disparity.
 double right_share() {
@@ -53,10 +55,11 @@ int main() {
       base[y][x] = static_cast<std::uint8_t>(texture(x, y));
       right[y][x] = static_cast<std::uint8_t>(texture(x + shift, y));
       top[y][x] = static_cast<std::uint8_t>(texture(x, y - shift));
-      raw[y][x] = static_cast<std::uint16_t>(texture(x, y) * 16);  // unpolarized: every filter sees the same
+      raw[y][x] = static_cast<std::uint16_t>(texture(x, y) *
+                                             16);  // unpolarized: every filter sees the same
     }
-  const image_view<const std::uint8_t> b(&base[0][0], width, height), r(&right[0][0], width, height),
-      t(&top[0][0], width, height);
+  const image_view<const std::uint8_t> b(&base[0][0], width, height),
+      r(&right[0][0], width, height), t(&top[0][0], width, height);
   const image_view<float> out(&disparity[0][0], width, height);
   matcher_parameters p;
   p.disparities = 16;
@@ -66,7 +69,8 @@ int main() {
   {
     using matcher = binocular<census_9x7, sgm<8>, levels<3>>;
     const std::size_t need = matcher::required_bytes(width, height, p);
-    if (need == 0 || need > sizeof memory) return std::printf("binocular needs %zu bytes\n", need), 1;
+    if (need == 0 || need > sizeof memory)
+      return std::printf("binocular needs %zu bytes\n", need), 1;
     matcher m(width, height, p, memory, sizeof memory);
     status s = m.state() ? m.compute(b, r, out) : m.state();
     failures += check("binocular in static memory", s, right_share());
@@ -77,7 +81,8 @@ int main() {
   {
     using matcher = trinocular<census_7x7, sgm<4>, levels<2>>;
     const std::size_t need = matcher::required_bytes(width, height, p);
-    if (need == 0 || need > sizeof memory) return std::printf("trinocular needs %zu bytes\n", need), 1;
+    if (need == 0 || need > sizeof memory)
+      return std::printf("trinocular needs %zu bytes\n", need), 1;
     matcher m(width, height, p, memory, sizeof memory);
     const status s = m.state() ? m.compute(b, r, t, out) : m.state();
     failures += check("trinocular in static memory", s, right_share());

@@ -32,12 +32,15 @@ using A = test_arch;
 namespace {
 
 // The largest P2 with paths x (max cost + P2) < 65535 (path_aggregation::configure's test).
-int largest_p2(int paths, int max_cost) { return (0xFFFF - 1) / paths - max_cost; }
+int largest_p2(int paths, int max_cost) {
+  return (0xFFFF - 1) / paths - max_cost;
+}
 
 // One pair's hierarchical costs by the references: each level's census costs, weighted, added
 // coarse to fine.
-reference::volume pair_costs(const reference::grey& base, const reference::grey& partner, bool vertical, int window_w,
-                             int window_h, int bits, int n, int levels, const matcher_parameters& p) {
+reference::volume pair_costs(const reference::grey& base, const reference::grey& partner,
+                             bool vertical, int window_w, int window_h, int bits, int n, int levels,
+                             const matcher_parameters& p) {
   std::vector<reference::volume> v;
   reference::grey b = base, q = partner;
   for (int level = 0; level < levels; ++level) {
@@ -46,14 +49,18 @@ reference::volume pair_costs(const reference::grey& base, const reference::grey&
       q = reference::downsample(q);
       n = coarser_disparities(n);
     }
-    const auto cb = reference::census(b.view(), window_w, window_h), cq = reference::census(q.view(), window_w, window_h);
-    reference::volume c = vertical ? reference::vertical_cost(cb, cq, b.w, b.h, n, bits)
-                                   : reference::volume{b.w, b.h, n, reference::horizontal_cost(cb, cq, b.w, b.h, n, bits)};
+    const auto cb = reference::census(b.view(), window_w, window_h),
+               cq = reference::census(q.view(), window_w, window_h);
+    reference::volume c =
+        vertical
+            ? reference::vertical_cost(cb, cq, b.w, b.h, n, bits)
+            : reference::volume{b.w, b.h, n, reference::horizontal_cost(cb, cq, b.w, b.h, n, bits)};
     for (int& e : c.c) e *= p.level_weights[level];
     v.push_back(std::move(c));
   }
   for (int level = levels - 2; level >= 0; --level)
-    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1], v[static_cast<std::size_t>(level)],
+    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1],
+                             v[static_cast<std::size_t>(level)],
                              p.upsample.disparity == disparity_interpolation::paper,
                              p.upsample.spatial == spatial_interpolation::bilinear);
   return v[0];
@@ -66,7 +73,8 @@ enum class scene { free_disparity, complement };
 reference::grey make_left(int w, int h) {
   reference::grey g{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h)};
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) g.px[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>((x + 9 * y + 3) % 256);
+    for (int x = 0; x < w; ++x)
+      g.px[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>((x + 9 * y + 3) % 256);
   return g;
 }
 reference::grey make_partner(const reference::grey& left, scene s) {
@@ -82,15 +90,17 @@ struct outcome {
 };
 
 template <class Window>
-outcome compare(const std::vector<long>& sum, int w, int h, const matcher_parameters& p, const image<float>& out,
-                const image<std::int16_t>& fixed) {
+outcome compare(const std::vector<long>& sum, int w, int h, const matcher_parameters& p,
+                const image<float>& out, const image<std::int16_t>& fixed) {
   outcome o;
-  const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+  const auto expected =
+      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
   for (long s : sum) o.largest_sum = s > o.largest_sum ? s : o.largest_sum;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float e = expected[static_cast<std::size_t>(y) * w + x], g = out(x, y);
-      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16)) : invalid_fixed_disparity;
+      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16))
+                                               : invalid_fixed_disparity;
       o.mismatches += std::memcmp(&e, &g, sizeof e) != 0;
       o.mismatches += fixed(x, y) != fe;
       o.valid += std::isfinite(e);
@@ -109,7 +119,8 @@ void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3], bo
   const int max_cost = (weights[0] + weights[1] + weights[2]) * Window::max_cost;
   REQUIRE(max_cost <= 255);
   const int p2 = exact ? largest_p2(paths, max_cost) : 254;
-  p.penalties = {static_cast<std::uint16_t>(Window::max_cost / 4), static_cast<std::uint16_t>(p2), 0};
+  p.penalties = {static_cast<std::uint16_t>(Window::max_cost / 4), static_cast<std::uint16_t>(p2),
+                 0};
   p.uniqueness = 0.01f;
   p.lr_tolerance = 1;
   using matcher = binocular<Window, sgm<paths>, levels<levels_used>, A>;
@@ -127,32 +138,39 @@ void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3], bo
   REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
   REQUIRE(m.compute(left.view(), right.view(), fixed.view()).ok());
 
-  const auto cost = pair_costs(left, right, false, Window::width, Window::height, Window::bits, p.disparities, levels_used, p);
+  const auto cost = pair_costs(left, right, false, Window::width, Window::height, Window::bits,
+                               p.disparities, levels_used, p);
   int largest_cost = 0;
   for (int c : cost.c) largest_cost = c > largest_cost ? c : largest_cost;
-  const auto sum = reference::sgm(cost.c, w, h, p.disparities, paths, p.penalties.p1, p.penalties.p2, 0, {}, !exact);
+  const auto sum = reference::sgm(cost.c, w, h, p.disparities, paths, p.penalties.p1,
+                                  p.penalties.p2, 0, {}, !exact);
   const outcome o = compare<Window>(sum, w, h, p, out, fixed);
-  INFO((exact ? "exact" : "compact") << " sums, " << Window::width << "x" << Window::height << " census, weights " << int(weights[0]) << "," << int(weights[1]) << ","
-                     << int(weights[2]) << ", max cost " << max_cost << ", P2 " << p2 << ", "
-                     << (s == scene::complement ? "complement" : "free disparity") << ": largest cost " << largest_cost
-                     << ", largest sum " << o.largest_sum);
+  INFO((exact ? "exact" : "compact")
+       << " sums, " << Window::width << "x" << Window::height << " census, weights "
+       << int(weights[0]) << "," << int(weights[1]) << "," << int(weights[2]) << ", max cost "
+       << max_cost << ", P2 " << p2 << ", "
+       << (s == scene::complement ? "complement" : "free disparity") << ": largest cost "
+       << largest_cost << ", largest sum " << o.largest_sum);
   CHECK(largest_cost == max_cost);  // every census bit differs at every level somewhere
   CHECK(o.largest_sum < 0xFFFF);
   // the bound is reached (compact: every path saturated)
-  if (s == scene::free_disparity) CHECK(o.largest_sum == (exact ? paths * (max_cost + p2) : paths * 255));
+  if (s == scene::free_disparity)
+    CHECK(o.largest_sum == (exact ? paths * (max_cost + p2) : paths * 255));
   CHECK(o.mismatches == 0);
   CHECK(o.valid > 0);
 }
 
 }  // namespace
 
-TEST_CASE("the 3-level pipeline at the worst case does not overflow 16 bits", "[overflow][pipeline]") {
+TEST_CASE("the 3-level pipeline at the worst case does not overflow 16 bits",
+          "[overflow][pipeline]") {
   TRISTEREO_REQUIRE_CPU();
   // A path climbs to the bound in P2 / max cost (about 33) steps over costs at the maximum, so
   // the pixels where all 8 do lie 33 pixels from the top and bottom (72 rows), at least 33 from
   // the left and 33 below d (x - d < 0 all the way for the path from the right).
   const int w = 260, h = 72;
-  const std::uint8_t fine_heavy[3] = {2, 1, 1}, coarse_heavy[3] = {1, 1, 2}, middle_heavy[3] = {1, 2, 1};
+  const std::uint8_t fine_heavy[3] = {2, 1, 1}, coarse_heavy[3] = {1, 1, 2},
+                     middle_heavy[3] = {1, 2, 1};
   for (bool exact : {true, false}) {
     check_binocular<census_9x7>(scene::free_disparity, w, h, fine_heavy, exact);  // 4 x 62 = 248
     check_binocular<census_9x7>(scene::free_disparity, w, h, coarse_heavy, exact);
@@ -162,7 +180,8 @@ TEST_CASE("the 3-level pipeline at the worst case does not overflow 16 bits", "[
   }
 }
 
-TEST_CASE("the 3-level trinocular pipeline at the worst case equals the references", "[overflow][trinocular]") {
+TEST_CASE("the 3-level trinocular pipeline at the worst case equals the references",
+          "[overflow][trinocular]") {
   TRISTEREO_REQUIRE_CPU();
   // N is bounded by the height for the top camera: 64 disparities on 96 rows
   const int w = 90, h = 96;
@@ -192,7 +211,8 @@ TEST_CASE("the 3-level trinocular pipeline at the worst case equals the referenc
     const auto cv = pair_costs(base, top, true, 9, 7, 62, p.disparities, 3, p);
     const auto wh = reference::weights(base, 9, 7, p.weight_regularization);
     const auto cost = reference::combine(ch, cv, wh, 64);
-    const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2, 0, {}, !exact);
+    const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2,
+                                    0, {}, !exact);
     const outcome o = compare<census_9x7>(sum, w, h, p, out, fixed);
     INFO((exact ? "exact" : "compact") << " sums, largest sum " << o.largest_sum);
     CHECK(o.largest_sum < 0xFFFF);

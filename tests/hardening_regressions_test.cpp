@@ -11,7 +11,8 @@
 
 using namespace tristereo;
 
-TEST_CASE("a demosaic mode outside the enumeration is refused, not used to size the outputs", "[polarization][errors]") {
+TEST_CASE("a demosaic mode outside the enumeration is refused, not used to size the outputs",
+          "[polarization][errors]") {
   // fuzz_polarized: polarized<> sized its images for full resolution (any mode but superpixel)
   // while demosaic() filled them as superpixel (any mode but bilinear), reading rows 2y and
   // 2y + 1 of the mosaic for every output row y: a heap overflow past the mosaic's last row.
@@ -25,7 +26,8 @@ TEST_CASE("a demosaic mode outside the enumeration is refused, not used to size 
   image<float> s0(w, h);
   polarization_images out;
   out.s0 = s0.view();
-  const status s = demosaic(image_view<const std::uint16_t>(raw.data(), w, h), mosaic_format{}, unknown, out);
+  const status s =
+      demosaic(image_view<const std::uint16_t>(raw.data(), w, h), mosaic_format{}, unknown, out);
   CHECK(s.code() == errc::bad_parameter);
 
   polarized_parameters p;
@@ -35,8 +37,8 @@ TEST_CASE("a demosaic mode outside the enumeration is refused, not used to size 
   CHECK(m.state().code() == errc::bad_parameter);
   image<std::uint8_t> right(w, h);
   image<float> disparity(w, h);
-  CHECK(m.compute(image_view<const std::uint16_t>(raw.data(), w, h), right.view(), disparity.view()).code() ==
-        errc::not_initialized);
+  CHECK(m.compute(image_view<const std::uint16_t>(raw.data(), w, h), right.view(), disparity.view())
+            .code() == errc::not_initialized);
 }
 
 TEST_CASE("float division and square root are correctly rounded on the default arch", "[simd]") {

@@ -13,7 +13,9 @@
 using namespace tristereo;
 
 namespace {
-std::string temp_path(const std::string& name) { return std::string(TRISTEREO_TEST_BINARY_DIR) + "/io_" + name; }
+std::string temp_path(const std::string& name) {
+  return std::string(TRISTEREO_TEST_BINARY_DIR) + "/io_" + name;
+}
 bool exists(const std::string& p) {
   std::ifstream f(p);
   return f.good();
@@ -93,5 +95,6 @@ TEST_CASE("writes into a missing folder fail and leave nothing", "[io][errors]")
   const std::string path = temp_path("no/such/folder/out.pfm");
   CHECK(io::write_pfm(path, img.view()).code() == errc::io_error);
   CHECK_FALSE(exists(path));
-  CHECK(io::write_pfm(temp_path("empty_out.pfm"), image_view<const float>{}).code() == errc::empty_image);
+  CHECK(io::write_pfm(temp_path("empty_out.pfm"), image_view<const float>{}).code() ==
+        errc::empty_image);
 }

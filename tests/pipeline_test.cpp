@@ -31,7 +31,8 @@ matcher_parameters params(int n) {
 }
 }  // namespace
 
-TEST_CASE("a fronto-parallel textured plane gives its disparity away from the borders", "[sgm][analytic]") {
+TEST_CASE("a fronto-parallel textured plane gives its disparity away from the borders",
+          "[sgm][analytic]") {
   // One level: every pixel within half a pixel (the sub-pixel fit never crosses to a neighbour).
   // Three levels: within a pixel; the coarse terms flatten the cost curve around the minimum.
   for (double d : {0.0, 5.0, 11.0, 23.0}) {
@@ -68,9 +69,10 @@ TEST_CASE("a fronto-parallel textured plane gives its disparity away from the bo
 
 TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
   // Foreground over columns [begin, end). Its right edge has no half-occlusion: every pixel more
-  // than two pixels away from it must be right, and at two pixels all but a few rows. Its left edge hides a strip of background from the
-  // right camera; there the edge row by row lands within a pixel at the median, and the
-  // edge of any row stays within the census window's radius of the truth.
+  // than two pixels away from it must be right, and at two pixels all but a few rows. Its left edge
+  // hides a strip of background from the right camera; there the edge row by row lands within a
+  // pixel at the median, and the edge of any row stays within the census window's radius of the
+  // truth.
   const int w = 240, h = 80, begin = 80, end = 170, fg = 14, bg = 4;
   for (std::uint64_t seed : {7, 8, 9}) {
     image<std::uint8_t> left, right;
@@ -100,11 +102,13 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
         edge = x;
       }
       edges.push_back(edge);
-      for (int x = begin - 25; x < begin - (fg - bg) - 1; ++x)  // visible background left of the strip
+      for (int x = begin - 25; x < begin - (fg - bg) - 1;
+           ++x)  // visible background left of the strip
         misplaced += std::isfinite(out(x, y)) && !(std::fabs(out(x, y) - bg) <= 1.0f);
     }
     std::sort(edges.begin(), edges.end());
-    INFO("seed " << seed << ": occluding edge from " << edges.front() << " to " << edges.back() << ", true " << begin);
+    INFO("seed " << seed << ": occluding edge from " << edges.front() << " to " << edges.back()
+                 << ", true " << begin);
     CHECK(misplaced == 0);
     CHECK(off_by_two <= 2);  // of 140 pixels two columns from the edge
     CHECK(checked > 2500);
@@ -116,7 +120,8 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
 
 namespace {
 template <int Levels>
-double periodic_bad1(const image<std::uint8_t>& left, const image<std::uint8_t>& right, double d, int n) {
+double periodic_bad1(const image<std::uint8_t>& left, const image<std::uint8_t>& right, double d,
+                     int n) {
   binocular<census_9x7, sgm<8>, levels<Levels>> m(left.width(), left.height(), params(n));
   image<float> out(left.width(), left.height());
   REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
@@ -127,21 +132,25 @@ double periodic_bad1(const image<std::uint8_t>& left, const image<std::uint8_t>&
 }
 }  // namespace
 
-TEST_CASE("the hierarchy resolves a repeating pattern that one level cannot", "[hierarchy][analytic]") {
+TEST_CASE("the hierarchy resolves a repeating pattern that one level cannot",
+          "[hierarchy][analytic]") {
   // stripes of period 4 and 8 px (search range 48): at full resolution every period is a match
   for (int period : {4, 8})
     for (std::uint64_t seed : {1, 2, 3}) {
       image<std::uint8_t> left, right;
       reference::periodic_pair(left, right, 200, 120, 13.0, period, seed);
-      const double one = periodic_bad1<1>(left, right, 13.0, 48), three = periodic_bad1<3>(left, right, 13.0, 48);
-      INFO("period " << period << ", seed " << seed << ": bad-1 " << one << " % with 1 level, " << three << " % with 3");
+      const double one = periodic_bad1<1>(left, right, 13.0, 48),
+                   three = periodic_bad1<3>(left, right, 13.0, 48);
+      INFO("period " << period << ", seed " << seed << ": bad-1 " << one << " % with 1 level, "
+                     << three << " % with 3");
       CHECK(one > 35.0);
       CHECK(three < 10.0);
       CHECK(three < one / 4);
     }
 }
 
-TEST_CASE("horizontal stripes defeat the binocular pair and not the trinocular one", "[trinocular][analytic]") {
+TEST_CASE("horizontal stripes defeat the binocular pair and not the trinocular one",
+          "[trinocular][analytic]") {
   const int w = 160, h = 120, d = 9;
   image<std::uint8_t> base, right, top;
   reference::stripes_triple(base, right, top, w, h, d, 4);
@@ -160,7 +169,8 @@ TEST_CASE("horizontal stripes defeat the binocular pair and not the trinocular o
   p.weighting = trinocular_weighting::sum;
   trinocular<census_9x7, sgm<8>, levels<1>> s(w, h, p);
   REQUIRE(s.compute(base.view(), right.view(), top.view(), sum.view()).ok());
-  INFO("bad-1: binocular " << bad1(bin) << " %, trinocular weighted " << bad1(tri) << " %, summed " << bad1(sum) << " %");
+  INFO("bad-1: binocular " << bad1(bin) << " %, trinocular weighted " << bad1(tri) << " %, summed "
+                           << bad1(sum) << " %");
   CHECK(bad1(bin) > 50.0);
   CHECK(bad1(tri) < 1.0);
   CHECK(bad1(sum) < 5.0);
@@ -176,8 +186,10 @@ TEST_CASE("trinocular rejects images and ranges that do not fit", "[trinocular][
   REQUIRE(t.state().ok());
   CHECK(t.compute(a.view(), b.view(), c.view(), out.view()).ok());
   CHECK(t.compute(a.view(), b.view(), small.view(), out.view()).code() == errc::size_mismatch);
-  CHECK(t.compute(a.view(), b.view(), image_view<const std::uint8_t>{}, out.view()).code() == errc::empty_image);
-  CHECK(trinocular<>(40, 30, params(31)).state().code() == errc::bad_disparity_range);  // N > height
+  CHECK(t.compute(a.view(), b.view(), image_view<const std::uint8_t>{}, out.view()).code() ==
+        errc::empty_image);
+  CHECK(trinocular<>(40, 30, params(31)).state().code() ==
+        errc::bad_disparity_range);  // N > height
   matcher_parameters p = params(16);
   p.vertical_ratio = 2.0f;  // the top camera then needs 32 rows of range
   CHECK(trinocular<>(40, 30, p).state().code() == errc::bad_disparity_range);
@@ -215,7 +227,8 @@ TEST_CASE("invalid parameters are rejected at construction", "[errors]") {
   CHECK(binocular<census_9x7, sgm<8>, levels<3>>(10, 10, p).state().code() == errc::bad_parameter);
   CHECK(binocular<census_9x7, sgm<8>, levels<1>>(10, 10, p).state().ok());  // only level 0 counts
   // every message is a readable sentence
-  CHECK(std::string(binocular<>(10, 10, params(11)).state().message()).find("width") != std::string::npos);
+  CHECK(std::string(binocular<>(10, 10, params(11)).state().message()).find("width") !=
+        std::string::npos);
 }
 
 TEST_CASE("compute rejects images that do not fit", "[errors]") {
@@ -228,7 +241,8 @@ TEST_CASE("compute rejects images that do not fit", "[errors]") {
   CHECK(m.compute(a.view(), small.view(), out.view()).code() == errc::size_mismatch);
   CHECK(m.compute(small.view(), a.view(), out.view()).code() == errc::size_mismatch);
   CHECK(m.compute(a.view(), b.view(), out_small.view()).code() == errc::size_mismatch);
-  CHECK(m.compute(image_view<const std::uint8_t>{}, b.view(), out.view()).code() == errc::empty_image);
+  CHECK(m.compute(image_view<const std::uint8_t>{}, b.view(), out.view()).code() ==
+        errc::empty_image);
   image_view<const std::uint8_t> narrow(a.data(), 40, 30, 39);
   CHECK(m.compute(narrow, b.view(), out.view()).code() == errc::bad_stride);
   // a failed construction makes compute fail cleanly, not crash
@@ -251,11 +265,13 @@ TEST_CASE("any stride at least the width works, and gives the same answer", "[st
         r[y * stride + x] = right(x, y);
       }
     REQUIRE(m.compute(image_view<const std::uint8_t>(l.data(), 97, 41, stride),
-                      image_view<const std::uint8_t>(r.data(), 97, 41, stride), image_view<float>(o.data(), 97, 41, stride))
+                      image_view<const std::uint8_t>(r.data(), 97, 41, stride),
+                      image_view<float>(o.data(), 97, 41, stride))
                 .ok());
     long diff = 0;
     for (int y = 0; y < 41; ++y)
-      for (int x = 0; x < 97; ++x) diff += std::memcmp(&o[y * stride + x], &ref(x, y), sizeof(float)) != 0;
+      for (int x = 0; x < 97; ++x)
+        diff += std::memcmp(&o[y * stride + x], &ref(x, y), sizeof(float)) != 0;
     INFO("stride " << stride);
     CHECK(diff == 0);
   }
@@ -275,7 +291,8 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
   REQUIRE(b.state().ok());
   REQUIRE(a.compute(left.view(), right.view(), own.view()).ok());
   REQUIRE(b.compute(left.view(), right.view(), theirs.view()).ok());
-  CHECK(std::memcmp(own.row(0), theirs.row(0), static_cast<std::size_t>(own.stride()) * 50 * sizeof(float)) == 0);
+  CHECK(std::memcmp(own.row(0), theirs.row(0),
+                    static_cast<std::size_t>(own.stride()) * 50 * sizeof(float)) == 0);
   CHECK(binocular<>(120, 50, p, block.data(), bytes - 1).state().code() == errc::out_of_memory);
   CHECK(binocular<>(120, 50, p, block.data() + 8, bytes).state().code() == errc::bad_parameter);
   // at VGA size the workspace is about a byte per (pixel, disparity) cell, the compact forward
@@ -285,16 +302,33 @@ TEST_CASE("the matcher runs in caller memory", "[memory]") {
   const double cells = 640.0 * 480 * 128;
   matcher_parameters one = params(128);
   one.max_threads = 1;
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) / cells < 1.25);
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) / cells < 1.6);
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) / cells < 1.35);
+  CHECK(
+      static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) /
+          cells <
+      1.25);
+  CHECK(
+      static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) /
+          cells <
+      1.6);
+  CHECK(static_cast<double>(
+            binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, params(128))) /
+            cells <
+        1.35);
   one.exact_sums = true;
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) / cells < 2.25);
-  CHECK(static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) / cells < 2.6);
+  CHECK(
+      static_cast<double>(binocular<census_9x7, sgm<8>, levels<1>>::required_bytes(640, 480, one)) /
+          cells <
+      2.25);
+  CHECK(
+      static_cast<double>(binocular<census_9x7, sgm<8>, levels<3>>::required_bytes(640, 480, one)) /
+          cells <
+      2.6);
 }
 
 TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pages", "[memory]") {
-  const auto address = [](const aligned_buffer& b) { return reinterpret_cast<std::uintptr_t>(b.data()); };
+  const auto address = [](const aligned_buffer& b) {
+    return reinterpret_cast<std::uintptr_t>(b.data());
+  };
   aligned_buffer small(100);
   REQUIRE(!small.empty());
   CHECK(small.size() == 128);
@@ -305,7 +339,8 @@ TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pa
   CHECK(address(large) % huge_page == 0);
   // blocks come zeroed (for the huge ones that is the touch that takes the page faults)
   const auto zero = [](const aligned_buffer& b) {
-    return std::all_of(b.data(), b.data() + b.size(), [](std::byte v) { return v == std::byte{0}; });
+    return std::all_of(b.data(), b.data() + b.size(),
+                       [](std::byte v) { return v == std::byte{0}; });
   };
   CHECK(zero(small));
   CHECK(zero(large));
@@ -350,7 +385,8 @@ TEST_CASE("workspaces of 4 MiB and more start on a huge page and ask for huge pa
   const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
   std::vector<unsigned char> resident(huge_block / page);
   REQUIRE(mincore(fresh.data(), huge_block, resident.data()) == 0);
-  CHECK(std::all_of(resident.begin(), resident.end(), [](unsigned char r) { return (r & 1) != 0; }));
+  CHECK(
+      std::all_of(resident.begin(), resident.end(), [](unsigned char r) { return (r & 1) != 0; }));
 #endif
 }
 
@@ -372,7 +408,8 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
       thread_pool pool(threads);
       tristereo_test::poison(many);
       REQUIRE(m.compute(left.view(), right.view(), many.view(), pool).ok());
-      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+      CHECK(std::memcmp(one.row(0), many.row(0),
+                        static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
     // three strips with one of them held back until the others are done, or whose items run
     // one after another: strips do each other's rows (the ring of totals included)
@@ -383,16 +420,20 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
       tristereo_test::poison(many);
       REQUIRE(m.compute(left.view(), right.view(), many.view(), late).ok());
       CHECK_FALSE(late.timed_out);
-      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+      CHECK(std::memcmp(one.row(0), many.row(0),
+                        static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
     for (bool reverse : {false, true}) {
       INFO(what << ", one after another" << (reverse ? ", last first" : ""));
       tristereo_test::one_after_another serial{3, reverse};
       tristereo_test::poison(many);
       status done;
-      tristereo_test::finish_within_a_minute("binocular, strips one after another", [&] { done = m.compute(left.view(), right.view(), many.view(), serial); });
+      tristereo_test::finish_within_a_minute("binocular, strips one after another", [&] {
+        done = m.compute(left.view(), right.view(), many.view(), serial);
+      });
       REQUIRE(done.ok());
-      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
+      CHECK(std::memcmp(one.row(0), many.row(0),
+                        static_cast<std::size_t>(one.stride()) * 70 * sizeof(float)) == 0);
     }
   };
   for (strip_borders borders : {strip_borders::adaptive, strip_borders::wander})
@@ -402,8 +443,9 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
         p.lr_tolerance = lr;
         p.exact_sums = exact;
         p.borders = borders;
-        const std::string what = std::string(borders == strip_borders::wander ? "wander" : "adaptive") + ", lr " +
-                                 std::to_string(lr) + ", exact " + std::to_string(exact);
+        const std::string what =
+            std::string(borders == strip_borders::wander ? "wander" : "adaptive") + ", lr " +
+            std::to_string(lr) + ", exact " + std::to_string(exact);
         binocular<> m(150, 70, p);
         check(m, (what + ", 1 level").c_str());
         if (lr < 0) {

@@ -358,7 +358,9 @@ struct fill_run {
     REQUIRE(regions.count() == 4);
     plane_fill filler(fill_scene::w, fill_scene::h, p);
     REQUIRE(filler.state().ok());
-    REQUIRE(filler.compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4, results, filled.view())
+    REQUIRE(filler
+                .compute(s.disparity.view(), s.dolp.view(), labels.view(), regions.regions(), 4,
+                         results, filled.view())
                 .ok());
     REQUIRE(results[1].outcome == fill_outcome::filled);
   }
@@ -452,7 +454,8 @@ TEST_CASE("plane fill: with keep_in_front, disparities in front of the plane are
       const bool behind = !std::isfinite(was) || was < fill_scene::truth(x, y);
       replaced += behind;
       if (behind)
-        wrong += !(std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)) < 0.1) || run.filled(x, y) != 255;
+        wrong += !(std::fabs(s.disparity(x, y) - fill_scene::truth(x, y)) < 0.1) ||
+                 run.filled(x, y) != 255;
       else
         wrong += s.disparity(x, y) != was || run.filled(x, y) != 0;
     }
@@ -485,14 +488,18 @@ TEST_CASE("plane fill: with reflection_reach, patches behind the plane framed by
     for (int x = 0; x < fill_scene::w; ++x) {
       const double t = fill_scene::truth(x, y);
       if (pane.contains(x, y)) pane_wrong += !(std::fabs(s.disparity(x, y) - t) < 0.1);
-      if (past.contains(x, y) || front.contains(x, y)) kept_wrong += s.disparity(x, y) != before(x, y);
+      if (past.contains(x, y) || front.contains(x, y))
+        kept_wrong += s.disparity(x, y) != before(x, y);
       if (s.window.contains(x, y)) continue;
-      const bool moved = !(s.disparity(x, y) == before(x, y) || (std::isinf(before(x, y)) && std::isinf(s.disparity(x, y))));
+      const bool moved = !(s.disparity(x, y) == before(x, y) ||
+                           (std::isinf(before(x, y)) && std::isinf(s.disparity(x, y))));
       changed += moved;
       // only what was behind the plane, within reach of the window, and it lands on the plane
       if (moved)
-        wrong_change += !(before(x, y) < t - p.reflection_margin) || !(std::fabs(s.disparity(x, y) - t) < 0.1) ||
-                        x > s.window.x1 + p.reflection_reach || y > s.window.y1 + p.reflection_reach;
+        wrong_change += !(before(x, y) < t - p.reflection_margin) ||
+                        !(std::fabs(s.disparity(x, y) - t) < 0.1) ||
+                        x > s.window.x1 + p.reflection_reach ||
+                        y > s.window.y1 + p.reflection_reach;
       mask_errors += run.filled(x, y) != (moved ? 255 : 0);
     }
   CHECK(pane_wrong == 0);
@@ -506,7 +513,8 @@ TEST_CASE("plane fill: with reflection_reach, patches behind the plane framed by
   // off (the default): nothing outside the window changes
   fill_scene s2;
   for (int y = pane.y0; y <= pane.y1; ++y)
-    for (int x = pane.x0; x <= pane.x1; ++x) s2.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
+    for (int x = pane.x0; x <= pane.x1; ++x)
+      s2.disparity(x, y) = static_cast<float>(fill_scene::truth(x, y) - 5.0);
   const fill_run plain(s2, plane_fill_parameters{});
   CHECK(plain.results[1].reflection_pixels == 0);
   CHECK(s2.disparity(110, 40) == static_cast<float>(fill_scene::truth(110, 40) - 5.0));

@@ -31,8 +31,8 @@ class temp_dir {
 
 tool::scene render(const temp_dir& dir, const std::string& preset, int seed) {
   const std::string folder = dir.path() + "/" + preset;
-  REQUIRE(tool::cmd_scene({"--preset", preset, "--seed", std::to_string(seed), "--out", folder, "--width", "320",
-                           "--height", "240"}) == 0);
+  REQUIRE(tool::cmd_scene({"--preset", preset, "--seed", std::to_string(seed), "--out", folder,
+                           "--width", "320", "--height", "240"}) == 0);
   tool::scene s;
   std::string error;
   REQUIRE(tool::load_scene(folder, s, error));
@@ -71,9 +71,11 @@ TEST_CASE("plane fill corrects the reflected depth on windows", "[polarized]") {
   const tool::accuracy all_before = tool::evaluate(plain.view(), s.truth.view());
   const tool::accuracy all_after = tool::evaluate(filled.view(), s.truth.view());
   int filled_regions = 0;
-  for (int i = 0; i < m.region_count(); ++i) filled_regions += m.fill_results()[i].outcome == fill_outcome::filled;
-  INFO("specular bad-2 " << before.bad2() << " -> " << after.bad2() << " %, all " << all_before.bad2() << " -> "
-                         << all_after.bad2() << " %, " << filled_regions << " of " << m.region_count() << " regions filled");
+  for (int i = 0; i < m.region_count(); ++i)
+    filled_regions += m.fill_results()[i].outcome == fill_outcome::filled;
+  INFO("specular bad-2 " << before.bad2() << " -> " << after.bad2() << " %, all "
+                         << all_before.bad2() << " -> " << all_after.bad2() << " %, "
+                         << filled_regions << " of " << m.region_count() << " regions filled");
   CHECK(specular->width() == s.left.width());
   CHECK(after.pixels > 1000);
   CHECK(after.bad2() < 0.6 * before.bad2());

@@ -260,7 +260,8 @@ TEST_CASE("DoLP and AoP demosaiced from the micropolariser mosaic match the rend
   render_to(dir, "facade_office", 2, 320, 240);
   const std::string json = read_text(dir + "/scene.json");
   // the default pattern, row-major 90, 45 / 135, 0 degrees
-  REQUIRE(nlohmann::json::parse(json)["polarization"]["pattern"] == nlohmann::json({90, 45, 135, 0}));
+  REQUIRE(nlohmann::json::parse(json)["polarization"]["pattern"] ==
+          nlohmann::json({90, 45, 135, 0}));
   REQUIRE(json_number(json, "bits", "polarization") == 12);
   tool::decoded raw;
   REQUIRE(tool::load_image(dir + "/polar_raw.png", raw).ok());

@@ -69,7 +69,8 @@ TEST_CASE("vertical-pair costs equal the scalar reference", "[trinocular][cost]"
       cost_volume<std::uint8_t> v;
       REQUIRE(v.resize(w, h, n, n8).ok());
       REQUIRE(vertical_cost<census_9x7, A>(cb.view(), ct.view(), v.view()).ok());
-      const auto expected = reference::vertical_cost(reference::census(base, 9, 7), reference::census(top, 9, 7), w, h, n, 62);
+      const auto expected = reference::vertical_cost(reference::census(base, 9, 7),
+                                                     reference::census(top, 9, 7), w, h, n, 62);
       long mismatches = 0;
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
@@ -79,7 +80,8 @@ TEST_CASE("vertical-pair costs equal the scalar reference", "[trinocular][cost]"
     }
 }
 
-TEST_CASE("structure-tensor weights equal the brute-force reference and lie in [0, 1]", "[trinocular][weights]") {
+TEST_CASE("structure-tensor weights equal the brute-force reference and lie in [0, 1]",
+          "[trinocular][weights]") {
   for (auto s : {std::pair<int, int>{1, 1}, {5, 9}, {61, 37}}) {
     std::vector<std::uint8_t> storage;
     const auto img = reference::random_image(storage, s.first, s.second, s.first, 9, 256);
@@ -106,21 +108,24 @@ TEST_CASE("structure-tensor weights equal the brute-force reference and lie in [
     }
   image<std::uint8_t> w(40, 30);
   std::vector<std::byte> scratch(weights_scratch_bytes(40));
-  REQUIRE(structure_tensor_weights(v.view(), w.view(), 9, 7, 16, scratch.data(), scratch.size()).ok());
+  REQUIRE(
+      structure_tensor_weights(v.view(), w.view(), 9, 7, 16, scratch.data(), scratch.size()).ok());
   CHECK(w(20, 15) >= 62);
-  REQUIRE(structure_tensor_weights(hz.view(), w.view(), 9, 7, 16, scratch.data(), scratch.size()).ok());
+  REQUIRE(
+      structure_tensor_weights(hz.view(), w.view(), 9, 7, 16, scratch.data(), scratch.size()).ok());
   CHECK(w(20, 15) <= 2);
-  REQUIRE(structure_tensor_weights(flat.view(), w.view(), 9, 7, 16, scratch.data(), scratch.size()).ok());
+  REQUIRE(structure_tensor_weights(flat.view(), w.view(), 9, 7, 16, scratch.data(), scratch.size())
+              .ok());
   CHECK(w(20, 15) == 32);
   image<std::uint8_t> wrong(39, 30);
-  CHECK(structure_tensor_weights(v.view(), wrong.view(), 9, 7, 16, scratch.data(), scratch.size()).code() ==
-        errc::size_mismatch);
+  CHECK(structure_tensor_weights(v.view(), wrong.view(), 9, 7, 16, scratch.data(), scratch.size())
+            .code() == errc::size_mismatch);
 }
 
 namespace {
 
-reference::volume pair_costs(const reference::grey& base, const reference::grey& partner, bool vertical, int n,
-                             int levels, const matcher_parameters& p) {
+reference::volume pair_costs(const reference::grey& base, const reference::grey& partner,
+                             bool vertical, int n, int levels, const matcher_parameters& p) {
   std::vector<reference::volume> v;
   reference::grey b = base, q = partner;
   for (int level = 0; level < levels; ++level) {
@@ -130,13 +135,16 @@ reference::volume pair_costs(const reference::grey& base, const reference::grey&
       n = coarser_disparities(n);
     }
     const auto cb = reference::census(b.view(), 9, 7), cq = reference::census(q.view(), 9, 7);
-    reference::volume c = vertical ? reference::vertical_cost(cb, cq, b.w, b.h, n, 62)
-                                   : reference::volume{b.w, b.h, n, reference::horizontal_cost(cb, cq, b.w, b.h, n, 62)};
+    reference::volume c =
+        vertical
+            ? reference::vertical_cost(cb, cq, b.w, b.h, n, 62)
+            : reference::volume{b.w, b.h, n, reference::horizontal_cost(cb, cq, b.w, b.h, n, 62)};
     for (int& e : c.c) e *= p.level_weights[level];
     v.push_back(std::move(c));
   }
   for (int level = levels - 2; level >= 0; --level)
-    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1], v[static_cast<std::size_t>(level)],
+    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1],
+                             v[static_cast<std::size_t>(level)],
                              p.upsample.disparity == disparity_interpolation::paper,
                              p.upsample.spatial == spatial_interpolation::bilinear);
   return v[0];
@@ -160,23 +168,27 @@ void check_trinocular(int w, int h, const matcher_parameters& p, std::uint64_t s
 
   const int ratio64 = static_cast<int>(std::lround(p.vertical_ratio * 64));
   const int nv = ratio64 == 64 ? p.disparities : (ratio64 * (p.disparities - 1) + 63) / 64 + 2;
-  const auto gb = reference::to_grey(base), gr = reference::to_grey(right), gt = reference::to_grey(top);
+  const auto gb = reference::to_grey(base), gr = reference::to_grey(right),
+             gt = reference::to_grey(top);
   const auto ch = pair_costs(gb, gr, false, p.disparities, Levels, p);
   auto cv = pair_costs(gb, gt, true, nv, Levels, p);
   if (ratio64 != 64) cv = reference::resample(cv, p.disparities, ratio64);
-  const auto wh = p.weighting == trinocular_weighting::sum ? std::vector<int>(static_cast<std::size_t>(w) * h, 32)
-                                                            : reference::weights(gb, 9, 7, p.weight_regularization);
+  const auto wh = p.weighting == trinocular_weighting::sum
+                      ? std::vector<int>(static_cast<std::size_t>(w) * h, 32)
+                      : reference::weights(gb, 9, 7, p.weight_regularization);
   const auto cost = reference::combine(ch, cv, wh, ratio64);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2,
                                   p.penalties.adaptive_scale, base, !p.exact_sums);
-  const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+  const auto expected =
+      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
   long mismatches = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float e = expected[static_cast<std::size_t>(y) * w + x], g = out(x, y);
       mismatches += std::memcmp(&e, &g, sizeof e) != 0;
     }
-  INFO(Levels << " levels, " << w << "x" << h << ", N = " << p.disparities << ", ratio " << p.vertical_ratio);
+  INFO(Levels << " levels, " << w << "x" << h << ", N = " << p.disparities << ", ratio "
+              << p.vertical_ratio);
   CHECK(mismatches == 0);
 }
 
@@ -223,7 +235,8 @@ TEST_CASE("trinocular thread counts give bit-identical results", "[trinocular][t
       thread_pool pool(threads);
       tristereo_test::poison(many);
       REQUIRE(m.compute(base, right, top, many.view(), pool).ok());
-      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
+      CHECK(std::memcmp(one.row(0), many.row(0),
+                        static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
     }
     // strips that do each other's rows: one held back till the rest are done, or one after another
     {
@@ -233,16 +246,20 @@ TEST_CASE("trinocular thread counts give bit-identical results", "[trinocular][t
       tristereo_test::poison(many);
       REQUIRE(m.compute(base, right, top, many.view(), late).ok());
       CHECK_FALSE(late.timed_out);
-      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
+      CHECK(std::memcmp(one.row(0), many.row(0),
+                        static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
     }
     for (bool reverse : {false, true}) {
       INFO("ratio " << ratio << ", one after another" << (reverse ? ", last first" : ""));
       tristereo_test::one_after_another serial{4, reverse};
       tristereo_test::poison(many);
       status done;
-      tristereo_test::finish_within_a_minute("trinocular, strips one after another", [&] { done = m.compute(base, right, top, many.view(), serial); });
+      tristereo_test::finish_within_a_minute("trinocular, strips one after another", [&] {
+        done = m.compute(base, right, top, many.view(), serial);
+      });
       REQUIRE(done.ok());
-      CHECK(std::memcmp(one.row(0), many.row(0), static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
+      CHECK(std::memcmp(one.row(0), many.row(0),
+                        static_cast<std::size_t>(one.stride()) * h * sizeof(float)) == 0);
     }
   }
 }

@@ -16,8 +16,8 @@ constexpr int w = 200, h = 150, n = 32;
 constexpr double fg = 17.0, bg = 5.0;
 
 struct outcome {
-  double on_wire = 0;   // share of wire pixels within 1 px of the wire's disparity, percent
-  double dense = 0;     // the same for the dense trinocular result alone
+  double on_wire = 0;  // share of wire pixels within 1 px of the wire's disparity, percent
+  double dense = 0;    // the same for the dense trinocular result alone
   long matched = 0, outside = 0;  // matched chain pixels; of those, not on a wire edge pixel
 };
 
@@ -68,8 +68,9 @@ TEST_CASE("wires of known depth are recovered within a pixel", "[wires]") {
   for (double degrees : {0.0, 25.0, 60.0})
     for (double thickness : {1.0, 3.0}) {
       const outcome o = run(degrees, thickness);
-      INFO("wire at " << degrees << " degrees, " << thickness << " px: " << o.on_wire << " % within 1 px (dense alone "
-                      << o.dense << " %), " << o.matched << " chain pixels matched");
+      INFO("wire at " << degrees << " degrees, " << thickness << " px: " << o.on_wire
+                      << " % within 1 px (dense alone " << o.dense << " %), " << o.matched
+                      << " chain pixels matched");
       const bool thin_oblique = thickness < 2 && degrees > 0;
       CHECK(o.on_wire >= (thin_oblique ? 60.0 : 95.0));
       CHECK(o.on_wire >= o.dense);  // merging never loses the wire the dense matcher had
@@ -126,6 +127,8 @@ TEST_CASE("wire probability maps of the wrong size or with NaN are refused", "[w
   CHECK(wires.compute(in, d.view()).ok());
   in.probability[0] = a.view();  // both kinds for one image
   CHECK(wires.compute(in, d.view()).code() == errc::bad_parameter);
-  CHECK(wire_triangulation<>(64, 48, 65, 3, wire_parameters{}).state().code() == errc::bad_disparity_range);
-  CHECK(wire_triangulation<>(64, 48, 16, 4, wire_parameters{}).state().code() == errc::bad_parameter);
+  CHECK(wire_triangulation<>(64, 48, 65, 3, wire_parameters{}).state().code() ==
+        errc::bad_disparity_range);
+  CHECK(wire_triangulation<>(64, 48, 16, 4, wire_parameters{}).state().code() ==
+        errc::bad_parameter);
 }

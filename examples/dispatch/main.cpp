@@ -34,13 +34,17 @@ int main() {
   std::vector<std::uint8_t> left(static_cast<std::size_t>(w) * h), right(left.size());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      auto texture = [&](int u) { return static_cast<std::uint8_t>((u * 37 + y * 91 + (u * u * y) % 61) % 251); };
+      auto texture = [&](int u) {
+        return static_cast<std::uint8_t>((u * 37 + y * 91 + (u * u * y) % 61) % 251);
+      };
       left[static_cast<std::size_t>(y) * w + x] = texture(x);
       right[static_cast<std::size_t>(y) * w + x] = texture(x + shift);
     }
   std::vector<float> disparity(left.size());
   const match_request r{left.data(), right.data(), w, h, w, 32, disparity.data()};
-  auto dispatched = xsimd::dispatch<xsimd::arch_list<xsimd::avx512bw, xsimd::avx2, xsimd::sse4_2, xsimd::sse2>>(match_functor{});
+  auto dispatched =
+      xsimd::dispatch<xsimd::arch_list<xsimd::avx512bw, xsimd::avx2, xsimd::sse4_2, xsimd::sse2>>(
+          match_functor{});
   const int error = dispatched(r);
   if (error != 0) {
     std::fprintf(stderr, "dispatch_example: matching failed (error %d)\n", error);
@@ -48,8 +52,9 @@ int main() {
   }
   int right_answers = 0, counted = 0;
   for (int y = 5; y < h - 5; ++y)
-    for (int x = 40; x < w - 5; ++x, ++counted) right_answers += std::fabs(disparity[static_cast<std::size_t>(y) * w + x] - shift) < 0.5f;
-  std::printf("dispatch_example: ran the %s kernels; %d of %d pixels at disparity %d\n", best_arch_name(), right_answers,
-              counted, shift);
+    for (int x = 40; x < w - 5; ++x, ++counted)
+      right_answers += std::fabs(disparity[static_cast<std::size_t>(y) * w + x] - shift) < 0.5f;
+  std::printf("dispatch_example: ran the %s kernels; %d of %d pixels at disparity %d\n",
+              best_arch_name(), right_answers, counted, shift);
   return right_answers > counted * 9 / 10 ? 0 : 1;
 }

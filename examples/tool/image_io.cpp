@@ -41,7 +41,9 @@ constexpr long long max_pixels = 1LL << 28;
 
 precheck check_pnm(const unsigned char* p, std::size_t n) {
   if (n < 2 || p[0] != 'P' || (p[1] != '5' && p[1] != '6')) return precheck::fine;
-  auto space = [](unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; };
+  auto space = [](unsigned char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r';
+  };
   std::size_t i = 2;
   long long number[3] = {0, 0, 0};
   for (long long& value : number) {
@@ -56,7 +58,8 @@ precheck check_pnm(const unsigned char* p, std::size_t n) {
   const long long channels = p[1] == '6' ? 3 : 1, bytes = number[2] > 255 ? 2 : 1;
   // (a product of two numbers below 2^31 and 6 fits 64 bits)
   if (number[0] * number[1] > max_pixels) return precheck::too_large;
-  if (number[0] > 0 && number[1] > 0 && number[0] * number[1] > static_cast<long long>(n) / (channels * bytes))
+  if (number[0] > 0 && number[1] > 0 &&
+      number[0] * number[1] > static_cast<long long>(n) / (channels * bytes))
     return precheck::truncated;
   return precheck::fine;
 }
@@ -65,7 +68,8 @@ precheck check_png(const unsigned char* p, std::size_t n) {
   static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (n < 8 || std::memcmp(p, signature, 8) != 0) return precheck::fine;
   for (std::size_t i = 8; i + 8 <= n;) {  // length, type, data, CRC
-    const std::size_t length = static_cast<std::size_t>(p[i]) << 24 | static_cast<std::size_t>(p[i + 1]) << 16 |
+    const std::size_t length = static_cast<std::size_t>(p[i]) << 24 |
+                               static_cast<std::size_t>(p[i + 1]) << 16 |
                                static_cast<std::size_t>(p[i + 2]) << 8 | p[i + 3];
     if (length > n - i - 8) return precheck::truncated;
     if (std::memcmp(p + i + 4, "IHDR", 4) == 0 && length >= 8) {
@@ -86,15 +90,19 @@ precheck check_png(const unsigned char* p, std::size_t n) {
 status load_image(const std::string& path, decoded& out) {
   std::string bytes;
   if (status s = io::read_file(path, bytes); !s) return s;
-  if (bytes.size() > 0x7fffffff) return {errc::bad_format, "image file too large"};  // stb takes an int size
+  if (bytes.size() > 0x7fffffff)
+    return {errc::bad_format, "image file too large"};  // stb takes an int size
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int size = static_cast<int>(bytes.size());
   const precheck pnm = check_pnm(data, bytes.size()), png = check_png(data, bytes.size());
   if (pnm == precheck::overflow) return {errc::bad_format, "PGM/PPM header number out of range"};
-  if (pnm == precheck::too_large || png == precheck::too_large) return {errc::bad_format, "image too large"};
-  if (pnm == precheck::truncated || png == precheck::truncated) return {errc::bad_format, "corrupt or truncated image"};
+  if (pnm == precheck::too_large || png == precheck::too_large)
+    return {errc::bad_format, "image too large"};
+  if (pnm == precheck::truncated || png == precheck::truncated)
+    return {errc::bad_format, "corrupt or truncated image"};
   int w = 0, h = 0, channels = 0;
-  if (!stbi_info_from_memory(data, size, &w, &h, &channels)) return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
+  if (!stbi_info_from_memory(data, size, &w, &h, &channels))
+    return {errc::bad_format, "not a readable image (PNG, PGM, PPM)"};
   if (w <= 0 || h <= 0) return {errc::empty_image, "image has no pixels"};
   if (static_cast<long long>(w) * h > max_pixels) return {errc::bad_format, "image too large"};
   const bool sixteen = stbi_is_16_bit_from_memory(data, size) != 0;
@@ -139,23 +147,27 @@ status load_grey8(const std::string& path, image<std::uint8_t>& out) {
   const int shift = d.bits == 8 || d.significant_bits <= 8 ? 0 : d.significant_bits - 8;
   if (status s = out.resize(d.grey.width(), d.grey.height()); !s) return s;
   for (int y = 0; y < out.height(); ++y)
-    for (int x = 0; x < out.width(); ++x) out(x, y) = static_cast<std::uint8_t>(d.grey(x, y) >> shift);
+    for (int x = 0; x < out.width(); ++x)
+      out(x, y) = static_cast<std::uint8_t>(d.grey(x, y) >> shift);
   return {};
 }
 
 namespace {
 void append(void* context, void* data, int size) {
-  static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                             static_cast<std::size_t>(size));
 }
 }  // namespace
 
 std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels) {
   std::string bytes;
-  if (!stbi_write_png_to_func(append, &bytes, width, height, channels, pixels, width * channels)) bytes.clear();
+  if (!stbi_write_png_to_func(append, &bytes, width, height, channels, pixels, width * channels))
+    bytes.clear();
   return bytes;
 }
 
-status save_png(const std::string& path, const std::uint8_t* pixels, int width, int height, int channels) {
+status save_png(const std::string& path, const std::uint8_t* pixels, int width, int height,
+                int channels) {
   const std::string bytes = encode_png(pixels, width, height, channels);
   if (bytes.empty()) return {errc::io_error, "cannot encode PNG"};
   return io::write_file(path, bytes);
@@ -179,7 +191,8 @@ std::string encode_png16(image_view<const std::uint16_t> img) {
     }
   }
   int zlen = 0;
-  unsigned char* z = stbi_zlib_compress(reinterpret_cast<unsigned char*>(&raw[0]), static_cast<int>(raw.size()), &zlen, 6);
+  unsigned char* z = stbi_zlib_compress(reinterpret_cast<unsigned char*>(&raw[0]),
+                                        static_cast<int>(raw.size()), &zlen, 6);
   if (z == nullptr) return std::string();
   auto be32 = [](std::string& s, std::uint32_t v) {
     for (int i = 3; i >= 0; --i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
@@ -203,7 +216,8 @@ std::string encode_png16(image_view<const std::uint16_t> img) {
   std::string ihdr;
   be32(ihdr, static_cast<std::uint32_t>(img.width));
   be32(ihdr, static_cast<std::uint32_t>(img.height));
-  ihdr += std::string("\x10\x00\x00\x00\x00", 5);  // 16 bit, grey, deflate, no filter set, no interlace
+  ihdr +=
+      std::string("\x10\x00\x00\x00\x00", 5);  // 16 bit, grey, deflate, no filter set, no interlace
   chunk(png, "IHDR", ihdr);
   chunk(png, "IDAT", std::string(reinterpret_cast<char*>(z), static_cast<std::size_t>(zlen)));
   STBIW_FREE(z);
@@ -217,31 +231,47 @@ namespace {
 // it is nearly black, which would read as invalid.
 void turbo(double t, std::uint8_t* c) {
   t = 0.05 + 0.95 * (t < 0 ? 0 : (t > 1 ? 1 : t));
-  const double r = 0.13572138 + t * (4.61539260 + t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
-  const double g = 0.09140261 + t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
-  const double b = 0.10667330 + t * (12.64194608 + t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
-  auto q = [](double v) { return static_cast<std::uint8_t>(std::lround((v < 0 ? 0 : (v > 1 ? 1 : v)) * 255.0)); };
+  const double r =
+      0.13572138 +
+      t * (4.61539260 +
+           t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
+  const double g =
+      0.09140261 +
+      t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
+  const double b =
+      0.10667330 +
+      t * (12.64194608 +
+           t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
+  auto q = [](double v) {
+    return static_cast<std::uint8_t>(std::lround((v < 0 ? 0 : (v > 1 ? 1 : v)) * 255.0));
+  };
   c[0] = q(r);
   c[1] = q(g);
   c[2] = q(b);
 }
 
 // Digits 0-9 in a 3x5 font: one row per entry, bit 2 the left column.
-constexpr std::uint8_t digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
-                                        {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
-constexpr int font_scale = 2;                       // each font pixel is 2x2 image pixels
+constexpr std::uint8_t digits[10][5] = {
+    {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
+    {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+constexpr int font_scale = 2;  // each font pixel is 2x2 image pixels
 constexpr int glyph_width = 3 * font_scale, glyph_gap = font_scale;
-constexpr int bar_top = 2, bar_rows = 12, tick_rows = 3, text_top = bar_top + bar_rows + tick_rows + 2;
+constexpr int bar_top = 2, bar_rows = 12, tick_rows = 3,
+              text_top = bar_top + bar_rows + tick_rows + 2;
 static_assert(text_top + 5 * font_scale + 1 <= legend_rows, "the legend's text must fit its rows");
 
-int text_width(const std::string& text) { return static_cast<int>(text.size()) * (glyph_width + glyph_gap) - glyph_gap; }
+int text_width(const std::string& text) {
+  return static_cast<int>(text.size()) * (glyph_width + glyph_gap) - glyph_gap;
+}
 
 void draw_text(const std::string& text, int left, int width, std::uint8_t* rgb) {
   for (std::size_t i = 0; i < text.size(); ++i)
     for (int row = 0; row < 5 * font_scale; ++row)
       for (int col = 0; col < glyph_width; ++col) {
         const int x = left + static_cast<int>(i) * (glyph_width + glyph_gap) + col;
-        if (x < 0 || x >= width || !(digits[text[i] - '0'][row / font_scale] & (4 >> (col / font_scale)))) continue;
+        if (x < 0 || x >= width ||
+            !(digits[text[i] - '0'][row / font_scale] & (4 >> (col / font_scale))))
+          continue;
         std::uint8_t* c = rgb + 3 * (static_cast<std::size_t>(text_top + row) * width + x);
         c[0] = c[1] = c[2] = 255;
       }
@@ -267,17 +297,21 @@ void colour_legend(int width, int max_disparity, std::uint8_t* rgb) {
   std::fill(rgb, rgb + static_cast<std::size_t>(width) * legend_rows * 3, std::uint8_t{0});
   if (width < 1) return;
   const double span = std::max(1, max_disparity);
-  auto x_of = [&](double d) { return width == 1 ? 0 : static_cast<int>(std::lround(d / span * (width - 1))); };
+  auto x_of = [&](double d) {
+    return width == 1 ? 0 : static_cast<int>(std::lround(d / span * (width - 1)));
+  };
   for (int x = 0; x < width; ++x) {
     std::uint8_t c[3];
     turbo(width == 1 ? 0.0 : static_cast<double>(x) / (width - 1), c);
-    for (int y = bar_top; y < bar_top + bar_rows; ++y) std::copy(c, c + 3, rgb + 3 * (static_cast<std::size_t>(y) * width + x));
+    for (int y = bar_top; y < bar_top + bar_rows; ++y)
+      std::copy(c, c + 3, rgb + 3 * (static_cast<std::size_t>(y) * width + x));
   }
   // A labelled tick at 0, at max_disparity, and at round steps (1, 2 or 5 times a power of ten)
   // far enough apart for their numbers.
   const int label_room = text_width(std::to_string(max_disparity)) + 3 * glyph_width;
   int step = 1;
-  for (int k = 0; step < max_disparity && step * static_cast<double>(width) / span < label_room; ++k)
+  for (int k = 0; step < max_disparity && step * static_cast<double>(width) / span < label_room;
+       ++k)
     step = k % 3 == 1 ? step * 5 / 2 : step * 2;  // 1, 2, 5, 10, 20, 50, ...
   std::vector<int> ticks = {0};
   for (int d = step; d < max_disparity; d += step)

@@ -18,7 +18,8 @@ struct decoded {
   int significant_bits = 8;   // bit length of the largest sample
 };
 
-// Reads any supported file into grey samples. The status message is static; the caller adds the path.
+// Reads any supported file into grey samples. The status message is static; the caller adds the
+// path.
 status load_image(const std::string& path, decoded& out);
 
 // Reads a file as 8-bit grey for matching. 16-bit samples are shifted down so that the largest
@@ -29,11 +30,13 @@ status load_grey8(const std::string& path, image<std::uint8_t>& out);
 // return the file's bytes (empty on failure); the save functions write them atomically.
 std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels);
 std::string encode_png16(image_view<const std::uint16_t> img);
-status save_png(const std::string& path, const std::uint8_t* pixels, int width, int height, int channels);
+status save_png(const std::string& path, const std::uint8_t* pixels, int width, int height,
+                int channels);
 status save_png16(const std::string& path, image_view<const std::uint16_t> img);
 
 // Disparity to colour: the Turbo colour map over [0, max_disparity], started at a clearly visible
-// dark blue (Turbo's own near-black low end is cut off) so that pure black means only invalid (+inf).
+// dark blue (Turbo's own near-black low end is cut off) so that pure black means only invalid
+// (+inf).
 void colourise(image_view<const float> disparity, float max_disparity, std::uint8_t* rgb);
 
 // The rows colour_legend draws under a colourised image.

@@ -1,6 +1,6 @@
 // tristereo: the command-line tool (DESIGN.md, "The command-line tool").
-//   tristereo match --left B.png --right R.png -d N [options] --output disp.pfm [--color disp.png [--legend]]
-//   tristereo eval  --dataset DIR [match options] [--json FILE] [--baseline opencv]
+//   tristereo match --left B.png --right R.png -d N [options] --output disp.pfm [--color disp.png
+//   [--legend]] tristereo eval  --dataset DIR [match options] [--json FILE] [--baseline opencv]
 //   tristereo scene --preset NAME --seed S --out DIR
 //   tristereo demo  [--scene DIR] [--out DIR] [--threads N]
 // `tristereo COMMAND --help` lists every option with its default and range.
@@ -53,21 +53,26 @@ int fail(const std::string& message) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // Output files are encoded first, then all created as temporaries, then all renamed: an error
 // anywhere leaves none of them behind.
 class outputs {
  public:
-  void add(const std::string& path, std::string bytes) { files_.push_back({path, std::move(bytes)}); }
+  void add(const std::string& path, std::string bytes) {
+    files_.push_back({path, std::move(bytes)});
+  }
   // On failure, error names the file: "cannot write 'x.png': cannot create output file".
   bool commit(std::string& error) {
     std::vector<std::unique_ptr<io::atomic_file>> open;
     for (const auto& f : files_) {
       open.push_back(std::make_unique<io::atomic_file>(f.path));
-      if (f.bytes.empty() || !open.back()->is_open() || !open.back()->write(f.bytes.data(), f.bytes.size())) {
-        error = "cannot write '" + f.path + "': " + (f.bytes.empty() ? "cannot encode it" : "cannot create the file");
+      if (f.bytes.empty() || !open.back()->is_open() ||
+          !open.back()->write(f.bytes.data(), f.bytes.size())) {
+        error = "cannot write '" + f.path +
+                "': " + (f.bytes.empty() ? "cannot encode it" : "cannot create the file");
         return false;
       }
     }
@@ -97,9 +102,13 @@ json json_number(double v, int digits) {
 }
 
 // Text that is not UTF-8 (a folder's name) is written with U+FFFD, not thrown at.
-std::string dump(const json& j, int indent = -1) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
+std::string dump(const json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
 
-void print_json_line(const json& j) { std::printf("%s\n", dump(j).c_str()); }
+void print_json_line(const json& j) {
+  std::printf("%s\n", dump(j).c_str());
+}
 
 bool is_dir(const std::string& path) {
   struct stat st;
@@ -128,7 +137,8 @@ std::string fmt(double v, int digits = 2) {
 }
 
 void print_timing(int run, int width, int height, const match_config& c, const matcher_timing& t) {
-  const double mde = static_cast<double>(width) * height * c.parameters.disparities / (t.total * 1e3);
+  const double mde =
+      static_cast<double>(width) * height * c.parameters.disparities / (t.total * 1e3);
   print_json_line({{"run", run},
                    {"width", width},
                    {"height", height},
@@ -147,17 +157,22 @@ void print_timing(int run, int width, int height, const match_config& c, const m
 
 int usage() {
   std::printf(
-      "tristereo: census + SGM stereo matching, with a third camera, a polarization camera and wires\n"
+      "tristereo: census + SGM stereo matching, with a third camera, a polarization camera and "
+      "wires\n"
       "\n"
-      "usage: tristereo COMMAND [OPTIONS]      (tristereo COMMAND --help lists the command's options)\n"
+      "usage: tristereo COMMAND [OPTIONS]      (tristereo COMMAND --help lists the command's "
+      "options)\n"
       "\n"
       "commands:\n"
-      "  match   match one rectified pair (or triple) into a disparity PFM, optionally a colour PNG\n"
-      "  eval    match every scene folder of a dataset, or one scene folder, and print bad-N metrics\n"
+      "  match   match one rectified pair (or triple) into a disparity PFM, optionally a colour "
+      "PNG\n"
+      "  eval    match every scene folder of a dataset, or one scene folder, and print bad-N "
+      "metrics\n"
 #if TRISTEREO_WITH_RENDER
       "  scene   render a synthetic scene folder with exact ground truth\n"
 #endif
-      "  demo    match the built-in cones scene; its outputs go to --out (default ./tristereo-demo)\n"
+      "  demo    match the built-in cones scene; its outputs go to --out (default "
+      "./tristereo-demo)\n"
       "\n"
       "options:\n"
       "  -h, --help   this help\n"
@@ -177,8 +192,9 @@ image<std::uint8_t> intensity_of(const any_polarized& matcher) {
 }
 
 // Wire triangulation merged into disparity; adds its time to ms.
-status run_wires(const match_config& c, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                 image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
+status run_wires(const match_config& c, image_view<const std::uint8_t> base,
+                 image_view<const std::uint8_t> right, image_view<const std::uint8_t> top,
+                 const image_view<const std::uint8_t> (&probabilities)[3],
                  image_view<float> disparity, long& wire_pixels, double& ms) {
   const auto start = std::chrono::steady_clock::now();
   const status s = apply_wires(c, base, right, top, probabilities, disparity, wire_pixels);
@@ -187,55 +203,71 @@ status run_wires(const match_config& c, image_view<const std::uint8_t> base, ima
 }
 
 int cmd_match(const std::vector<std::string>& args) {
-  arguments a("match", "Match a rectified base and right image (and optionally a top image) into a disparity map.");
+  arguments a(
+      "match",
+      "Match a rectified base and right image (and optionally a top image) into a disparity map.");
   a.set_group("Files");
-  a.add_text("--left", "FILE", "base image (PNG, PGM or PPM, 8 or 16 bit); required unless --polar-raw");
+  a.add_text("--left", "FILE",
+             "base image (PNG, PGM or PPM, 8 or 16 bit); required unless --polar-raw");
   a.add_text("--right", "FILE", "right image, the base's size; required");
   a.add_text("--top", "FILE", "top image, the base's size: trinocular matching");
   a.add_text("--output", "FILE.pfm", "disparity map, +inf where invalid; required");
-  a.add_text("--color", "FILE.png",
-             "the disparity in colour: Turbo from dark blue (0) to dark red (N-1), pure black = invalid");
-  a.add_flag("--legend", "with --color: a colour bar labelled 0 ... N-1 in " + std::to_string(legend_rows) +
+  a.add_text(
+      "--color", "FILE.png",
+      "the disparity in colour: Turbo from dark blue (0) to dark red (N-1), pure black = invalid");
+  a.add_flag("--legend", "with --color: a colour bar labelled 0 ... N-1 in " +
+                             std::to_string(legend_rows) +
                              " extra rows at the PNG's bottom (off by default)");
   a.set_group("Matching");
   add_match_options(a, true);
   a.set_group("Output");
   a.add_int("--repeat", 1, 100000, "runs of the matcher (for timing)", "1");
-  a.add_flag("--timing", "one JSON object per run on stdout (stage and total ms); no summary line then");
+  a.add_flag("--timing",
+             "one JSON object per run on stdout (stage and total ms); no summary line then");
   a.add_flag("--quiet", "no summary line");
   a.set_group("Polarization camera");
-  a.add_text("--polar-raw", "FILE", "micropolarizer mosaic (8- or 16-bit PNG) as the base image, instead of --left");
+  a.add_text("--polar-raw", "FILE",
+             "micropolarizer mosaic (8- or 16-bit PNG) as the base image, instead of --left");
   add_polar_options(a);
-  a.add_text("--dolp", "FILE.png", "with --polar-raw: the degree of linear polarization as 8-bit grey");
+  a.add_text("--dolp", "FILE.png",
+             "with --polar-raw: the degree of linear polarization as 8-bit grey");
   a.set_group("Wires");
   a.add_flag("--wires", "merge semantic wire triangulation into the result");
-  a.add_text("--wire-prob-left", "FILE", "with --wires: the base image's wire probability (8 bit, 255 = 1.0)");
+  a.add_text("--wire-prob-left", "FILE",
+             "with --wires: the base image's wire probability (8 bit, 255 = 1.0)");
   a.add_text("--wire-prob-right", "FILE", "with --wires: the right image's wire probability");
   a.add_text("--wire-prob-top", "FILE", "with --wires and --top: the top image's wire probability");
   a.set_footer(
-      "On success, one summary line on stdout (size, N, density, time, output) unless --quiet or --timing\n"
-      "(--timing keeps stdout pure JSON lines). Errors: one line on stderr, exit status 2, no output file.");
+      "On success, one summary line on stdout (size, N, density, time, output) unless --quiet or "
+      "--timing\n"
+      "(--timing keeps stdout pure JSON lines). Errors: one line on stderr, exit status 2, no "
+      "output file.");
   std::string error;
   int rc = 0;
   if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   match_config c;
   if (!read_match_config(a, true, c, error)) return fail(error);
   const bool wires = a.has("--wires");
-  if (!wires && (a.has("--wire-prob-left") || a.has("--wire-prob-right") || a.has("--wire-prob-top")))
+  if (!wires &&
+      (a.has("--wire-prob-left") || a.has("--wire-prob-right") || a.has("--wire-prob-top")))
     return fail("--wire-prob-left/-right/-top need --wires");
   if (a.has("--wire-prob-top") && !a.has("--top")) return fail("--wire-prob-top needs --top");
   const bool polar = a.has("--polar-raw");
   if (polar && a.has("--left")) return fail("--polar-raw replaces --left: give one of them");
   if (!polar && !a.has("--left")) return fail("missing --left B.png (or --polar-raw P.png)");
-  if (!polar && (a.has("--dolp") || a.has("--polar-pattern") || a.has("--polar-bits") || a.has("--no-plane-fill")))
+  if (!polar && (a.has("--dolp") || a.has("--polar-pattern") || a.has("--polar-bits") ||
+                 a.has("--no-plane-fill")))
     return fail("--dolp, --polar-pattern, --polar-bits and --no-plane-fill need --polar-raw");
-  if (a.has("--dolp") && !ends_with(a.get("--dolp"), ".png")) return fail("--dolp must name a .png file, got '" + a.get("--dolp") + "'");
+  if (a.has("--dolp") && !ends_with(a.get("--dolp"), ".png"))
+    return fail("--dolp must name a .png file, got '" + a.get("--dolp") + "'");
   if (polar && !read_polar_config(a, c, error)) return fail(error);
   if (!a.has("--right")) return fail("missing --right R.png");
   if (!a.has("--output")) return fail("missing --output disp.pfm");
   const std::string output = a.get("--output"), colour = a.get("--color");
-  if (!ends_with(output, ".pfm")) return fail("--output must name a .pfm file, got '" + output + "'");
-  if (a.has("--color") && !ends_with(colour, ".png")) return fail("--color must name a .png file, got '" + colour + "'");
+  if (!ends_with(output, ".pfm"))
+    return fail("--output must name a .pfm file, got '" + output + "'");
+  if (a.has("--color") && !ends_with(colour, ".png"))
+    return fail("--color must name a .png file, got '" + colour + "'");
   if (a.has("--legend") && !a.has("--color")) return fail("--legend needs --color FILE.png");
   const long repeat = a.get_int("--repeat", 1);
   const bool timing = a.has("--timing");
@@ -246,27 +278,32 @@ int cmd_match(const std::vector<std::string>& args) {
   if (polar) {
     if (status s = load_image(a.get("--polar-raw"), raw); !s)
       return fail("cannot read '" + a.get("--polar-raw") + "': " + s.message());
-    if (c.mosaic.bits == 0) c.mosaic.bits = raw.bits == 8 ? 8 : 12;  // 16-bit PNGs carry 12-bit sensors by default
+    if (c.mosaic.bits == 0)
+      c.mosaic.bits = raw.bits == 8 ? 8 : 12;  // 16-bit PNGs carry 12-bit sensors by default
     if (raw.significant_bits > c.mosaic.bits)
-      return fail("--polar-raw has samples of " + std::to_string(raw.significant_bits) + " bits but --polar-bits is " +
-                  std::to_string(c.mosaic.bits));
+      return fail("--polar-raw has samples of " + std::to_string(raw.significant_bits) +
+                  " bits but --polar-bits is " + std::to_string(c.mosaic.bits));
     if (raw.grey.width() % 2 != 0 || raw.grey.height() % 2 != 0)
-      return fail("--polar-raw mosaic must have an even width and height, got " + std::to_string(raw.grey.width()) + "x" +
-                  std::to_string(raw.grey.height()));
+      return fail("--polar-raw mosaic must have an even width and height, got " +
+                  std::to_string(raw.grey.width()) + "x" + std::to_string(raw.grey.height()));
   } else if (status s = load_grey8(a.get("--left"), left); !s) {
     return fail("cannot read '" + a.get("--left") + "': " + s.message());
   }
-  const int bw = polar ? raw.grey.width() : left.width(), bh = polar ? raw.grey.height() : left.height();
+  const int bw = polar ? raw.grey.width() : left.width(),
+            bh = polar ? raw.grey.height() : left.height();
   if (status s = load_grey8(a.get("--right"), right); !s)
     return fail("cannot read '" + a.get("--right") + "': " + s.message());
   auto size_text = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
   if (right.width() != bw || right.height() != bh)
-    return fail(base_option + " is " + size_text(bw, bh) + " but --right is " + size_text(right.width(), right.height()));
+    return fail(base_option + " is " + size_text(bw, bh) + " but --right is " +
+                size_text(right.width(), right.height()));
   image<std::uint8_t> top;
   if (a.has("--top")) {
-    if (status s = load_grey8(a.get("--top"), top); !s) return fail("cannot read '" + a.get("--top") + "': " + s.message());
+    if (status s = load_grey8(a.get("--top"), top); !s)
+      return fail("cannot read '" + a.get("--top") + "': " + s.message());
     if (top.width() != bw || top.height() != bh)
-      return fail(base_option + " is " + size_text(bw, bh) + " but --top is " + size_text(top.width(), top.height()));
+      return fail(base_option + " is " + size_text(bw, bh) + " but --top is " +
+                  size_text(top.width(), top.height()));
     c.cameras = 3;
   }
   if (!check_match_config(c, bw, error)) return fail(error);
@@ -279,7 +316,9 @@ int cmd_match(const std::vector<std::string>& args) {
     auto matcher = make_polarized(c, bw, bh, st);
     if (!matcher) return fail(st.message());
     for (long run = 1; run <= repeat; ++run) {
-      if (status s = matcher->compute(raw.grey.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
+      if (status s = matcher->compute(raw.grey.view(), right.view(), top.view(), disparity.view());
+          !s)
+        return fail(s.message());
       const polarized_timing& t = matcher->timing();
       ms = t.total;
       if (timing)
@@ -300,14 +339,17 @@ int cmd_match(const std::vector<std::string>& args) {
       const image_view<const float> d = matcher->dolp();
       std::vector<std::uint8_t> grey(static_cast<std::size_t>(bw) * bh);
       for (int y = 0; y < bh; ++y)
-        for (int x = 0; x < bw; ++x) grey[static_cast<std::size_t>(y) * bw + x] = static_cast<std::uint8_t>(std::lround(255.0f * d(x, y)));
+        for (int x = 0; x < bw; ++x)
+          grey[static_cast<std::size_t>(y) * bw + x] =
+              static_cast<std::uint8_t>(std::lround(255.0f * d(x, y)));
       dolp_png = encode_png(grey.data(), bw, bh, 1);
     }
   } else {
     auto matcher = make_matcher(c, bw, bh, st);
     if (!matcher) return fail(st.message());
     for (long run = 1; run <= repeat; ++run) {
-      if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s) return fail(s.message());
+      if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s)
+        return fail(s.message());
       ms = matcher->timing().total;
       if (timing) print_timing(static_cast<int>(run), bw, bh, c, matcher->timing());
     }
@@ -318,27 +360,32 @@ int cmd_match(const std::vector<std::string>& args) {
     const char* names[3] = {"--wire-prob-left", "--wire-prob-right", "--wire-prob-top"};
     for (int k = 0; k < 3; ++k) {
       if (!a.has(names[k])) continue;
-      if (status s = load_grey8(a.get(names[k]), maps[k]); !s) return fail("cannot read '" + a.get(names[k]) + "': " + s.message());
+      if (status s = load_grey8(a.get(names[k]), maps[k]); !s)
+        return fail("cannot read '" + a.get(names[k]) + "': " + s.message());
       if (maps[k].width() != bw || maps[k].height() != bh)
-        return fail(std::string(names[k]) + " is " + size_text(maps[k].width(), maps[k].height()) + " but the images are " +
-                    size_text(bw, bh));
+        return fail(std::string(names[k]) + " is " + size_text(maps[k].width(), maps[k].height()) +
+                    " but the images are " + size_text(bw, bh));
       probabilities[k] = maps[k].view();
     }
     long wire_pixels = 0;
     const image_view<const std::uint8_t> base = polar ? polar_intensity.view() : left.view();
-    if (status s = run_wires(c, base, right.view(), top.view(), probabilities, disparity.view(), wire_pixels, ms); !s)
+    if (status s = run_wires(c, base, right.view(), top.view(), probabilities, disparity.view(),
+                             wire_pixels, ms);
+        !s)
       return fail(std::string("wires: ") + s.message());
     if (timing) print_json_line({{"wire_pixels", wire_pixels}});
   }
   outputs out;
   out.add(output, io::encode_pfm(disparity.view()));
-  if (a.has("--color")) out.add(colour, colour_png(disparity, c.parameters.disparities, a.has("--legend")));
+  if (a.has("--color"))
+    out.add(colour, colour_png(disparity, c.parameters.disparities, a.has("--legend")));
   if (a.has("--dolp")) out.add(a.get("--dolp"), dolp_png);
   if (!out.commit(error)) return fail(error);
   if (!timing && !a.has("--quiet")) {
-    const std::string wrote = output + (a.has("--color") ? " and " + colour : "") + (a.has("--dolp") ? " and " + a.get("--dolp") : "");
-    std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", bw, bh, c.parameters.disparities,
-                density(disparity.view()), ms, wrote.c_str());
+    const std::string wrote = output + (a.has("--color") ? " and " + colour : "") +
+                              (a.has("--dolp") ? " and " + a.get("--dolp") : "");
+    std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", bw, bh,
+                c.parameters.disparities, density(disparity.view()), ms, wrote.c_str());
   }
   return 0;
 }
@@ -355,7 +402,8 @@ struct scene_row {
 
 void print_table(const std::vector<scene_row>& rows, const std::vector<std::string>& labels) {
   std::printf("| scene | N | bad-1 | bad-2 | bad-4 |");
-  for (const auto& l : labels) std::printf(" %s bad-1 | %s bad-2 | %s bad-4 |", l.c_str(), l.c_str(), l.c_str());
+  for (const auto& l : labels)
+    std::printf(" %s bad-1 | %s bad-2 | %s bad-4 |", l.c_str(), l.c_str(), l.c_str());
   const bool wires = std::find(labels.begin(), labels.end(), "wire") != labels.end();
   std::printf("%s density | ms |\n|---|---:|---:|---:|---:|", wires ? " wire recall |" : "");
   for (std::size_t i = 0; i < labels.size(); ++i) std::printf("---:|---:|---:|");
@@ -377,7 +425,8 @@ void print_table(const std::vector<scene_row>& rows, const std::vector<std::stri
       const accuracy* m = nullptr;
       for (const auto& p : r.masks)
         if (p.first == labels[l]) m = &p.second;
-      for (int i = 0; i < 3; ++i) cell(3 + 3 * l + static_cast<std::size_t>(i), m ? m->bad_percent(i) : NAN);
+      for (int i = 0; i < 3; ++i)
+        cell(3 + 3 * l + static_cast<std::size_t>(i), m ? m->bad_percent(i) : NAN);
     }
     if (wires) {
       // wire recall: wire pixels valid and within 2 px of the wire's own disparity
@@ -393,19 +442,25 @@ void print_table(const std::vector<scene_row>& rows, const std::vector<std::stri
   std::printf("| **mean** | |");
   for (std::size_t i = 0; i < sum.size(); ++i) {
     if (i == sum.size() - 3 && !wires) continue;
-    std::printf(" %s |", count[i] ? fmt(sum[i] / count[i], i + 1 == sum.size() ? 1 : 2).c_str() : "-");
+    std::printf(" %s |",
+                count[i] ? fmt(sum[i] / count[i], i + 1 == sum.size() ? 1 : 2).c_str() : "-");
   }
   std::printf("\n");
 }
 
 std::string json_rows(const std::vector<scene_row>& rows) {
   auto acc = [](const accuracy& a) {
-    return json{{"pixels", a.pixels}, {"bad1", json_number(a.bad1(), 4)}, {"bad2", json_number(a.bad2(), 4)},
+    return json{{"pixels", a.pixels},
+                {"bad1", json_number(a.bad1(), 4)},
+                {"bad2", json_number(a.bad2(), 4)},
                 {"bad4", json_number(a.bad4(), 4)}};
   };
   json all = json::array();
   for (const auto& r : rows) {
-    json row = {{"scene", r.name}, {"method", r.method}, {"disparities", r.disparities}, {"all", acc(r.all)}};
+    json row = {{"scene", r.name},
+                {"method", r.method},
+                {"disparities", r.disparities},
+                {"all", acc(r.all)}};
     for (const auto& m : r.masks) row[m.first] = acc(m.second);
     row["density"] = json_number(r.density, 4);
     row["ms"] = json_number(r.ms, 3);
@@ -415,16 +470,21 @@ std::string json_rows(const std::vector<scene_row>& rows) {
 }
 
 int cmd_eval(const std::vector<std::string>& args) {
-  arguments a("eval", "Match every scene folder under --dataset (or the one scene folder it names) and print a table of\n"
-                      "bad-1/2/4 on all known pixels and on each mask, wire recall, density and time.");
+  arguments a("eval",
+              "Match every scene folder under --dataset (or the one scene folder it names) and "
+              "print a table of\n"
+              "bad-1/2/4 on all known pixels and on each mask, wire recall, density and time.");
   a.set_group("Dataset");
-  a.add_text("--dataset", "DIR",
-             "a scene folder (left.png, right.png, gt.pfm, ...) or a folder of scene folders; required");
-  a.add_choice("--cameras", {"2", "3"}, "2: binocular, 3: trinocular (every scene needs a top.png)", "2");
+  a.add_text(
+      "--dataset", "DIR",
+      "a scene folder (left.png, right.png, gt.pfm, ...) or a folder of scene folders; required");
+  a.add_choice("--cameras", {"2", "3"}, "2: binocular, 3: trinocular (every scene needs a top.png)",
+               "2");
   a.add_flag("--polarized", "match each scene's polar_raw.png as the base (polarization pipeline)");
   a.add_flag("--wires", "merge semantic wire triangulation into each result");
   a.add_text("--json", "FILE", "also write the rows as JSON (metrics without pixels are null)");
-  a.add_choice("--baseline", {"opencv"}, "also run OpenCV's StereoSGBM on each scene (builds with OpenCV)", "none");
+  a.add_choice("--baseline", {"opencv"},
+               "also run OpenCV's StereoSGBM on each scene (builds with OpenCV)", "none");
   a.set_group("Matching");
   add_match_options(a, false);
   a.set_group("Polarization (with --polarized)");
@@ -440,9 +500,11 @@ int cmd_eval(const std::vector<std::string>& args) {
   const bool polar = a.has("--polarized"), wires = a.has("--wires");
   if (polar && !read_polar_config(a, base, error)) return fail(error);
   const bool opencv = a.has("--baseline");
-  if (opencv && !opencv_available()) return fail("--baseline opencv: this tristereo was built without OpenCV");
+  if (opencv && !opencv_available())
+    return fail("--baseline opencv: this tristereo was built without OpenCV");
   const auto folders = list_scenes(a.get("--dataset"));
-  if (folders.empty()) return fail("no scene folders (with a left.png) under '" + a.get("--dataset") + "'");
+  if (folders.empty())
+    return fail("no scene folders (with a left.png) under '" + a.get("--dataset") + "'");
 
   std::vector<scene_row> ours, theirs;
   std::vector<std::string> labels;
@@ -450,17 +512,23 @@ int cmd_eval(const std::vector<std::string>& args) {
     scene s;
     if (!load_scene(folder, s, error)) return fail(error);
     if (s.truth.empty()) return fail("scene '" + folder + "' has no gt.pfm");
-    if (base.cameras == 3 && s.top.empty()) return fail("scene '" + folder + "' has no top.png (needed by --cameras 3)");
-    if (polar && s.polar_raw.empty()) return fail("scene '" + folder + "' has no polar_raw.png (needed by --polarized)");
+    if (base.cameras == 3 && s.top.empty())
+      return fail("scene '" + folder + "' has no top.png (needed by --cameras 3)");
+    if (polar && s.polar_raw.empty())
+      return fail("scene '" + folder + "' has no polar_raw.png (needed by --polarized)");
     match_config c = base;
-    if (!a.has("--vertical-ratio")) c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
+    if (!a.has("--vertical-ratio"))
+      c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
     if (!a.has("-d")) {
-      if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities; pass -d N");
+      if (s.disparities == 0)
+        return fail("scene '" + folder + "' gives no num_disparities; pass -d N");
       c.parameters.disparities = match_config::default_parameters(s.disparities).disparities;
     }
-    if (!check_match_config(c, s.left.width(), error)) return fail("scene '" + s.name + "': " + error);
+    if (!check_match_config(c, s.left.width(), error))
+      return fail("scene '" + s.name + "': " + error);
     for (const auto& m : s.masks)
-      if (std::find(labels.begin(), labels.end(), m.first) == labels.end()) labels.push_back(m.first);
+      if (std::find(labels.begin(), labels.end(), m.first) == labels.end())
+        labels.push_back(m.first);
     status st;
     image<float> disparity(s.left.width(), s.left.height());
     double elapsed = 0;
@@ -470,14 +538,18 @@ int cmd_eval(const std::vector<std::string>& args) {
       for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = s.polar_pattern[i];
       auto matcher = make_polarized(c, s.left.width(), s.left.height(), st);
       if (!matcher) return fail("scene '" + s.name + "': " + st.message());
-      if (status r = matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view()); !r)
+      if (status r =
+              matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view());
+          !r)
         return fail("scene '" + s.name + "': " + r.message());
       elapsed = matcher->timing().total;
       if (wires) intensity = intensity_of(*matcher);
     } else {
       auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
       if (!matcher) return fail("scene '" + s.name + "': " + st.message());
-      if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r)
+      if (status r =
+              matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
+          !r)
         return fail("scene '" + s.name + "': " + r.message());
       elapsed = matcher->timing().total;
     }
@@ -485,8 +557,8 @@ int cmd_eval(const std::vector<std::string>& args) {
       const image_view<const std::uint8_t> none[3] = {};
       long n = 0;
       if (status r = run_wires(c, polar ? intensity.view() : s.left.view(), s.right.view(),
-                               c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{}, none, disparity.view(), n,
-                               elapsed);
+                               c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{},
+                               none, disparity.view(), n, elapsed);
           !r)
         return fail("scene '" + s.name + "': wires: " + r.message());
     }
@@ -495,22 +567,24 @@ int cmd_eval(const std::vector<std::string>& args) {
       row.name = name;
       row.disparities = c.parameters.disparities;
       row.all = evaluate(d.view(), s.truth.view());
-      for (const auto& m : s.masks) row.masks.emplace_back(m.first, evaluate(d.view(), s.truth.view(), m.second.view()));
+      for (const auto& m : s.masks)
+        row.masks.emplace_back(m.first, evaluate(d.view(), s.truth.view(), m.second.view()));
       row.density = density(d.view());
       row.ms = ms;
       return row;
     };
     ours.push_back(score(disparity, elapsed, s.name));
-    std::fprintf(stderr, "tristereo eval: %s  %dx%d N=%d  bad-2 %.2f %%  %.1f ms\n", s.name.c_str(), s.left.width(),
-                 s.left.height(), c.parameters.disparities, ours.back().all.bad2(), ours.back().ms);
+    std::fprintf(stderr, "tristereo eval: %s  %dx%d N=%d  bad-2 %.2f %%  %.1f ms\n", s.name.c_str(),
+                 s.left.width(), s.left.height(), c.parameters.disparities, ours.back().all.bad2(),
+                 ours.back().ms);
     if (opencv) {
       opencv_result r;
-      opencv_sgbm(s.left.view(), s.right.view(), c.parameters.disparities, disparity.view(), r, sgbm_mode::sgbm,
-                  c.threads);
+      opencv_sgbm(s.left.view(), s.right.view(), c.parameters.disparities, disparity.view(), r,
+                  sgbm_mode::sgbm, c.threads);
       theirs.push_back(score(disparity, r.milliseconds, s.name));
       theirs.back().method = "opencv-sgbm";
-      std::fprintf(stderr, "tristereo eval: %s  OpenCV SGBM bad-2 %.2f %%  %.1f ms\n", s.name.c_str(),
-                   theirs.back().all.bad2(), r.milliseconds);
+      std::fprintf(stderr, "tristereo eval: %s  OpenCV SGBM bad-2 %.2f %%  %.1f ms\n",
+                   s.name.c_str(), theirs.back().all.bad2(), r.milliseconds);
     }
   }
   std::vector<scene_row> all = ours;
@@ -521,7 +595,8 @@ int cmd_eval(const std::vector<std::string>& args) {
       merged.push_back(theirs[i]);
     }
     print_table(ours, labels);
-    std::printf("\nOpenCV %s StereoSGBM (MODE_SGBM, blockSize 7, P1 8*49, P2 32*49):\n\n", opencv_version().c_str());
+    std::printf("\nOpenCV %s StereoSGBM (MODE_SGBM, blockSize 7, P1 8*49, P2 32*49):\n\n",
+                opencv_version().c_str());
     print_table(theirs, labels);
     all = merged;
   } else {
@@ -545,29 +620,35 @@ std::string default_demo_scene() {
 bool make_folders(const std::string& path) {
   for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
     const std::string part = path.substr(0, slash);
-    if (!part.empty() && !is_dir(part) && ::mkdir(part.c_str(), 0777) != 0 && errno != EEXIST) return false;
+    if (!part.empty() && !is_dir(part) && ::mkdir(part.c_str(), 0777) != 0 && errno != EEXIST)
+      return false;
     if (slash == std::string::npos) return is_dir(path);
   }
 }
 
 int cmd_demo(const std::vector<std::string>& args) {
-  arguments a("demo", "Match the built-in cones scene (Middlebury 2003), print its accuracy and speed, and write the\n"
-                      "disparity (PFM) and its colour picture with a legend (PNG) into --out.");
+  arguments a("demo",
+              "Match the built-in cones scene (Middlebury 2003), print its accuracy and speed, and "
+              "write the\n"
+              "disparity (PFM) and its colour picture with a legend (PNG) into --out.");
   a.add_text("--scene", "DIR", "the scene folder to match",
-             "the source tree's cones (" TRISTEREO_DEMO_SCENE "), else the installed copy (" TRISTEREO_DEMO_SCENE_INSTALLED ")");
-  a.add_text("--out", "DIR", "folder for the outputs, created if missing; never the scene folder", "./tristereo-demo");
+             "the source tree's cones (" TRISTEREO_DEMO_SCENE
+             "), else the installed copy (" TRISTEREO_DEMO_SCENE_INSTALLED ")");
+  a.add_text("--out", "DIR", "folder for the outputs, created if missing; never the scene folder",
+             "./tristereo-demo");
   a.add_int("--threads", 1, 256, "worker threads", "1");
   std::string error;
   int rc = 0;
   if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   const std::string folder = a.has("--scene") ? a.get("--scene") : default_demo_scene();
   if (folder.empty())
-    return fail("no demo scene: neither " TRISTEREO_DEMO_SCENE " nor " TRISTEREO_DEMO_SCENE_INSTALLED
-                " exists; pass --scene DIR");
+    return fail("no demo scene: neither " TRISTEREO_DEMO_SCENE
+                " nor " TRISTEREO_DEMO_SCENE_INSTALLED " exists; pass --scene DIR");
   std::string out_dir = a.get("--out", "tristereo-demo");
   while (out_dir.size() > 1 && out_dir.back() == '/') out_dir.pop_back();
   if (is_dir(out_dir) && absolute(out_dir) == absolute(folder))
-    return fail("--out " + out_dir + " is the scene folder; the demo writes its outputs elsewhere (pick another --out)");
+    return fail("--out " + out_dir +
+                " is the scene folder; the demo writes its outputs elsewhere (pick another --out)");
   scene s;
   if (!load_scene(folder, s, error)) return fail(error);
   if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities");
@@ -579,39 +660,50 @@ int cmd_demo(const std::vector<std::string>& args) {
   auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
   if (!matcher) return fail(st.message());
   image<float> disparity(s.left.width(), s.left.height());
-  if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view()); !r) return fail(r.message());
+  if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
+      !r)
+    return fail(r.message());
   double best = matcher->timing().total;
   for (int i = 0; i < 4; ++i) {  // the first run warms caches; report the best of five
     matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
     best = std::min(best, matcher->timing().total);
   }
-  if (!make_folders(out_dir)) return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));
-  const std::string png = absolute(out_dir) + "/tristereo_disparity.png", pfm = absolute(out_dir) + "/tristereo_disparity.pfm";
+  if (!make_folders(out_dir))
+    return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));
+  const std::string png = absolute(out_dir) + "/tristereo_disparity.png",
+                    pfm = absolute(out_dir) + "/tristereo_disparity.pfm";
   outputs out;
   out.add(pfm, io::encode_pfm(disparity.view()));
   out.add(png, colour_png(disparity, s.disparities, true));
   if (!out.commit(error)) return fail(error);
-  std::printf("tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths, %d pyramid levels\n", s.name.c_str(),
-              s.left.width(), s.left.height(), s.disparities, c.census.c_str(), c.paths, c.scales);
+  std::printf(
+      "tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths, %d pyramid levels\n",
+      s.name.c_str(), s.left.width(), s.left.height(), s.disparities, c.census.c_str(), c.paths,
+      c.scales);
   if (!s.truth.empty()) {
     const accuracy all = evaluate(disparity.view(), s.truth.view());
     std::printf("  bad-2 (all known pixels): %.2f %%\n", all.bad2());
     for (const auto& m : s.masks)
-      std::printf("  bad-2 (%s): %.2f %%\n", m.first.c_str(), evaluate(disparity.view(), s.truth.view(), m.second.view()).bad2());
+      std::printf("  bad-2 (%s): %.2f %%\n", m.first.c_str(),
+                  evaluate(disparity.view(), s.truth.view(), m.second.view()).bad2());
   }
-  std::printf("  time: %.1f ms (best of 5, %d thread%s), %.0f million disparity evaluations per second\n", best,
-              c.threads, c.threads == 1 ? "" : "s", static_cast<double>(s.left.width()) * s.left.height() * s.disparities / (best * 1e3));
+  std::printf(
+      "  time: %.1f ms (best of 5, %d thread%s), %.0f million disparity evaluations per second\n",
+      best, c.threads, c.threads == 1 ? "" : "s",
+      static_cast<double>(s.left.width()) * s.left.height() * s.disparities / (best * 1e3));
   if (opencv_available()) {
     image<float> theirs(s.left.width(), s.left.height());
     opencv_result r;
     double their_best = 1e30;
     for (int i = 0; i < 3; ++i) {
-      opencv_sgbm(s.left.view(), s.right.view(), s.disparities, theirs.view(), r, sgbm_mode::sgbm, c.threads);
+      opencv_sgbm(s.left.view(), s.right.view(), s.disparities, theirs.view(), r, sgbm_mode::sgbm,
+                  c.threads);
       their_best = std::min(their_best, r.milliseconds);
     }
     if (!s.truth.empty())
-      std::printf("  OpenCV %s StereoSGBM: bad-2 %.2f %%, %.1f ms (best of 3)\n", opencv_version().c_str(),
-                  evaluate(theirs.view(), s.truth.view()).bad2(), their_best);
+      std::printf("  OpenCV %s StereoSGBM: bad-2 %.2f %%, %.1f ms (best of 3)\n",
+                  opencv_version().c_str(), evaluate(theirs.view(), s.truth.view()).bad2(),
+                  their_best);
   }
   std::printf("  wrote %s and %s\n", png.c_str(), pfm.c_str());
   return 0;
@@ -631,13 +723,14 @@ int main(int argc, char** argv) {
 #endif
   if (command == "--help" || command == "-h" || command == "help") return usage();
   if (command == "--version") {
-    std::printf("tristereo %d.%d.%d (%s)\n", TRISTEREO_VERSION_MAJOR, TRISTEREO_VERSION_MINOR, TRISTEREO_VERSION_PATCH,
-                tristereo::simd::default_arch::name());
+    std::printf("tristereo %d.%d.%d (%s)\n", TRISTEREO_VERSION_MAJOR, TRISTEREO_VERSION_MINOR,
+                TRISTEREO_VERSION_PATCH, tristereo::simd::default_arch::name());
     return 0;
   }
   std::string near;
   for (const char* known : {"match", "eval", "scene", "demo", "--help", "--version"})
     if (edit_distance(command, known) <= 2) near = known;
-  return fail("unknown command '" + command + "': use match, eval, scene or demo" +
-              (near.empty() ? std::string(" (try tristereo --help)") : " (did you mean " + near + "?)"));
+  return fail(
+      "unknown command '" + command + "': use match, eval, scene or demo" +
+      (near.empty() ? std::string(" (try tristereo --help)") : " (did you mean " + near + "?)"));
 }

@@ -29,23 +29,31 @@ void add_match_options(arguments& a, bool require_disparities) {
   a.add_choice("--census", {"5x5", "7x7", "9x7"}, "census window", c.census);
   a.add_choice("--paths", {"4", "8"}, "SGM aggregation paths", std::to_string(c.paths));
   a.add_int("--scales", 1, 3, "pyramid levels (the paper's hierarchy)", std::to_string(c.scales));
-  a.add_int("--p1", 0, 65535, "SGM penalty for a disparity step of 1", std::to_string(p.penalties.p1));
-  a.add_int("--p2", 0, 65535, "SGM penalty for larger steps; at least --p1, above 254 needs --exact-sums",
+  a.add_int("--p1", 0, 65535, "SGM penalty for a disparity step of 1",
+            std::to_string(p.penalties.p1));
+  a.add_int("--p2", 0, 65535,
+            "SGM penalty for larger steps; at least --p1, above 254 needs --exact-sums",
             std::to_string(p.penalties.p2));
   a.add_int("--adaptive-p2", 0, 255, "P2 scaling by the image gradient (0: constant P2)",
             std::to_string(p.penalties.adaptive_scale));
   a.add_number("--uniqueness", 0.0, 0.99, "uniqueness ratio (0: off)", "0");
-  a.add_int("--lr-check", -1, 4096, "left-right check tolerance in px (-1: off)", std::to_string(p.lr_tolerance));
+  a.add_int("--lr-check", -1, 4096, "left-right check tolerance in px (-1: off)",
+            std::to_string(p.lr_tolerance));
   a.add_int("--threads", 1, 256, "worker threads", std::to_string(c.threads));
-  a.add_choice("--upsample", {"unbiased", "paper"}, "disparity upsampling between pyramid levels", "unbiased");
-  a.add_choice("--spatial", {"nearest", "bilinear"}, "spatial upsampling between pyramid levels", "nearest");
-  a.add_text("--level-weights", "W0,W1,W2", "cost weight per pyramid level; W0 in [1, 4], W1, W2 in [0, 4]",
+  a.add_choice("--upsample", {"unbiased", "paper"}, "disparity upsampling between pyramid levels",
+               "unbiased");
+  a.add_choice("--spatial", {"nearest", "bilinear"}, "spatial upsampling between pyramid levels",
+               "nearest");
+  a.add_text("--level-weights", "W0,W1,W2",
+             "cost weight per pyramid level; W0 in [1, 4], W1, W2 in [0, 4]",
              std::to_string(p.level_weights[0]) + "," + std::to_string(p.level_weights[1]) + "," +
                  std::to_string(p.level_weights[2]));
   a.add_flag("--no-subpixel", "integer disparities (no parabola fit)");
   a.add_flag("--exact-sums", "16-bit SGM path sums (needed for --p2 above 254; slower)");
-  a.add_choice("--weighting", {"structure", "sum"}, "trinocular cost weighting (with a top camera)", "structure");
-  a.add_int("--weight-regularization", 1, 65535, "structure-tensor weighting regularisation (trinocular)",
+  a.add_choice("--weighting", {"structure", "sum"}, "trinocular cost weighting (with a top camera)",
+               "structure");
+  a.add_int("--weight-regularization", 1, 65535,
+            "structure-tensor weighting regularisation (trinocular)",
             std::to_string(p.weight_regularization));
   a.add_number("--vertical-ratio", 0.125, 8.0, "top baseline over right baseline (trinocular)",
                require_disparities ? "1" : "the scene's baseline_ratio");
@@ -55,41 +63,52 @@ void add_polar_options(arguments& a) {
   const match_config c;
   char threshold[32];
   std::snprintf(threshold, sizeof threshold, "%g", c.dolp_threshold);
-  a.add_text("--polar-pattern", "A,B,C,D", "polarizer angles for (x%2, y%2) = (0,0), (1,0), (0,1), (1,1)",
-             std::to_string(c.mosaic.pattern.angles[0]) + "," + std::to_string(c.mosaic.pattern.angles[1]) + "," +
-                 std::to_string(c.mosaic.pattern.angles[2]) + "," + std::to_string(c.mosaic.pattern.angles[3]));
+  a.add_text("--polar-pattern", "A,B,C,D",
+             "polarizer angles for (x%2, y%2) = (0,0), (1,0), (0,1), (1,1)",
+             std::to_string(c.mosaic.pattern.angles[0]) + "," +
+                 std::to_string(c.mosaic.pattern.angles[1]) + "," +
+                 std::to_string(c.mosaic.pattern.angles[2]) + "," +
+                 std::to_string(c.mosaic.pattern.angles[3]));
   a.add_int("--polar-bits", 8, 16, "significant bits of the mosaic samples",
             "8 for an 8-bit PNG, 12 for a 16-bit one (a scene's scene.json in eval)");
-  a.add_number("--dolp-threshold", 0.01, 1.0, "degree of linear polarization that marks a specular pixel", threshold);
-  a.add_int("--specular-cleanup", 0, 16, "specular mask clean-up radius in px", std::to_string(c.cleanup_radius));
-  a.add_int("--span-gap", 0, 65535, "largest gap in px a specular span fill bridges (0: no span fill)",
+  a.add_number("--dolp-threshold", 0.01, 1.0,
+               "degree of linear polarization that marks a specular pixel", threshold);
+  a.add_int("--specular-cleanup", 0, 16, "specular mask clean-up radius in px",
+            std::to_string(c.cleanup_radius));
+  a.add_int("--span-gap", 0, 65535,
+            "largest gap in px a specular span fill bridges (0: no span fill)",
             std::to_string(c.span_gap));
   a.add_int("--reflection-reach", 0, 4096, "reflection search reach in px (0: no reflections step)",
             std::to_string(c.reflection_reach));
   a.add_flag("--no-plane-fill", "leave specular regions as matched (no plane fill)");
 }
 
-bool read_match_config(const arguments& args, bool require_disparities, match_config& c, std::string& error) {
+bool read_match_config(const arguments& args, bool require_disparities, match_config& c,
+                       std::string& error) {
   if (require_disparities && !args.has("-d")) {
     error = "missing -d N (number of disparities)";
     return false;
   }
-  if (args.has("-d")) c.parameters = match_config::default_parameters(static_cast<int>(args.get_int("-d", 64)));
+  if (args.has("-d"))
+    c.parameters = match_config::default_parameters(static_cast<int>(args.get_int("-d", 64)));
   matcher_parameters& p = c.parameters;
   c.census = args.get("--census", c.census);
   c.paths = static_cast<int>(args.get_int("--paths", c.paths));
   c.scales = static_cast<int>(args.get_int("--scales", c.scales));
-  p.upsample.disparity =
-      args.get("--upsample") == "paper" ? disparity_interpolation::paper : disparity_interpolation::unbiased;
-  p.upsample.spatial =
-      args.get("--spatial") == "bilinear" ? spatial_interpolation::bilinear : spatial_interpolation::nearest;
+  p.upsample.disparity = args.get("--upsample") == "paper" ? disparity_interpolation::paper
+                                                           : disparity_interpolation::unbiased;
+  p.upsample.spatial = args.get("--spatial") == "bilinear" ? spatial_interpolation::bilinear
+                                                           : spatial_interpolation::nearest;
   if (args.has("--level-weights")) {
     const std::string w = args.get("--level-weights");
     int a = -1, b = -1, d = -1;
     char extra = 0;
-    if (std::sscanf(w.c_str(), "%d,%d,%d%c", &a, &b, &d, &extra) != 3 || a < 1 || b < 0 || d < 0 || a > 4 || b > 4 ||
-        d > 4) {
-      error = "--level-weights must be three integers W0,W1,W2 (W0 in [1, 4], the others in [0, 4]), got '" + w + "'";
+    if (std::sscanf(w.c_str(), "%d,%d,%d%c", &a, &b, &d, &extra) != 3 || a < 1 || b < 0 || d < 0 ||
+        a > 4 || b > 4 || d > 4) {
+      error =
+          "--level-weights must be three integers W0,W1,W2 (W0 in [1, 4], the others in [0, 4]), "
+          "got '" +
+          w + "'";
       return false;
     }
     p.level_weights[0] = static_cast<std::uint8_t>(a);
@@ -98,13 +117,15 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
   }
   p.penalties.p1 = static_cast<std::uint16_t>(args.get_int("--p1", p.penalties.p1));
   p.penalties.p2 = static_cast<std::uint16_t>(args.get_int("--p2", p.penalties.p2));
-  p.penalties.adaptive_scale = static_cast<std::uint16_t>(args.get_int("--adaptive-p2", p.penalties.adaptive_scale));
+  p.penalties.adaptive_scale =
+      static_cast<std::uint16_t>(args.get_int("--adaptive-p2", p.penalties.adaptive_scale));
   p.uniqueness = static_cast<float>(args.get_double("--uniqueness", p.uniqueness));
   p.lr_tolerance = static_cast<int>(args.get_int("--lr-check", p.lr_tolerance));
   c.threads = static_cast<int>(args.get_int("--threads", c.threads));
   if (args.has("--no-subpixel")) p.subpixel = false;
   if (args.has("--exact-sums")) p.exact_sums = true;
-  p.weighting = args.get("--weighting") == "sum" ? trinocular_weighting::sum : trinocular_weighting::structure_tensor;
+  p.weighting = args.get("--weighting") == "sum" ? trinocular_weighting::sum
+                                                 : trinocular_weighting::structure_tensor;
   p.weight_regularization =
       static_cast<std::uint16_t>(args.get_int("--weight-regularization", p.weight_regularization));
   p.vertical_ratio = static_cast<float>(args.get_double("--vertical-ratio", p.vertical_ratio));
@@ -113,7 +134,9 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
 
 namespace {
 int census_max_cost(const std::string& census) {
-  return census == "5x5" ? census_5x5::max_cost : census == "7x7" ? census_7x7::max_cost : census_9x7::max_cost;
+  return census == "5x5"   ? census_5x5::max_cost
+         : census == "7x7" ? census_7x7::max_cost
+                           : census_9x7::max_cost;
 }
 }  // namespace
 
@@ -126,7 +149,8 @@ bool check_match_config(const match_config& c, int width, std::string& error) {
     return false;
   }
   if (p.penalties.p2 < p.penalties.p1) {
-    error = "--p2 " + p2 + " is below --p1 " + std::to_string(p.penalties.p1) + ": P2 must be at least P1";
+    error = "--p2 " + p2 + " is below --p1 " + std::to_string(p.penalties.p1) +
+            ": P2 must be at least P1";
     return false;
   }
   int weight = 0;
@@ -135,24 +159,28 @@ bool check_match_config(const match_config& c, int width, std::string& error) {
   if (!sgm_sum_fits(c.paths, max_cost, p.penalties.p2)) {
     int most = p.penalties.p2;
     while (most > 0 && !sgm_sum_fits(c.paths, max_cost, most)) --most;
-    error = "--p2 " + p2 + " would overflow 16 bits in the path sums with --census " + c.census + ", --paths " +
-            std::to_string(c.paths) + " and --scales " + std::to_string(c.scales) + " (use --p2 at most " +
-            std::to_string(most) + ")";
+    error = "--p2 " + p2 + " would overflow 16 bits in the path sums with --census " + c.census +
+            ", --paths " + std::to_string(c.paths) + " and --scales " + std::to_string(c.scales) +
+            " (use --p2 at most " + std::to_string(most) + ")";
     return false;
   }
   if (!p.exact_sums && p.penalties.p2 >= 0xFF) {
-    error = "--p2 " + p2 + " needs --exact-sums: the compact path sums hold P2 up to 254 (add --exact-sums, or use --p2 "
+    error = "--p2 " + p2 +
+            " needs --exact-sums: the compact path sums hold P2 up to 254 (add --exact-sums, or "
+            "use --p2 "
             "at most 254)";
     return false;
   }
   return true;
 }
 
-status apply_wires(const match_config& c, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                   image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
+status apply_wires(const match_config& c, image_view<const std::uint8_t> base,
+                   image_view<const std::uint8_t> right, image_view<const std::uint8_t> top,
+                   const image_view<const std::uint8_t> (&probabilities)[3],
                    image_view<float> disparity, long& wire_pixels) {
   const int cameras = top.empty() ? 2 : 3;
-  wire_triangulation<> wires(base.width, base.height, c.parameters.disparities, cameras, wire_parameters{});
+  wire_triangulation<> wires(base.width, base.height, c.parameters.disparities, cameras,
+                             wire_parameters{});
   if (!wires.state()) return wires.state();
   wire_inputs in;
   in.base = base;
@@ -174,12 +202,16 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
     int a[4];
     char extra = 0;
     if (std::sscanf(v.c_str(), "%d,%d,%d,%d%c", &a[0], &a[1], &a[2], &a[3], &extra) != 4) {
-      error = "--polar-pattern must be four angles A,B,C,D for (x%2, y%2) = (0,0), (1,0), (0,1), (1,1), got '" + v + "'";
+      error =
+          "--polar-pattern must be four angles A,B,C,D for (x%2, y%2) = (0,0), (1,0), (0,1), "
+          "(1,1), got '" +
+          v + "'";
       return false;
     }
     for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = a[i];
   }
-  c.mosaic.bits = static_cast<int>(args.get_int("--polar-bits", 0));  // 0: the caller takes it from the file
+  c.mosaic.bits =
+      static_cast<int>(args.get_int("--polar-bits", 0));  // 0: the caller takes it from the file
   c.dolp_threshold = static_cast<float>(args.get_double("--dolp-threshold", c.dolp_threshold));
   c.cleanup_radius = static_cast<int>(args.get_int("--specular-cleanup", c.cleanup_radius));
   c.span_gap = static_cast<int>(args.get_int("--span-gap", c.span_gap));
@@ -192,26 +224,32 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
   return true;
 }
 
-std::unique_ptr<any_matcher> make_matcher(const match_config& c, int width, int height, status& error) {
+std::unique_ptr<any_matcher> make_matcher(const match_config& c, int width, int height,
+                                          status& error) {
   using pipelines::make_dense;
   using maker = std::unique_ptr<any_matcher> (*)(const match_config&, int, int, status&);
   // [census 5x5, 7x7, 9x7][cameras 2, 3][paths 4, 8]
   static constexpr maker makers[3][2][2] = {
-      {{make_dense<census_5x5, 2, 4>, make_dense<census_5x5, 2, 8>}, {make_dense<census_5x5, 3, 4>, make_dense<census_5x5, 3, 8>}},
-      {{make_dense<census_7x7, 2, 4>, make_dense<census_7x7, 2, 8>}, {make_dense<census_7x7, 3, 4>, make_dense<census_7x7, 3, 8>}},
-      {{make_dense<census_9x7, 2, 4>, make_dense<census_9x7, 2, 8>}, {make_dense<census_9x7, 3, 4>, make_dense<census_9x7, 3, 8>}}};
+      {{make_dense<census_5x5, 2, 4>, make_dense<census_5x5, 2, 8>},
+       {make_dense<census_5x5, 3, 4>, make_dense<census_5x5, 3, 8>}},
+      {{make_dense<census_7x7, 2, 4>, make_dense<census_7x7, 2, 8>},
+       {make_dense<census_7x7, 3, 4>, make_dense<census_7x7, 3, 8>}},
+      {{make_dense<census_9x7, 2, 4>, make_dense<census_9x7, 2, 8>},
+       {make_dense<census_9x7, 3, 4>, make_dense<census_9x7, 3, 8>}}};
   const int census = c.census == "5x5" ? 0 : c.census == "7x7" ? 1 : 2;
   return makers[census][c.cameras == 3][c.paths == 8](c, width, height, error);
 }
 
-std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height, status& error) {
+std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height,
+                                              status& error) {
   if (c.census != "9x7") {
     error = {errc::bad_parameter, "the polarized pipeline in the tool uses the 9x7 census"};
     return nullptr;
   }
   using pipelines::make_polarized;
   using maker = std::unique_ptr<any_polarized> (*)(const match_config&, int, int, status&);
-  static constexpr maker makers[2][2] = {{make_polarized<2, 4>, make_polarized<2, 8>}, {make_polarized<3, 4>, make_polarized<3, 8>}};
+  static constexpr maker makers[2][2] = {{make_polarized<2, 4>, make_polarized<2, 8>},
+                                         {make_polarized<3, 4>, make_polarized<3, 8>}};
   return makers[c.cameras == 3][c.paths == 8](c, raw_width, raw_height, error);
 }
 

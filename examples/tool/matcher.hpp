@@ -20,13 +20,13 @@ struct match_config {
   int paths = 8;               // 4 or 8
   int scales = 1;              // pyramid levels (the paper's hierarchy), 1 to 3; see README
   int threads = 1;
-  int cameras = 2;             // 2: binocular, 3: trinocular (base, right, top)
+  int cameras = 2;  // 2: binocular, 3: trinocular (base, right, top)
   // the polarization camera as base (--polar-raw): mosaic format, and whether to plane-fill
   mosaic_format mosaic{};
   bool fill_planes = true;
   float dolp_threshold = polarized_parameters{}.specular.dolp_threshold;
   int cleanup_radius = polarized_parameters{}.specular.cleanup_radius;
-  int span_gap = polarized_parameters{}.specular.max_span_gap;  // 0: no span fill
+  int span_gap = polarized_parameters{}.specular.max_span_gap;          // 0: no span fill
   int reflection_reach = polarized_parameters{}.fill.reflection_reach;  // 0: no reflections step
   matcher_parameters parameters = default_parameters(64);
 
@@ -40,7 +40,8 @@ void add_match_options(arguments& args, bool require_disparities);
 // The polarization options that match and eval share (--polar-pattern ... --no-plane-fill).
 void add_polar_options(arguments& args);
 // Reads them from parsed arguments; -d is required when require_disparities.
-bool read_match_config(const arguments& args, bool require_disparities, match_config& config, std::string& error);
+bool read_match_config(const arguments& args, bool require_disparities, match_config& config,
+                       std::string& error);
 // The checks of the library that a user fixes with a flag, said with the numbers and the flag:
 // -d against the image width, --p2 against --p1, 16-bit path sums and --exact-sums.
 bool check_match_config(const match_config& config, int width, std::string& error);
@@ -57,7 +58,8 @@ class any_matcher {
 };
 
 // Builds the pipeline for this size; on failure returns null and sets error.
-std::unique_ptr<any_matcher> make_matcher(const match_config& config, int width, int height, status& error);
+std::unique_ptr<any_matcher> make_matcher(const match_config& config, int width, int height,
+                                          status& error);
 
 // A polarization-aware pipeline chosen at run time (base = the micropolarizer mosaic).
 class any_polarized {
@@ -72,11 +74,13 @@ class any_polarized {
   virtual int filled_regions() const = 0;
   virtual const polarized_timing& timing() const = 0;
 };
-std::unique_ptr<any_polarized> make_polarized(const match_config& config, int raw_width, int raw_height, status& error);
+std::unique_ptr<any_polarized> make_polarized(const match_config& config, int raw_width,
+                                              int raw_height, status& error);
 // Semantic wire triangulation merged into a dense result (base, right, top: the matched images;
 // probabilities: optional 8-bit maps per image). Returns the wire-flag image's count of pixels.
-status apply_wires(const match_config& config, image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                   image_view<const std::uint8_t> top, const image_view<const std::uint8_t> (&probabilities)[3],
+status apply_wires(const match_config& config, image_view<const std::uint8_t> base,
+                   image_view<const std::uint8_t> right, image_view<const std::uint8_t> top,
+                   const image_view<const std::uint8_t> (&probabilities)[3],
                    image_view<float> disparity, long& wire_pixels);
 
 // --polar-pattern / --polar-bits / --no-plane-fill / --dolp-threshold (bits: 0 = from the file)

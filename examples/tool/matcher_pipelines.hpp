@@ -18,11 +18,13 @@ namespace pipelines {
 
 // binocular (Cameras 2) or trinocular (3) with Census and sgm<Paths>, c.scales levels
 template <class Census, int Cameras, int Paths>
-std::unique_ptr<any_matcher> make_dense(const match_config& c, int width, int height, status& error);
+std::unique_ptr<any_matcher> make_dense(const match_config& c, int width, int height,
+                                        status& error);
 
 // polarized over the 9x7 census's dense matcher of Cameras and Paths, c.scales levels
 template <int Cameras, int Paths>
-std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height, status& error);
+std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_width, int raw_height,
+                                              status& error);
 
 }  // namespace pipelines
 }  // namespace tool

@@ -11,9 +11,9 @@ namespace tristereo {
 namespace tool {
 
 struct accuracy {
-  long pixels = 0;     // pixels with known ground truth (inside the mask)
-  long invalid = 0;    // of those, without an estimate
-  long bad[3] = {};    // of those, invalid or off by more than 1, 2, 4 px
+  long pixels = 0;   // pixels with known ground truth (inside the mask)
+  long invalid = 0;  // of those, without an estimate
+  long bad[3] = {};  // of those, invalid or off by more than 1, 2, 4 px
   double bad_percent(int i) const { return pixels == 0 ? NAN : 100.0 * bad[i] / pixels; }
   double bad1() const { return bad_percent(0); }
   double bad2() const { return bad_percent(1); }

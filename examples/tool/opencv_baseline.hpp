@@ -17,8 +17,9 @@ struct opencv_result {
 };
 
 // Disparity of left into out (+inf where OpenCV marks invalid); out must be allocated.
-bool opencv_sgbm(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right, int disparities,
-                 image_view<float> out, opencv_result& result, sgbm_mode mode = sgbm_mode::sgbm, int threads = 1);
+bool opencv_sgbm(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
+                 int disparities, image_view<float> out, opencv_result& result,
+                 sgbm_mode mode = sgbm_mode::sgbm, int threads = 1);
 bool opencv_available();
 std::string opencv_version();
 

@@ -23,11 +23,13 @@ std::string number_text(double v) {
 // "a, b or c"
 std::string or_list(const std::vector<std::string>& items) {
   std::string s;
-  for (std::size_t i = 0; i < items.size(); ++i) s += (i == 0 ? "" : i + 1 == items.size() ? " or " : ", ") + items[i];
+  for (std::size_t i = 0; i < items.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == items.size() ? " or " : ", ") + items[i];
   return s;
 }
 
-std::string with_default(const std::string& description, const std::string& range, const std::string& fallback) {
+std::string with_default(const std::string& description, const std::string& range,
+                         const std::string& fallback) {
   std::string s = description;
   if (!range.empty()) s += "; " + range;
   if (!fallback.empty()) s += "; default " + fallback;
@@ -45,7 +47,8 @@ int edit_distance(const std::string& a, const std::string& b) {
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -65,37 +68,59 @@ void arguments::add(spec s, const std::string& value) {
   specs_.push_back(std::move(s));
 }
 
-void arguments::add_text(const std::string& name, const std::string& value, const std::string& description,
-                         const std::string& fallback) {
-  add({name, kind::text, {}, 0, 0, app_->add_option(name)->description(with_default(description, "", fallback))}, value);
+void arguments::add_text(const std::string& name, const std::string& value,
+                         const std::string& description, const std::string& fallback) {
+  add({name,
+       kind::text,
+       {},
+       0,
+       0,
+       app_->add_option(name)->description(with_default(description, "", fallback))},
+      value);
 }
 
 void arguments::add_choice(const std::string& name, const std::vector<std::string>& choices,
                            const std::string& description, const std::string& fallback) {
   std::string value;
   for (const auto& c : choices) value += (value.empty() ? "" : "|") + c;
-  add({name, kind::choice, choices, 0, 0, app_->add_option(name)->description(with_default(description, "", fallback))}, value);
+  add({name, kind::choice, choices, 0, 0,
+       app_->add_option(name)->description(with_default(description, "", fallback))},
+      value);
 }
 
 void arguments::add_int(const std::string& name, long lo, long hi, const std::string& description,
                         const std::string& fallback) {
-  const std::string range = "[" + std::to_string(lo) + ", " + (hi == LONG_MAX ? "..." : std::to_string(hi)) + "]";
-  add({name, kind::integer, {}, static_cast<double>(lo), static_cast<double>(hi),
-       app_->add_option(name)->description(with_default(description, "integer in " + range, fallback))},
+  const std::string range =
+      "[" + std::to_string(lo) + ", " + (hi == LONG_MAX ? "..." : std::to_string(hi)) + "]";
+  add({name,
+       kind::integer,
+       {},
+       static_cast<double>(lo),
+       static_cast<double>(hi),
+       app_->add_option(name)->description(
+           with_default(description, "integer in " + range, fallback))},
       "N");
 }
 
-void arguments::add_number(const std::string& name, double lo, double hi, const std::string& description,
-                           const std::string& fallback) {
+void arguments::add_number(const std::string& name, double lo, double hi,
+                           const std::string& description, const std::string& fallback) {
   const std::string range = "in [" + number_text(lo) + ", " + number_text(hi) + "]";
-  add({name, kind::number, {}, lo, hi, app_->add_option(name)->description(with_default(description, range, fallback))}, "X");
+  add({name,
+       kind::number,
+       {},
+       lo,
+       hi,
+       app_->add_option(name)->description(with_default(description, range, fallback))},
+      "X");
 }
 
 void arguments::add_flag(const std::string& name, const std::string& description) {
   add({name, kind::flag, {}, 0, 0, app_->add_flag(name, description)}, "");
 }
 
-void arguments::set_footer(const std::string& text) { app_->footer(text); }
+void arguments::set_footer(const std::string& text) {
+  app_->footer(text);
+}
 
 const arguments::spec* arguments::find(const std::string& name) const {
   for (const auto& s : specs_)
@@ -119,15 +144,15 @@ bool arguments::check(const spec& s, const std::string& value, std::string& erro
       return false;
     }
     if (v < s.lo || v > s.hi) {
-      error = "option " + s.name + " must be in [" + std::to_string(static_cast<long>(s.lo)) + ", " +
-              std::to_string(static_cast<long>(s.hi)) + "], got " + value;
+      error = "option " + s.name + " must be in [" + std::to_string(static_cast<long>(s.lo)) +
+              ", " + std::to_string(static_cast<long>(s.hi)) + "], got " + value;
       return false;
     }
   } else if (s.type == kind::number) {
     const double v = std::strtod(text, &end);
     if (errno != 0 || end == text || *end != '\0' || !(v >= s.lo && v <= s.hi)) {
-      error = "option " + s.name + " must be a number in [" + number_text(s.lo) + ", " + number_text(s.hi) + "], got '" +
-              value + "'";
+      error = "option " + s.name + " must be a number in [" + number_text(s.lo) + ", " +
+              number_text(s.hi) + "], got '" + value + "'";
       return false;
     }
   }
@@ -154,7 +179,8 @@ bool arguments::parse(const std::vector<std::string>& args, int& status, std::st
   for (auto it = args.rbegin(); it != args.rend(); ++it) {
     // CLI11 reads "-d=64" as the value "=64"; take it as "-d 64" like the long options' "--p1=24"
     const std::size_t equals = it->find('=');
-    if (it->size() > 1 && (*it)[0] == '-' && (*it)[1] != '-' && equals != std::string::npos && find(it->substr(0, equals))) {
+    if (it->size() > 1 && (*it)[0] == '-' && (*it)[1] != '-' && equals != std::string::npos &&
+        find(it->substr(0, equals))) {
       reversed.push_back(it->substr(equals + 1));
       reversed.push_back(it->substr(0, equals));
     } else {
@@ -204,7 +230,9 @@ bool arguments::has(const std::string& name) const {
 
 std::string arguments::get(const std::string& name, const std::string& fallback) const {
   const spec* s = find(name);
-  return s == nullptr || s->type == kind::flag || s->option->results().empty() ? fallback : s->option->results().front();
+  return s == nullptr || s->type == kind::flag || s->option->results().empty()
+             ? fallback
+             : s->option->results().front();
 }
 
 long arguments::get_int(const std::string& name, long fallback) const {

@@ -6,7 +6,8 @@
 
 #include <tristereo/core/thread_pool.hpp>
 
-#if !defined(TRISTEREO_TOOL_CENSUS) || !defined(TRISTEREO_TOOL_CAMERAS) || !defined(TRISTEREO_TOOL_POLARIZED)
+#if !defined(TRISTEREO_TOOL_CENSUS) || !defined(TRISTEREO_TOOL_CAMERAS) || \
+    !defined(TRISTEREO_TOOL_POLARIZED)
 #error "pipelines.cpp is compiled once per family by examples/CMakeLists.txt"
 #endif
 
@@ -20,7 +21,9 @@ template <class Pipeline, bool Trinocular>
 class pipeline_matcher final : public any_matcher {
  public:
   pipeline_matcher(int width, int height, const match_config& c)
-      : matcher_(width, height, c.parameters), pool_(c.threads), bytes_(Pipeline::required_bytes(width, height, c.parameters)) {}
+      : matcher_(width, height, c.parameters),
+        pool_(c.threads),
+        bytes_(Pipeline::required_bytes(width, height, c.parameters)) {}
   status state() const { return matcher_.state(); }
   status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
                  image_view<const std::uint8_t> top, image_view<float> disparity) override {
@@ -49,7 +52,8 @@ std::unique_ptr<any_matcher> build(const match_config& c, int width, int height,
 }
 
 template <class Census, int Cameras, int Paths, int Levels>
-std::unique_ptr<any_matcher> build_dense(const match_config& c, int width, int height, status& error) {
+std::unique_ptr<any_matcher> build_dense(const match_config& c, int width, int height,
+                                         status& error) {
   if constexpr (Cameras == 3)
     return build<trinocular<Census, sgm<Paths>, levels<Levels>>, true>(c, width, height, error);
   else
@@ -59,7 +63,8 @@ std::unique_ptr<any_matcher> build_dense(const match_config& c, int width, int h
 template <class Dense>
 class polarized_matcher final : public any_polarized {
  public:
-  polarized_matcher(int w, int h, const polarized_parameters& p, int threads) : m_(w, h, p), pool_(threads) {}
+  polarized_matcher(int w, int h, const polarized_parameters& p, int threads)
+      : m_(w, h, p), pool_(threads) {}
   status state() const { return m_.state(); }
   status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
                  image_view<const std::uint8_t> top, image_view<float> disparity) override {
@@ -74,7 +79,8 @@ class polarized_matcher final : public any_polarized {
   int regions() const override { return m_.region_count(); }
   int filled_regions() const override {
     int n = 0;
-    for (int i = 0; i < m_.region_count(); ++i) n += m_.fill_results()[i].outcome == fill_outcome::filled;
+    for (int i = 0; i < m_.region_count(); ++i)
+      n += m_.fill_results()[i].outcome == fill_outcome::filled;
     return n;
   }
   const polarized_timing& timing() const override { return m_.timing(); }
@@ -106,7 +112,8 @@ std::unique_ptr<any_polarized> build_polarized(const match_config& c, int w, int
 }  // namespace
 
 template <class Census, int Cameras, int Paths>
-std::unique_ptr<any_matcher> make_dense(const match_config& c, int width, int height, status& error) {
+std::unique_ptr<any_matcher> make_dense(const match_config& c, int width, int height,
+                                        status& error) {
   if (c.scales == 1) return build_dense<Census, Cameras, Paths, 1>(c, width, height, error);
   if (c.scales == 2) return build_dense<Census, Cameras, Paths, 2>(c, width, height, error);
   return build_dense<Census, Cameras, Paths, 3>(c, width, height, error);
@@ -118,23 +125,29 @@ std::unique_ptr<any_polarized> make_polarized(const match_config& c, int w, int 
   // translation unit compiles each only once
   using arch = simd::default_arch;
   if constexpr (Cameras == 3) {
-    if (c.scales == 1) return build_polarized<trinocular<census_9x7, sgm<Paths>, levels<1>, arch>>(c, w, h, error);
-    if (c.scales == 2) return build_polarized<trinocular<census_9x7, sgm<Paths>, levels<2>, arch>>(c, w, h, error);
+    if (c.scales == 1)
+      return build_polarized<trinocular<census_9x7, sgm<Paths>, levels<1>, arch>>(c, w, h, error);
+    if (c.scales == 2)
+      return build_polarized<trinocular<census_9x7, sgm<Paths>, levels<2>, arch>>(c, w, h, error);
     return build_polarized<trinocular<census_9x7, sgm<Paths>, levels<3>, arch>>(c, w, h, error);
   } else {
-    if (c.scales == 1) return build_polarized<binocular<census_9x7, sgm<Paths>, levels<1>, arch>>(c, w, h, error);
-    if (c.scales == 2) return build_polarized<binocular<census_9x7, sgm<Paths>, levels<2>, arch>>(c, w, h, error);
+    if (c.scales == 1)
+      return build_polarized<binocular<census_9x7, sgm<Paths>, levels<1>, arch>>(c, w, h, error);
+    if (c.scales == 2)
+      return build_polarized<binocular<census_9x7, sgm<Paths>, levels<2>, arch>>(c, w, h, error);
     return build_polarized<binocular<census_9x7, sgm<Paths>, levels<3>, arch>>(c, w, h, error);
   }
 }
 
-template std::unique_ptr<any_matcher> make_dense<TRISTEREO_TOOL_CENSUS, TRISTEREO_TOOL_CAMERAS, 4>(const match_config&, int, int,
-                                                                                          status&);
-template std::unique_ptr<any_matcher> make_dense<TRISTEREO_TOOL_CENSUS, TRISTEREO_TOOL_CAMERAS, 8>(const match_config&, int, int,
-                                                                                          status&);
+template std::unique_ptr<any_matcher> make_dense<TRISTEREO_TOOL_CENSUS, TRISTEREO_TOOL_CAMERAS, 4>(
+    const match_config&, int, int, status&);
+template std::unique_ptr<any_matcher> make_dense<TRISTEREO_TOOL_CENSUS, TRISTEREO_TOOL_CAMERAS, 8>(
+    const match_config&, int, int, status&);
 #if TRISTEREO_TOOL_POLARIZED
-template std::unique_ptr<any_polarized> make_polarized<TRISTEREO_TOOL_CAMERAS, 4>(const match_config&, int, int, status&);
-template std::unique_ptr<any_polarized> make_polarized<TRISTEREO_TOOL_CAMERAS, 8>(const match_config&, int, int, status&);
+template std::unique_ptr<any_polarized> make_polarized<TRISTEREO_TOOL_CAMERAS, 4>(
+    const match_config&, int, int, status&);
+template std::unique_ptr<any_polarized> make_polarized<TRISTEREO_TOOL_CAMERAS, 8>(
+    const match_config&, int, int, status&);
 #endif
 
 }  // namespace pipelines

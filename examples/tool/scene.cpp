@@ -45,7 +45,8 @@ int tsv_disparities(const std::string& dataset, const std::string& name) {
     std::vector<std::string> cells;
     std::string cell;
     while (std::getline(ss, cell, '\t')) cells.push_back(cell);
-    if (!cells.empty() && cells[0] == name && column < cells.size()) return std::atoi(cells[column].c_str());
+    if (!cells.empty() && cells[0] == name && column < cells.size())
+      return std::atoi(cells[column].c_str());
   }
   return 0;
 }
@@ -69,7 +70,8 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
   }
   if (exists(folder + "/polar_raw.png")) {
     decoded raw;
-    if (status st = load_image(folder + "/polar_raw.png", raw); !st) return fail("polar_raw.png", st);
+    if (status st = load_image(folder + "/polar_raw.png", raw); !st)
+      return fail("polar_raw.png", st);
     if (raw.grey.width() != s.left.width() || raw.grey.height() != s.left.height()) {
       error = "'" + folder + "/polar_raw.png' differs in size from left.png";
       return false;
@@ -87,7 +89,8 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
   if (DIR* d = ::opendir(folder.c_str())) {
     while (dirent* e = ::readdir(d)) {
       const std::string n = e->d_name;
-      if (n == "nonocc.png" || (n.rfind("mask_", 0) == 0 && n.size() > 9 && n.substr(n.size() - 4) == ".png"))
+      if (n == "nonocc.png" ||
+          (n.rfind("mask_", 0) == 0 && n.size() > 9 && n.substr(n.size() - 4) == ".png"))
         mask_files.push_back(n);
     }
     ::closedir(d);
@@ -119,8 +122,10 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
       s.baseline_ratio = j.value("baseline_ratio", s.baseline_ratio);
       if (const auto p = j.find("polarization"); p != j.end() && p->is_object()) {
         s.polar_bits = p->value("bits", 0);
-        if (const auto pattern = p->find("pattern"); pattern != p->end() && pattern->is_array() && pattern->size() == 4)
-          for (int i = 0; i < 4; ++i) s.polar_pattern[i] = (*pattern)[static_cast<std::size_t>(i)].get<int>();
+        if (const auto pattern = p->find("pattern");
+            pattern != p->end() && pattern->is_array() && pattern->size() == 4)
+          for (int i = 0; i < 4; ++i)
+            s.polar_pattern[i] = (*pattern)[static_cast<std::size_t>(i)].get<int>();
       }
     } catch (const nlohmann::json::exception& e) {
       error = "cannot read '" + folder + "/scene.json': " + e.what();
@@ -129,7 +134,8 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
   }
   if (s.disparities == 0) {
     const auto slash = folder.find_last_of('/');
-    s.disparities = tsv_disparities(slash == std::string::npos ? "." : folder.substr(0, slash), s.name);
+    s.disparities =
+        tsv_disparities(slash == std::string::npos ? "." : folder.substr(0, slash), s.name);
   }
   return true;
 }

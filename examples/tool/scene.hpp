@@ -20,7 +20,8 @@ struct scene {
   int polar_pattern[4] = {90, 45, 135, 0};
   image<float> truth;  // empty when the folder has no gt.pfm
   std::vector<std::pair<std::string, image<std::uint8_t>>> masks;  // "nonocc", "wire", ...
-  int disparities = 0;  // from scene.json ("num_disparities") or the dataset's scenes.tsv; 0 if unknown
+  int disparities =
+      0;  // from scene.json ("num_disparities") or the dataset's scenes.tsv; 0 if unknown
   double baseline_ratio = 1.0;  // scene.json "baseline_ratio": vertical over horizontal baseline
 };
 

@@ -27,19 +27,26 @@ std::string scene_name(const std::string& preset, std::uint64_t seed) {
 }  // namespace
 
 int cmd_scene(const std::vector<std::string>& args) {
-  arguments a("scene", "Render a synthetic trinocular + polarization scene folder with exact ground truth.");
+  arguments a("scene",
+              "Render a synthetic trinocular + polarization scene folder with exact ground truth.");
   a.add_text("--preset", "NAME", "the scene to render (--list names them); required unless --all");
   a.add_int("--seed", 0, LONG_MAX, "random seed of the preset's variations", "1");
-  a.add_text("--out", "DIR", "the scene folder to write (replaced whole if tristereo wrote it); required");
-  a.add_flag("--all", "render the standard set, one sub-folder per scene, with a dataset.json (no --preset, --seed)");
+  a.add_text("--out", "DIR",
+             "the scene folder to write (replaced whole if tristereo wrote it); required");
+  a.add_flag("--all",
+             "render the standard set, one sub-folder per scene, with a dataset.json (no --preset, "
+             "--seed)");
   a.add_flag("--list", "print the presets and their descriptions");
   a.add_int("--width", 32, 8192, "image width in px", "the preset's");
   a.add_int("--height", 32, 8192, "image height in px", "the preset's");
   a.add_int("--threads", 1, 256, "render threads", "1");
-  a.add_number("--baseline-ratio", 0.1, 10.0, "vertical over horizontal baseline", "the preset's (1: equal baselines)");
+  a.add_number("--baseline-ratio", 0.1, 10.0, "vertical over horizontal baseline",
+               "the preset's (1: equal baselines)");
   std::string names;
-  for (const auto& p : render::presets()) names += (names.empty() ? "" : ", ") + std::string(p.name);
-  a.set_footer("Presets: " + names + ".\nA progress line per scene goes to stderr, the summary to stdout.");
+  for (const auto& p : render::presets())
+    names += (names.empty() ? "" : ", ") + std::string(p.name);
+  a.set_footer("Presets: " + names +
+               ".\nA progress line per scene goes to stderr, the summary to stdout.");
   std::string error;
   int rc = 0;
   if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
@@ -47,8 +54,8 @@ int cmd_scene(const std::vector<std::string>& args) {
     for (const auto& p : render::presets()) std::printf("%-18s %s\n", p.name, p.description);
     return 0;
   }
-  const long seed = a.get_int("--seed", 1), width = a.get_int("--width", 0), height = a.get_int("--height", 0),
-             threads = a.get_int("--threads", 1);
+  const long seed = a.get_int("--seed", 1), width = a.get_int("--width", 0),
+             height = a.get_int("--height", 0), threads = a.get_int("--threads", 1);
   const double ratio = a.get_double("--baseline-ratio", 0);  // 0: the preset's (equal baselines)
   if (!a.has("--out")) return fail("missing --out DIR");
   const bool all = a.has("--all");
@@ -68,7 +75,8 @@ int cmd_scene(const std::vector<std::string>& args) {
   render::render_options options;
   options.threads = static_cast<int>(threads);
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::ordered_json index = {{"format", "tristereo dataset 1"}, {"scenes", nlohmann::ordered_json::array()}};
+  nlohmann::ordered_json index = {{"format", "tristereo dataset 1"},
+                                  {"scenes", nlohmann::ordered_json::array()}};
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     render::scene_setup setup;
     if (!render::make_preset(jobs[i].first, jobs[i].second, static_cast<int>(width),

@@ -22,6 +22,7 @@
 #include "stages/subpixel.hpp"
 #include "stages/transpose.hpp"
 #include "stages/trinocular_weights.hpp"
+#include "stages/volume_aggregation.hpp"
 #include "stages/wavefront.hpp"
 #include "stages/winner_takes_all.hpp"
 #include "wires/canny.hpp"

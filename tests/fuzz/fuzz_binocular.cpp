@@ -71,8 +71,9 @@ void run(fuzz::input& in) {
   fuzz::buffer_image<float> again;
   again.make(w, h, w, false);
   const int threads = in.flag() ? 1 : in.range(2, 4);  // (pools are slow where cores are few)
-  const status t = threads == 1 ? m->compute(left.cview(), right.cview(), again.view, serial_executor{})
-                                : m->compute(left.cview(), right.cview(), again.view, fuzz::pool(threads));
+  const status t = threads == 1
+                       ? m->compute(left.cview(), right.cview(), again.view, serial_executor{})
+                       : m->compute(left.cview(), right.cview(), again.view, fuzz::pool(threads));
   FUZZ_CHECK(t.ok());
   FUZZ_CHECK(fuzz::same_pixels(out.cview(), again.cview()));
 

@@ -42,8 +42,12 @@ class input {
     return *p_++;
   }
   std::uint16_t u16() noexcept { return static_cast<std::uint16_t>(byte() | (byte() << 8)); }
-  std::uint32_t u32() noexcept { return static_cast<std::uint32_t>(u16()) | (static_cast<std::uint32_t>(u16()) << 16); }
-  std::uint64_t u64() noexcept { return static_cast<std::uint64_t>(u32()) | (static_cast<std::uint64_t>(u32()) << 32); }
+  std::uint32_t u32() noexcept {
+    return static_cast<std::uint32_t>(u16()) | (static_cast<std::uint32_t>(u16()) << 16);
+  }
+  std::uint64_t u64() noexcept {
+    return static_cast<std::uint64_t>(u32()) | (static_cast<std::uint64_t>(u32()) << 32);
+  }
   bool flag() noexcept { return (byte() & 1) != 0; }
   // an integer in [lo, hi]
   int range(int lo, int hi) noexcept {
@@ -60,7 +64,9 @@ class input {
     return f;
   }
   // a fraction in [lo, hi), or a special value
-  float fraction(float lo, float hi) noexcept { return lo + (hi - lo) * static_cast<float>(u16()) / 65536.0f; }
+  float fraction(float lo, float hi) noexcept {
+    return lo + (hi - lo) * static_cast<float>(u16()) / 65536.0f;
+  }
   std::size_t left() const noexcept { return n_; }
 
  private:
@@ -97,7 +103,8 @@ struct buffer_image {
 
   void make(int w, int h, std::ptrdiff_t stride, bool null_data) {
     valid = !null_data && w > 0 && h > 0 && stride >= w;
-    size = w > 0 && h > 0 ? static_cast<std::size_t>(h - 1) * static_cast<std::size_t>(stride > w ? stride : w) +
+    size = w > 0 && h > 0 ? static_cast<std::size_t>(h - 1) *
+                                    static_cast<std::size_t>(stride > w ? stride : w) +
                                 static_cast<std::size_t>(w)
                           : 1;
     data.reset(new T[size]);
@@ -110,12 +117,21 @@ struct buffer_image {
 // The stride of an image of width w: usually a valid one; sometimes too small, zero or negative.
 inline std::ptrdiff_t pick_stride(input& in, int w) {
   switch (in.byte() % 32) {
-    case 0: case 1: case 2: case 3: return w + 1 + in.range(0, 70);
-    case 4: return w + 64;
-    case 5: return w - 1;  // invalid
-    case 6: return 0;      // invalid unless w <= 0
-    case 7: return -w;     // invalid
-    default: return w;
+    case 0:
+    case 1:
+    case 2:
+    case 3:
+      return w + 1 + in.range(0, 70);
+    case 4:
+      return w + 64;
+    case 5:
+      return w - 1;  // invalid
+    case 6:
+      return 0;  // invalid unless w <= 0
+    case 7:
+      return -w;  // invalid
+    default:
+      return w;
   }
 }
 
@@ -133,24 +149,39 @@ void fill_pixels(input& in, buffer_image<T>& img, unsigned max_value) {
     for (int x = 0; x < v.width; ++x) {
       unsigned value;
       switch (mode) {
-        case 0: value = constant; break;
-        case 1: value = static_cast<unsigned>(r.next() % (max_value + 1)); break;
-        case 2: value = (x + y) % 2 ? max_value : 0; break;  // checkerboard: every census bit differs
-        case 3: value = static_cast<unsigned>((x * 37 + y * 91 + (x * x * y) % 61) % (max_value + 1)); break;
-        case 4: value = static_cast<unsigned>(r.next() % 4) * max_value / 3; break;  // few levels: many ties
-        default: value = in.left() > 0 ? in.byte() : static_cast<unsigned>(r.next() % (max_value + 1)); break;
+        case 0:
+          value = constant;
+          break;
+        case 1:
+          value = static_cast<unsigned>(r.next() % (max_value + 1));
+          break;
+        case 2:
+          value = (x + y) % 2 ? max_value : 0;
+          break;  // checkerboard: every census bit differs
+        case 3:
+          value = static_cast<unsigned>((x * 37 + y * 91 + (x * x * y) % 61) % (max_value + 1));
+          break;
+        case 4:
+          value = static_cast<unsigned>(r.next() % 4) * max_value / 3;
+          break;  // few levels: many ties
+        default:
+          value = in.left() > 0 ? in.byte() : static_cast<unsigned>(r.next() % (max_value + 1));
+          break;
       }
       row[x] = static_cast<T>(value);
     }
   }
 }
 
-// A partner image: the base shifted by a few pixels (so there is something to match), or new pixels.
+// A partner image: the base shifted by a few pixels (so there is something to match), or new
+// pixels.
 template <class T>
-void fill_partner(input& in, buffer_image<T>& img, const buffer_image<T>& base, unsigned max_value, bool vertical) {
+void fill_partner(input& in, buffer_image<T>& img, const buffer_image<T>& base, unsigned max_value,
+                  bool vertical) {
   const auto& v = img.view;
   const auto& b = base.view;
-  if (!img.valid || !base.valid || in.byte() % 3 == 0 || v.width != b.width || v.height != b.height) {
+  if (!img.valid || !base.valid || in.byte() % 3 == 0 || v.width != b.width ||
+      v.height != b.height) {
     fill_pixels(in, img, max_value);
     return;
   }
@@ -160,7 +191,8 @@ void fill_partner(input& in, buffer_image<T>& img, const buffer_image<T>& base, 
     for (int x = 0; x < v.width; ++x) {
       const int sx = vertical ? x : (x + shift < v.width ? x + shift : v.width - 1);
       const int sy = vertical ? (y - shift >= 0 ? y - shift : 0) : y;
-      out[static_cast<std::ptrdiff_t>(y) * v.stride + x] = base.data[static_cast<std::ptrdiff_t>(sy) * b.stride + sx];
+      out[static_cast<std::ptrdiff_t>(y) * v.stride + x] =
+          base.data[static_cast<std::ptrdiff_t>(sy) * b.stride + sx];
     }
 }
 
@@ -177,7 +209,8 @@ void make_image(input& in, buffer_image<T>& img, int w, int h) {
 }
 
 // census_bits: the census window's bits; levels: the pyramid levels of the matcher.
-inline tristereo::matcher_parameters make_parameters(input& in, int width, int paths, int census_bits, int levels) {
+inline tristereo::matcher_parameters make_parameters(input& in, int width, int paths,
+                                                     int census_bits, int levels) {
   tristereo::matcher_parameters p;
   // level weights: usually ones whose sum fits a byte, sometimes any
   if (in.byte() % 2) {
@@ -197,10 +230,18 @@ inline tristereo::matcher_parameters make_parameters(input& in, int width, int p
     return sum * census_bits;
   }();
   switch (in.byte() % 16) {
-    case 0: p.disparities = in.range(-2, width + 2); break;
-    case 1: p.disparities = width; break;
-    case 2: p.disparities = in.range(1, 4); break;
-    default: p.disparities = in.range(1, width > 48 ? 48 : (width > 1 ? width : 1)); break;
+    case 0:
+      p.disparities = in.range(-2, width + 2);
+      break;
+    case 1:
+      p.disparities = width;
+      break;
+    case 2:
+      p.disparities = in.range(1, 4);
+      break;
+    default:
+      p.disparities = in.range(1, width > 48 ? 48 : (width > 1 ? width : 1));
+      break;
   }
   switch (in.byte() % 12) {
     case 0:  // anything
@@ -225,18 +266,28 @@ inline tristereo::matcher_parameters make_parameters(input& in, int width, int p
       p.penalties.p2 = static_cast<std::uint16_t>(p.penalties.p1 + in.range(-2, 400));
       break;
   }
-  p.penalties.adaptive_scale = in.byte() % 4 == 0 ? in.u16() : static_cast<std::uint16_t>(in.range(0, 64));
+  p.penalties.adaptive_scale =
+      in.byte() % 4 == 0 ? in.u16() : static_cast<std::uint16_t>(in.range(0, 64));
   switch (in.byte() % 8) {
-    case 0: p.uniqueness = in.any_float({0.0f, 0.05f, 0.3f, 0.999f, 1.0f, -0.1f, nan, inf, 1e-30f}); break;
-    case 1: case 2: p.uniqueness = in.fraction(0.0f, 0.5f); break;
-    default: p.uniqueness = 0.0f; break;
+    case 0:
+      p.uniqueness = in.any_float({0.0f, 0.05f, 0.3f, 0.999f, 1.0f, -0.1f, nan, inf, 1e-30f});
+      break;
+    case 1:
+    case 2:
+      p.uniqueness = in.fraction(0.0f, 0.5f);
+      break;
+    default:
+      p.uniqueness = 0.0f;
+      break;
   }
   p.lr_tolerance = in.range(-2, 4);
   p.subpixel = in.byte() % 4 != 0;
   p.upsample.disparity = static_cast<tristereo::disparity_interpolation>(in.byte() % 3);
   p.upsample.spatial = static_cast<tristereo::spatial_interpolation>(in.byte() % 3);
   p.weighting = static_cast<tristereo::trinocular_weighting>(in.byte() % 3);
-  p.vertical_ratio = in.byte() % 2 ? 1.0f : in.any_float({1.0f, 0.5f, 1.5f, 2.0f, 0.125f, 8.0f, 0.1f, 9.0f, 0.7f, nan, inf, 0.0f, -1.0f});
+  p.vertical_ratio = in.byte() % 2 ? 1.0f
+                                   : in.any_float({1.0f, 0.5f, 1.5f, 2.0f, 0.125f, 8.0f, 0.1f, 9.0f,
+                                                   0.7f, nan, inf, 0.0f, -1.0f});
   p.weight_regularization = in.byte() % 8 == 0 ? in.u16() : 256;
   p.max_threads = in.byte() % 16 == 0 ? in.range(-2, 70) : in.range(1, 4);
   p.exact_sums = in.byte() % 4 == 0;
@@ -263,7 +314,8 @@ inline void check_disparities(tristereo::image_view<const float> out, int n, boo
 }
 
 // The fixed-point output agrees with the float one.
-inline void check_fixed(tristereo::image_view<const float> f, tristereo::image_view<const std::int16_t> q) {
+inline void check_fixed(tristereo::image_view<const float> f,
+                        tristereo::image_view<const std::int16_t> q) {
   for (int y = 0; y < f.height; ++y)
     for (int x = 0; x < f.width; ++x) {
       const float d = f(x, y);
@@ -277,7 +329,8 @@ template <class T>
 bool same_pixels(tristereo::image_view<const T> a, tristereo::image_view<const T> b) {
   if (a.width != b.width || a.height != b.height) return false;
   for (int y = 0; y < a.height; ++y)
-    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * static_cast<std::size_t>(a.width)) != 0) return false;
+    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * static_cast<std::size_t>(a.width)) != 0)
+      return false;
   return true;
 }
 
@@ -291,13 +344,13 @@ bool fits(const buffer_image<T>& img, int w, int h) {
 // write past them is a heap overflow), or shifted off the boundary on purpose.
 struct block {
   struct release {
-    void operator()(std::byte* p) const noexcept { ::operator delete(p, std::align_val_t{64}); }
+    void operator()(std::byte* p) const noexcept { ::operator delete (p, std::align_val_t{64}); }
   };
   std::unique_ptr<std::byte, release> storage;
   std::byte* data = nullptr;
   void make(std::size_t bytes, std::size_t misalign) {
     const std::size_t total = bytes + misalign > 0 ? bytes + misalign : 1;
-    storage.reset(static_cast<std::byte*>(::operator new(total, std::align_val_t{64})));
+    storage.reset(static_cast<std::byte*>(::operator new (total, std::align_val_t{64})));
     data = storage.get() + misalign;
   }
 };

@@ -14,8 +14,8 @@ class temporary_file {
  public:
   explicit temporary_file(const char* name) {
     const char* dir = std::getenv("TMPDIR");
-    path_ = std::string(dir != nullptr && *dir != '\0' ? dir : "/tmp") + "/tristereo_" + name + "_" +
-            std::to_string(static_cast<long>(::getpid()));
+    path_ = std::string(dir != nullptr && *dir != '\0' ? dir : "/tmp") + "/tristereo_" + name +
+            "_" + std::to_string(static_cast<long>(::getpid()));
   }
   ~temporary_file() { std::remove(path_.c_str()); }
   // Writes the bytes; false if the file cannot be written (then the input is skipped).

@@ -9,9 +9,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > (1u << 20)) return 0;
-  if (size >= 24 && std::memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(data + 12, "IHDR", 4) == 0) {
+  if (size >= 24 && std::memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0 &&
+      std::memcmp(data + 12, "IHDR", 4) == 0) {
     auto be32 = [&](std::size_t at) {
-      return static_cast<unsigned long long>(data[at]) << 24 | static_cast<unsigned long long>(data[at + 1]) << 16 |
+      return static_cast<unsigned long long>(data[at]) << 24 |
+             static_cast<unsigned long long>(data[at + 1]) << 16 |
              static_cast<unsigned long long>(data[at + 2]) << 8 | data[at + 3];
     };
     const unsigned long long pixels = be32(16) * be32(20);

@@ -19,7 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   FUZZ_CHECK(img.width() > 0 && img.height() > 0);
-  FUZZ_CHECK(static_cast<std::size_t>(img.width()) * static_cast<std::size_t>(img.height()) * 4 <= size);
+  FUZZ_CHECK(static_cast<std::size_t>(img.width()) * static_cast<std::size_t>(img.height()) * 4 <=
+             size);
   // a round trip keeps every bit (NaN payloads included)
   const std::string bytes = tristereo::io::encode_pfm(img.view());
   static const fuzz::temporary_file again("fuzz_pfm_again");

@@ -16,7 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK(img.width() > 0 && img.height() > 0);
   FUZZ_CHECK(max_value >= 1 && max_value <= 65535);
   const std::size_t bytes = max_value > 255 ? 2 : 1;
-  FUZZ_CHECK(static_cast<std::size_t>(img.width()) * static_cast<std::size_t>(img.height()) * bytes <= size);
+  FUZZ_CHECK(static_cast<std::size_t>(img.width()) * static_cast<std::size_t>(img.height()) *
+                 bytes <=
+             size);
   if (bytes == 1)
     for (int y = 0; y < img.height(); ++y)
       for (int x = 0; x < img.width(); ++x) FUZZ_CHECK(img(x, y) <= 255);

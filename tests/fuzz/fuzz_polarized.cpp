@@ -29,7 +29,8 @@ mosaic_pattern make_pattern(fuzz::input& in) {
   return m;
 }
 
-polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int census_bits, int levels, bool eight_bit) {
+polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int census_bits,
+                                     int levels, bool eight_bit) {
   polarized_parameters p;
   p.matcher = fuzz::make_parameters(in, width, paths, census_bits, levels);
   p.mosaic.pattern = make_pattern(in);
@@ -71,22 +72,28 @@ polarized_parameters make_parameters(fuzz::input& in, int width, int paths, int 
 // A mosaic: fuzz_common's patterns, or a texture with a rectangle behind which the 0-degree
 // filter sees much more than the 90-degree one (a high DoLP there).
 template <class T>
-void fill_mosaic(fuzz::input& in, fuzz::buffer_image<T>& raw, const mosaic_pattern& pattern, unsigned max_value) {
+void fill_mosaic(fuzz::input& in, fuzz::buffer_image<T>& raw, const mosaic_pattern& pattern,
+                 unsigned max_value) {
   const auto& v = raw.view;
   if (in.byte() % 2 || !raw.valid) {
     fuzz::fill_pixels(in, raw, max_value);
     return;
   }
-  const int x0 = in.range(0, v.width), x1 = in.range(0, v.width), y0 = in.range(0, v.height), y1 = in.range(0, v.height);
+  const int x0 = in.range(0, v.width), x1 = in.range(0, v.width), y0 = in.range(0, v.height),
+            y1 = in.range(0, v.height);
   for (int y = 0; y < v.height; ++y)
     for (int x = 0; x < v.width; ++x) {
-      const unsigned texture = static_cast<unsigned>(((x / 2) * 37 + (y / 2) * 91 + ((x / 2) * (x / 2) * (y / 2)) % 61) % 97) + 40;
+      const unsigned texture =
+          static_cast<unsigned>(((x / 2) * 37 + (y / 2) * 91 + ((x / 2) * (x / 2) * (y / 2)) % 61) %
+                                97) +
+          40;
       unsigned value = texture * max_value / 160;
       if (x >= x0 && x < x1 && y >= y0 && y < y1) {
         const int angle = pattern.angles[(y % 2) * 2 + x % 2];
         value = angle == 0 ? value * 3 / 2 : (angle == 90 ? value / 4 : value);
       }
-      raw.data[static_cast<std::ptrdiff_t>(y) * v.stride + x] = static_cast<T>(value > max_value ? max_value : value);
+      raw.data[static_cast<std::ptrdiff_t>(y) * v.stride + x] =
+          static_cast<T>(value > max_value ? max_value : value);
     }
 }
 
@@ -103,9 +110,10 @@ void run(fuzz::input& in) {
   constexpr bool eight_bit = sizeof(T) == 1;
   // even sizes, mostly (a mosaic is whole 2x2 superpixels)
   const bool odd = in.byte() % 16 == 0;
-  const int rw = 2 * in.range(0, 40) - (odd ? in.range(0, 1) : 0), rh = 2 * in.range(0, 28) - (odd ? in.range(0, 1) : 0);
-  const polarized_parameters p =
-      make_parameters(in, rw, Dense::paths, Dense::census_type::max_cost, Dense::level_count, eight_bit);
+  const int rw = 2 * in.range(0, 40) - (odd ? in.range(0, 1) : 0),
+            rh = 2 * in.range(0, 28) - (odd ? in.range(0, 1) : 0);
+  const polarized_parameters p = make_parameters(in, rw, Dense::paths, Dense::census_type::max_cost,
+                                                 Dense::level_count, eight_bit);
   polarized<Dense> m(rw, rh, p);
   FUZZ_CHECK(m.state().message() != nullptr);
   fuzz::note("construct", m.state());
@@ -135,8 +143,9 @@ void run(fuzz::input& in) {
     FUZZ_CHECK(s.code() == errc::not_initialized);
     return;
   }
-  const bool fit = fuzz::fits(raw, rw, rh) && fuzz::fits(right, w, h) && (Dense::cameras == 2 || fuzz::fits(top, w, h)) &&
-                   fuzz::fits(out, w, h) && (!eight_bit || p.mosaic.bits == 8) && samples_within(raw, p.mosaic.bits);
+  const bool fit = fuzz::fits(raw, rw, rh) && fuzz::fits(right, w, h) &&
+                   (Dense::cameras == 2 || fuzz::fits(top, w, h)) && fuzz::fits(out, w, h) &&
+                   (!eight_bit || p.mosaic.bits == 8) && samples_within(raw, p.mosaic.bits);
   FUZZ_CHECK(s.ok() == fit);
   if (!s) return;
 
@@ -150,7 +159,8 @@ void run(fuzz::input& in) {
       const float d = out.view(x, y);
       FUZZ_CHECK(filled(x, y) == 0 || filled(x, y) == 255);
       if (filled(x, y) == 255) {
-        FUZZ_CHECK(p.fill_planes && std::isfinite(d) && d >= 0.0f && (labels(x, y) > 0 || p.fill.reflection_reach > 0));
+        FUZZ_CHECK(p.fill_planes && std::isfinite(d) && d >= 0.0f &&
+                   (labels(x, y) > 0 || p.fill.reflection_reach > 0));
         outside += labels(x, y) == 0;
       } else if (d != fuzz::inf) {
         FUZZ_CHECK(std::isfinite(d) && d >= -0.5f && d <= static_cast<float>(n) - 0.5f);
@@ -171,7 +181,8 @@ void run(fuzz::input& in) {
   again.make(w, h, w, false);
   fuzz::buffer_image<float> first_dolp;
   first_dolp.make(w, h, w, false);
-  for (int y = 0; y < h; ++y) std::memcpy(first_dolp.view.row(y), dolp.row(y), sizeof(float) * static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y)
+    std::memcpy(first_dolp.view.row(y), dolp.row(y), sizeof(float) * static_cast<std::size_t>(w));
   const int threads = in.range(2, 4);
   status t;
   if constexpr (Dense::cameras == 3)
@@ -190,8 +201,9 @@ using tri2 = trinocular<census_7x7, sgm<4>, levels<2>>;
 
 using runner = void (*)(fuzz::input&);
 const runner runners[] = {
-    &run<bin1, std::uint16_t>, &run<bin1, std::uint8_t>, &run<bin3, std::uint16_t>, &run<bin3, std::uint8_t>,
-    &run<tri1, std::uint16_t>, &run<tri1, std::uint8_t>, &run<tri2, std::uint16_t>, &run<tri2, std::uint8_t>,
+    &run<bin1, std::uint16_t>, &run<bin1, std::uint8_t>,  &run<bin3, std::uint16_t>,
+    &run<bin3, std::uint8_t>,  &run<tri1, std::uint16_t>, &run<tri1, std::uint8_t>,
+    &run<tri2, std::uint16_t>, &run<tri2, std::uint8_t>,
 };
 
 }  // namespace

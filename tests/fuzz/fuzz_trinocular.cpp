@@ -12,7 +12,8 @@ template <class Census, int Paths, int Levels>
 void run(fuzz::input& in) {
   using matcher = trinocular<Census, sgm<Paths>, levels<Levels>>;
   const int w = in.range(-1, 64), h = in.range(-1, 48);
-  const matcher_parameters p = fuzz::make_parameters(in, w < h ? w : h, Paths, Census::max_cost, Levels);
+  const matcher_parameters p =
+      fuzz::make_parameters(in, w < h ? w : h, Paths, Census::max_cost, Levels);
   const std::size_t need = matcher::required_bytes(w, h, p);
   const matcher probe(w, h, p);
   FUZZ_CHECK(probe.state().ok() == (need > 0));
@@ -54,7 +55,8 @@ void run(fuzz::input& in) {
   fuzz::fill_pixels(in, base, 255);
   fuzz::fill_partner(in, right, base, 255, false);
   fuzz::fill_partner(in, top, base, 255, true);
-  const bool fit = fuzz::fits(base, w, h) && fuzz::fits(right, w, h) && fuzz::fits(top, w, h) && fuzz::fits(out, w, h);
+  const bool fit = fuzz::fits(base, w, h) && fuzz::fits(right, w, h) && fuzz::fits(top, w, h) &&
+                   fuzz::fits(out, w, h);
   const status s = m->compute(base.cview(), right.cview(), top.cview(), out.view);
   FUZZ_CHECK(s.message() != nullptr);
   fuzz::note("compute", s);
@@ -73,8 +75,10 @@ void run(fuzz::input& in) {
   fuzz::buffer_image<float> again;
   again.make(w, h, w, false);
   const int threads = in.flag() ? 1 : in.range(2, 4);  // (pools are slow where cores are few)
-  const status t = threads == 1 ? m->compute(base.cview(), right.cview(), top.cview(), again.view, serial_executor{})
-                                : m->compute(base.cview(), right.cview(), top.cview(), again.view, fuzz::pool(threads));
+  const status t =
+      threads == 1
+          ? m->compute(base.cview(), right.cview(), top.cview(), again.view, serial_executor{})
+          : m->compute(base.cview(), right.cview(), top.cview(), again.view, fuzz::pool(threads));
   FUZZ_CHECK(t.ok());
   FUZZ_CHECK(fuzz::same_pixels(out.cview(), again.cview()));
 

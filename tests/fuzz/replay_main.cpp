@@ -22,7 +22,8 @@ bool read_all(const std::string& path, std::vector<std::uint8_t>& bytes) {
   bytes.clear();
   std::uint8_t buffer[1 << 16];
   std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.insert(bytes.end(), buffer, buffer + n);
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+    bytes.insert(bytes.end(), buffer, buffer + n);
   const bool ok = std::ferror(f) == 0;
   std::fclose(f);
   return ok;

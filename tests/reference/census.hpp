@@ -9,7 +9,8 @@
 
 namespace reference {
 
-inline std::vector<std::uint64_t> census(tristereo::image_view<const std::uint8_t> img, int window_w, int window_h) {
+inline std::vector<std::uint64_t> census(tristereo::image_view<const std::uint8_t> img,
+                                         int window_w, int window_h) {
   const int w = img.width, h = img.height, rx = window_w / 2, ry = window_h / 2;
   std::vector<std::uint64_t> out(static_cast<std::size_t>(w) * h);
   auto at = [&](int x, int y) {
@@ -34,15 +35,17 @@ inline std::vector<std::uint64_t> census(tristereo::image_view<const std::uint8_
 
 // Hamming cost of the horizontal pair; the largest cost (window bits) where x - d < 0.
 // Returned as cost[(y * w + x) * n + d].
-inline std::vector<int> horizontal_cost(const std::vector<std::uint64_t>& base, const std::vector<std::uint64_t>& right,
-                                        int w, int h, int n, int bits) {
+inline std::vector<int> horizontal_cost(const std::vector<std::uint64_t>& base,
+                                        const std::vector<std::uint64_t>& right, int w, int h,
+                                        int n, int bits) {
   std::vector<int> c(static_cast<std::size_t>(w) * h * n);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int d = 0; d < n; ++d) {
         const std::size_t i = (static_cast<std::size_t>(y) * w + x) * n + d;
         c[i] = x - d < 0 ? bits
-                         : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^ right[static_cast<std::size_t>(y) * w + x - d]);
+                         : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^
+                                                right[static_cast<std::size_t>(y) * w + x - d]);
       }
   return c;
 }

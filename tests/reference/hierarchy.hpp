@@ -17,7 +17,8 @@ struct grey {
 };
 
 inline grey to_grey(tristereo::image_view<const std::uint8_t> v) {
-  grey g{v.width, v.height, std::vector<std::uint8_t>(static_cast<std::size_t>(v.width) * v.height)};
+  grey g{v.width, v.height,
+         std::vector<std::uint8_t>(static_cast<std::size_t>(v.width) * v.height)};
   for (int y = 0; y < v.height; ++y)
     for (int x = 0; x < v.width; ++x) g.px[static_cast<std::size_t>(y) * v.width + x] = v(x, y);
   return g;
@@ -44,7 +45,9 @@ struct volume {
   int& at(int x, int y, int d) { return c[(static_cast<std::size_t>(y) * w + x) * n + d]; }
 };
 
-inline int mean_up(int a, int b) { return (a + b + 1) / 2; }
+inline int mean_up(int a, int b) {
+  return (a + b + 1) / 2;
+}
 
 // fine += up(coarse); paper: every d reads the mean of d/2 and d/2 + 1; bilinear: blend the
 // four coarse pixels (9, 3, 3, 1)/16, rounded, before the disparity interpolation.
@@ -56,7 +59,9 @@ inline void add_upsampled(const volume& coarse, volume& fine, bool paper, bool b
       const int ny = y % 2 == 0 ? std::max(cy - 1, 0) : std::min(cy + 1, coarse.h - 1);
       auto c = [&](int i) {
         if (!bilinear) return coarse.at(cx, cy, i);
-        return (9 * coarse.at(cx, cy, i) + 3 * coarse.at(nx, cy, i) + 3 * coarse.at(cx, ny, i) + coarse.at(nx, ny, i) + 8) / 16;
+        return (9 * coarse.at(cx, cy, i) + 3 * coarse.at(nx, cy, i) + 3 * coarse.at(cx, ny, i) +
+                coarse.at(nx, ny, i) + 8) /
+               16;
       };
       for (int d = 0; d < fine.n; ++d) {
         int up;

@@ -17,19 +17,24 @@ class rng {
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
   }
-  int uniform(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
+  int uniform(int lo, int hi) {
+    return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1));
+  }
 
  private:
   std::uint64_t state_;
 };
 
 // A random image in a buffer with the given stride; returns the view. Values in [0, levels).
-inline tristereo::image_view<std::uint8_t> random_image(std::vector<std::uint8_t>& storage, int w, int h,
-                                                        std::ptrdiff_t stride, std::uint64_t seed, int levels = 256) {
+inline tristereo::image_view<std::uint8_t> random_image(std::vector<std::uint8_t>& storage, int w,
+                                                        int h, std::ptrdiff_t stride,
+                                                        std::uint64_t seed, int levels = 256) {
   rng r(seed);
   storage.assign(static_cast<std::size_t>(stride) * h + 64, 0xAB);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) storage[static_cast<std::size_t>(y) * stride + x] = static_cast<std::uint8_t>(r.uniform(0, levels - 1));
+    for (int x = 0; x < w; ++x)
+      storage[static_cast<std::size_t>(y) * stride + x] =
+          static_cast<std::uint8_t>(r.uniform(0, levels - 1));
   return {storage.data(), w, h, stride};
 }
 

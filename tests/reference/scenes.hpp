@@ -19,13 +19,15 @@ class texture {
     const double fu = u / 3.0, fv = v / 3.0;
     const long iu = static_cast<long>(std::floor(fu)), iv = static_cast<long>(std::floor(fv));
     const double tu = fu - iu, tv = fv - iv;
-    const double a = lattice(iu, iv), b = lattice(iu + 1, iv), c = lattice(iu, iv + 1), d = lattice(iu + 1, iv + 1);
+    const double a = lattice(iu, iv), b = lattice(iu + 1, iv), c = lattice(iu, iv + 1),
+                 d = lattice(iu + 1, iv + 1);
     return (a * (1 - tu) + b * tu) * (1 - tv) + (c * (1 - tu) + d * tu) * tv;
   }
 
  private:
   double lattice(long i, long j) const {
-    rng r(seed_ ^ (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^ (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full));
+    rng r(seed_ ^ (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
+          (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full));
     return 30.0 + static_cast<double>(r.next() % 196);
   }
   std::uint64_t seed_;
@@ -36,8 +38,8 @@ inline std::uint8_t to_pixel(double v) {
 }
 
 // Fronto-parallel plane at disparity d: left(x) = T(x), right(x) = T(x + d).
-inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right, int w, int h,
-                       double d, std::uint64_t seed) {
+inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right,
+                       int w, int h, double d, std::uint64_t seed) {
   texture t(seed);
   left.resize(w, h);
   right.resize(w, h);
@@ -52,15 +54,17 @@ inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<st
 // background plane (disparity bg). The foreground hides background pixels
 // [begin - (fg - bg), begin) of the left image from the right camera; its right edge at `end`
 // has no half-occlusion in the left image.
-inline void step_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right, int w, int h,
-                      int begin, int end, int fg, int bg, std::uint64_t seed) {
+inline void step_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right,
+                      int w, int h, int begin, int end, int fg, int bg, std::uint64_t seed) {
   texture back(seed), front(seed + 99);
   left.resize(w, h);
   right.resize(w, h);
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) left(x, y) = to_pixel(x >= begin && x < end ? front(x, y) : back(x, y));
+    for (int x = 0; x < w; ++x)
+      left(x, y) = to_pixel(x >= begin && x < end ? front(x, y) : back(x, y));
     for (int xr = 0; xr < w; ++xr)
-      right(xr, y) = to_pixel(xr + fg >= begin && xr + fg < end ? front(xr + fg, y) : back(xr + bg, y));
+      right(xr, y) =
+          to_pixel(xr + fg >= begin && xr + fg < end ? front(xr + fg, y) : back(xr + bg, y));
   }
 }
 
@@ -69,13 +73,15 @@ inline void step_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std
 // window to tell one period from the next, and independent sensor noise in each image. At full
 // resolution the costs have a minimum every period; 2x2 box averaging washes the stripes and
 // the noise out and keeps the slow texture, which is unambiguous. Plane at disparity d.
-inline void periodic_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right, int w, int h,
-                          double d, int period, std::uint64_t seed) {
+inline void periodic_pair(tristereo::image<std::uint8_t>& left,
+                          tristereo::image<std::uint8_t>& right, int w, int h, double d, int period,
+                          std::uint64_t seed) {
   texture slow(seed);
   rng noise(seed * 7 + 1);
   auto value = [&](double u, double v) {
     const double phase = u / period - std::floor(u / period);
-    return 128.0 + (phase < 0.5 ? 60.0 : -60.0) + 0.25 * (slow(u / 8.0, v / 8.0) - 128.0) + noise.uniform(-4, 4);
+    return 128.0 + (phase < 0.5 ? 60.0 : -60.0) + 0.25 * (slow(u / 8.0, v / 8.0) - 128.0) +
+           noise.uniform(-4, 4);
   };
   left.resize(w, h);
   right.resize(w, h);
@@ -89,8 +95,10 @@ inline void periodic_pair(tristereo::image<std::uint8_t>& left, tristereo::image
 // Horizontal stripes (a random profile along y, nothing along x), a plane at disparity d, seen
 // by a right camera (base(x, y) = right(x - d, y)) and a top camera (base(x, y) = top(x, y + d)).
 // The horizontal pair has nothing to match; the vertical pair has everything.
-inline void stripes_triple(tristereo::image<std::uint8_t>& base, tristereo::image<std::uint8_t>& right,
-                           tristereo::image<std::uint8_t>& top, int w, int h, int d, std::uint64_t seed) {
+inline void stripes_triple(tristereo::image<std::uint8_t>& base,
+                           tristereo::image<std::uint8_t>& right,
+                           tristereo::image<std::uint8_t>& top, int w, int h, int d,
+                           std::uint64_t seed) {
   texture profile(seed);
   rng noise(seed + 5);
   auto value = [&](double v) { return profile(0.0, v * 1.5); };
@@ -114,8 +122,8 @@ struct wire_scene {
   bool wire(double x, double y) const { return std::fabs((x - x0) * nx + (y - y0) * ny) <= half; }
 };
 
-inline void wire_triple(wire_scene& s, int w, int h, double degrees, double thickness, double fg, double bg,
-                        std::uint64_t seed) {
+inline void wire_triple(wire_scene& s, int w, int h, double degrees, double thickness, double fg,
+                        double bg, std::uint64_t seed) {
   texture back(seed);
   const double a = degrees * 3.14159265358979 / 180.0;
   s.x0 = w / 2.0;

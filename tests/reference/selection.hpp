@@ -24,19 +24,21 @@ inline selected select_pixel(const long* s, int n) {
       r.disparity = d;
     }
   for (int d = 0; d < n; ++d)
-    if ((d < r.disparity - 1 || d > r.disparity + 1) && (r.second < 0 || s[d] < r.second)) r.second = s[d];
+    if ((d < r.disparity - 1 || d > r.disparity + 1) && (r.second < 0 || s[d] < r.second))
+      r.second = s[d];
   const int d = r.disparity;
   r.refined = static_cast<float>(d);
   if (d > 0 && d + 1 < n) {
     const long cm = s[d - 1], c0 = s[d], cp = s[d + 1];
-    r.refined = static_cast<float>(d) + static_cast<float>(cm - cp) / static_cast<float>(2 * (cm - 2 * c0 + cp));
+    r.refined = static_cast<float>(d) +
+                static_cast<float>(cm - cp) / static_cast<float>(2 * (cm - 2 * c0 + cp));
   }
   return r;
 }
 
 // The whole disparity image (+inf where invalid) from S[(y*w+x)*n+d].
-inline std::vector<float> select(const std::vector<long>& sum, int w, int h, int n, float uniqueness, int lr_tolerance,
-                                 bool subpixel) {
+inline std::vector<float> select(const std::vector<long>& sum, int w, int h, int n,
+                                 float uniqueness, int lr_tolerance, bool subpixel) {
   std::vector<float> out(static_cast<std::size_t>(w) * h);
   std::vector<int> right(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
@@ -53,11 +55,15 @@ inline std::vector<float> select(const std::vector<long>& sum, int w, int h, int
     }
     for (int x = 0; x < w; ++x) {
       const selected s = select_pixel(row + static_cast<std::size_t>(x) * n, n);
-      bool valid = s.second < 0 ||
-                   static_cast<double>(s.second - s.best) >= static_cast<double>(uniqueness) * static_cast<double>(s.second);
-      if (lr_tolerance >= 0) valid = valid && x - s.disparity >= 0 && std::abs(s.disparity - right[x - s.disparity]) <= lr_tolerance;
+      bool valid =
+          s.second < 0 || static_cast<double>(s.second - s.best) >=
+                              static_cast<double>(uniqueness) * static_cast<double>(s.second);
+      if (lr_tolerance >= 0)
+        valid = valid && x - s.disparity >= 0 &&
+                std::abs(s.disparity - right[x - s.disparity]) <= lr_tolerance;
       out[static_cast<std::size_t>(y) * w + x] =
-          valid ? (subpixel ? s.refined : static_cast<float>(s.disparity)) : std::numeric_limits<float>::infinity();
+          valid ? (subpixel ? s.refined : static_cast<float>(s.disparity))
+                : std::numeric_limits<float>::infinity();
     }
   }
   return out;

@@ -26,8 +26,9 @@ inline std::vector<direction> sgm_directions(int paths) {
 // cost[(y*w+x)*n+d]; returns S in the same layout. compact: path_aggregation's compact storage
 // (every L saturates at 255, and the forward paths enter S as k times their average rounded up
 // at each halving, k = 4 or 2), spelled out here in plain integers.
-inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, int paths, int p1, int p2,
-                             int adaptive_scale = 0, tristereo::image_view<const std::uint8_t> guide = {},
+inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, int paths, int p1,
+                             int p2, int adaptive_scale = 0,
+                             tristereo::image_view<const std::uint8_t> guide = {},
                              bool compact = false) {
   const std::vector<direction> directions = sgm_directions(paths);
   const long top = compact ? 255 : std::numeric_limits<long>::max();

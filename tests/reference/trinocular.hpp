@@ -12,15 +12,16 @@
 namespace reference {
 
 // base(x, y) against top(x, y + d); the largest cost past the last row
-inline volume vertical_cost(const std::vector<std::uint64_t>& base, const std::vector<std::uint64_t>& top, int w, int h,
-                            int n, int bits) {
+inline volume vertical_cost(const std::vector<std::uint64_t>& base,
+                            const std::vector<std::uint64_t>& top, int w, int h, int n, int bits) {
   volume v{w, h, n, std::vector<int>(static_cast<std::size_t>(w) * h * n)};
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int d = 0; d < n; ++d)
-        v.at(x, y, d) = y + d >= h ? bits
-                                   : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^
-                                                          top[static_cast<std::size_t>(y + d) * w + x]);
+        v.at(x, y, d) = y + d >= h
+                            ? bits
+                            : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^
+                                                   top[static_cast<std::size_t>(y + d) * w + x]);
   return v;
 }
 
@@ -38,7 +39,8 @@ inline std::vector<int> weights(const grey& g, int ww, int wh, int reg) {
       long sx = 0, sy = 0;
       for (int dy = -wh / 2; dy <= wh / 2; ++dy)
         for (int dx = -ww / 2; dx <= ww / 2; ++dx) {
-          const int px = std::min(std::max(x + dx, 0), g.w - 1), py = std::min(std::max(y + dy, 0), g.h - 1);
+          const int px = std::min(std::max(x + dx, 0), g.w - 1),
+                    py = std::min(std::max(y + dy, 0), g.h - 1);
           const long gx = at(px + 1, py) - at(px - 1, py), gy = at(px, py + 1) - at(px, py - 1);
           sx += gx * gx;
           sy += gy * gy;

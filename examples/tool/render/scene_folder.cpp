@@ -27,10 +27,15 @@ double num(double v) {
   return std::strtod(b, nullptr);
 }
 
-json vec(vec3 v) { return {num(v.x), num(v.y), num(v.z)}; }
+json vec(vec3 v) {
+  return {num(v.x), num(v.y), num(v.z)};
+}
 
 json camera_json(const char* file, const radiometry& r) {
-  return {{"file", file}, {"gain", num(r.gain)}, {"offset", num(r.offset)}, {"noise_sigma", num(r.noise)}};
+  return {{"file", file},
+          {"gain", num(r.gain)},
+          {"offset", num(r.offset)},
+          {"noise_sigma", num(r.noise)}};
 }
 
 bool is_dir(const std::string& p) {
@@ -110,11 +115,14 @@ std::string scene_json(const scene_setup& s, const render_output& out) {
   j["baseline_vertical_m"] = num(r.baseline * r.ratio);
   j["baseline_ratio"] = num(r.ratio);
   j["disparity"] =
-      "d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and top(x, y + baseline_ratio * d); gt.pfm: "
-      "first surface hit at the pixel centre (glass, not its reflection), a wire's own disparity inside mask_wire, +inf "
+      "d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and top(x, y + "
+      "baseline_ratio * d); gt.pfm: "
+      "first surface hit at the pixel centre (glass, not its reflection), a wire's own disparity "
+      "inside mask_wire, +inf "
       "for the sky";
   j["intensity_model"] =
-      "value = gain * 255 * (exposure * radiance)^(1 / gamma) + offset + N(0, noise_sigma^2), rounded, clipped to "
+      "value = gain * 255 * (exposure * radiance)^(1 / gamma) + offset + N(0, noise_sigma^2), "
+      "rounded, clipped to "
       "[0, 255]";
   j["exposure"] = num(s.exposure);
   j["gamma"] = num(s.gamma);
@@ -124,10 +132,13 @@ std::string scene_json(const scene_setup& s, const render_output& out) {
   j["polarization"] = {
       {"file", "polar_raw.png"},
       {"pattern", {p.angles[0], p.angles[1], p.angles[2], p.angles[3]}},
-      {"pattern_order", "(x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1); degrees from image +x towards image +y"},
+      {"pattern_order",
+       "(x % 2, y % 2) = (0, 0), (1, 0), (0, 1), (1, 1); degrees from image +x towards image +y"},
       {"bits", p.bits},
       {"black_level", 0},
-      {"model", "dn = gain * full_scale * exposure * (S0 + S1 cos 2phi + S2 sin 2phi) / 2 + shot and read noise"},
+      {"model",
+       "dn = gain * full_scale * exposure * (S0 + S1 cos 2phi + S2 sin 2phi) / 2 + shot and read "
+       "noise"},
       {"gain", num(p.gain)},
       {"full_scale", num(p.full_scale)},
       {"electrons_per_dn", num(p.electrons_per_dn)},
@@ -139,7 +150,8 @@ std::string scene_json(const scene_setup& s, const render_output& out) {
               {"pitch", num(r.pitch)},
               {"world", "x east, y up, z north, metres"}};
   j["sun"] = vec(s.scene.environment.sun);
-  j["supersampling"] = "4x4 stratified per pixel (2x2 first, all 16 at edges, wires and fine detail)";
+  j["supersampling"] =
+      "4x4 stratified per pixel (2x2 first, all 16 at edges, wires and fine detail)";
   j["rays"] = out.rays;
   j["masks"] = {{"nonocc", "known and visible from the right camera"},
                 {"wire", "a wire covers >= 1/4 of the pixel"},

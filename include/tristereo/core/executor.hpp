@@ -38,7 +38,8 @@ namespace detail {
 template <class E, class = void>
 struct has_concurrency : std::false_type {};
 template <class E>
-struct has_concurrency<E, std::void_t<decltype(std::declval<const E&>().concurrency())>> : std::true_type {};
+struct has_concurrency<E, std::void_t<decltype(std::declval<const E&>().concurrency())>>
+    : std::true_type {};
 }  // namespace detail
 
 // concurrency() of an executor that reports it, else 1.

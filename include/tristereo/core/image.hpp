@@ -42,7 +42,8 @@ struct image_view {
 
 // The checks every stage entry point makes on a view it is given.
 template <class T>
-status check_view(const image_view<T>& view, const char* what_empty, const char* what_stride) noexcept {
+status check_view(const image_view<T>& view, const char* what_empty,
+                  const char* what_stride) noexcept {
   if (view.empty()) return {errc::empty_image, what_empty};
   if (view.stride < view.width) return {errc::bad_stride, what_stride};
   return {};
@@ -53,8 +54,8 @@ status check_view(const image_view<T>& view, const char* what_empty, const char*
 template <class T>
 constexpr std::ptrdiff_t padded_stride(int width) noexcept {
   static_assert(cache_line % sizeof(T) == 0, "element size must divide a cache line");
-  return static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width) * sizeof(T), cache_line) +
-                                     cache_line) /
+  return static_cast<std::ptrdiff_t>(
+             round_up(static_cast<std::size_t>(width) * sizeof(T), cache_line) + cache_line) /
          static_cast<std::ptrdiff_t>(sizeof(T));
 }
 
@@ -77,7 +78,8 @@ class image {
     stride_ = 0;
     if (width <= 0 || height <= 0) return {errc::empty_image, "image size must be positive"};
     const std::ptrdiff_t stride = padded_stride<T>(width);
-    const std::size_t bytes = static_cast<std::size_t>(stride) * static_cast<std::size_t>(height) * sizeof(T);
+    const std::size_t bytes =
+        static_cast<std::size_t>(stride) * static_cast<std::size_t>(height) * sizeof(T);
     if (!buffer_.reset(bytes)) return {errc::out_of_memory, "cannot allocate image"};
     width_ = width;
     height_ = height;

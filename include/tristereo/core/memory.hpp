@@ -19,7 +19,9 @@ TRISTEREO_NAMESPACE_BEGIN
 // full vector of the widest arch (64 bytes, AVX-512) may be loaded at any row's end.
 inline constexpr std::size_t cache_line = 64;
 
-constexpr std::size_t round_up(std::size_t n, std::size_t m) noexcept { return (n + m - 1) / m * m; }
+constexpr std::size_t round_up(std::size_t n, std::size_t m) noexcept {
+  return (n + m - 1) / m * m;
+}
 
 // Blocks of 4 MiB and more (a pipeline's workspace) start on a 2 MiB boundary and, on Linux, ask
 // for transparent huge pages (madvise: the default THP mode). The sweeps stream S_f, tens of
@@ -57,7 +59,8 @@ class aligned_buffer {
     const std::size_t rounded = round_up(bytes, cache_line);
     const std::size_t align = alignment(rounded);
     const std::size_t allocated = round_up(rounded, align);
-    data_ = static_cast<std::byte*>(::operator new(allocated, std::align_val_t{align}, std::nothrow));
+    data_ =
+        static_cast<std::byte*>(::operator new (allocated, std::align_val_t{align}, std::nothrow));
     if (data_ == nullptr) return false;
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     if (align == huge_page) (void)madvise(data_, allocated, MADV_HUGEPAGE);
@@ -67,14 +70,20 @@ class aligned_buffer {
     return true;
   }
   void release() noexcept {
-    if (data_ != nullptr) ::operator delete(data_, std::align_val_t{alignment(size_)});
+    if (data_ != nullptr) ::operator delete (data_, std::align_val_t{alignment(size_)});
     data_ = nullptr;
     size_ = 0;
   }
 
-  std::byte* data() const noexcept { return data_; }
-  std::size_t size() const noexcept { return size_; }
-  bool empty() const noexcept { return data_ == nullptr; }
+  std::byte* data() const noexcept {
+    return data_;
+  }
+  std::size_t size() const noexcept {
+    return size_;
+  }
+  bool empty() const noexcept {
+    return data_ == nullptr;
+  }
 
  private:
   std::byte* data_ = nullptr;

@@ -38,16 +38,26 @@ class status {
 
 inline constexpr const char* to_string(errc code) noexcept {
   switch (code) {
-    case errc::ok: return "ok";
-    case errc::empty_image: return "empty image";
-    case errc::size_mismatch: return "size mismatch";
-    case errc::bad_stride: return "bad stride";
-    case errc::bad_disparity_range: return "bad disparity range";
-    case errc::bad_parameter: return "bad parameter";
-    case errc::out_of_memory: return "out of memory";
-    case errc::not_initialized: return "not initialized";
-    case errc::io_error: return "i/o error";
-    case errc::bad_format: return "bad format";
+    case errc::ok:
+      return "ok";
+    case errc::empty_image:
+      return "empty image";
+    case errc::size_mismatch:
+      return "size mismatch";
+    case errc::bad_stride:
+      return "bad stride";
+    case errc::bad_disparity_range:
+      return "bad disparity range";
+    case errc::bad_parameter:
+      return "bad parameter";
+    case errc::out_of_memory:
+      return "out of memory";
+    case errc::not_initialized:
+      return "not initialized";
+    case errc::io_error:
+      return "i/o error";
+    case errc::bad_format:
+      return "bad format";
   }
   return "unknown error";
 }

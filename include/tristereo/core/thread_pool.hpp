@@ -86,7 +86,8 @@ class thread_pool {
     unsigned seen = 0;
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      wake_.wait(lock, [&] { return stopping_ || (job_ != nullptr && generation_.load() != seen); });
+      wake_.wait(lock,
+                 [&] { return stopping_ || (job_ != nullptr && generation_.load() != seen); });
       if (stopping_) return;
       seen = generation_.load();
       job* j = job_;

@@ -25,7 +25,8 @@ inline bool host_little_endian() noexcept {
 }
 // Parses an unsigned decimal after optional whitespace; advances pos.
 inline bool parse_int(const std::string& s, std::size_t& pos, long& value) {
-  while (pos < s.size() && (s[pos] == ' ' || s[pos] == '\t' || s[pos] == '\n' || s[pos] == '\r')) ++pos;
+  while (pos < s.size() && (s[pos] == ' ' || s[pos] == '\t' || s[pos] == '\n' || s[pos] == '\r'))
+    ++pos;
   if (pos >= s.size() || s[pos] < '0' || s[pos] > '9') return false;
   value = 0;
   while (pos < s.size() && s[pos] >= '0' && s[pos] <= '9') {
@@ -39,7 +40,8 @@ inline bool parse_int(const std::string& s, std::size_t& pos, long& value) {
 
 // The bytes of a PFM file holding img.
 inline std::string encode_pfm(image_view<const float> img) {
-  std::string out = "Pf\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n-1\n";
+  std::string out =
+      "Pf\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n-1\n";
   const std::size_t header = out.size();
   const std::size_t row_bytes = static_cast<std::size_t>(img.width) * 4;
   out.resize(header + row_bytes * static_cast<std::size_t>(img.height));
@@ -65,20 +67,23 @@ inline status write_pfm(const std::string& path, image_view<const float> img) {
 inline status read_pfm(const std::string& path, image<float>& out) {
   std::string s;
   if (status st = read_file(path, s); !st) return st;
-  if (s.size() < 2 || s[0] != 'P' || (s[1] != 'f' && s[1] != 'F')) return {errc::bad_format, "not a PFM file"};
+  if (s.size() < 2 || s[0] != 'P' || (s[1] != 'f' && s[1] != 'F'))
+    return {errc::bad_format, "not a PFM file"};
   const int channels = s[1] == 'F' ? 3 : 1;
   std::size_t pos = 2;
   long w = 0, h = 0;
   if (!detail::parse_int(s, pos, w) || !detail::parse_int(s, pos, h) || w <= 0 || h <= 0)
     return {errc::bad_format, "bad PFM size"};
-  while (pos < s.size() && (s[pos] == ' ' || s[pos] == '\n' || s[pos] == '\r' || s[pos] == '\t')) ++pos;
+  while (pos < s.size() && (s[pos] == ' ' || s[pos] == '\n' || s[pos] == '\r' || s[pos] == '\t'))
+    ++pos;
   const std::size_t scale_start = pos;
   while (pos < s.size() && s[pos] != '\n') ++pos;
   if (pos >= s.size()) return {errc::bad_format, "truncated PFM header"};
   const double scale = std::strtod(s.substr(scale_start, pos - scale_start).c_str(), nullptr);
   if (scale == 0.0) return {errc::bad_format, "bad PFM scale"};
   ++pos;  // the single whitespace byte after the scale
-  const std::size_t need = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4u * channels;
+  const std::size_t need =
+      static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4u * channels;
   if (s.size() - pos < need) return {errc::bad_format, "truncated PFM data"};
   if (status st = out.resize(static_cast<int>(w), static_cast<int>(h)); !st) return st;
   const bool swap = (scale < 0) != detail::host_little_endian();

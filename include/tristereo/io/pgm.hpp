@@ -17,7 +17,8 @@ namespace io {
 namespace detail {
 inline bool skip_pnm_space(const std::string& s, std::size_t& pos) {
   for (;;) {
-    while (pos < s.size() && (s[pos] == ' ' || s[pos] == '\t' || s[pos] == '\n' || s[pos] == '\r')) ++pos;
+    while (pos < s.size() && (s[pos] == ' ' || s[pos] == '\t' || s[pos] == '\n' || s[pos] == '\r'))
+      ++pos;
     if (pos < s.size() && s[pos] == '#') {
       while (pos < s.size() && s[pos] != '\n') ++pos;
       continue;
@@ -31,12 +32,15 @@ inline bool skip_pnm_space(const std::string& s, std::size_t& pos) {
 inline status read_pgm(const std::string& path, image<std::uint16_t>& out, int& max_value) {
   std::string s;
   if (status st = read_file(path, s); !st) return st;
-  if (s.size() < 2 || s[0] != 'P' || s[1] != '5') return {errc::bad_format, "not a binary PGM (P5) file"};
+  if (s.size() < 2 || s[0] != 'P' || s[1] != '5')
+    return {errc::bad_format, "not a binary PGM (P5) file"};
   std::size_t pos = 2;
   long v[3];
   for (long& e : v)
-    if (!detail::skip_pnm_space(s, pos) || !detail::parse_int(s, pos, e)) return {errc::bad_format, "bad PGM header"};
-  if (v[0] <= 0 || v[1] <= 0 || v[2] <= 0 || v[2] > 65535) return {errc::bad_format, "bad PGM header"};
+    if (!detail::skip_pnm_space(s, pos) || !detail::parse_int(s, pos, e))
+      return {errc::bad_format, "bad PGM header"};
+  if (v[0] <= 0 || v[1] <= 0 || v[2] <= 0 || v[2] > 65535)
+    return {errc::bad_format, "bad PGM header"};
   ++pos;
   const int bytes = v[2] > 255 ? 2 : 1;
   const std::size_t need = static_cast<std::size_t>(v[0]) * static_cast<std::size_t>(v[1]) * bytes;
@@ -52,8 +56,10 @@ inline status read_pgm(const std::string& path, image<std::uint16_t>& out, int& 
 
 inline status write_pgm(const std::string& path, image_view<const std::uint8_t> img) {
   if (img.empty()) return {errc::empty_image, "cannot write an empty PGM"};
-  std::string bytes = "P5\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
-  for (int y = 0; y < img.height; ++y) bytes.append(reinterpret_cast<const char*>(img.row(y)), static_cast<std::size_t>(img.width));
+  std::string bytes =
+      "P5\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
+  for (int y = 0; y < img.height; ++y)
+    bytes.append(reinterpret_cast<const char*>(img.row(y)), static_cast<std::size_t>(img.width));
   return write_file(path, bytes);
 }
 

@@ -3,9 +3,9 @@
 // -> SGM (4 or 8 paths) -> winner-takes-all, uniqueness, sub-pixel parabola, optional
 // left-right check. Composed at compile time:
 //
-//     tristereo::binocular<tristereo::census_9x7, tristereo::sgm<8>, tristereo::levels<3>> m(w, h, params);
-//     if (!m.state()) ...                      // all checks and the one allocation are here
-//     m.compute(left, right, disparity);       // no allocation, noexcept
+//     tristereo::binocular<tristereo::census_9x7, tristereo::sgm<8>, tristereo::levels<3>> m(w, h,
+//     params); if (!m.state()) ...                      // all checks and the one allocation are
+//     here m.compute(left, right, disparity);       // no allocation, noexcept
 //
 // Memory: one block at construction (required_bytes()): the forward path sum, one uint16 per
 // (pixel, padded disparity); the coarse levels' cost volumes (1/8 and 1/64 of the cells, one
@@ -39,16 +39,21 @@ class binocular {
 
   binocular(int width, int height, const matcher_parameters& parameters) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::allocate_stage(*this, memory_, "cannot allocate the matcher's workspace");
+    if (state_)
+      state_ = detail::allocate_stage(*this, memory_, "cannot allocate the matcher's workspace");
   }
   // Runs in caller memory (at least required_bytes(), cache-line aligned): no heap at all.
-  binocular(int width, int height, const matcher_parameters& parameters, std::byte* memory, std::size_t bytes) noexcept {
+  binocular(int width, int height, const matcher_parameters& parameters, std::byte* memory,
+            std::size_t bytes) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::place_stage(*this, memory, bytes, "matcher memory smaller than required_bytes()");
+    if (state_)
+      state_ =
+          detail::place_stage(*this, memory, bytes, "matcher memory smaller than required_bytes()");
   }
 
   // Bytes of workspace for this size and parameters (0 when they are invalid).
-  static std::size_t required_bytes(int width, int height, const matcher_parameters& parameters) noexcept {
+  static std::size_t required_bytes(int width, int height,
+                                    const matcher_parameters& parameters) noexcept {
     binocular probe;
     if (!probe.configure(width, height, parameters)) return 0;
     workspace sizing;
@@ -84,7 +89,8 @@ class binocular {
   bool layout(workspace& ws) noexcept {
     const bool core = core_.layout(ws);  // both, also when sizing (where each reports false)
     const bool pair = pair_.layout(ws);
-    scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * pair_.row_scratch_bytes());
+    scratch_ =
+        ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * pair_.row_scratch_bytes());
     return core && pair && (scratch_ || pair_.row_scratch_bytes() == 0) && !ws.overflowed();
   }
 
@@ -102,8 +108,9 @@ class binocular {
   // The stages in order (DESIGN.md): census -> cost volume / hierarchy -> aggregation ->
   // selection -> consistency check.
   template <class T, class Executor>
-  status run(const image_view<const std::uint8_t>& left, const image_view<const std::uint8_t>& right,
-             const image_view<T>& out, Executor& executor) noexcept {
+  status run(const image_view<const std::uint8_t>& left,
+             const image_view<const std::uint8_t>& right, const image_view<T>& out,
+             Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = detail::check_images(width_, height_, {left, right}, out); !s) return s;
     const auto t0 = detail::clock::now();
@@ -112,9 +119,8 @@ class binocular {
     timing_.census = detail::ms_since(t0);
     timing_.hierarchy = 0;  // inside census: the coarse levels are built with it
     // the full-resolution costs (plus the coarse levels'), a row at a time as the sweeps ask
-    auto cost_rows = [this](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
-      cost_row(y, x0, x1, row, stride, strip);
-    };
+    auto cost_rows = [this](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
+                            int strip) noexcept { cost_row(y, x0, x1, row, stride, strip); };
     // SGM: the forward half of the paths, into S_f
     core_.aggregate_forward(cost_rows, left, executor, timing_);
     // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
@@ -125,7 +131,8 @@ class binocular {
   }
 
   // Costs of pixels [x0, x1) of row y (see matcher_core::aggregate_forward), in strip's scratch.
-  void cost_row(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
+  void cost_row(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
+                int strip) noexcept {
     pair_.cost_row(y, x0, x1, row, stride, scratch_ + strip * pair_.row_scratch_bytes());
   }
 

@@ -41,16 +41,21 @@ class matcher_core {
   // The checks of every pipeline; max_cost: the largest summed cost of a cell.
   status configure(int width, int height, const matcher_parameters& p) noexcept {
     if (width <= 0 || height <= 0) return {errc::empty_image, "image size must be positive"};
-    if (p.disparities < 1) return {errc::bad_disparity_range, "number of disparities must be at least 1"};
-    if (p.disparities > width) return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
-    if (!(p.uniqueness >= 0.0f && p.uniqueness < 1.0f)) return {errc::bad_parameter, "uniqueness ratio must be in [0, 1)"};
+    if (p.disparities < 1)
+      return {errc::bad_disparity_range, "number of disparities must be at least 1"};
+    if (p.disparities > width)
+      return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
+    if (!(p.uniqueness >= 0.0f && p.uniqueness < 1.0f))
+      return {errc::bad_parameter, "uniqueness ratio must be in [0, 1)"};
     int weight = 0;
     for (int l = 0; l < Levels; ++l) weight += p.level_weights[l];
-    if (p.level_weights[0] < 1) return {errc::bad_parameter, "the full-resolution level weight must be at least 1"};
+    if (p.level_weights[0] < 1)
+      return {errc::bad_parameter, "the full-resolution level weight must be at least 1"};
     if (weight * Census::max_cost > 255)
-      return {errc::bad_parameter, "level weights too large: the summed census cost must fit a byte"};
-    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost, p.max_threads,
-                                  !p.exact_sums);
+      return {errc::bad_parameter,
+              "level weights too large: the summed census cost must fit a byte"};
+    if (status s = sgm_.configure(width, p.disparities, p.penalties, weight * Census::max_cost,
+                                  p.max_threads, !p.exact_sums);
         !s)
       return s;
     sgm_.set_borders(p.borders);
@@ -67,7 +72,8 @@ class matcher_core {
     // the left-right check with several strips selects whole rows from a ring of totals;
     // without it each strip selects its own pixels from a row of its own (the strips' borders
     // move from row to row, so that pixels of a row shared by two strips a row apart could mix)
-    ring_ = parameters_.lr_tolerance >= 0 && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : sgm_.strips();
+    ring_ =
+        parameters_.lr_tolerance >= 0 && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : sgm_.strips();
     total_ = ws.take<std::uint16_t>(sum_row * ring_);
     bool ok = forward_ && total_;
     for (int s = 0; s < sgm_.strips(); ++s) {
@@ -91,10 +97,11 @@ class matcher_core {
   // strip) fills the costs of pixels [x0, x1) of row y (pixel x at out + (x - x0) * stride,
   // strip's scratch); guide is the base image (for the adaptive P2).
   template <class CostRows, class Executor>
-  void aggregate_forward(CostRows& cost_rows, image_view<const std::uint8_t> guide, Executor& executor,
-                         matcher_timing& timing) noexcept {
+  void aggregate_forward(CostRows& cost_rows, image_view<const std::uint8_t> guide,
+                         Executor& executor, matcher_timing& timing) noexcept {
     const int strips = sgm_.strips_for(concurrency_of(executor));
-    pipeline_rows<CostRows, float> rows{*this, cost_rows, guide, {}, adaptive(), 0};  // (no selection)
+    pipeline_rows<CostRows, float> rows{*this, cost_rows,  guide,
+                                        {},    adaptive(), 0};  // (no selection)
     const auto t0 = clock::now();
     sgm_.template sweep<+1>(height_, cost_stride_, rows, executor, strips);
     timing.forward = ms_since(t0);
@@ -107,7 +114,8 @@ class matcher_core {
   // sweep leaves them in a ring, and the strip that completes a row selects it.
   template <class CostRows, class T, class Executor>
   void aggregate_backward_and_select(CostRows& cost_rows, image_view<const std::uint8_t> guide,
-                                     const image_view<T>& out, Executor& executor, matcher_timing& timing) noexcept {
+                                     const image_view<T>& out, Executor& executor,
+                                     matcher_timing& timing) noexcept {
     const int strips = sgm_.strips_for(concurrency_of(executor));
     const int sharing_strips = strips == 1 || parameters_.lr_tolerance < 0 ? 0 : strips;
     pipeline_rows<CostRows, T> rows{*this, cost_rows, guide, out, adaptive(), sharing_strips};
@@ -137,7 +145,9 @@ class matcher_core {
     void cost(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
       cost_rows(y, x0, x1, row, stride, strip);
     }
-    const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
+    const std::uint8_t* guide(int y) const noexcept {
+      return adaptive ? guide_image.row(y) : nullptr;
+    }
     std::uint8_t* forward(int y) const noexcept {
       return core.forward_ + static_cast<std::size_t>(y) * core.sgm_.forward_row_bytes();
     }
@@ -179,15 +189,16 @@ class matcher_core {
     const int n = parameters_.disparities;
     disparity_candidate* candidates = candidates_[strip];
     std::uint16_t* right = right_[strip];
-    winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(), candidates,
-                            parameters_.uniqueness > 0.0f);
+    winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(),
+                            candidates, parameters_.uniqueness > 0.0f);
     const bool lr = parameters_.lr_tolerance >= 0;
     if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right);
     for (int x = x0; x < x1; ++x) {
       const disparity_candidate& c = candidates[x - x0];
       const bool valid = is_unique(c, parameters_.uniqueness) &&
                          (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance));
-      const float d = parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
+      const float d =
+          parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
       out[x] = encoded<T>(valid, d);
     }
   }
@@ -197,14 +208,15 @@ class matcher_core {
     if constexpr (std::is_same<T, float>::value)
       return valid ? d : invalid_disparity;
     else
-      return valid ? static_cast<std::int16_t>(std::lround(d * (1 << disparity_fraction_bits))) : invalid_fixed_disparity;
+      return valid ? static_cast<std::int16_t>(std::lround(d * (1 << disparity_fraction_bits)))
+                   : invalid_fixed_disparity;
   }
 
   matcher_parameters parameters_{};
   int width_ = 0, height_ = 0, cost_stride_ = 0;
   path_aggregation<Paths, A> sgm_{};
-  std::uint8_t* forward_ = nullptr;    // S_f, forward_row_bytes() per row
-  std::uint16_t* total_ = nullptr;     // ring_ rows of S
+  std::uint8_t* forward_ = nullptr;  // S_f, forward_row_bytes() per row
+  std::uint16_t* total_ = nullptr;   // ring_ rows of S
   int ring_ = 1;
   std::atomic<int> finished_[max_ring]{};  // strips done with the ring slot's row
   std::atomic<int> selected_[max_ring]{};  // the step last selected from the slot
@@ -214,16 +226,19 @@ class matcher_core {
 
 // The checks every compute() makes on its images.
 template <class T>
-status check_images(int width, int height, std::initializer_list<image_view<const std::uint8_t>> inputs,
+status check_images(int width, int height,
+                    std::initializer_list<image_view<const std::uint8_t>> inputs,
                     const image_view<T>& out) noexcept {
   for (const auto& in : inputs) {
     if (in.empty()) return {errc::empty_image, "empty image"};
     if (in.stride < in.width) return {errc::bad_stride, "image stride smaller than its width"};
-    if (!in.same_size(width, height)) return {errc::size_mismatch, "images differ from the size the matcher was built for"};
+    if (!in.same_size(width, height))
+      return {errc::size_mismatch, "images differ from the size the matcher was built for"};
   }
   if (out.empty()) return {errc::empty_image, "empty output image"};
   if (out.stride < out.width) return {errc::bad_stride, "output stride smaller than its width"};
-  if (!out.same_size(width, height)) return {errc::size_mismatch, "output differs from the size the matcher was built for"};
+  if (!out.same_size(width, height))
+    return {errc::size_mismatch, "output differs from the size the matcher was built for"};
   return {};
 }
 

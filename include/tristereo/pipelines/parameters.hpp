@@ -37,12 +37,12 @@ inline constexpr std::int16_t invalid_fixed_disparity = -16;
 inline constexpr float invalid_disparity = std::numeric_limits<float>::infinity();
 
 struct matcher_parameters {
-  int disparities = 64;            // N: disparities 0 .. N-1 are searched
-  sgm_penalties penalties{};       // P1, P2 and the adaptive P2 scale
-  float uniqueness = 0.0f;         // in [0, 1): see is_unique()
-  int lr_tolerance = -1;           // left-right check tolerance in pixels; < 0 turns it off
-  bool subpixel = true;            // parabola fit; false gives integer disparities
-  upsampling upsample{};           // hierarchy: disparity and spatial interpolation
+  int disparities = 64;       // N: disparities 0 .. N-1 are searched
+  sgm_penalties penalties{};  // P1, P2 and the adaptive P2 scale
+  float uniqueness = 0.0f;    // in [0, 1): see is_unique()
+  int lr_tolerance = -1;      // left-right check tolerance in pixels; < 0 turns it off
+  bool subpixel = true;       // parabola fit; false gives integer disparities
+  upsampling upsample{};      // hierarchy: disparity and spatial interpolation
   // hierarchy: the weight of each level's own costs (full resolution first; unused levels are
   // ignored) in w0 C0 + up(w1 C1 + up(w2 C2)); the sum must fit a byte: census bits x
   // (sum of the used weights) <= 255, and w0 >= 1

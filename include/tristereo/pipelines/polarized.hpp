@@ -9,7 +9,8 @@
 //     m.compute(raw_mosaic, right, disparity);                 // trinocular<>: raw, right, top
 //
 // The dense matcher, the specular-region stage and the plane fill keep their own memory; this
-// pipeline's images are one more block, all allocated at construction. Output is float disparity (+inf invalid) at the demosaiced size.
+// pipeline's images are one more block, all allocated at construction. Output is float disparity
+// (+inf invalid) at the demosaiced size.
 #pragma once
 
 #include "../core/config.hpp"
@@ -91,35 +92,39 @@ class polarized {
 
   // Binocular: the mosaic (16-bit samples, or 8-bit ones with an 8-bit format) and the right image.
   template <class Executor = serial_executor>
-  status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right, image_view<float> disparity,
-                 Executor&& executor = Executor{}) noexcept {
+  status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
+                 image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
     static_assert(cameras == 2, "a trinocular matcher needs the top image too");
     return run(raw, right, {}, disparity, executor);
   }
   template <class Executor = serial_executor>
-  status compute(image_view<const std::uint8_t> raw, image_view<const std::uint8_t> right, image_view<float> disparity,
-                 Executor&& executor = Executor{}) noexcept {
+  status compute(image_view<const std::uint8_t> raw, image_view<const std::uint8_t> right,
+                 image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
     static_assert(cameras == 2, "a trinocular matcher needs the top image too");
     return run(raw, right, {}, disparity, executor);
   }
   // Trinocular: the mosaic, the right and the top image.
   template <class Executor = serial_executor>
   status compute(image_view<const std::uint16_t> raw, image_view<const std::uint8_t> right,
-                 image_view<const std::uint8_t> top, image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
+                 image_view<const std::uint8_t> top, image_view<float> disparity,
+                 Executor&& executor = Executor{}) noexcept {
     static_assert(cameras == 3, "a binocular matcher takes no top image");
     return run(raw, right, top, disparity, executor);
   }
   template <class Executor = serial_executor>
   status compute(image_view<const std::uint8_t> raw, image_view<const std::uint8_t> right,
-                 image_view<const std::uint8_t> top, image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
+                 image_view<const std::uint8_t> top, image_view<float> disparity,
+                 Executor&& executor = Executor{}) noexcept {
     static_assert(cameras == 3, "a binocular matcher takes no top image");
     return run(raw, right, top, disparity, executor);
   }
 
  private:
   status configure(int raw_width, int raw_height) noexcept {
-    if (raw_width <= 0 || raw_height <= 0) return {errc::empty_image, "mosaic size must be positive"};
-    if (raw_width % 2 != 0 || raw_height % 2 != 0) return {errc::bad_format, "mosaic width and height must be even"};
+    if (raw_width <= 0 || raw_height <= 0)
+      return {errc::empty_image, "mosaic size must be positive"};
+    if (raw_width % 2 != 0 || raw_height % 2 != 0)
+      return {errc::bad_format, "mosaic width and height must be even"};
     if (status s = check_demosaic_mode(params_.demosaic); !s) return s;
     if (status s = check_mosaic_format(params_.mosaic); !s) return s;
     if (!specular_.state()) return specular_.state();
@@ -127,10 +132,13 @@ class polarized {
     if (!dense_.state()) return dense_.state();
     raw_width_ = raw_width;
     raw_height_ = raw_height;
-    region_capacity_ = static_cast<std::size_t>(width_) * height_ / static_cast<std::size_t>(params_.specular.min_area) + 1;
+    region_capacity_ = static_cast<std::size_t>(width_) * height_ /
+                           static_cast<std::size_t>(params_.specular.min_area) +
+                       1;
     workspace sizing;
     layout(sizing);
-    if (!memory_.reset(sizing.used())) return {errc::out_of_memory, "cannot allocate the polarized pipeline"};
+    if (!memory_.reset(sizing.used()))
+      return {errc::out_of_memory, "cannot allocate the polarized pipeline"};
     workspace ws(memory_.data(), memory_.size());
     if (!layout(ws)) return {errc::out_of_memory, "cannot lay out the polarized pipeline"};
     return {};
@@ -153,16 +161,21 @@ class polarized {
   }
 
   template <class T, class Executor>
-  status run(image_view<const T> raw, image_view<const std::uint8_t> right, image_view<const std::uint8_t> top,
-             image_view<float> disparity, Executor& executor) noexcept {
+  status run(image_view<const T> raw, image_view<const std::uint8_t> right,
+             image_view<const std::uint8_t> top, image_view<float> disparity,
+             Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
-    if (!raw.same_size(raw_width_, raw_height_)) return {errc::size_mismatch, "mosaic differs from the size the pipeline was built for"};
+    if (!raw.same_size(raw_width_, raw_height_))
+      return {errc::size_mismatch, "mosaic differs from the size the pipeline was built for"};
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     polarization_images out;
     out.intensity = intensity_;
     out.dolp = dolp_;
-    if (status s = demosaic<typename Dense::arch_type>(raw, params_.mosaic, params_.demosaic, out, executor); !s) return s;
+    if (status s = demosaic<typename Dense::arch_type>(raw, params_.mosaic, params_.demosaic, out,
+                                                       executor);
+        !s)
+      return s;
     const auto t1 = clock::now();
     status s;
     if constexpr (cameras == 3)
@@ -173,14 +186,18 @@ class polarized {
     const auto t2 = clock::now();
     if (status r = specular_.compute(dolp_, labels_); !r) return r;
     if (params_.fill_planes) {
-      if (status r = fill_.compute(disparity, dolp_, labels_, specular_.regions(), specular_.count(), results_, filled_); !r)
+      if (status r = fill_.compute(disparity, dolp_, labels_, specular_.regions(),
+                                   specular_.count(), results_, filled_);
+          !r)
         return r;
     } else {
       for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) filled_(x, y) = 0;
     }
     const auto t3 = clock::now();
-    auto ms = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    auto ms = [](clock::time_point a, clock::time_point b) {
+      return std::chrono::duration<double, std::milli>(b - a).count();
+    };
     timing_.demosaic = ms(t0, t1);
     timing_.match = ms(t1, t2);
     timing_.fill = ms(t2, t3);

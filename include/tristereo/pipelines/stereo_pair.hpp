@@ -35,9 +35,11 @@ class stereo_pair {
  public:
   // The census window in the orientation of the images it runs on (transposed for the
   // vertical pair: the same window on the scene, in the bit order both its codes share).
-  using window = std::conditional_t<Orientation == pair_orientation::vertical, typename Census::transposed, Census>;
+  using window = std::conditional_t<Orientation == pair_orientation::vertical,
+                                    typename Census::transposed, Census>;
   // The base image's window: the same bit order, on the image as it is.
-  using base_window = std::conditional_t<Orientation == pair_orientation::vertical, column_major_window<Census>, Census>;
+  using base_window = std::conditional_t<Orientation == pair_orientation::vertical,
+                                         column_major_window<Census>, Census>;
 
   // Sizes only; checks are the pipeline's. disparities: of the full-resolution level.
   void configure(int width, int height, int disparities, const hierarchy_parameters& h) noexcept {
@@ -54,7 +56,9 @@ class stereo_pair {
   }
 
   // Scratch cost_row() needs per concurrent caller.
-  std::size_t row_scratch_bytes() const noexcept { return Levels > 1 ? upsampling_scratch_bytes(largest_run_) : 0; }
+  std::size_t row_scratch_bytes() const noexcept {
+    return Levels > 1 ? upsampling_scratch_bytes(largest_run_) : 0;
+  }
 
   bool layout(workspace& ws) noexcept {
     bool ok = true;
@@ -85,7 +89,12 @@ class stereo_pair {
       if (l > 0) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(w) * run;
         // one spare vector past the last run: the upsampling reads whole vectors
-        v.costs = {ws.take<std::uint8_t>(static_cast<std::size_t>(row) * h + cache_line), w, h, n, run, row};
+        v.costs = {ws.take<std::uint8_t>(static_cast<std::size_t>(row) * h + cache_line),
+                   w,
+                   h,
+                   n,
+                   run,
+                   row};
         ok = ok && v.costs.data;
       }
     }
@@ -93,21 +102,25 @@ class stereo_pair {
     const int iw = vertical() ? height_ : width_, ih = vertical() ? width_ : height_;
     const std::ptrdiff_t base_stride = census_scratch_stride<base_window>(width_);
     const std::ptrdiff_t partner_stride = census_scratch_stride<window>(iw);
-    const std::ptrdiff_t scratch_stride = base_stride > partner_stride ? base_stride : partner_stride;
+    const std::ptrdiff_t scratch_stride =
+        base_stride > partner_stride ? base_stride : partner_stride;
     const int scratch_rows = ih > height_ ? ih : height_;
-    scratch_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(scratch_stride) * scratch_rows),
-                                        static_cast<int>(scratch_stride), scratch_rows, scratch_stride);
+    scratch_ = image_view<std::uint8_t>(
+        ws.take<std::uint8_t>(static_cast<std::size_t>(scratch_stride) * scratch_rows),
+        static_cast<int>(scratch_stride), scratch_rows, scratch_stride);
     upsampling_scratch_ = Levels > 1 ? ws.take<std::uint8_t>(row_scratch_bytes()) : nullptr;
     return ok && scratch_.data && (Levels == 1 || upsampling_scratch_);
   }
 
   // Census codes of every level and the coarse levels' summed costs.
   template <class Executor>
-  void build(image_view<const std::uint8_t> base, image_view<const std::uint8_t> partner, Executor& executor) noexcept {
+  void build(image_view<const std::uint8_t> base, image_view<const std::uint8_t> partner,
+             Executor& executor) noexcept {
     for (int l = 0; l < Levels; ++l) {
       level& v = levels_[l];
       image_view<const std::uint8_t> b = base, p = partner;
-      if (l > 0) {  // box filtering commutes with the transpose: downsample what the level above holds
+      if (l >
+          0) {  // box filtering commutes with the transpose: downsample what the level above holds
         downsample_box(levels_[l - 1].matching_base(base), v.base);
         downsample_box(levels_[l - 1].matching_partner(partner), v.partner);
         b = v.base;
@@ -123,32 +136,37 @@ class stereo_pair {
       const level& v = levels_[l];
       constexpr int rows_per_task = 8;
       executor.parallel_for((v.height + rows_per_task - 1) / rows_per_task, [&](int t) {
-        const int y0 = t * rows_per_task, rows = y0 + rows_per_task < v.height ? rows_per_task : v.height - y0;
-        level_cost_rows(l, y0, rows, v.costs.row(y0), v.costs.row_stride, v.costs.pixel_stride, 0, v.width);
+        const int y0 = t * rows_per_task,
+                  rows = y0 + rows_per_task < v.height ? rows_per_task : v.height - y0;
+        level_cost_rows(l, y0, rows, v.costs.row(y0), v.costs.row_stride, v.costs.pixel_stride, 0,
+                        v.width);
       });
       scale_costs<A>(v.costs, hierarchy_.level_weights[l]);
     }
     for (int l = Levels - 2; l >= 1; --l)
-      add_upsampled<A>(levels_[l + 1].costs, levels_[l].costs, hierarchy_.upsample, upsampling_scratch_);
+      add_upsampled<A>(levels_[l + 1].costs, levels_[l].costs, hierarchy_.upsample,
+                       upsampling_scratch_);
   }
 
   // Row y of the full-resolution summed costs for pixels [x0, x1), pixel x at
   // out + (x - x0) * stride (whole vectors). scratch: row_scratch_bytes() of the caller's own.
-  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, std::uint8_t* scratch) const noexcept {
+  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride,
+                std::uint8_t* scratch) const noexcept {
     cost_rows(y, 1, x0, x1, out, 0, stride, scratch);
   }
   // Rows y0 .. y0 + rows - 1 of cost_row(), row r at out + r * row_stride (the vertical pair
   // makes them in one pass over the pixels: see vertical_cost_rows).
-  void cost_rows(int y0, int rows, int x0, int x1, std::uint8_t* out, std::ptrdiff_t row_stride, std::ptrdiff_t stride,
-                 std::uint8_t* scratch) const noexcept {
+  void cost_rows(int y0, int rows, int x0, int x1, std::uint8_t* out, std::ptrdiff_t row_stride,
+                 std::ptrdiff_t stride, std::uint8_t* scratch) const noexcept {
     level_cost_rows(0, y0, rows, out, row_stride, stride, x0, x1);
     for (int r = 0; r < rows; ++r) {
       std::uint8_t* o = out + r * row_stride;
       if (hierarchy_.level_weights[0] != 1)
-        scale_bytes<A>(o, static_cast<std::ptrdiff_t>(x1 - x0) * stride, hierarchy_.level_weights[0]);
+        scale_bytes<A>(o, static_cast<std::ptrdiff_t>(x1 - x0) * stride,
+                       hierarchy_.level_weights[0]);
       if (Levels > 1)
-        add_upsampled_row<A>(levels_[1].costs, y0 + r, o, stride, width_, disparities_, hierarchy_.upsample, scratch, x0,
-                             x1);
+        add_upsampled_row<A>(levels_[1].costs, y0 + r, o, stride, width_, disparities_,
+                             hierarchy_.upsample, scratch, x0, x1);
     }
   }
 
@@ -156,14 +174,17 @@ class stereo_pair {
 
  private:
   struct level {
-    int width = 0, height = 0;                    // in base-image orientation
-    image_view<std::uint8_t> base{}, partner{};  // level > 0; the partner also when transposed (vertical)
+    int width = 0, height = 0;  // in base-image orientation
+    image_view<std::uint8_t> base{},
+        partner{};  // level > 0; the partner also when transposed (vertical)
     census_view base_census{}, partner_census{};
-    cost_volume_view<std::uint8_t> costs{};       // level > 0
-    image_view<const std::uint8_t> matching_base(image_view<const std::uint8_t> original) const noexcept {
+    cost_volume_view<std::uint8_t> costs{};  // level > 0
+    image_view<const std::uint8_t> matching_base(
+        image_view<const std::uint8_t> original) const noexcept {
       return base.data ? image_view<const std::uint8_t>(base) : original;
     }
-    image_view<const std::uint8_t> matching_partner(image_view<const std::uint8_t> original) const noexcept {
+    image_view<const std::uint8_t> matching_partner(
+        image_view<const std::uint8_t> original) const noexcept {
       return partner.data ? image_view<const std::uint8_t>(partner) : original;
     }
   };
@@ -171,15 +192,17 @@ class stereo_pair {
   static constexpr bool vertical() noexcept { return Orientation == pair_orientation::vertical; }
 
   // Level l's own costs of rows y0 .. y0 + rows - 1, pixels [x0, x1) (see cost_rows()).
-  void level_cost_rows(int l, int y0, int rows, std::uint8_t* out, std::ptrdiff_t row_stride, std::ptrdiff_t stride,
-                       int x0, int x1) const noexcept {
+  void level_cost_rows(int l, int y0, int rows, std::uint8_t* out, std::ptrdiff_t row_stride,
+                       std::ptrdiff_t stride, int x0, int x1) const noexcept {
     const level& v = levels_[l];
     const int n = l == 0 ? disparities_ : v.costs.disparities;
     if (vertical()) {
-      vertical_cost_rows<window, A>(v.base_census, v.partner_census, y0, rows, n, out, row_stride, stride, x0, x1);
+      vertical_cost_rows<window, A>(v.base_census, v.partner_census, y0, rows, n, out, row_stride,
+                                    stride, x0, x1);
     } else {
       for (int r = 0; r < rows; ++r)
-        horizontal_cost_row<window, A>(v.base_census, v.partner_census, y0 + r, n, out + r * row_stride, stride, x0, x1);
+        horizontal_cost_row<window, A>(v.base_census, v.partner_census, y0 + r, n,
+                                       out + r * row_stride, stride, x0, x1);
     }
   }
 
@@ -187,7 +210,8 @@ class stereo_pair {
     const std::ptrdiff_t stride = padded_stride<std::uint8_t>(w);
     return {ws.take<std::uint8_t>(static_cast<std::size_t>(stride) * h), w, h, stride};
   }
-  static census_view make_census(workspace& ws, int w, int h, int overread, bool mirrored) noexcept {
+  static census_view make_census(workspace& ws, int w, int h, int overread,
+                                 bool mirrored) noexcept {
     census_view c;
     c.width = w;
     c.height = h;

@@ -38,13 +38,18 @@ class trinocular {
 
   trinocular(int width, int height, const matcher_parameters& parameters) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::allocate_stage(*this, memory_, "cannot allocate the matcher's workspace");
+    if (state_)
+      state_ = detail::allocate_stage(*this, memory_, "cannot allocate the matcher's workspace");
   }
-  trinocular(int width, int height, const matcher_parameters& parameters, std::byte* memory, std::size_t bytes) noexcept {
+  trinocular(int width, int height, const matcher_parameters& parameters, std::byte* memory,
+             std::size_t bytes) noexcept {
     state_ = configure(width, height, parameters);
-    if (state_) state_ = detail::place_stage(*this, memory, bytes, "matcher memory smaller than required_bytes()");
+    if (state_)
+      state_ =
+          detail::place_stage(*this, memory, bytes, "matcher memory smaller than required_bytes()");
   }
-  static std::size_t required_bytes(int width, int height, const matcher_parameters& parameters) noexcept {
+  static std::size_t required_bytes(int width, int height,
+                                    const matcher_parameters& parameters) noexcept {
     trinocular probe;
     if (!probe.configure(width, height, parameters)) return 0;
     workspace sizing;
@@ -61,7 +66,8 @@ class trinocular {
   // Disparity of the base image (+inf where invalid) from the base, right and top images.
   template <class Executor = serial_executor>
   status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
-                 image_view<const std::uint8_t> top, image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
+                 image_view<const std::uint8_t> top, image_view<float> disparity,
+                 Executor&& executor = Executor{}) noexcept {
     return run(base, right, top, disparity, executor);
   }
   template <class Executor = serial_executor>
@@ -77,15 +83,18 @@ class trinocular {
     const bool v = vertical_.layout(ws);
     // per strip: both pairs' costs of a chunk and the pairs' row scratch; shared: two blocks of
     // vertical cost rows (each strip fills its own pixels)
-    strip_bytes_ = 2 * chunk_bytes() + horizontal_.row_scratch_bytes() + vertical_.row_scratch_bytes();
+    strip_bytes_ =
+        2 * chunk_bytes() + horizontal_.row_scratch_bytes() + vertical_.row_scratch_bytes();
     strip_scratch_ = ws.take<std::uint8_t>(static_cast<std::size_t>(core_.strips()) * strip_bytes_);
-    for (auto& b : block_) b = ws.take<std::uint8_t>(static_cast<std::size_t>(block_rows) * block_row_bytes());
+    for (auto& b : block_)
+      b = ws.take<std::uint8_t>(static_cast<std::size_t>(block_rows) * block_row_bytes());
     const std::ptrdiff_t ws_stride = padded_stride<std::uint8_t>(width_);
-    weights_ = image_view<std::uint8_t>(ws.take<std::uint8_t>(static_cast<std::size_t>(ws_stride) * height_), width_,
-                                        height_, ws_stride);
+    weights_ = image_view<std::uint8_t>(
+        ws.take<std::uint8_t>(static_cast<std::size_t>(ws_stride) * height_), width_, height_,
+        ws_stride);
     weights_scratch_ = ws.take<std::byte>(weights_scratch_bytes(width_));
-    return core && h && v && strip_scratch_ && block_[0] && block_[1] && weights_.data && weights_scratch_ &&
-           !ws.overflowed();
+    return core && h && v && strip_scratch_ && block_[0] && block_[1] && weights_.data &&
+           weights_scratch_ && !ws.overflowed();
   }
 
  private:
@@ -94,12 +103,16 @@ class trinocular {
   bool resampled() const noexcept { return ratio64_ != weight_one; }
   // the costs of a chunk of pixels
   std::size_t chunk_bytes() const noexcept {
-    return round_up(static_cast<std::size_t>(chunk) * static_cast<std::size_t>(core_.cost_stride()), cache_line);
+    return round_up(static_cast<std::size_t>(chunk) * static_cast<std::size_t>(core_.cost_stride()),
+                    cache_line);
   }
   // a row of the vertical cost block (raw top-camera costs when resampled)
-  std::ptrdiff_t block_stride() const noexcept { return resampled() ? raw_stride_ : core_.cost_stride(); }
+  std::ptrdiff_t block_stride() const noexcept {
+    return resampled() ? raw_stride_ : core_.cost_stride();
+  }
   std::size_t block_row_bytes() const noexcept {
-    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(block_stride()), cache_line);
+    return round_up(static_cast<std::size_t>(width_) * static_cast<std::size_t>(block_stride()),
+                    cache_line);
   }
 
   status configure(int width, int height, const matcher_parameters& p) noexcept {
@@ -109,14 +122,18 @@ class trinocular {
     core_.set_borders(strip_borders::fixed);
     if (!(p.vertical_ratio >= 0.125f && p.vertical_ratio <= 8.0f))
       return {errc::bad_parameter, "vertical baseline ratio must be in [0.125, 8]"};
-    if (p.weight_regularization < 1) return {errc::bad_parameter, "weight regularization must be at least 1"};
+    if (p.weight_regularization < 1)
+      return {errc::bad_parameter, "weight regularization must be at least 1"};
     width_ = width;
     height_ = height;
     ratio64_ = static_cast<int>(std::lround(p.vertical_ratio * weight_one));
     // the top camera's range: ratio x (N - 1), plus one for the interpolation partner
-    vertical_disparities_ = resampled() ? (ratio64_ * (p.disparities - 1) + weight_one - 1) / weight_one + 2 : p.disparities;
+    vertical_disparities_ = resampled()
+                                ? (ratio64_ * (p.disparities - 1) + weight_one - 1) / weight_one + 2
+                                : p.disparities;
     if (vertical_disparities_ > height)
-      return {errc::bad_disparity_range, "disparity range of the top camera exceeds the image height"};
+      return {errc::bad_disparity_range,
+              "disparity range of the top camera exceeds the image height"};
     raw_stride_ = padded_disparities<std::uint8_t, A>(vertical_disparities_);
     horizontal_.configure(width, height, p.disparities, p.hierarchy());
     vertical_.configure(width, height, vertical_disparities_, p.hierarchy());
@@ -124,13 +141,15 @@ class trinocular {
   }
 
   // Vertical costs at ratio x d, linear between the two nearest top-camera disparities.
-  void resample_row(const std::uint8_t* raw_row, std::uint8_t* vertical_row, int count, int n) const noexcept {
+  void resample_row(const std::uint8_t* raw_row, std::uint8_t* vertical_row, int count,
+                    int n) const noexcept {
     for (int x = 0; x < count; ++x) {
       const std::uint8_t* raw = raw_row + x * raw_stride_;
       std::uint8_t* out = vertical_row + x * core_.cost_stride();
       for (int d = 0; d < n; ++d) {
         const int pos = ratio64_ * d, i = pos / weight_one, f = pos % weight_one;
-        out[d] = static_cast<std::uint8_t>(((weight_one - f) * raw[i] + f * raw[i + 1] + weight_one / 2) / weight_one);
+        out[d] = static_cast<std::uint8_t>(
+            ((weight_one - f) * raw[i] + f * raw[i + 1] + weight_one / 2) / weight_one);
       }
     }
   }
@@ -144,16 +163,18 @@ class trinocular {
   static constexpr int block_rows = 8;
   static constexpr int chunk = 32;
   struct vertical_blocks {
-    int x0 = 0, x1 = -1;   // the strip's pixels
-    int dir = 0;           // +1: rows top to bottom, -1: bottom to top
-    int last_y = 0;        // the row served last
+    int x0 = 0, x1 = -1;                      // the strip's pixels
+    int dir = 0;                              // +1: rows top to bottom, -1: bottom to top
+    int last_y = 0;                           // the row served last
     int first[2] = {0, 0}, rows[2] = {0, 0};  // buffer b holds rows [first, first + rows)
-    int current = 0;       // the buffer of the block the sweep is in
+    int current = 0;                          // the buffer of the block the sweep is in
   };
 
   void aim(vertical_blocks& v, int b, int first) const noexcept {
     v.first[b] = first;
-    v.rows[b] = first < 0 || first >= height_ ? 0 : (first + block_rows < height_ ? block_rows : height_ - first);
+    v.rows[b] = first < 0 || first >= height_
+                    ? 0
+                    : (first + block_rows < height_ ? block_rows : height_ - first);
   }
   // A strip's scratch (see layout()).
   struct strip_scratch {
@@ -161,16 +182,19 @@ class trinocular {
   };
   strip_scratch scratch_of(int strip) const noexcept {
     std::uint8_t* p = strip_scratch_ + static_cast<std::size_t>(strip) * strip_bytes_;
-    return {p, p + chunk_bytes(), p + 2 * chunk_bytes(), p + 2 * chunk_bytes() + horizontal_.row_scratch_bytes()};
+    return {p, p + chunk_bytes(), p + 2 * chunk_bytes(),
+            p + 2 * chunk_bytes() + horizontal_.row_scratch_bytes()};
   }
   // Pixels [x0, x1) of buffer b's block.
   void fill(const vertical_blocks& v, int b, int x0, int x1, int strip) noexcept {
     vertical_.cost_rows(v.first[b], v.rows[b], x0, x1, block_[b] + x0 * block_stride(),
-                        static_cast<std::ptrdiff_t>(block_row_bytes()), block_stride(), scratch_of(strip).vertical_pair);
+                        static_cast<std::ptrdiff_t>(block_row_bytes()), block_stride(),
+                        scratch_of(strip).vertical_pair);
   }
 
-  // Row y of the vertical costs of pixels [x0, x1): pixel x at the result + (x - x0) * block_stride().
-  // Rows come in sweep order, each once; a sweep starts at the top or the bottom row.
+  // Row y of the vertical costs of pixels [x0, x1): pixel x at the result + (x - x0) *
+  // block_stride(). Rows come in sweep order, each once; a sweep starts at the top or the bottom
+  // row.
   const std::uint8_t* vertical_costs(int y, int x0, int x1, int strip) noexcept {
     vertical_blocks& v = blocks_[strip];
     if (v.x0 != x0 || v.x1 != x1 || v.dir == 0 || y != v.last_y + v.dir) {  // a new sweep
@@ -187,17 +211,20 @@ class trinocular {
     }
     v.last_y = y;
     const int next = v.current ^ 1, rows = v.rows[v.current];
-    if (v.rows[next] > 0) {  // this row's slice of the next block: the block's k-th row in sweep order, slice k
+    if (v.rows[next] >
+        0) {  // this row's slice of the next block: the block's k-th row in sweep order, slice k
       const int k = v.dir > 0 ? y - v.first[v.current] : v.first[v.current] + rows - 1 - y;
       const int slice = (x1 - x0 + rows - 1) / rows;
       const int a = x0 + k * slice, b = a + slice < x1 ? a + slice : x1;
       if (a < b) fill(v, next, a, b, strip);
     }
-    return block_[v.current] + (y - v.first[v.current]) * static_cast<std::ptrdiff_t>(block_row_bytes()) +
+    return block_[v.current] +
+           (y - v.first[v.current]) * static_cast<std::ptrdiff_t>(block_row_bytes()) +
            x0 * block_stride();
   }
 
-  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) noexcept {
+  void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride,
+                int strip) noexcept {
     const int n = core_.parameters().disparities;
     const strip_scratch scratch = scratch_of(strip);
     const std::uint8_t* vertical = vertical_costs(y, x0, x1, strip);
@@ -208,16 +235,17 @@ class trinocular {
       horizontal_.cost_row(y, c0, c1, scratch.horizontal, stride, scratch.horizontal_pair);
       const std::uint8_t* v = vertical + (c0 - x0) * block_stride();
       if (resampled()) resample_row(v, scratch.vertical, c1 - c0, n);
-      combine_pair_costs<A>(scratch.horizontal, resampled() ? scratch.vertical : v, weights_.row(y), width_, rows, y, n,
-                            stride, out + (c0 - x0) * stride, c0, c1);
+      combine_pair_costs<A>(scratch.horizontal, resampled() ? scratch.vertical : v, weights_.row(y),
+                            width_, rows, y, n, stride, out + (c0 - x0) * stride, c0, c1);
     }
   }
 
   // The stages in order (DESIGN.md): census -> cost volumes / hierarchy (both pairs) ->
   // trinocular weights -> aggregation -> selection -> consistency check.
   template <class T, class Executor>
-  status run(const image_view<const std::uint8_t>& base, const image_view<const std::uint8_t>& right,
-             const image_view<const std::uint8_t>& top, const image_view<T>& out, Executor& executor) noexcept {
+  status run(const image_view<const std::uint8_t>& base,
+             const image_view<const std::uint8_t>& right, const image_view<const std::uint8_t>& top,
+             const image_view<T>& out, Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = detail::check_images(width_, height_, {base, right, top}, out); !s) return s;
     const auto t0 = detail::clock::now();
@@ -230,9 +258,8 @@ class trinocular {
     timing_.hierarchy = 0;
     // the combined costs of both pairs, a row at a time as the sweeps ask
     for (auto& b : blocks_) b = vertical_blocks{};  // new images
-    auto cost_rows = [this](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
-      cost_row(y, x0, x1, row, stride, strip);
-    };
+    auto cost_rows = [this](int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride,
+                            int strip) noexcept { cost_row(y, x0, x1, row, stride, strip); };
     // SGM: the forward half of the paths, into S_f
     core_.aggregate_forward(cost_rows, base, executor, timing_);
     // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
@@ -247,8 +274,9 @@ class trinocular {
   void weigh_pairs(const image_view<const std::uint8_t>& base) noexcept {
     const matcher_parameters& p = core_.parameters();
     if (p.weighting == trinocular_weighting::structure_tensor) {
-      structure_tensor_weights(base, weights_, Census::width, Census::height, p.weight_regularization,
-                               weights_scratch_, weights_scratch_bytes(width_));
+      structure_tensor_weights(base, weights_, Census::width, Census::height,
+                               p.weight_regularization, weights_scratch_,
+                               weights_scratch_bytes(width_));
     } else {
       for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) weights_(x, y) = weight_one / 2;

@@ -69,9 +69,9 @@ struct plane_fill_parameters {
   // replaces every pixel of the region
   float keep_in_front = -1.0f;
   // the reflections step (see the top): 0 turns it off
-  int reflection_reach = 0;          // px, 0..4096
-  float reflection_margin = 2.0f;    // px, > 0
-  float reflection_support = 0.6f;   // share of a component's border, in [0, 1]
+  int reflection_reach = 0;         // px, 0..4096
+  float reflection_margin = 2.0f;   // px, > 0
+  float reflection_support = 0.6f;  // share of a component's border, in [0, 1]
 };
 
 enum class fill_outcome : std::uint8_t {
@@ -104,9 +104,9 @@ struct plane_fill_result {
   int inliers = 0;
   float inlier_share = 0.0f;
   float rms = 0.0f;
-  disparity_plane plane;  // when a fit was made
-  int filled_pixels = 0;       // of the region
-  int reflection_pixels = 0;   // outside it (the reflections step)
+  disparity_plane plane;      // when a fit was made
+  int filled_pixels = 0;      // of the region
+  int reflection_pixels = 0;  // outside it (the reflections step)
 };
 
 class plane_fill {
@@ -168,12 +168,12 @@ class plane_fill {
           static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
       for (std::size_t k = 0; k < pixels; ++k) visited_by_[k] = 0;
       const detail::plane_reflections reflections{width_,
-                                                   height_,
-                                                   params_.reflection_reach,
-                                                   params_.reflection_margin,
-                                                   params_.reflection_support,
-                                                   visited_by_,
-                                                   component_};
+                                                  height_,
+                                                  params_.reflection_reach,
+                                                  params_.reflection_margin,
+                                                  params_.reflection_support,
+                                                  visited_by_,
+                                                  component_};
       for (int i = 0; i < count; ++i)
         if (results[i].outcome == fill_outcome::filled)
           results[i].reflection_pixels =
@@ -414,12 +414,12 @@ class plane_fill {
   status state_{errc::not_initialized, "plane fill: not constructed"};
   plane_fill_parameters params_;
   int width_ = 0, height_ = 0;
-  std::uint8_t* region_band_ = nullptr;    // one region's mark, dilated into its band
-  std::uint8_t* morph_scratch_ = nullptr;  // the dilation's intermediate image
+  std::uint8_t* region_band_ = nullptr;        // one region's mark, dilated into its band
+  std::uint8_t* morph_scratch_ = nullptr;      // the dilation's intermediate image
   std::uint8_t* morph_row_scratch_ = nullptr;  // one row with the square's reach
-  float* ring_x_ = nullptr;  // the fit's points: ring pixel columns,
-  float* ring_y_ = nullptr;  // rows
-  float* ring_d_ = nullptr;  // and disparities
+  float* ring_x_ = nullptr;                    // the fit's points: ring pixel columns,
+  float* ring_y_ = nullptr;                    // rows
+  float* ring_d_ = nullptr;                    // and disparities
   std::int32_t* visited_by_ = nullptr;  // reflections step: the last region that visited a pixel
   std::int32_t* component_ = nullptr;   // reflections step: a component's pixels
   aligned_buffer memory_{};

@@ -70,8 +70,7 @@ struct plane_reflections {
         long support = 0, other = 0;
         const int n = trace_component(x, y, stamp, joins, frames, support, other);
         if (support + other == 0 ||
-            static_cast<double>(support) <
-                static_cast<double>(support_share) * (support + other))
+            static_cast<double>(support) < static_cast<double>(support_share) * (support + other))
           continue;
         give_plane(n, plane, disparity, filled);
         given += n;

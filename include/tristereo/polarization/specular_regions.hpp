@@ -43,8 +43,8 @@ struct specular_parameters {
   int cleanup_radius = 1;        // r of the square, 0..16; 0 skips the cleanup
   int min_area = 64;             // pixels, >= 1
   connectivity neighbours = connectivity::eight;
-  bool fill_spans = false;  // step 4
-  int max_span_gap = 24;    // step 4 fills gaps of at most this many pixels, 1..65535
+  bool fill_spans = false;      // step 4
+  int max_span_gap = 24;        // step 4 fills gaps of at most this many pixels, 1..65535
   float span_min_dolp = 0.03f;  // whose pixels all have at least this DoLP, in [0, 1]
 };
 
@@ -91,8 +91,8 @@ class specular_regions {
       state_ = detail::allocate_stage(*this, memory_, "specular regions: cannot allocate");
   }
   // Runs in caller memory (at least required_bytes(), cache-line aligned).
-  specular_regions(int width, int height, const specular_parameters& parameters,
-                   std::byte* memory, std::size_t bytes) noexcept {
+  specular_regions(int width, int height, const specular_parameters& parameters, std::byte* memory,
+                   std::size_t bytes) noexcept {
     state_ = configure(width, height, parameters);
     if (state_)
       state_ = detail::place_stage(*this, memory, bytes,
@@ -384,16 +384,16 @@ class specular_regions {
   specular_parameters params_;
   int width_ = 0, height_ = 0;
   std::size_t labels_capacity_ = 0, region_capacity_ = 0;
-  image_view<std::uint8_t> candidates_;     // steps 1, 2: 1 where specular
-  image_view<std::uint8_t> morph_scratch_;  // step 2: between the row and the column pass
+  image_view<std::uint8_t> candidates_;        // steps 1, 2: 1 where specular
+  image_view<std::uint8_t> morph_scratch_;     // step 2: between the row and the column pass
   std::uint8_t* morph_row_scratch_ = nullptr;  // step 2: one row with the square's reach
-  std::int32_t* parent_ = nullptr;  // step 3: union-find over provisional labels
+  std::int32_t* parent_ = nullptr;             // step 3: union-find over provisional labels
   // step 3, per provisional root: its area (pixels) while counting, then its final label
   // (0: smaller than min_area)
   std::int32_t* area_then_label_ = nullptr;
   specular_region* regions_ = nullptr;
-  std::int32_t* column_label_ = nullptr;  // step 4: per column, the last labelled pixel's label
-  std::int32_t* column_y_ = nullptr;      // and row (-1: none yet)
+  std::int32_t* column_label_ = nullptr;      // step 4: per column, the last labelled pixel's label
+  std::int32_t* column_y_ = nullptr;          // and row (-1: none yet)
   std::uint8_t* column_polarized_ = nullptr;  // and whether the DoLP stayed >= span_min_dolp since
   int count_ = 0;
   aligned_buffer memory_{};

@@ -127,9 +127,9 @@ TRISTEREO_ALWAYS_INLINE void polar_put_stokes(const polarization_plan& plan, int
   if (o.s2.data) polar_put<A>(o.s2.row(y) + x, s2, count);
   if (o.dolp.data) {
     const bf zero(0.0f), one(1.0f);
-    const bf ratio = simd::div<A>(simd::sqrt<A>(s1 * s1 + s2 * s2), s0);  // 0/0 lanes are selected away
-    polar_put<A>(o.dolp.row(y) + x, simd::select(s0 > zero, simd::min<A>(ratio, one), zero),
-                 count);
+    const bf ratio =
+        simd::div<A>(simd::sqrt<A>(s1 * s1 + s2 * s2), s0);  // 0/0 lanes are selected away
+    polar_put<A>(o.dolp.row(y) + x, simd::select(s0 > zero, simd::min<A>(ratio, one), zero), count);
   }
   if (o.aop.data) {
     const bf zero(0.0f);
@@ -214,8 +214,8 @@ TRISTEREO_ALWAYS_INLINE void bilinear_block(const T* u, const T* c, const T* d, 
   polar_put_stokes<A>(plan, x, y, count, s0, s1, s2);
   if (plan.any_angle) {
     const auto odd = bf::load_aligned(polar_lane_parity) != bf(0.0f);
-    const bf slot[4] = {simd::select(odd, H, C), simd::select(odd, C, H),
-                        simd::select(odd, D, V), simd::select(odd, V, D)};
+    const bf slot[4] = {simd::select(odd, H, C), simd::select(odd, C, H), simd::select(odd, D, V),
+                        simd::select(odd, V, D)};
     for (int j = 0; j < 4; ++j) {
       const image_view<float>& a = plan.out.angle[w.slot_angle[j]];
       if (a.data) polar_put<A>(a.row(y) + x, slot[j], count);

@@ -21,8 +21,8 @@
 TRISTEREO_NAMESPACE_BEGIN
 namespace simd {
 namespace kernel {
-using xsimd::kernel::requires_arch;
 using xsimd::generic;
+using xsimd::kernel::requires_arch;
 
 // lane i holds i (at most 64 lanes: uint8 on AVX-512)
 alignas(64) inline constexpr std::uint8_t iota_u8[64] = {
@@ -56,7 +56,8 @@ inline batch<float, A> exact_div(const batch<float, A>& a, const batch<float, A>
 
 // ---------------------------------------------------------------- generic fallbacks
 template <class A>
-inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+inline batch<std::uint8_t, A> popcount8(const batch<std::uint8_t, A>& x,
+                                        requires_arch<generic>) noexcept {
   alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
   x.store_aligned(v);
   for (auto& b : v) b = static_cast<std::uint8_t>(__builtin_popcount(b));
@@ -71,7 +72,8 @@ inline std::uint16_t reduce_min(const batch<std::uint16_t, A>& x, requires_arch<
   return m;
 }
 template <class A>
-inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value, requires_arch<generic>) noexcept {
+inline int find_first(const batch<std::uint16_t, A>& x, std::uint16_t value,
+                      requires_arch<generic>) noexcept {
   alignas(64) std::uint16_t v[lanes<std::uint16_t, A>()];
   x.store_aligned(v);
   for (int i = 0; i < static_cast<int>(lanes<std::uint16_t, A>()); ++i)
@@ -85,7 +87,8 @@ inline batch<std::uint16_t, A> load_widen(const std::uint8_t* p, requires_arch<g
   return batch<std::uint16_t, A>::load_aligned(v);
 }
 template <class A>
-inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev, const batch<std::uint16_t, A>& cur,
+inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& prev,
+                                              const batch<std::uint16_t, A>& cur,
                                               requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint16_t, A>();
   alignas(64) std::uint16_t v[2 * n];
@@ -94,7 +97,8 @@ inline batch<std::uint16_t, A> shift_in_first(const batch<std::uint16_t, A>& pre
   return batch<std::uint16_t, A>::load_unaligned(v + n - 1);
 }
 template <class A>
-inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur, const batch<std::uint16_t, A>& next,
+inline batch<std::uint16_t, A> shift_in_last(const batch<std::uint16_t, A>& cur,
+                                             const batch<std::uint16_t, A>& next,
                                              requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint16_t, A>();
   alignas(64) std::uint16_t v[2 * n];
@@ -112,7 +116,8 @@ inline std::uint8_t reduce_min(const batch<std::uint8_t, A>& x, requires_arch<ge
   return m;
 }
 template <class A>
-inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev, const batch<std::uint8_t, A>& cur,
+inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev,
+                                             const batch<std::uint8_t, A>& cur,
                                              requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
   alignas(64) std::uint8_t v[2 * n];
@@ -121,7 +126,8 @@ inline batch<std::uint8_t, A> shift_in_first(const batch<std::uint8_t, A>& prev,
   return batch<std::uint8_t, A>::load_unaligned(v + n - 1);
 }
 template <class A>
-inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, const batch<std::uint8_t, A>& next,
+inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur,
+                                            const batch<std::uint8_t, A>& next,
                                             requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
   alignas(64) std::uint8_t v[2 * n];
@@ -130,32 +136,38 @@ inline batch<std::uint8_t, A> shift_in_last(const batch<std::uint8_t, A>& cur, c
   return batch<std::uint8_t, A>::load_unaligned(v + 1);
 }
 template <class A>
-inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+inline batch<std::uint16_t, A> widen_low(const batch<std::uint8_t, A>& x,
+                                         requires_arch<generic>) noexcept {
   alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
   x.store_aligned(v);
   return load_widen<A>(v, generic{});
 }
 template <class A>
-inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+inline batch<std::uint16_t, A> widen_high(const batch<std::uint8_t, A>& x,
+                                          requires_arch<generic>) noexcept {
   alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
   x.store_aligned(v);
   return load_widen<A>(v + lanes<std::uint16_t, A>(), generic{});
 }
 
 template <class A>
-inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
-                                               const batch<std::uint8_t, A>& w, requires_arch<generic>) noexcept {
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a,
+                                               const batch<std::uint8_t, A>& b,
+                                               const batch<std::uint8_t, A>& w,
+                                               requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
   alignas(64) std::uint8_t x[n], y[n], z[n];
   a.store_aligned(x);
   b.store_aligned(y);
   w.store_aligned(z);
-  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<std::uint8_t>((z[i] * x[i] + (64 - z[i]) * y[i] + 32) >> 6);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = static_cast<std::uint8_t>((z[i] * x[i] + (64 - z[i]) * y[i] + 32) >> 6);
   return batch<std::uint8_t, A>::load_aligned(x);
 }
 
 template <class A>
-inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table, const batch<std::uint8_t, A>& index,
+inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table,
+                                        const batch<std::uint8_t, A>& index,
                                         requires_arch<generic>) noexcept {
   alignas(64) std::uint8_t v[lanes<std::uint8_t, A>()];
   index.store_aligned(v);
@@ -163,7 +175,8 @@ inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table, const batch<s
   return batch<std::uint8_t, A>::load_aligned(v);
 }
 template <class A>
-inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a,
+                                      const batch<std::uint8_t, A>& b,
                                       requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
   alignas(64) std::uint8_t x[n], y[n];
@@ -173,7 +186,8 @@ inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const bat
   return batch<std::uint8_t, A>::load_aligned(x);
 }
 template <class A>
-inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a,
+                                             const batch<std::uint8_t, A>& b,
                                              requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint8_t, A>();
   alignas(64) std::uint8_t x[n], y[n], z[n];
@@ -186,8 +200,9 @@ inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, co
   return batch<std::uint8_t, A>::load_aligned(z);
 }
 template <class A>
-inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
-                       batch<std::uint16_t, A>& high, requires_arch<generic>) noexcept {
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b,
+                       batch<std::uint16_t, A>& low, batch<std::uint16_t, A>& high,
+                       requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint16_t, A>();
   alignas(64) std::uint16_t x[n], y[n], z[2 * n];
   a.store_aligned(x);
@@ -200,7 +215,8 @@ inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16
   high = batch<std::uint16_t, A>::load_aligned(z + n);
 }
 template <class A>
-inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi,
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo,
+                                     const batch<std::uint16_t, A>& hi,
                                      requires_arch<generic>) noexcept {
   constexpr std::size_t n = lanes<std::uint16_t, A>();
   alignas(64) std::uint16_t x[2 * n];
@@ -214,11 +230,13 @@ inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const ba
 // (wires) float min, max and sqrt: xsimd's own everywhere but AVX-512, where its plain
 // _mm512_{min,max,sqrt}_ps pass _mm512_undefined_ps and GCC 12 flags maybe-uninitialized.
 template <class A>
-inline batch<float, A> min_f32(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+inline batch<float, A> min_f32(const batch<float, A>& a, const batch<float, A>& b,
+                               requires_arch<generic>) noexcept {
   return xsimd::min(a, b);
 }
 template <class A>
-inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+inline batch<float, A> max_f32(const batch<float, A>& a, const batch<float, A>& b,
+                               requires_arch<generic>) noexcept {
   return xsimd::max(a, b);
 }
 template <class A>
@@ -236,11 +254,13 @@ inline batch<T, A> select(const batch_bool<T, A>& c, const batch<T, A>& a, const
 // sadd, ssub: xsimd's own but on AVX-512BW, whose 8- and 16-bit ones have a dead branch that
 // instantiates xsimd's select there (the same trap).
 template <class T, class A>
-inline batch<T, A> sadd(const batch<T, A>& a, const batch<T, A>& b, requires_arch<generic>) noexcept {
+inline batch<T, A> sadd(const batch<T, A>& a, const batch<T, A>& b,
+                        requires_arch<generic>) noexcept {
   return xsimd::sadd(a, b);
 }
 template <class T, class A>
-inline batch<T, A> ssub(const batch<T, A>& a, const batch<T, A>& b, requires_arch<generic>) noexcept {
+inline batch<T, A> ssub(const batch<T, A>& a, const batch<T, A>& b,
+                        requires_arch<generic>) noexcept {
   return xsimd::ssub(a, b);
 }
 
@@ -261,24 +281,29 @@ inline batch<float, A> load_as_float(const std::uint8_t* p, requires_arch<generi
   return batch<float, A>::load_aligned(v);
 }
 template <class A>
-inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x, requires_arch<generic>) noexcept {
+inline void store_as_u8(std::uint8_t* p, const batch<float, A>& x,
+                        requires_arch<generic>) noexcept {
   alignas(64) float v[lanes<float, A>()];
   x.store_aligned(v);
   for (std::size_t i = 0; i < lanes<float, A>(); ++i)
-    p[i] = !(v[i] >= 1.0f) ? 0 : (v[i] >= 255.0f ? 255 : static_cast<std::uint8_t>(v[i]));  // NaN: 0
+    p[i] =
+        !(v[i] >= 1.0f) ? 0 : (v[i] >= 255.0f ? 255 : static_cast<std::uint8_t>(v[i]));  // NaN: 0
 }
 // sqrt, min, max and floor of float lanes: xsimd's own (sqrt: exact_sqrt), except on AVX-512, where
-// xsimd's intrinsics pass _mm512_undefined_ps and GCC 12 warns (-Wmaybe-uninitialized): maskz forms there.
+// xsimd's intrinsics pass _mm512_undefined_ps and GCC 12 warns (-Wmaybe-uninitialized): maskz forms
+// there.
 template <class A>
 inline batch<float, A> sqrt_f(const batch<float, A>& x, requires_arch<generic>) noexcept {
   return exact_sqrt<A>(x);
 }
 template <class A>
-inline batch<float, A> min_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+inline batch<float, A> min_f(const batch<float, A>& a, const batch<float, A>& b,
+                             requires_arch<generic>) noexcept {
   return xsimd::min(a, b);
 }
 template <class A>
-inline batch<float, A> max_f(const batch<float, A>& a, const batch<float, A>& b, requires_arch<generic>) noexcept {
+inline batch<float, A> max_f(const batch<float, A>& a, const batch<float, A>& b,
+                             requires_arch<generic>) noexcept {
   return xsimd::max(a, b);
 }
 template <class A>
@@ -287,11 +312,13 @@ inline batch<float, A> floor_f(const batch<float, A>& x, requires_arch<generic>)
 }
 // min_broadcast elsewhere: the scalar minimum, broadcast (after every arch's reduce_min)
 template <class A>
-inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x, requires_arch<generic>) noexcept {
+inline batch<std::uint16_t, A> min_broadcast(const batch<std::uint16_t, A>& x,
+                                             requires_arch<generic>) noexcept {
   return batch<std::uint16_t, A>(reduce_min<A>(x, A{}));
 }
 template <class A>
-inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x, requires_arch<generic>) noexcept {
+inline batch<std::uint8_t, A> min_broadcast(const batch<std::uint8_t, A>& x,
+                                            requires_arch<generic>) noexcept {
   return batch<std::uint8_t, A>(reduce_min<A>(x, A{}));
 }
 }  // namespace kernel

@@ -73,7 +73,8 @@ inline void stream_fence() noexcept {
 // but not before other work has gone through the first level.
 inline void prefetch_l2(const void* p, std::size_t bytes) noexcept {
 #if defined(__GNUC__) || defined(__clang__)
-  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(static_cast<const char*>(p) + b, 0, 2);
+  for (std::size_t b = 0; b < bytes; b += 64)
+    __builtin_prefetch(static_cast<const char*>(p) + b, 0, 2);
 #else
   (void)p;
   (void)bytes;
@@ -135,29 +136,33 @@ inline batch<T, A> shift_in_last(const batch<T, A>& cur, const batch<T, A>& next
 }
 // (w a + (64 - w) b + 32) / 64 per byte, for weights w in [0, 64].
 template <class A>
-inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b,
+inline batch<std::uint8_t, A> weighted_average(const batch<std::uint8_t, A>& a,
+                                               const batch<std::uint8_t, A>& b,
                                                const batch<std::uint8_t, A>& w) noexcept {
   return kernel::weighted_average<A>(a, b, w, A{});
 }
 // table[index] per byte (table: 256 bytes); a vector permute where the CPU has AVX-512 VBMI.
 template <class A>
-inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table, const batch<std::uint8_t, A>& index) noexcept {
+inline batch<std::uint8_t, A> lookup256(const std::uint8_t* table,
+                                        const batch<std::uint8_t, A>& index) noexcept {
   return kernel::lookup256<A>(table, index, A{});
 }
 // (a + b + 1) / 2 per byte, without overflow.
 template <class A>
-inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b) noexcept {
+inline batch<std::uint8_t, A> average(const batch<std::uint8_t, A>& a,
+                                      const batch<std::uint8_t, A>& b) noexcept {
   return kernel::average<A>(a, b, A{});
 }
 // [a0, b0, a1, b1, ...]: the low halves of a and b, interleaved.
 template <class A>
-inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a, const batch<std::uint8_t, A>& b) noexcept {
+inline batch<std::uint8_t, A> interleave_low(const batch<std::uint8_t, A>& a,
+                                             const batch<std::uint8_t, A>& b) noexcept {
   return kernel::interleave_low<A>(a, b, A{});
 }
 // [a0, b0, a1, b1, ...] in low (the low halves of a and b) and high (the high halves).
 template <class A>
-inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b, batch<std::uint16_t, A>& low,
-                       batch<std::uint16_t, A>& high) noexcept {
+inline void interleave(const batch<std::uint16_t, A>& a, const batch<std::uint16_t, A>& b,
+                       batch<std::uint16_t, A>& low, batch<std::uint16_t, A>& high) noexcept {
   kernel::interleave<A>(a, b, low, high, A{});
 }
 // The exact lane sums v[0] + ... + v[N-1] + (extra << Shift) of byte vectors, in 16 bits: the
@@ -181,7 +186,8 @@ inline void widening_sum(const batch<std::uint8_t, A> (&v)[N], const batch<std::
 }
 // [lo..., hi...] narrowed to bytes, saturating at 255.
 template <class A>
-inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo, const batch<std::uint16_t, A>& hi) noexcept {
+inline batch<std::uint8_t, A> narrow(const batch<std::uint16_t, A>& lo,
+                                     const batch<std::uint16_t, A>& hi) noexcept {
   return kernel::narrow<A>(lo, hi, A{});
 }
 // Loads lanes<float, A>() samples (8- or 16-bit) and converts them to float, exactly.
@@ -237,7 +243,8 @@ inline batch<float, A> floor(const batch<float, A>& x) noexcept {
 // Lane i: a[i] where c[i] is set, else b[i] (xsimd::select; stage code calls this one, which
 // also compiles at -O0 on AVX-512BW, see compat.hpp).
 template <class T, class A>
-inline batch<T, A> select(const batch_bool<T, A>& c, const batch<T, A>& a, const batch<T, A>& b) noexcept {
+inline batch<T, A> select(const batch_bool<T, A>& c, const batch<T, A>& a,
+                          const batch<T, A>& b) noexcept {
   return kernel::select<T, A>(c, a, b, A{});
 }
 // Saturating a + b and a - b (xsimd::sadd / ssub, which stage code does not call directly:

@@ -25,7 +25,8 @@ TRISTEREO_NAMESPACE_BEGIN
 template <int Width, int Height>
 struct census_window {
   static_assert(Width % 2 == 1 && Height % 2 == 1, "census window sides must be odd");
-  static_assert(Width >= 3 && Height >= 3 && Width * Height - 1 <= 64, "census code must fit 64 bits");
+  static_assert(Width >= 3 && Height >= 3 && Width * Height - 1 <= 64,
+                "census code must fit 64 bits");
   static constexpr int width = Width;
   static constexpr int height = Height;
   static constexpr int radius_x = Width / 2;
@@ -78,7 +79,9 @@ struct census_view {
   std::ptrdiff_t plane_stride = 0;
   bool mirrored = false;
 
-  std::uint8_t* row(int plane, int y) const noexcept { return data + plane * plane_stride + y * stride; }
+  std::uint8_t* row(int plane, int y) const noexcept {
+    return data + plane * plane_stride + y * stride;
+  }
   // The code of pixel (x, y) in the image's own coordinates.
   std::uint64_t code(int x, int y) const noexcept {
     const int column = mirrored ? width - 1 - x : x;
@@ -91,13 +94,15 @@ struct census_view {
 // Row stride of a census buffer for images `width` wide that is also read `overread` bytes past
 // the last pixel (the cost kernel reads a whole disparity run past a mirrored row's end).
 inline std::ptrdiff_t census_stride(int width, int overread = 0) noexcept {
-  return static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width + overread), cache_line) + cache_line);
+  return static_cast<std::ptrdiff_t>(
+      round_up(static_cast<std::size_t>(width + overread), cache_line) + cache_line);
 }
 
 // Scratch of the census transform: the image with replicated borders, one row per image row.
 template <class Window>
 inline std::ptrdiff_t census_scratch_stride(int width) noexcept {
-  return static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width + 2 * Window::radius_x), cache_line) + cache_line);
+  return static_cast<std::ptrdiff_t>(
+      round_up(static_cast<std::size_t>(width + 2 * Window::radius_x), cache_line) + cache_line);
 }
 
 // An owning census buffer, for stage-level use (pipelines carve theirs from a workspace).
@@ -107,7 +112,8 @@ class census_image {
   // matching partner, see horizontal_cost).
   template <class Window>
   status resize(int width, int height, int overread = 0, bool mirrored = false) noexcept {
-    if (width <= 0 || height <= 0) return {errc::empty_image, "census: image size must be positive"};
+    if (width <= 0 || height <= 0)
+      return {errc::empty_image, "census: image size must be positive"};
     view_ = census_view{};
     view_.width = width;
     view_.height = height;
@@ -131,7 +137,8 @@ namespace detail {
 
 // Copies row y of src, mirrored or not, with radius_x replicated pixels on either side.
 template <class Window>
-inline void census_pad_row(const image_view<const std::uint8_t>& src, std::uint8_t* dst, int y, bool mirror) noexcept {
+inline void census_pad_row(const image_view<const std::uint8_t>& src, std::uint8_t* dst, int y,
+                           bool mirror) noexcept {
   const int w = src.width;
   const std::uint8_t* s = src.row(y);
   std::uint8_t* d = dst + Window::radius_x;
@@ -147,7 +154,8 @@ inline void census_pad_row(const image_view<const std::uint8_t>& src, std::uint8
 }
 
 template <class Window, class A, int Sign>
-inline void census_row(const image_view<std::uint8_t>& padded, const census_view& dst, int y) noexcept {
+inline void census_row(const image_view<std::uint8_t>& padded, const census_view& dst,
+                       int y) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const std::uint8_t* rows[Window::height];
@@ -166,7 +174,8 @@ inline void census_row(const image_view<std::uint8_t>& padded, const census_view
         const int b = 8 * j + k;
         if (b >= Window::bits) break;
         const std::uint8_t* p = rows[Window::dy(b) + Window::radius_y] + Sign * Window::dx(b) + x;
-        acc = acc | simd::select(simd::load<std::uint8_t, A>(p) < c, b8(static_cast<std::uint8_t>(1u << k)), zero);
+        acc = acc | simd::select(simd::load<std::uint8_t, A>(p) < c,
+                                 b8(static_cast<std::uint8_t>(1u << k)), zero);
       }
       simd::store(dst.row(j, y) + x, acc);
     }
@@ -180,8 +189,10 @@ template <class Window>
 inline status check_census_view(const census_view& dst, int width, int height) noexcept {
   if (dst.data == nullptr || dst.width != width || dst.height != height)
     return {errc::size_mismatch, "census buffer does not match the image size"};
-  if (dst.planes != Window::planes) return {errc::bad_parameter, "census buffer has the wrong number of planes"};
-  if (dst.stride < static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width), cache_line)))
+  if (dst.planes != Window::planes)
+    return {errc::bad_parameter, "census buffer has the wrong number of planes"};
+  if (dst.stride <
+      static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width), cache_line)))
     return {errc::bad_stride, "census buffer stride must cover whole vectors"};
   return {};
 }
@@ -190,17 +201,22 @@ inline status check_census_view(const census_view& dst, int width, int height) n
 // least census_scratch_stride<Window>(width) wide and src.height high.
 template <class Window, class A = simd::default_arch, class Executor = serial_executor>
 inline status census_transform(image_view<const std::uint8_t> src, const census_view& dst,
-                               image_view<std::uint8_t> scratch, Executor&& executor = Executor{}) noexcept {
-  if (status s = check_view(src, "census: empty image", "census: stride smaller than width"); !s) return s;
+                               image_view<std::uint8_t> scratch,
+                               Executor&& executor = Executor{}) noexcept {
+  if (status s = check_view(src, "census: empty image", "census: stride smaller than width"); !s)
+    return s;
   if (status s = check_census_view<Window>(dst, src.width, src.height); !s) return s;
-  if (scratch.data == nullptr || scratch.height < src.height || scratch.stride < census_scratch_stride<Window>(src.width))
+  if (scratch.data == nullptr || scratch.height < src.height ||
+      scratch.stride < census_scratch_stride<Window>(src.width))
     return {errc::size_mismatch, "census: scratch too small"};
   constexpr int rows_per_task = 16;
   const int tasks = (src.height + rows_per_task - 1) / rows_per_task;
-  const image_view<std::uint8_t> padded(scratch.data, src.width + 2 * Window::radius_x, src.height, scratch.stride);
+  const image_view<std::uint8_t> padded(scratch.data, src.width + 2 * Window::radius_x, src.height,
+                                        scratch.stride);
   executor.parallel_for(tasks, [&](int t) {
     const int end = (t + 1) * rows_per_task < src.height ? (t + 1) * rows_per_task : src.height;
-    for (int y = t * rows_per_task; y < end; ++y) detail::census_pad_row<Window>(src, padded.row(y), y, dst.mirrored);
+    for (int y = t * rows_per_task; y < end; ++y)
+      detail::census_pad_row<Window>(src, padded.row(y), y, dst.mirrored);
   });
   executor.parallel_for(tasks, [&](int t) {
     const int end = (t + 1) * rows_per_task < src.height ? (t + 1) * rows_per_task : src.height;

@@ -11,8 +11,8 @@
 
 TRISTEREO_NAMESPACE_BEGIN
 
-inline void right_disparity_row(const std::uint16_t* sum, int width, int disparities, std::ptrdiff_t stride,
-                                std::uint16_t* right) noexcept {
+inline void right_disparity_row(const std::uint16_t* sum, int width, int disparities,
+                                std::ptrdiff_t stride, std::uint16_t* right) noexcept {
   for (int xr = 0; xr < width; ++xr) {
     const int last = disparities < width - xr ? disparities : width - xr;
     const std::uint16_t* s = sum + xr * stride;
@@ -28,7 +28,8 @@ inline void right_disparity_row(const std::uint16_t* sum, int width, int dispari
   }
 }
 
-inline bool is_consistent(int x, int disparity, const std::uint16_t* right, int tolerance) noexcept {
+inline bool is_consistent(int x, int disparity, const std::uint16_t* right,
+                          int tolerance) noexcept {
   const int xr = x - disparity;
   if (xr < 0) return false;
   const int diff = disparity - right[xr];

@@ -31,14 +31,17 @@ struct upsampling {
   spatial_interpolation spatial = spatial_interpolation::nearest;
 };
 
-constexpr int coarser_disparities(int disparities) noexcept { return (disparities + 1) / 2 + 1; }
+constexpr int coarser_disparities(int disparities) noexcept {
+  return (disparities + 1) / 2 + 1;
+}
 
 namespace detail {
 
 // fine[d] += up(coarse)[d] for the whole padded run of the fine pixel (lanes past the
 // disparity count receive garbage). Reads coarse[0 .. fine_padded/2 + lanes].
 template <class A>
-TRISTEREO_ALWAYS_INLINE void add_upsampled_run(const std::uint8_t* coarse, std::uint8_t* fine, int fine_padded,
+TRISTEREO_ALWAYS_INLINE void add_upsampled_run(const std::uint8_t* coarse, std::uint8_t* fine,
+                                               int fine_padded,
                                                disparity_interpolation mode) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
@@ -55,8 +58,9 @@ TRISTEREO_ALWAYS_INLINE void add_upsampled_run(const std::uint8_t* coarse, std::
 
 // The bilinear blend of four coarse runs into out (n_coarse entries, rounded).
 template <class A>
-TRISTEREO_ALWAYS_INLINE void blend_runs(const std::uint8_t* p00, const std::uint8_t* p10, const std::uint8_t* p01,
-                                        const std::uint8_t* p11, int n_coarse, std::uint8_t* out) noexcept {
+TRISTEREO_ALWAYS_INLINE void blend_runs(const std::uint8_t* p00, const std::uint8_t* p10,
+                                        const std::uint8_t* p01, const std::uint8_t* p11,
+                                        int n_coarse, std::uint8_t* out) noexcept {
   using b16 = simd::batch<std::uint16_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint16_t, A>());
   const b16 nine(std::uint16_t{9}), three(std::uint16_t{3}), eight(std::uint16_t{8});
@@ -64,7 +68,8 @@ TRISTEREO_ALWAYS_INLINE void blend_runs(const std::uint8_t* p00, const std::uint
     b16 half[2];
     for (int h = 0; h < 2; ++h) {
       const int e = i + h * n;
-      const b16 v = simd::load_widen<A>(p00 + e) * nine + (simd::load_widen<A>(p10 + e) + simd::load_widen<A>(p01 + e)) * three +
+      const b16 v = simd::load_widen<A>(p00 + e) * nine +
+                    (simd::load_widen<A>(p10 + e) + simd::load_widen<A>(p01 + e)) * three +
                     simd::load_widen<A>(p11 + e) + eight;
       half[h] = v >> 4;
     }
@@ -82,17 +87,20 @@ inline std::size_t upsampling_scratch_bytes(std::ptrdiff_t coarse_pixel_stride) 
 // Adds the upsampled coarse volume to row y of a finer level (fine_width pixels, runs of
 // fine_stride bytes, of which the first round_up(fine disparities, lanes) are written).
 // The coarse volume must be readable one vector past its last run (cost_volume adds that).
-// x0, x1: the pixels to do ([0, fine_width) by default); pixel x is at fine + (x - x0) * fine_stride.
+// x0, x1: the pixels to do ([0, fine_width) by default); pixel x is at fine + (x - x0) *
+// fine_stride.
 template <class A = simd::default_arch>
-inline void add_upsampled_row(const cost_volume_view<const std::uint8_t>& coarse, int y, std::uint8_t* fine,
-                              std::ptrdiff_t fine_stride, int fine_width, int fine_disparities, const upsampling& mode,
-                              std::uint8_t* scratch, int x0 = 0, int x1 = -1) noexcept {
+inline void add_upsampled_row(const cost_volume_view<const std::uint8_t>& coarse, int y,
+                              std::uint8_t* fine, std::ptrdiff_t fine_stride, int fine_width,
+                              int fine_disparities, const upsampling& mode, std::uint8_t* scratch,
+                              int x0 = 0, int x1 = -1) noexcept {
   const int fine_padded = padded_disparities<std::uint8_t, A>(fine_disparities);
   const int cy = y / 2;
   if (x1 < 0) x1 = fine_width;
   if (mode.spatial == spatial_interpolation::nearest) {
     for (int x = x0; x < x1; ++x)
-      detail::add_upsampled_run<A>(coarse.at(x / 2, cy), fine + (x - x0) * fine_stride, fine_padded, mode.disparity);
+      detail::add_upsampled_run<A>(coarse.at(x / 2, cy), fine + (x - x0) * fine_stride, fine_padded,
+                                   mode.disparity);
     return;
   }
   // bilinear: the fine pixel centre lies a quarter coarse pixel from (x/2, y/2), towards the
@@ -101,9 +109,10 @@ inline void add_upsampled_row(const cost_volume_view<const std::uint8_t>& coarse
   for (int x = x0; x < x1; ++x) {
     const int cx = x / 2;
     const int nx = x % 2 == 0 ? (cx > 0 ? cx - 1 : cx) : (cx + 1 < coarse.width ? cx + 1 : cx);
-    detail::blend_runs<A>(coarse.at(cx, cy), coarse.at(nx, cy), coarse.at(cx, ny), coarse.at(nx, ny),
-                          static_cast<int>(coarse.pixel_stride), scratch);
-    detail::add_upsampled_run<A>(scratch, fine + (x - x0) * fine_stride, fine_padded, mode.disparity);
+    detail::blend_runs<A>(coarse.at(cx, cy), coarse.at(nx, cy), coarse.at(cx, ny),
+                          coarse.at(nx, ny), static_cast<int>(coarse.pixel_stride), scratch);
+    detail::add_upsampled_run<A>(scratch, fine + (x - x0) * fine_stride, fine_padded,
+                                 mode.disparity);
   }
 }
 
@@ -124,23 +133,28 @@ inline void scale_bytes(std::uint8_t* data, std::ptrdiff_t bytes, int weight) no
 template <class A = simd::default_arch>
 inline void scale_costs(const cost_volume_view<std::uint8_t>& costs, int weight) noexcept {
   if (weight == 1) return;
-  for (int y = 0; y < costs.height; ++y) scale_bytes<A>(costs.row(y), costs.width * costs.pixel_stride, weight);
+  for (int y = 0; y < costs.height; ++y)
+    scale_bytes<A>(costs.row(y), costs.width * costs.pixel_stride, weight);
 }
 
 // fine += up(coarse), the whole volume.
 template <class A = simd::default_arch>
-inline status add_upsampled(const cost_volume_view<const std::uint8_t>& coarse, const cost_volume_view<std::uint8_t>& fine,
-                            const upsampling& mode, std::uint8_t* scratch) noexcept {
+inline status add_upsampled(const cost_volume_view<const std::uint8_t>& coarse,
+                            const cost_volume_view<std::uint8_t>& fine, const upsampling& mode,
+                            std::uint8_t* scratch) noexcept {
   if (coarse.width != coarser_size(fine.width) || coarse.height != coarser_size(fine.height))
-    return {errc::size_mismatch, "upsampling: coarse volume must be half the fine size, rounded up"};
+    return {errc::size_mismatch,
+            "upsampling: coarse volume must be half the fine size, rounded up"};
   if (coarse.disparities != coarser_disparities(fine.disparities))
-    return {errc::bad_disparity_range, "upsampling: coarse level must search ceil(N/2) + 1 disparities"};
+    return {errc::bad_disparity_range,
+            "upsampling: coarse level must search ceil(N/2) + 1 disparities"};
   if (fine.pixel_stride < padded_disparities<std::uint8_t, A>(fine.disparities))
     return {errc::bad_stride, "upsampling: fine runs must hold whole vectors"};
   if (coarse.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
     return {errc::bad_stride, "upsampling: coarse runs must hold whole vectors"};
   for (int y = 0; y < fine.height; ++y)
-    add_upsampled_row<A>(coarse, y, fine.row(y), fine.pixel_stride, fine.width, fine.disparities, mode, scratch);
+    add_upsampled_row<A>(coarse, y, fine.row(y), fine.pixel_stride, fine.width, fine.disparities,
+                         mode, scratch);
   return {};
 }
 

@@ -27,9 +27,13 @@ struct cost_volume_view {
   std::ptrdiff_t row_stride = 0;
 
   constexpr cost_volume_view() noexcept = default;
-  constexpr cost_volume_view(T* data_, int width_, int height_, int disparities_, std::ptrdiff_t pixel_stride_,
-                             std::ptrdiff_t row_stride_) noexcept
-      : data(data_), width(width_), height(height_), disparities(disparities_), pixel_stride(pixel_stride_),
+  constexpr cost_volume_view(T* data_, int width_, int height_, int disparities_,
+                             std::ptrdiff_t pixel_stride_, std::ptrdiff_t row_stride_) noexcept
+      : data(data_),
+        width(width_),
+        height(height_),
+        disparities(disparities_),
+        pixel_stride(pixel_stride_),
         row_stride(row_stride_) {}
   // A view of T converts to a view of const T.
   template <class U, class = std::enable_if_t<std::is_same<const U, T>::value>>
@@ -52,8 +56,11 @@ class cost_volume {
  public:
   status resize(int width, int height, int disparities, std::ptrdiff_t pixel_stride) noexcept {
     if (width <= 0 || height <= 0) return {errc::empty_image, "cost volume: size must be positive"};
-    if (disparities < 1 || pixel_stride < disparities) return {errc::bad_disparity_range, "cost volume: bad disparity run"};
-    const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(round_up(static_cast<std::size_t>(width * pixel_stride) * sizeof(T), cache_line) / sizeof(T));
+    if (disparities < 1 || pixel_stride < disparities)
+      return {errc::bad_disparity_range, "cost volume: bad disparity run"};
+    const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(
+        round_up(static_cast<std::size_t>(width * pixel_stride) * sizeof(T), cache_line) /
+        sizeof(T));
     // one spare vector past the last run: readers may load a whole vector from any run
     if (!memory_.reset(static_cast<std::size_t>(row) * height * sizeof(T) + cache_line))
       return {errc::out_of_memory, "cost volume: cannot allocate"};
@@ -73,8 +80,9 @@ class cost_volume {
 // rows must be readable round_up(disparities, lanes) bytes past their end (census_stride).
 // x0, x1: the pixels to do ([0, width) by default); pixel x goes to out + (x - x0) * pixel_stride.
 template <class Window, class A>
-inline void horizontal_cost_row(const census_view& base, const census_view& partner, int y, int disparities,
-                                std::uint8_t* out, std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
+inline void horizontal_cost_row(const census_view& base, const census_view& partner, int y,
+                                int disparities, std::uint8_t* out, std::ptrdiff_t pixel_stride,
+                                int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base.width;
@@ -93,8 +101,8 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
     TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) code[j] = b8(brow[j][x]);
     for (int d0 = 0; d0 < disparities; d0 += n) {
       b8 acc(std::uint8_t{0});
-      TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j)
-        acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
+      TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) acc =
+          acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
       if (d0 + n - 1 > x) {  // some lanes have d > x: no partner pixel
         const int t = x - d0;
         acc = t < 0 ? worst : simd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
@@ -117,9 +125,10 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
 // runs of neighbouring rows overlap, so a block of rows fetches each run once (a run per pixel
 // and plane is more than the caches keep from one row to the next at VGA size).
 template <class Window, class A>
-inline void vertical_cost_rows(const census_view& base, const census_view& partner_t, int y0, int rows,
-                               int disparities, std::uint8_t* out, std::ptrdiff_t row_stride,
-                               std::ptrdiff_t pixel_stride, int x0 = 0, int x1 = -1) noexcept {
+inline void vertical_cost_rows(const census_view& base, const census_view& partner_t, int y0,
+                               int rows, int disparities, std::uint8_t* out,
+                               std::ptrdiff_t row_stride, std::ptrdiff_t pixel_stride, int x0 = 0,
+                               int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base.width, h = base.height;
@@ -155,12 +164,15 @@ namespace detail {
 template <class A>
 inline status check_cost_volume(const census_view& partner, int matched_width,
                                 const cost_volume_view<std::uint8_t>& out) noexcept {
-  if (out.disparities < 1) return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
+  if (out.disparities < 1)
+    return {errc::bad_disparity_range, "cost volume: disparities must be at least 1"};
   if (out.pixel_stride < padded_disparities<std::uint8_t, A>(out.disparities) ||
       out.pixel_stride % static_cast<std::ptrdiff_t>(simd::lanes<std::uint8_t, A>()) != 0)
-    return {errc::bad_stride, "cost volume: pixel stride must be whole vectors covering the disparities"};
-  if (partner.stride < census_stride(matched_width, padded_disparities<std::uint8_t, A>(out.disparities)) -
-                           static_cast<std::ptrdiff_t>(cache_line))
+    return {errc::bad_stride,
+            "cost volume: pixel stride must be whole vectors covering the disparities"};
+  if (partner.stride <
+      census_stride(matched_width, padded_disparities<std::uint8_t, A>(out.disparities)) -
+          static_cast<std::ptrdiff_t>(cache_line))
     return {errc::bad_stride, "cost volume: partner census rows too short for the disparity range"};
   return {};
 }
@@ -173,7 +185,8 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
   if (base.width != partner.width || base.height != partner.height || out.width != base.width ||
       out.height != base.height)
     return {errc::size_mismatch, "cost volume: census images and volume differ in size"};
-  if (!partner.mirrored || base.mirrored) return {errc::bad_parameter, "cost volume: partner census must be mirrored"};
+  if (!partner.mirrored || base.mirrored)
+    return {errc::bad_parameter, "cost volume: partner census must be mirrored"};
   if (status s = detail::check_cost_volume<A>(partner, base.width, out); !s) return s;
   for (int y = 0; y < base.height; ++y)
     horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride);
@@ -186,11 +199,13 @@ inline status vertical_cost(const census_view& base, const census_view& partner_
                             const cost_volume_view<std::uint8_t>& out) noexcept {
   if (base.width != partner_t.height || base.height != partner_t.width || out.width != base.width ||
       out.height != base.height)
-    return {errc::size_mismatch, "cost volume: census images (the partner's transposed) and volume differ in size"};
-  if (base.mirrored || partner_t.mirrored) return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
+    return {errc::size_mismatch,
+            "cost volume: census images (the partner's transposed) and volume differ in size"};
+  if (base.mirrored || partner_t.mirrored)
+    return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
   if (status s = detail::check_cost_volume<A>(partner_t, base.height, out); !s) return s;
-  vertical_cost_rows<Window, A>(base, partner_t, 0, out.height, out.disparities, out.data, out.row_stride,
-                                out.pixel_stride);
+  vertical_cost_rows<Window, A>(base, partner_t, 0, out.height, out.disparities, out.data,
+                                out.row_stride, out.pixel_stride);
   return {};
 }
 

@@ -93,7 +93,8 @@ template <class S, template <class> class Member, class R>
 struct has_member<S, Member, R, std::void_t<Member<S>>>
     : std::bool_constant<std::is_void<R>::value || std::is_convertible<Member<S>, R>::value> {};
 template <class S>
-using source_cost = decltype(std::declval<S&>().cost(0, 0, 0, std::declval<std::uint8_t*>(), std::ptrdiff_t{}, 0));
+using source_cost =
+    decltype(std::declval<S&>().cost(0, 0, 0, std::declval<std::uint8_t*>(), std::ptrdiff_t{}, 0));
 template <class S>
 using source_guide = decltype(std::declval<S&>().guide(0));
 template <class S>
@@ -130,8 +131,8 @@ class path_aggregation {
   // Checks the parameters and remembers them. max_cost: the largest cost C can hold.
   // strips: the most column strips a sweep will be split into (one per thread). compact: the
   // storage mode (see the top of this file).
-  status configure(int width, int disparities, const sgm_penalties& penalties, int max_cost, int strips = 1,
-                   bool compact = false) noexcept {
+  status configure(int width, int disparities, const sgm_penalties& penalties, int max_cost,
+                   int strips = 1, bool compact = false) noexcept {
     if (width < 1) return {errc::empty_image, "sgm: width must be positive"};
     if (disparities < 1) return {errc::bad_disparity_range, "sgm: disparities must be at least 1"};
     if (penalties.p2 < penalties.p1) return {errc::bad_parameter, "sgm: P2 must be at least P1"};
@@ -139,7 +140,8 @@ class path_aggregation {
       return {errc::bad_parameter, "sgm: P2 too large, path sums would overflow 16 bits"};
     if (compact && penalties.p2 >= 0xFF)
       return {errc::bad_parameter, "sgm: compact path sums need P2 < 255 (use exact sums)"};
-    if (strips < 1 || strips > max_strips) return {errc::bad_parameter, "sgm: threads must be in [1, 64]"};
+    if (strips < 1 || strips > max_strips)
+      return {errc::bad_parameter, "sgm: threads must be in [1, 64]"};
     width_ = width;
     disparities_ = disparities;
     compact_ = compact;
@@ -148,8 +150,9 @@ class path_aggregation {
                           : padded_disparities<std::uint16_t, A>(disparities);
     penalties_ = penalties;
     // all ones in the lanes of the last vector past the disparities (of the path type)
-    detail::fill_pad_masks(static_cast<int>(disparities - (stride_ - static_cast<std::ptrdiff_t>(lanes_of_path()))),
-                           pad8_, pad16_);
+    detail::fill_pad_masks(
+        static_cast<int>(disparities - (stride_ - static_cast<std::ptrdiff_t>(lanes_of_path()))),
+        pad8_, pad16_);
     detail::fill_p2_tables(penalties.p1, penalties.p2, penalties.adaptive_scale, p2_, p2_bytes_);
     wavefront_.configure(width, strips);
     return {};
@@ -166,7 +169,8 @@ class path_aggregation {
   std::ptrdiff_t sum_stride() const noexcept { return stride_; }
   // Bytes of one row of S_f.
   std::size_t forward_row_bytes() const noexcept {
-    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(stride_) * (compact_ ? 1 : 2);
+    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(stride_) *
+           (compact_ ? 1 : 2);
   }
   // The strips a sweep would use with this many threads, and the most it can use.
   int strips_for(int threads) const noexcept { return wavefront_.strips_for(threads); }
@@ -198,7 +202,8 @@ class path_aggregation {
       t.horizontal = ws.take<std::uint8_t>(3 * static_cast<std::size_t>(block_bytes()));
       t.handoff = ws.take<std::uint8_t>(2 * static_cast<std::size_t>(block_bytes()));
       t.costs = ws.take<std::uint8_t>(strip_cost_bytes(cost_stride));
-      t.p2 = ws.take<std::uint8_t>(static_cast<std::size_t>(sweep_paths) * static_cast<std::size_t>(width_) * path_bytes());
+      t.p2 = ws.take<std::uint8_t>(static_cast<std::size_t>(sweep_paths) *
+                                   static_cast<std::size_t>(width_) * path_bytes());
       ok = ok && t.horizontal && t.handoff && t.costs && t.p2;
     }
     return ok;
@@ -209,14 +214,19 @@ class path_aggregation {
   // runs that many items at once; one that runs them late, or one after another, costs speed
   // (strips do each other's rows), never progress.
   template <int Dir, class Source, class Executor>
-  void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor, int strips) noexcept {
+  void sweep(int height, std::ptrdiff_t cost_stride, Source& source, Executor& executor,
+             int strips) noexcept {
     static_assert(Dir == 1 || Dir == -1, "a sweep runs forward (+1) or backward (-1)");
-    using has = detail::sweep_source_members<Source>;  // the sweep source (see the top of this file)
-    static_assert(has::cost, "sweep source: needs void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip)");
+    using has =
+        detail::sweep_source_members<Source>;  // the sweep source (see the top of this file)
+    static_assert(has::cost,
+                  "sweep source: needs void cost(int y, int x0, int x1, std::uint8_t* out, "
+                  "std::ptrdiff_t stride, int strip)");
     static_assert(has::guide, "sweep source: needs const std::uint8_t* guide(int y)");
     static_assert(has::forward, "sweep source: needs std::uint8_t* forward(int y)");
     static_assert(has::total, "sweep source: needs std::uint16_t* total(int y, int strip)");
-    static_assert(has::row_done, "sweep source: needs void row_done(int y, int x0, int x1, int strip)");
+    static_assert(has::row_done,
+                  "sweep source: needs void row_done(int y, int x0, int x1, int strip)");
     strips = strips_for(strips);
     clear_row_state(strips);
     sweep_rows<Dir, Source> rows{*this, height, cost_stride, source};
@@ -225,7 +235,8 @@ class path_aggregation {
 
  private:
   static constexpr std::size_t vector_bytes = simd::lanes<std::uint8_t, A>();
-  static_assert(vector_bytes >= 3 * sizeof(std::uint16_t), "a guard vector holds the two lanes loads read and a minimum");
+  static_assert(vector_bytes >= 3 * sizeof(std::uint16_t),
+                "a guard vector holds the two lanes loads read and a minimum");
 
   // The row worker of the wavefront (wavefront.hpp) for one sweep: row i of a strip.
   template <int Dir, class Source>
@@ -243,7 +254,8 @@ class path_aggregation {
   // next strip reads it every row).
   struct alignas(64) strip_buffers {
     std::uint8_t* horizontal = nullptr;  // two alternating blocks and a zero block
-    std::uint8_t* handoff = nullptr;     // the last horizontal block of a row, for the next strip (2 rows)
+    std::uint8_t* handoff =
+        nullptr;  // the last horizontal block of a row, for the next strip (2 rows)
     std::uint8_t* costs = nullptr;
     std::uint8_t* p2 = nullptr;  // the P2 of each path and pixel of the row (see fill_adaptive_p2)
     std::uint16_t handoff_min[2] = {0, 0};
@@ -254,7 +266,8 @@ class path_aggregation {
     const int blocks = width_ + 2;
     const std::size_t data = static_cast<std::size_t>(stride_) * path_bytes();
     for (int k = 0; k < 2; ++k)
-      for (int r = 0; r < row_paths; ++r) detail::clear_path_row(rows_[k][r], blocks, data, guard_bytes(), path_bytes());
+      for (int r = 0; r < row_paths; ++r)
+        detail::clear_path_row(rows_[k][r], blocks, data, guard_bytes(), path_bytes());
     for (int s = 0; s < strips; ++s) {
       std::memset(buffers_[s].horizontal, 0, 3 * static_cast<std::size_t>(block_bytes()));
       if (penalties_.adaptive_scale == 0) {
@@ -262,7 +275,8 @@ class path_aggregation {
         if (byte_paths_)
           std::memset(buffers_[s].p2, penalties_.p2, static_cast<std::size_t>(n));
         else
-          for (int k = 0; k < n; ++k) reinterpret_cast<std::uint16_t*>(buffers_[s].p2)[k] = penalties_.p2;
+          for (int k = 0; k < n; ++k)
+            reinterpret_cast<std::uint16_t*>(buffers_[s].p2)[k] = penalties_.p2;
       }
     }
   }
@@ -272,20 +286,26 @@ class path_aggregation {
   template <int Dir, class Rows>
   bool strip_row_of_mode(Rows& rows, int i, int s, int strips, const strip_span& span) noexcept {
     if (!compact_) {
-      if (byte_paths_) return strip_row<0, Dir, std::uint8_t, std::uint16_t>(rows, i, s, strips, span);
+      if (byte_paths_)
+        return strip_row<0, Dir, std::uint8_t, std::uint16_t>(rows, i, s, strips, span);
       return strip_row<0, Dir, std::uint16_t, std::uint16_t>(rows, i, s, strips, span);
     }
     // the default mode's common vector counts get a pixel loop with the count known at
     // compile time (unrolled, no tail test: about a tenth faster); others take the general one
     // (each more instance costs compile time)
     auto row = [&](auto vectors) {
-      return strip_row<decltype(vectors)::value, Dir, std::uint8_t, std::uint8_t>(rows, i, s, strips, span);
+      return strip_row<decltype(vectors)::value, Dir, std::uint8_t, std::uint8_t>(rows, i, s,
+                                                                                  strips, span);
     };
     switch (stride_ / static_cast<std::ptrdiff_t>(vector_bytes)) {
-      case 1: return row(std::integral_constant<int, 1>{});
-      case 2: return row(std::integral_constant<int, 2>{});
-      case 4: return row(std::integral_constant<int, 4>{});
-      default: return row(std::integral_constant<int, 0>{});
+      case 1:
+        return row(std::integral_constant<int, 1>{});
+      case 2:
+        return row(std::integral_constant<int, 2>{});
+      case 4:
+        return row(std::integral_constant<int, 4>{});
+      default:
+        return row(std::integral_constant<int, 0>{});
     }
   }
 
@@ -297,8 +317,10 @@ class path_aggregation {
   // the rest of that row reads right of where this row ends. Strips further apart never touch
   // the same pixels (each keeps minimum_width of its own).
   template <class P>
-  detail::path_row_state<P> row_state_of(int i, int s, int strips, int x0, int count, const P* p2) const noexcept {
-    const std::ptrdiff_t block = block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
+  detail::path_row_state<P> row_state_of(int i, int s, int strips, int x0, int count,
+                                         const P* p2) const noexcept {
+    const std::ptrdiff_t block =
+        block_bytes() / static_cast<std::ptrdiff_t>(sizeof(P));  // in elements
     const strip_buffers& t = buffers_[s];
     detail::path_row_state<P> r{};
     r.block = block;
@@ -309,7 +331,8 @@ class path_aggregation {
     r.hand_off = s + 1 < strips;
     r.p2 = p2;
     r.horizontal = reinterpret_cast<P*>(t.horizontal);
-    r.handoff_in = s > 0 ? reinterpret_cast<P*>(buffers_[s - 1].handoff) + (i & 1) * block : r.horizontal + 2 * block;
+    r.handoff_in = s > 0 ? reinterpret_cast<P*>(buffers_[s - 1].handoff) + (i & 1) * block
+                         : r.horizontal + 2 * block;
     r.handoff_out = reinterpret_cast<P*>(t.handoff) + (i & 1) * block;
     const int slot = i & 1, previous_slot = slot ^ 1;
     for (int k = 0; k < row_paths; ++k) {
@@ -326,22 +349,26 @@ class path_aggregation {
     using bp = simd::batch<P, A>;
     const int y = Dir > 0 ? i : rows.height - 1 - i;
     // strips in sweep order: forward from the left edge, backward from the right edge
-    const int x0 = Dir > 0 ? span.first : width_ - span.last, x1 = Dir > 0 ? span.last : width_ - span.first;
+    const int x0 = Dir > 0 ? span.first : width_ - span.last,
+              x1 = Dir > 0 ? span.last : width_ - span.first;
     const int count = span.last - span.first;
     strip_buffers& t = buffers_[s];
     rows.source.cost(y, x0, x1, t.costs, rows.cost_stride, s);
     P* const p2 = reinterpret_cast<P*>(t.p2);
     if (penalties_.adaptive_scale != 0)
-      detail::fill_adaptive_p2<Dir, row_paths, P, A>(rows.source.guide(y), i > 0 ? rows.source.guide(y - Dir) : nullptr,
-                                                     x0, x1, width_, static_cast<P>(penalties_.p2), p2_step<P>(), p2);
+      detail::fill_adaptive_p2<Dir, row_paths, P, A>(
+          rows.source.guide(y), i > 0 ? rows.source.guide(y - Dir) : nullptr, x0, x1, width_,
+          static_cast<P>(penalties_.p2), p2_step<P>(), p2);
     F* const forward = reinterpret_cast<F*>(rows.source.forward(y));
     std::uint16_t* const total = Dir < 0 ? rows.source.total(y, s) : nullptr;
-    const F* const next_forward = Dir < 0 && y > 0 ? reinterpret_cast<const F*>(rows.source.forward(y - 1)) : nullptr;
+    const F* const next_forward =
+        Dir < 0 && y > 0 ? reinterpret_cast<const F*>(rows.source.forward(y - 1)) : nullptr;
     const detail::path_row_state<P> state = row_state_of<P>(i, s, strips, x0, count, p2);
     const detail::path_row_constants<P, A> constants{
         static_cast<int>(stride_ / static_cast<std::ptrdiff_t>(simd::lanes<P, A>())),
-        reinterpret_cast<const P*>(sizeof(P) == 1 ? pad8_ : reinterpret_cast<const std::uint8_t*>(pad16_)), pad16_,
-        bp(static_cast<P>(penalties_.p1))};
+        reinterpret_cast<const P*>(sizeof(P) == 1 ? pad8_
+                                                  : reinterpret_cast<const std::uint8_t*>(pad16_)),
+        pad16_, bp(static_cast<P>(penalties_.p1))};
     // the horizontal path's predecessor minimum, in every lane: none at the image edge (a
     // path starts with L = C), else the previous strip's last pixel
     bp horizontal_base(static_cast<P>(s > 0 ? buffers_[s - 1].handoff_min[i & 1] : 0));
@@ -355,12 +382,15 @@ class path_aggregation {
       // row ahead, into L2, while this row's work hides the wait
       if constexpr (Dir < 0)
         if (next_forward != nullptr)
-          simd::prefetch_l2(next_forward + x * stride_, static_cast<std::size_t>(stride_) * sizeof(F));
-      detail::path_step<V, sweep_paths, Dir, P, F, A>(t.costs + (x - x0) * rows.cost_stride, constants, px,
-                                                      forward + x * stride_, total != nullptr ? total + x * stride_ : nullptr);
+          simd::prefetch_l2(next_forward + x * stride_,
+                            static_cast<std::size_t>(stride_) * sizeof(F));
+      detail::path_step<V, sweep_paths, Dir, P, F, A>(
+          t.costs + (x - x0) * rows.cost_stride, constants, px, forward + x * stride_,
+          total != nullptr ? total + x * stride_ : nullptr);
       // the horizontal minimum is wanted at once (the next pixel): it stays in a vector
       horizontal_base = simd::min_broadcast<A>(px.low[0]);
-      TRISTEREO_UNROLL for (int k = 0; k < row_paths; ++k) px.out[k + 1][stride_ + 1] = simd::reduce_min<A>(px.low[k + 1]);
+      TRISTEREO_UNROLL for (int k = 0; k < row_paths; ++k) px.out[k + 1][stride_ + 1] =
+          simd::reduce_min<A>(px.low[k + 1]);
       if (j == 1 && strips > 1) wavefront_.head_done(i, s);
     }
     if (s + 1 < strips) t.handoff_min[i & 1] = simd::reduce_min<A>(horizontal_base);
@@ -378,7 +408,8 @@ class path_aggregation {
   std::size_t path_bytes() const noexcept { return byte_paths_ ? 1 : 2; }
   // a block: the disparity run and one guard vector
   std::ptrdiff_t block_bytes() const noexcept {
-    return stride_ * static_cast<std::ptrdiff_t>(path_bytes()) + static_cast<std::ptrdiff_t>(vector_bytes);
+    return stride_ * static_cast<std::ptrdiff_t>(path_bytes()) +
+           static_cast<std::ptrdiff_t>(vector_bytes);
   }
   static constexpr std::size_t guard_bytes() noexcept { return vector_bytes; }
   template <class P>
@@ -409,54 +440,5 @@ class path_aggregation {
   strip_buffers buffers_[max_strips]{};
   strip_wavefront wavefront_{};
 };
-
-// Bytes of workspace aggregate_paths needs for these arguments.
-template <int Paths, class A = simd::default_arch>
-inline std::size_t aggregation_workspace_bytes(int width, int disparities, const sgm_penalties& penalties,
-                                               int max_cost, int threads = 1) noexcept {
-  path_aggregation<Paths, A> sgm;
-  if (!sgm.configure(width, disparities, penalties, max_cost, threads)) return 0;
-  workspace sizing;
-  sgm.bind(sizing, padded_disparities<std::uint8_t, A>(disparities));
-  return sizing.used();
-}
-
-namespace detail {
-// The sweep source of aggregate_paths: costs from a whole volume, exact sums, and S in the
-// place of S_f.
-struct volume_sweep_source {
-  const cost_volume_view<const std::uint8_t>& volume;
-  image_view<const std::uint8_t> guide_image;
-  const cost_volume_view<std::uint16_t>& sum;
-  bool adaptive;
-  void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int) const noexcept {
-    std::memcpy(out, volume.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
-  }
-  const std::uint8_t* guide(int y) const noexcept { return adaptive ? guide_image.row(y) : nullptr; }
-  std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(sum.row(y)); }
-  std::uint16_t* total(int y, int) const noexcept { return sum.row(y); }
-  void row_done(int, int, int, int) const noexcept {}
-};
-}  // namespace detail
-
-// Aggregates a whole cost volume (pixel_stride: whole uint8 vectors of A) into S (pixel_stride
-// path_aggregation::sum_stride()). ws must hold aggregation_workspace_bytes() for the same
-// arguments; guide is the base image.
-template <int Paths, class A = simd::default_arch, class Executor = serial_executor>
-inline status aggregate_paths(const cost_volume_view<const std::uint8_t>& cost, image_view<const std::uint8_t> guide,
-                              const sgm_penalties& penalties, int max_cost, const cost_volume_view<std::uint16_t>& sum,
-                              workspace& ws, Executor&& executor = Executor{}, int threads = 1) noexcept {
-  if (cost.width != sum.width || cost.height != sum.height || cost.disparities != sum.disparities ||
-      (penalties.adaptive_scale != 0 && !guide.same_size(cost.width, cost.height)))
-    return {errc::size_mismatch, "sgm: cost, guide and sum volumes differ in size"};
-  path_aggregation<Paths, A> sgm;
-  if (status s = sgm.configure(cost.width, cost.disparities, penalties, max_cost, threads); !s) return s;
-  if (sum.pixel_stride != sgm.sum_stride()) return {errc::bad_stride, "sgm: sum pixel stride must be sum_stride()"};
-  if (!sgm.bind(ws, cost.pixel_stride)) return {errc::out_of_memory, "sgm: workspace too small"};
-  detail::volume_sweep_source source{cost, guide, sum, penalties.adaptive_scale != 0};
-  sgm.template sweep<+1>(cost.height, cost.pixel_stride, source, executor, threads);
-  sgm.template sweep<-1>(cost.height, cost.pixel_stride, source, executor, threads);
-  return {};
-}
 
 TRISTEREO_NAMESPACE_END

@@ -10,12 +10,16 @@
 
 TRISTEREO_NAMESPACE_BEGIN
 
-constexpr int coarser_size(int size) noexcept { return (size + 1) / 2; }
+constexpr int coarser_size(int size) noexcept {
+  return (size + 1) / 2;
+}
 
 // dst(x, y) = round(mean of src(2x..2x+1, 2y..2y+1)). A quarter of a pixel pass over the
 // image: scalar code, not worth vectors.
-inline status downsample_box(image_view<const std::uint8_t> src, image_view<std::uint8_t> dst) noexcept {
-  if (status s = check_view(src, "pyramid: empty image", "pyramid: stride smaller than width"); !s) return s;
+inline status downsample_box(image_view<const std::uint8_t> src,
+                             image_view<std::uint8_t> dst) noexcept {
+  if (status s = check_view(src, "pyramid: empty image", "pyramid: stride smaller than width"); !s)
+    return s;
   if (!dst.same_size(coarser_size(src.width), coarser_size(src.height)))
     return {errc::size_mismatch, "pyramid: coarse image must be half the size, rounded up"};
   for (int y = 0; y < dst.height; ++y) {

@@ -15,7 +15,8 @@ inline float subpixel_disparity(const disparity_candidate& c) noexcept {
   const int cm = c.minus, c0 = c.cost, cp = c.plus;
   const int denominator = 2 * (cm - 2 * c0 + cp);
   if (denominator <= 0) return static_cast<float>(c.disparity);
-  return static_cast<float>(c.disparity) + static_cast<float>(cm - cp) / static_cast<float>(denominator);
+  return static_cast<float>(c.disparity) +
+         static_cast<float>(cm - cp) / static_cast<float>(denominator);
 }
 
 TRISTEREO_NAMESPACE_END

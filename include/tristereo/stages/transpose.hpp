@@ -13,8 +13,11 @@ TRISTEREO_NAMESPACE_BEGIN
 // dst(y, x) = src(x, y); dst is src.height wide and src.width high.
 template <class T>
 inline status transpose(image_view<const T> src, image_view<T> dst) noexcept {
-  if (status s = check_view(src, "transpose: empty image", "transpose: stride smaller than width"); !s) return s;
-  if (!dst.same_size(src.height, src.width)) return {errc::size_mismatch, "transpose: destination must be height x width"};
+  if (status s = check_view(src, "transpose: empty image", "transpose: stride smaller than width");
+      !s)
+    return s;
+  if (!dst.same_size(src.height, src.width))
+    return {errc::size_mismatch, "transpose: destination must be height x width"};
   constexpr int block = 8;
   for (int y0 = 0; y0 < src.height; y0 += block)
     for (int x0 = 0; x0 < src.width; x0 += block) {

@@ -34,17 +34,23 @@ inline std::size_t weights_scratch_bytes(int width) noexcept {
 // Per-pixel weight of the horizontal pair, in 64ths, over a window_w x window_h window.
 // regularization: e per window pixel (the e above is regularization x window area).
 // Running box sums over clamped rows and columns: exact integers, O(width x height).
-inline status structure_tensor_weights(image_view<const std::uint8_t> base, image_view<std::uint8_t> weights,
-                                       int window_w, int window_h, int regularization, std::byte* scratch,
+inline status structure_tensor_weights(image_view<const std::uint8_t> base,
+                                       image_view<std::uint8_t> weights, int window_w, int window_h,
+                                       int regularization, std::byte* scratch,
                                        std::size_t scratch_bytes) noexcept {
-  if (status s = check_view(base, "weights: empty image", "weights: stride smaller than width"); !s) return s;
-  if (!weights.same_size(base)) return {errc::size_mismatch, "weights: weight image differs in size"};
+  if (status s = check_view(base, "weights: empty image", "weights: stride smaller than width"); !s)
+    return s;
+  if (!weights.same_size(base))
+    return {errc::size_mismatch, "weights: weight image differs in size"};
   if (window_w < 1 || window_h < 1 || window_w % 2 == 0 || window_h % 2 == 0 || regularization < 1)
-    return {errc::bad_parameter, "weights: window sides must be odd and the regularization positive"};
+    return {errc::bad_parameter,
+            "weights: window sides must be odd and the regularization positive"};
   const int w = base.width, h = base.height;
-  if (scratch == nullptr || scratch_bytes < weights_scratch_bytes(w)) return {errc::bad_parameter, "weights: scratch too small"};
+  if (scratch == nullptr || scratch_bytes < weights_scratch_bytes(w))
+    return {errc::bad_parameter, "weights: scratch too small"};
   auto clamp = [](int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); };
-  auto* col_x = reinterpret_cast<std::int64_t*>(scratch);  // column sums of Ix^2 over the window rows
+  auto* col_x =
+      reinterpret_cast<std::int64_t*>(scratch);  // column sums of Ix^2 over the window rows
   std::int64_t* col_y = col_x + w;
   std::int64_t* add_x = col_y + w;  // squared gradients of one row
   std::int64_t* add_y = add_x + w;
@@ -104,8 +110,9 @@ inline status structure_tensor_weights(image_view<const std::uint8_t> base, imag
 // (x - x0) * stride, weights[x] is its weight.
 template <class A = simd::default_arch>
 inline void combine_pair_costs(const std::uint8_t* horizontal, const std::uint8_t* vertical,
-                               const std::uint8_t* weights, int width, int height, int y, int disparities,
-                               std::ptrdiff_t stride, std::uint8_t* out, int x0 = 0, int x1 = -1) noexcept {
+                               const std::uint8_t* weights, int width, int height, int y,
+                               int disparities, std::ptrdiff_t stride, std::uint8_t* out,
+                               int x0 = 0, int x1 = -1) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const b8 iota = simd::iota<std::uint8_t, A>();
@@ -120,12 +127,15 @@ inline void combine_pair_costs(const std::uint8_t* horizontal, const std::uint8_
       if (d0 + n - 1 > x || d0 + n - 1 > vertical_last) {
         // d - d0 past these has no partner in that pair (clamped: below 0 means every lane)
         const int th = x - d0, tv = vertical_last - d0;
-        const auto h_ok = th < 0 ? iota > b8(std::uint8_t{255}) : iota <= b8(static_cast<std::uint8_t>(th < n ? th : n));
-        const auto v_ok = tv < 0 ? iota > b8(std::uint8_t{255}) : iota <= b8(static_cast<std::uint8_t>(tv < n ? tv : n));
+        const auto h_ok = th < 0 ? iota > b8(std::uint8_t{255})
+                                 : iota <= b8(static_cast<std::uint8_t>(th < n ? th : n));
+        const auto v_ok = tv < 0 ? iota > b8(std::uint8_t{255})
+                                 : iota <= b8(static_cast<std::uint8_t>(tv < n ? tv : n));
         lane_weight = simd::select(h_ok, simd::select(v_ok, w, one), simd::select(v_ok, none, w));
       }
-      simd::store(out + o + d0, simd::weighted_average<A>(simd::load<std::uint8_t, A>(horizontal + o + d0),
-                                                          simd::load<std::uint8_t, A>(vertical + o + d0), lane_weight));
+      simd::store(out + o + d0, simd::weighted_average<A>(
+                                    simd::load<std::uint8_t, A>(horizontal + o + d0),
+                                    simd::load<std::uint8_t, A>(vertical + o + d0), lane_weight));
     }
   }
 }

@@ -40,8 +40,8 @@ enum class strip_borders {
 struct strip_span {
   int first = 0, last = 0;  // pixels [first, last)
   int previous_last = 0;    // the strip's end in the row before (the next strip's first pixel then)
-  int wait_at = 0;          // the pixel before which the row waits for the next strip (wait_for_next);
-                            // last - first: it never waits (the last strip)
+  int wait_at = 0;  // the pixel before which the row waits for the next strip (wait_for_next);
+                    // last - first: it never waits (the last strip)
 };
 
 namespace detail {
@@ -62,13 +62,14 @@ static_assert(sizeof(strip_schedule) == 64, "a strip's schedule fills one cache 
 // The end of a strip in row i, from its end in the row before (see strip_borders): late: the
 // next strip kept it waiting in the row before; kept_waiting: it kept the next strip waiting
 // since it last moved the border. Held to [home - reach, home + reach].
-inline int next_border(strip_borders borders, int previous_end, int i, int s, bool late, bool kept_waiting, int home,
-                       int reach) noexcept {
+inline int next_border(strip_borders borders, int previous_end, int i, int s, bool late,
+                       bool kept_waiting, int home, int reach) noexcept {
   int end = previous_end;
   if (borders == strip_borders::adaptive) {
     end += (late ? 1 : 0) - (kept_waiting ? 1 : 0);
   } else if (borders == strip_borders::wander) {
-    const unsigned hash = (static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u);
+    const unsigned hash =
+        (static_cast<unsigned>(i) * 2654435761u) ^ (static_cast<unsigned>(s) * 40503u);
     end += static_cast<int>((hash >> 20) % 3) - 1;
   }
   return end < home - reach ? home - reach : (end > home + reach ? home + reach : end);
@@ -108,7 +109,9 @@ class strip_wavefront {
   void set_borders(strip_borders borders) noexcept { borders_ = borders; }
   strip_borders borders() const noexcept { return borders_; }
   // The strips a sweep would use with this many threads, and the most it can use.
-  int strips_for(int threads) const noexcept { return threads < most_ ? (threads < 1 ? 1 : threads) : most_; }
+  int strips_for(int threads) const noexcept {
+    return threads < most_ ? (threads < 1 ? 1 : threads) : most_;
+  }
   int strips() const noexcept { return most_; }
 
   // Every row [0, rows) of every strip, each once; strips as strips_for() gives them. One strip
@@ -130,9 +133,11 @@ class strip_wavefront {
     }
     executor.parallel_for(strips, [&](int s) {
       std::atomic<int>& progress = schedule_[s].progress;
-      for (int p = progress.load(std::memory_order_acquire); p < 2 * rows; p = progress.load(std::memory_order_acquire)) {
+      for (int p = progress.load(std::memory_order_acquire); p < 2 * rows;
+           p = progress.load(std::memory_order_acquire)) {
         if (p & 1)  // another thread does our row (it found us late): wait for it
-          wait_until([&] { return progress.load(std::memory_order_acquire) != p; }, [] { return false; });
+          wait_until([&] { return progress.load(std::memory_order_acquire) != p; },
+                     [] { return false; });
         else
           take_row(p / 2, s, strips, row);
       }
@@ -155,7 +160,9 @@ class strip_wavefront {
     return late;
   }
   // Row i of strip s has its first two pixels (in sweep order) done.
-  void head_done(int i, int s) noexcept { schedule_[s].head.store(i + 1, std::memory_order_release); }
+  void head_done(int i, int s) noexcept {
+    schedule_[s].head.store(i + 1, std::memory_order_release);
+  }
 
  private:
   // Row i of strip s, unless another thread takes it first (false then); the rows before it
@@ -173,12 +180,15 @@ class strip_wavefront {
       detail::strip_schedule& before = schedule_[s - 1];
       wait_until([&] { return reached(before.progress, 2 * i + 2); },
                  [&] {
-                   return before.progress.load(std::memory_order_relaxed) == 2 * i && take_row(i, s - 1, strips, row);
+                   return before.progress.load(std::memory_order_relaxed) == 2 * i &&
+                          take_row(i, s - 1, strips, row);
                  });
     }
     int unclaimed = 2 * i;
-    if (!t.progress.compare_exchange_strong(unclaimed, 2 * i + 1, std::memory_order_acq_rel)) return false;
-    if (waited) t.starved.store(t.starved.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    if (!t.progress.compare_exchange_strong(unclaimed, 2 * i + 1, std::memory_order_acq_rel))
+      return false;
+    if (waited)
+      t.starved.store(t.starved.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     t.late = row(i, s, strips, span_of(i, s, strips));
     t.progress.store(2 * i + 2, std::memory_order_release);
     return true;
@@ -195,7 +205,8 @@ class strip_wavefront {
     int end = previous_end;
     if (!last) {
       const int starved = schedule_[s + 1].starved.load(std::memory_order_relaxed);
-      end = detail::next_border(borders_, previous_end, i, s, t.late, starved != t.starved_seen, home, reach);
+      end = detail::next_border(borders_, previous_end, i, s, t.late, starved != t.starved_seen,
+                                home, reach);
       t.starved_seen = starved;
       t.border[i & 1] = end;
     }

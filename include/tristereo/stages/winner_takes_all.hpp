@@ -26,15 +26,17 @@ struct disparity_candidate {
 // of the best one, i.e. when second - best < ratio * second. ratio = 0 accepts every match.
 inline bool is_unique(const disparity_candidate& c, float ratio) noexcept {
   if (c.second == no_cost) return true;
-  return static_cast<double>(c.second - c.cost) >= static_cast<double>(ratio) * static_cast<double>(c.second);
+  return static_cast<double>(c.second - c.cost) >=
+         static_cast<double>(ratio) * static_cast<double>(c.second);
 }
 
 // Selects every pixel of a row of S (pixel p's costs start at sum + p * stride; padded lanes
 // must hold no_cost, as path_aggregation leaves them). second = false leaves
 // disparity_candidate::second at no_cost (what a uniqueness ratio of 0 needs) and skips a pass.
 template <class A = simd::default_arch>
-inline void winner_takes_all_row(const std::uint16_t* sum, int width, int disparities, std::ptrdiff_t stride,
-                                 disparity_candidate* out, bool second = true) noexcept {
+inline void winner_takes_all_row(const std::uint16_t* sum, int width, int disparities,
+                                 std::ptrdiff_t stride, disparity_candidate* out,
+                                 bool second = true) noexcept {
   using b16 = simd::batch<std::uint16_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint16_t, A>());
   const int vectors = (disparities + n - 1) / n;

@@ -310,9 +310,8 @@ class ridge_detector {
       float* src = smoothed_[current];
       float* dst = smoothed_[1 - current];
       const pass mode = i == count ? pass::guard : (i == 0 ? pass::first : pass::better);
-      for_bands(executor, [&](int b, int y0, int y1) {
-        smooth(b, y0, y1, src, dst, smoothing_steps_[i]);
-      });
+      for_bands(executor,
+                [&](int b, int y0, int y1) { smooth(b, y0, y1, src, dst, smoothing_steps_[i]); });
       for_bands(executor, [&](int b, int y0, int y1) { respond(b, y0, y1, dst, i, mode); });
       current = 1 - current;
     }

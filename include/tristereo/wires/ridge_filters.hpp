@@ -67,15 +67,16 @@ TRISTEREO_ALWAYS_INLINE simd::batch<float, A> ridge_smooth_column(const float* c
   const int r = k.radius;
   bf acc = bf(k.taps[0]) * simd::load<float, A>(rows[r] + x);
   for (int j = 1; j <= r; ++j)
-    acc = xsimd::fma(
-        bf(k.taps[j]),
-        simd::load<float, A>(rows[r - j] + x) + simd::load<float, A>(rows[r + j] + x), acc);
+    acc = xsimd::fma(bf(k.taps[j]),
+                     simd::load<float, A>(rows[r - j] + x) + simd::load<float, A>(rows[r + j] + x),
+                     acc);
   return acc;
 }
 // The same over the squares of the samples (the R^2 weight of the coherence tensor).
 template <class A>
-TRISTEREO_ALWAYS_INLINE simd::batch<float, A> ridge_smooth_column_squares(
-    const float* const* rows, const ridge_kernel& k, int x) noexcept {
+TRISTEREO_ALWAYS_INLINE simd::batch<float, A> ridge_smooth_column_squares(const float* const* rows,
+                                                                          const ridge_kernel& k,
+                                                                          int x) noexcept {
   using bf = simd::batch<float, A>;
   const int r = k.radius;
   const bf v0 = simd::load<float, A>(rows[r] + x);
@@ -137,16 +138,16 @@ TRISTEREO_ALWAYS_INLINE ridge_vector<A> ridge_response(const float* const* rows,
   const auto along_x = sq >= xsimd::abs(sl);
   const auto along_y = -sq >= xsimd::abs(sl);
   const auto down_right = sl > zero;  // normal (1, 1), else (1, -1)
-  const bf a = simd::select(
-      along_x, simd::load<float, A>(mid + x - da),
-      simd::select(along_y, simd::load<float, A>(rows[-da] + x),
-                   simd::select(down_right, simd::load<float, A>(rows[-dd] + x - dd),
-                                simd::load<float, A>(rows[-dd] + x + dd))));
-  const bf b = simd::select(
-      along_x, simd::load<float, A>(mid + x + da),
-      simd::select(along_y, simd::load<float, A>(rows[da] + x),
-                   simd::select(down_right, simd::load<float, A>(rows[dd] + x + dd),
-                                simd::load<float, A>(rows[dd] + x - dd))));
+  const bf a =
+      simd::select(along_x, simd::load<float, A>(mid + x - da),
+                   simd::select(along_y, simd::load<float, A>(rows[-da] + x),
+                                simd::select(down_right, simd::load<float, A>(rows[-dd] + x - dd),
+                                             simd::load<float, A>(rows[-dd] + x + dd))));
+  const bf b =
+      simd::select(along_x, simd::load<float, A>(mid + x + da),
+                   simd::select(along_y, simd::load<float, A>(rows[da] + x),
+                                simd::select(down_right, simd::load<float, A>(rows[dd] + x + dd),
+                                             simd::load<float, A>(rows[dd] + x - dd))));
   // bright: min(c - a, c - b); dark: min(a - c, b - c)
   const bf bar = sign * (simd::select(bright, simd::max_f32<A>(a, b), simd::min_f32<A>(a, b)) - c);
   bf response = simd::max_f32<A>(zero, simd::min_f32<A>(hessian, two * bar));
@@ -177,10 +178,10 @@ TRISTEREO_ALWAYS_INLINE void ridge_keep(ridge_pass mode, const ridge_vector<A>& 
     const auto better = v.response > so_far;
     if (xsimd::any(better)) {
       store_part<float, A>(best, simd::select(better, v.response, so_far), count);
-      store_part<float, A>(
-          cos2, simd::select(better, weighted(v.sq), simd::load<float, A>(cos2)), count);
-      store_part<float, A>(
-          sin2, simd::select(better, weighted(v.sl), simd::load<float, A>(sin2)), count);
+      store_part<float, A>(cos2, simd::select(better, weighted(v.sq), simd::load<float, A>(cos2)),
+                           count);
+      store_part<float, A>(sin2, simd::select(better, weighted(v.sl), simd::load<float, A>(sin2)),
+                           count);
     }
   } else {
     const bf so_far = simd::load<float, A>(best);

@@ -39,19 +39,19 @@
 TRISTEREO_NAMESPACE_BEGIN
 
 struct wire_parameters {
-  ridge_parameters ridge{};           // the built-in detector, when no maps are given
+  ridge_parameters ridge{};          // the built-in detector, when no maps are given
   wire_region_parameters regions{};  // probability threshold and dilation radius
   canny_parameters canny{};
   // short chains too: the two Canny edges of a one-pixel wire meet in junctions at every step
   // of an oblique digital line, which cuts them into pieces (4 measured best, README)
   edge_chain_parameters chains{4};
-  float p1 = 8.0f;          // SGM penalties along a chain, grey levels
+  float p1 = 8.0f;  // SGM penalties along a chain, grey levels
   float p2 = 32.0f;
   // as for the dense matcher: second - best >= ratio x second. A wire value replaces the dense
   // one, so only clear matches may: 0.6 measured on the synthetic wire scenes (README)
   float uniqueness = 0.6f;
-  float missing = 255.0f;    // match error of a partner pixel that is no wire edge, grey levels
-  int max_chain = 4096;      // longer chains are matched in pieces of this length
+  float missing = 255.0f;  // match error of a partner pixel that is no wire edge, grey levels
+  int max_chain = 4096;    // longer chains are matched in pieces of this length
   // Wires are long and smooth, the edges of foliage and texture are not: a chain pixel is
   // matched only where the chain runs straight, chord / arc length over `straight_window`
   // pixels at least `min_straightness` (a sagging wire stays near 1, a leaf's outline does not).
@@ -63,8 +63,8 @@ struct wire_parameters {
 // (255 = 1.0) or float in [0, 1], may be empty: the ridge detector then makes them.
 struct wire_inputs {
   image_view<const std::uint8_t> base, right, top;
-  image_view<const std::uint8_t> probability[3];        // base, right, top
-  image_view<const float> probability_float[3];         // the same as floats
+  image_view<const std::uint8_t> probability[3];  // base, right, top
+  image_view<const float> probability_float[3];   // the same as floats
 };
 
 template <class A = simd::default_arch>
@@ -73,9 +73,16 @@ class wire_triangulation {
   static constexpr float invalid = std::numeric_limits<float>::infinity();
 
   // cameras: 2 (base, right) or 3 (with top). disparities: N of the dense matcher.
-  wire_triangulation(int width, int height, int disparities, int cameras, const wire_parameters& p) noexcept
-      : width_(width), height_(height), disparities_(disparities), cameras_(cameras), params_(p),
-        ridge_(width, height, p.ridge), regions_(width, height, p.regions), chains_(width, height, p.chains),
+  wire_triangulation(int width, int height, int disparities, int cameras,
+                     const wire_parameters& p) noexcept
+      : width_(width),
+        height_(height),
+        disparities_(disparities),
+        cameras_(cameras),
+        params_(p),
+        ridge_(width, height, p.ridge),
+        regions_(width, height, p.regions),
+        chains_(width, height, p.chains),
         canny_{{width, height, p.canny}, {width, height, p.canny}, {width, height, p.canny}} {
     state_ = configure();
   }
@@ -95,7 +102,8 @@ class wire_triangulation {
   // Matches the wires and merges them into `disparity` (the dense result, +inf invalid);
   // from_wires (optional) is set to 255 where the merged value came from a wire, 0 elsewhere.
   template <class Executor = serial_executor>
-  status compute(const wire_inputs& in, image_view<float> disparity, image_view<std::uint8_t> from_wires = {},
+  status compute(const wire_inputs& in, image_view<float> disparity,
+                 image_view<std::uint8_t> from_wires = {},
                  Executor&& executor = Executor{}) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = check_inputs(in, disparity, from_wires); !s) return s;
@@ -104,7 +112,8 @@ class wire_triangulation {
       if (status s = canny_[k].compute(images[k], canny_edges_); !s) return s;
       if (!in.probability_float[k].empty()) {
         // checks the map (NaN, range) before anything is kept
-        if (status s = regions_.compute(in.probability_float[k], canny_edges_, edges_[k]); !s) return s;
+        if (status s = regions_.compute(in.probability_float[k], canny_edges_, edges_[k]); !s)
+          return s;
         to_bytes(in.probability_float[k], probability_[k]);
       } else {
         if (in.probability[k].empty()) {
@@ -112,7 +121,10 @@ class wire_triangulation {
         } else {
           copy(in.probability[k], probability_[k]);
         }
-        if (status s = regions_.compute(image_view<const std::uint8_t>(probability_[k]), canny_edges_, edges_[k]); !s) return s;
+        if (status s = regions_.compute(image_view<const std::uint8_t>(probability_[k]),
+                                        canny_edges_, edges_[k]);
+            !s)
+          return s;
       }
     }
     if (status s = chains_.compute(edges_[0]); !s) return s;
@@ -122,7 +134,8 @@ class wire_triangulation {
     for (int c = 0; c < chains_.chain_count(); ++c) {
       const edge_chain& chain = chains_.chain(c);
       for (int start = 0; start < chain.length; start += params_.max_chain) {
-        const int n = chain.length - start < params_.max_chain ? chain.length - start : params_.max_chain;
+        const int n =
+            chain.length - start < params_.max_chain ? chain.length - start : params_.max_chain;
         match_chain(images, chains_.points() + chain.first + start, n);
       }
     }
@@ -132,29 +145,42 @@ class wire_triangulation {
 
  private:
   status configure() noexcept {
-    if (width_ <= 0 || height_ <= 0) return {errc::empty_image, "wires: image size must be positive"};
-    if (disparities_ < 1 || disparities_ > width_) return {errc::bad_disparity_range, "wires: disparities must be in [1, width]"};
+    if (width_ <= 0 || height_ <= 0)
+      return {errc::empty_image, "wires: image size must be positive"};
+    if (disparities_ < 1 || disparities_ > width_)
+      return {errc::bad_disparity_range, "wires: disparities must be in [1, width]"};
     if (cameras_ != 2 && cameras_ != 3) return {errc::bad_parameter, "wires: 2 or 3 cameras"};
-    if (!(params_.p1 >= 0 && params_.p2 >= params_.p1)) return {errc::bad_parameter, "wires: need 0 <= P1 <= P2"};
-    if (!(params_.uniqueness >= 0 && params_.uniqueness < 1)) return {errc::bad_parameter, "wires: uniqueness must be in [0, 1)"};
-    if (!(params_.missing > 0)) return {errc::bad_parameter, "wires: the missing-partner cost must be positive"};
-    if (params_.max_chain < 2) return {errc::bad_parameter, "wires: chains are matched in pieces of at least 2"};
-    if (params_.straight_window < 2 || !(params_.min_straightness >= 0 && params_.min_straightness <= 1))
-      return {errc::bad_parameter, "wires: straightness window must be >= 2 and the threshold in [0, 1]"};
+    if (!(params_.p1 >= 0 && params_.p2 >= params_.p1))
+      return {errc::bad_parameter, "wires: need 0 <= P1 <= P2"};
+    if (!(params_.uniqueness >= 0 && params_.uniqueness < 1))
+      return {errc::bad_parameter, "wires: uniqueness must be in [0, 1)"};
+    if (!(params_.missing > 0))
+      return {errc::bad_parameter, "wires: the missing-partner cost must be positive"};
+    if (params_.max_chain < 2)
+      return {errc::bad_parameter, "wires: chains are matched in pieces of at least 2"};
+    if (params_.straight_window < 2 ||
+        !(params_.min_straightness >= 0 && params_.min_straightness <= 1))
+      return {errc::bad_parameter,
+              "wires: straightness window must be >= 2 and the threshold in [0, 1]"};
     if (!ridge_.state()) return ridge_.state();
     if (!regions_.state()) return regions_.state();
     if (!chains_.state()) return chains_.state();
     for (int k = 0; k < cameras_; ++k)
       if (!canny_[k].state()) return canny_[k].state();
     // the images of the frame, and the costs and path sums of one chain piece
-    const std::size_t cells = static_cast<std::size_t>(params_.max_chain) * static_cast<std::size_t>(disparities_);
-    const std::ptrdiff_t s8 = padded_stride<std::uint8_t>(width_), sf = padded_stride<float>(width_);
-    const std::size_t plane8 = static_cast<std::size_t>(s8) * height_, planef = static_cast<std::size_t>(sf) * height_;
+    const std::size_t cells =
+        static_cast<std::size_t>(params_.max_chain) * static_cast<std::size_t>(disparities_);
+    const std::ptrdiff_t s8 = padded_stride<std::uint8_t>(width_),
+                         sf = padded_stride<float>(width_);
+    const std::size_t plane8 = static_cast<std::size_t>(s8) * height_,
+                      planef = static_cast<std::size_t>(sf) * height_;
     const std::size_t bytes = 7 * plane8 + 2 * planef * sizeof(float) + 3 * cells * sizeof(float) +
                               static_cast<std::size_t>(params_.max_chain) + 16 * cache_line;
     if (!memory_.reset(bytes)) return {errc::out_of_memory, "wires: cannot allocate"};
     workspace ws(memory_.data(), memory_.size());
-    auto take8 = [&] { return image_view<std::uint8_t>(ws.take<std::uint8_t>(plane8), width_, height_, s8); };
+    auto take8 = [&] {
+      return image_view<std::uint8_t>(ws.take<std::uint8_t>(plane8), width_, height_, s8);
+    };
     for (int k = 0; k < 3; ++k) {
       probability_[k] = take8();
       edges_[k] = take8();
@@ -172,11 +198,13 @@ class wire_triangulation {
 
   static void to_bytes(image_view<const float> from, image_view<std::uint8_t> to) noexcept {
     for (int y = 0; y < from.height; ++y)
-      for (int x = 0; x < from.width; ++x) to(x, y) = static_cast<std::uint8_t>(std::lround(255.0f * from(x, y)));
+      for (int x = 0; x < from.width; ++x)
+        to(x, y) = static_cast<std::uint8_t>(std::lround(255.0f * from(x, y)));
   }
   template <class T>
   static void copy(image_view<const T> from, image_view<T> to) noexcept {
-    for (int y = 0; y < from.height; ++y) std::memcpy(to.row(y), from.row(y), static_cast<std::size_t>(from.width) * sizeof(T));
+    for (int y = 0; y < from.height; ++y)
+      std::memcpy(to.row(y), from.row(y), static_cast<std::size_t>(from.width) * sizeof(T));
   }
 
   status check_inputs(const wire_inputs& in, const image_view<float>& disparity,
@@ -189,43 +217,52 @@ class wire_triangulation {
         continue;
       }
       if (images[k].empty()) return {errc::empty_image, "wires: empty image"};
-      if (images[k].stride < images[k].width) return {errc::bad_stride, "wires: image stride smaller than its width"};
-      if (!images[k].same_size(width_, height_)) return {errc::size_mismatch, "wires: images differ from the configured size"};
+      if (images[k].stride < images[k].width)
+        return {errc::bad_stride, "wires: image stride smaller than its width"};
+      if (!images[k].same_size(width_, height_))
+        return {errc::size_mismatch, "wires: images differ from the configured size"};
       const image_view<const std::uint8_t>& p = in.probability[k];
       const image_view<const float>& f = in.probability_float[k];
-      if (!p.empty() && !f.empty()) return {errc::bad_parameter, "wires: give an 8-bit or a float probability map, not both"};
+      if (!p.empty() && !f.empty())
+        return {errc::bad_parameter, "wires: give an 8-bit or a float probability map, not both"};
       if ((!p.empty() && (!p.same_size(width_, height_) || p.stride < p.width)) ||
           (!f.empty() && (!f.same_size(width_, height_) || f.stride < f.width)))
-        return {errc::size_mismatch, "wires: a wire probability map differs in size from its image"};
+        return {errc::size_mismatch,
+                "wires: a wire probability map differs in size from its image"};
     }
     if (!disparity.same_size(width_, height_) || disparity.stride < disparity.width)
       return {errc::size_mismatch, "wires: disparity image differs from the configured size"};
-    if (!from_wires.empty() && (!from_wires.same_size(width_, height_) || from_wires.stride < from_wires.width))
+    if (!from_wires.empty() &&
+        (!from_wires.same_size(width_, height_) || from_wires.stride < from_wires.width))
       return {errc::size_mismatch, "wires: wire flag image differs from the configured size"};
     return {};
   }
 
   // Costs, both 1-D SGM passes and the selection for one piece of a chain.
-  void match_chain(const image_view<const std::uint8_t> (&images)[3], const chain_point* points, int n) noexcept {
+  void match_chain(const image_view<const std::uint8_t> (&images)[3], const chain_point* points,
+                   int n) noexcept {
     const int nd = disparities_;
     const image_view<const std::int16_t> hb = canny_[0].horizontal(), vb = canny_[0].vertical();
     for (int i = 0; i < n; ++i) {
       const int x = points[i].x, y = points[i].y;
       const int ib = images[0](x, y);
-      const float gh = static_cast<float>(std::abs(hb(x, y))), gv = cameras_ == 3 ? static_cast<float>(std::abs(vb(x, y))) : 0.0f;
+      const float gh = static_cast<float>(std::abs(hb(x, y))),
+                  gv = cameras_ == 3 ? static_cast<float>(std::abs(vb(x, y))) : 0.0f;
       const float norm = 1.0f / (gh + gv + 1.0f);
       float* c = chain_costs_ + static_cast<std::size_t>(i) * nd;
       for (int d = 0; d < nd; ++d) {
         float h = params_.missing;
         const int xr = x - d;
         if (xr >= 0 && edges_[1](xr, y) != 0)
-          h = static_cast<float>(std::abs(ib - images[1](xr, y)) + std::abs(hb(x, y) - canny_[1].horizontal()(xr, y)));
+          h = static_cast<float>(std::abs(ib - images[1](xr, y)) +
+                                 std::abs(hb(x, y) - canny_[1].horizontal()(xr, y)));
         float v = 0.0f;
         if (cameras_ == 3) {
           v = params_.missing;
           const int yt = y + d;
           if (yt < height_ && edges_[2](x, yt) != 0)
-            v = static_cast<float>(std::abs(ib - images[2](x, yt)) + std::abs(vb(x, y) - canny_[2].vertical()(x, yt)));
+            v = static_cast<float>(std::abs(ib - images[2](x, yt)) +
+                                   std::abs(vb(x, y) - canny_[2].vertical()(x, yt)));
         }
         c[d] = (h * gh + v * gv) * norm;
       }
@@ -236,7 +273,8 @@ class wire_triangulation {
     const int win = params_.straight_window < n ? params_.straight_window : n;
     for (int i = 0; i < n; ++i) straight_points_[i] = 0;
     for (int a = 0; a + win <= n; ++a) {
-      const double dx = points[a + win - 1].x - points[a].x, dy = points[a + win - 1].y - points[a].y;
+      const double dx = points[a + win - 1].x - points[a].x,
+                   dy = points[a + win - 1].y - points[a].y;
       if (std::sqrt(dx * dx + dy * dy) >= params_.min_straightness * (win - 1))
         for (int i = a; i < a + win; ++i) straight_points_[i] = 1;
     }
@@ -301,7 +339,8 @@ class wire_triangulation {
         for (int dy = -r; dy <= r; ++dy)
           for (int dx = -r; dx <= r; ++dx) {
             const int px = x + dx, py = y + dy;
-            if (px < 0 || py < 0 || px >= width_ || py >= height_ || dx * dx + dy * dy > r * r) continue;
+            if (px < 0 || py < 0 || px >= width_ || py >= height_ || dx * dx + dy * dy > r * r)
+              continue;
             if (!inside_wire(px, py)) continue;
             if (d > painted_wires_(px, py)) painted_wires_(px, py) = d;
           }
@@ -335,8 +374,8 @@ class wire_triangulation {
   // per chain point and disparity: the matching costs, then (once the sweeps have read them)
   // the sums of the two sweeps
   float* chain_costs_ = nullptr;
-  float* forward_sums_ = nullptr;   // 1-D SGM from the chain's first point
-  float* backward_sums_ = nullptr;  // and from its last
+  float* forward_sums_ = nullptr;            // 1-D SGM from the chain's first point
+  float* backward_sums_ = nullptr;           // and from its last
   std::uint8_t* straight_points_ = nullptr;  // per chain point: 1 where the chain runs straight
   int matched_ = 0;
 };
