@@ -65,7 +65,9 @@ function(tristereo_add_arch_test name)
   endforeach()
 endfunction()
 
-tristereo_add_arch_test(stages SOURCES stages_test.cpp)
+tristereo_add_arch_test(stages SOURCES simd_ops_test.cpp census_transform_test.cpp cost_volume_test.cpp
+                        path_aggregation_test.cpp sgm_strips_test.cpp winner_takes_all_test.cpp
+                        cost_upsampling_test.cpp binocular_test.cpp)
 
 # Stages that land through their own files (each guarded so that a missing one is no error).
 foreach(part polarization wires)

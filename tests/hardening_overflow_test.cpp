@@ -1,9 +1,9 @@
-// Overflow at the worst case, through the whole pipeline (issue 9). stages_test.cpp shows that
-// the SGM stage alone reaches its bound 8 (max cost + P2) without overflowing 16 bits; here the
-// costs come from the census pipeline itself: 3 pyramid levels with the largest level weights
-// (census bits x the sum of the weights at most 255), 8 paths, N = 256 and the largest P2 that
-// construction accepts (exact sums; compact sums take P2 <= 254 and saturate their bytes
-// instead), on scenes where every census bit differs:
+// Overflow at the worst case, through the whole pipeline (issue 9). path_aggregation_test.cpp
+// shows that the SGM stage alone reaches its bound 8 (max cost + P2) without overflowing 16
+// bits; here the costs come from the census pipeline itself: 3 pyramid levels with the largest
+// level weights (census bits x the sum of the weights at most 255), 8 paths, N = 256 and the
+// largest P2 that construction accepts (exact sums; compact sums take P2 <= 254 and saturate
+// their bytes instead), on scenes where every census bit differs:
 //   - "free disparity": right = left, so d = 0 costs nothing while every d > x has no partner
 //     pixel and costs the maximum at every level: the path costs climb to max cost + P2 and the
 //     total to its bound, 8 (max cost + P2) < 65535;

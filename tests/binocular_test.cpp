@@ -1,0 +1,128 @@
+// The binocular pipeline against the composed scalar references (census, hierarchy, SGM,
+// selection), bit for bit (stages_<arch>).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include <tristereo/tristereo.hpp>
+
+#include "arch.hpp"
+#include "reference/census.hpp"
+#include "reference/hierarchy.hpp"
+#include "reference/random.hpp"
+#include "reference/selection.hpp"
+#include "reference/sgm.hpp"
+#include "stage_checks.hpp"
+
+namespace {
+
+// The whole cost of the pipeline, by the references: each level's census costs, weighted, added
+// coarse to fine.
+reference::volume hierarchical_cost(const reference::grey& left, const reference::grey& right, int window_w,
+                                    int window_h, int bits, int n, int levels, const matcher_parameters& p) {
+  std::vector<reference::volume> v;
+  reference::grey l = left, r = right;
+  for (int level = 0; level < levels; ++level) {
+    if (level > 0) {
+      l = reference::downsample(l);
+      r = reference::downsample(r);
+      n = coarser_disparities(n);
+    }
+    reference::volume c{l.w, l.h, n, reference::horizontal_cost(reference::census(l.view(), window_w, window_h),
+                                                                 reference::census(r.view(), window_w, window_h), l.w,
+                                                                 l.h, n, bits)};
+    for (int& e : c.c) e *= p.level_weights[level];
+    v.push_back(std::move(c));
+  }
+  for (int level = levels - 2; level >= 0; --level)
+    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1], v[static_cast<std::size_t>(level)],
+                             p.upsample.disparity == disparity_interpolation::paper,
+                             p.upsample.spatial == spatial_interpolation::bilinear);
+  return v[0];
+}
+
+template <class Window, int Paths, int Levels>
+void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p, std::uint64_t seed) {
+  // a textured random image and a shifted, re-noised copy, so that matching has a real answer
+  std::vector<std::uint8_t> ls, rs;
+  const auto left = reference::random_image(ls, w, h, stride, seed, 200);
+  const auto right = reference::random_image(rs, w, h, stride, seed + 1, 200);
+  reference::rng r(seed + 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int shift = x < w / 2 ? 3 : 7;
+      if (x + shift < w && r.uniform(0, 9) != 0) right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
+    }
+  binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);
+  REQUIRE(m.state().ok());
+  image<float> out(w, h);
+  REQUIRE(m.compute(left, right, out.view()).ok());
+  image<std::int16_t> fixed(w, h);
+  REQUIRE(m.compute(left, right, fixed.view()).ok());
+
+  const auto cost = hierarchical_cost(reference::to_grey(left), reference::to_grey(right), Window::width,
+                                      Window::height, Window::bits, p.disparities, Levels, p);
+  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
+                                  p.penalties.adaptive_scale, left, !p.exact_sums);
+  const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+  long mismatches = 0, fixed_mismatches = 0, valid = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float e = expected[static_cast<std::size_t>(y) * w + x];
+      const float g = out(x, y);
+      mismatches += std::memcmp(&e, &g, sizeof e) != 0;
+      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16)) : invalid_fixed_disparity;
+      fixed_mismatches += fixed(x, y) != fe;
+      valid += std::isfinite(e);
+    }
+  INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels << " levels, " << w << "x" << h
+                     << " N = " << p.disparities);
+  CHECK(mismatches == 0);
+  CHECK(fixed_mismatches == 0);
+  CHECK(valid > 0);
+}
+
+}  // namespace
+
+TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline]") {
+  TRISTEREO_REQUIRE_CPU();
+  // compact sums (the default: saturating byte paths, averaged forward sums) and exact ones
+  for (bool exact : {false, true}) {
+    INFO((exact ? "exact" : "compact") << " sums");
+    matcher_parameters p;
+    p.exact_sums = exact;
+    p.disparities = 16;
+    check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 1);
+    check_pipeline<census_9x7, 8, 3>(61, 29, 64, p, 11);
+    p.disparities = 1;
+    check_pipeline<census_5x5, 4, 1>(7, 3, 7, p, 2);
+    check_pipeline<census_5x5, 4, 3>(7, 3, 7, p, 12);
+    p.disparities = 17;
+    p.penalties = {7, 90, 16};
+    p.uniqueness = 0.1f;
+    p.lr_tolerance = 1;
+    check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 3);
+    p.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
+    p.level_weights[1] = 2;
+    check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 13);
+    p.disparities = 33;
+    p.subpixel = false;
+    p.lr_tolerance = 0;
+    p.upsample = {disparity_interpolation::unbiased, spatial_interpolation::bilinear};
+    p.level_weights[0] = 2;
+    p.level_weights[1] = 1;
+    check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
+    // the sweep's pixel loops with the vector count fixed at compile time (1, 2 and 4 vectors
+    // a pixel, depending on the arch) and the general one
+    p = matcher_parameters{};
+    p.exact_sums = exact;
+    for (int n : {100, 200}) {
+      p.disparities = n;
+      check_pipeline<census_9x7, 8, 1>(230, 6, 256, p, 5 + static_cast<std::uint64_t>(n));
+    }
+  }
+}
