@@ -22,8 +22,9 @@ namespace {
 
 // The whole cost of the pipeline, by the references: each level's census costs, weighted, added
 // coarse to fine.
-reference::volume hierarchical_cost(const reference::grey& left, const reference::grey& right, int window_w,
-                                    int window_h, int bits, int n, int levels, const matcher_parameters& p) {
+reference::volume hierarchical_cost(const reference::grey& left, const reference::grey& right,
+                                    int window_w, int window_h, int bits, int n, int levels,
+                                    const matcher_parameters& p) {
   std::vector<reference::volume> v;
   reference::grey l = left, r = right;
   for (int level = 0; level < levels; ++level) {
@@ -32,21 +33,24 @@ reference::volume hierarchical_cost(const reference::grey& left, const reference
       r = reference::downsample(r);
       n = coarser_disparities(n);
     }
-    reference::volume c{l.w, l.h, n, reference::horizontal_cost(reference::census(l.view(), window_w, window_h),
-                                                                 reference::census(r.view(), window_w, window_h), l.w,
-                                                                 l.h, n, bits)};
+    reference::volume c{l.w, l.h, n,
+                        reference::horizontal_cost(reference::census(l.view(), window_w, window_h),
+                                                   reference::census(r.view(), window_w, window_h),
+                                                   l.w, l.h, n, bits)};
     for (int& e : c.c) e *= p.level_weights[level];
     v.push_back(std::move(c));
   }
   for (int level = levels - 2; level >= 0; --level)
-    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1], v[static_cast<std::size_t>(level)],
+    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1],
+                             v[static_cast<std::size_t>(level)],
                              p.upsample.disparity == disparity_interpolation::paper,
                              p.upsample.spatial == spatial_interpolation::bilinear);
   return v[0];
 }
 
 template <class Window, int Paths, int Levels>
-void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p, std::uint64_t seed) {
+void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p,
+                    std::uint64_t seed) {
   // a textured random image and a shifted, re-noised copy, so that matching has a real answer
   std::vector<std::uint8_t> ls, rs;
   const auto left = reference::random_image(ls, w, h, stride, seed, 200);
@@ -55,7 +59,8 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int shift = x < w / 2 ? 3 : 7;
-      if (x + shift < w && r.uniform(0, 9) != 0) right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
+      if (x + shift < w && r.uniform(0, 9) != 0)
+        right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
     }
   binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);
   REQUIRE(m.state().ok());
@@ -64,23 +69,26 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   image<std::int16_t> fixed(w, h);
   REQUIRE(m.compute(left, right, fixed.view()).ok());
 
-  const auto cost = hierarchical_cost(reference::to_grey(left), reference::to_grey(right), Window::width,
-                                      Window::height, Window::bits, p.disparities, Levels, p);
-  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
-                                  p.penalties.adaptive_scale, left, !p.exact_sums);
-  const auto expected = reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+  const auto cost =
+      hierarchical_cost(reference::to_grey(left), reference::to_grey(right), Window::width,
+                        Window::height, Window::bits, p.disparities, Levels, p);
+  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
+                                  p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
+  const auto expected =
+      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
   long mismatches = 0, fixed_mismatches = 0, valid = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float e = expected[static_cast<std::size_t>(y) * w + x];
       const float g = out(x, y);
       mismatches += std::memcmp(&e, &g, sizeof e) != 0;
-      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16)) : invalid_fixed_disparity;
+      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16))
+                                               : invalid_fixed_disparity;
       fixed_mismatches += fixed(x, y) != fe;
       valid += std::isfinite(e);
     }
-  INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels << " levels, " << w << "x" << h
-                     << " N = " << p.disparities);
+  INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels
+                     << " levels, " << w << "x" << h << " N = " << p.disparities);
   CHECK(mismatches == 0);
   CHECK(fixed_mismatches == 0);
   CHECK(valid > 0);

@@ -24,8 +24,10 @@ void check_census(const size_case& s, std::uint64_t seed) {
     const census_image c = census_of<Window>(img, mirrored);
     long mismatches = 0;
     for (int y = 0; y < s.h; ++y)
-      for (int x = 0; x < s.w; ++x) mismatches += c.view().code(x, y) != expected[static_cast<std::size_t>(y) * s.w + x];
-    INFO(Window::width << "x" << Window::height << " on " << s.w << "x" << s.h << (mirrored ? " mirrored" : ""));
+      for (int x = 0; x < s.w; ++x)
+        mismatches += c.view().code(x, y) != expected[static_cast<std::size_t>(y) * s.w + x];
+    INFO(Window::width << "x" << Window::height << " on " << s.w << "x" << s.h
+                       << (mirrored ? " mirrored" : ""));
     CHECK(mismatches == 0);
   }
 }
@@ -46,5 +48,6 @@ TEST_CASE("census transform equals the scalar reference", "[census]") {
   const auto expected = reference::census(flat, 9, 7);
   const census_image c = census_of<census_9x7>(flat, false);
   for (int y = 0; y < 13; ++y)
-    for (int x = 0; x < 45; ++x) REQUIRE(c.view().code(x, y) == expected[static_cast<std::size_t>(y) * 45 + x]);
+    for (int x = 0; x < 45; ++x)
+      REQUIRE(c.view().code(x, y) == expected[static_cast<std::size_t>(y) * 45 + x]);
 }

@@ -16,7 +16,8 @@
 TEST_CASE("coarse-to-fine cost upsampling equals the scalar reference", "[hierarchy]") {
   TRISTEREO_REQUIRE_CPU();
   reference::rng r(31);
-  for (const auto& s : {size_case{1, 1, 1}, size_case{7, 3, 7}, size_case{33, 17, 33}, size_case{64, 9, 64}})
+  for (const auto& s :
+       {size_case{1, 1, 1}, size_case{7, 3, 7}, size_case{33, 17, 33}, size_case{64, 9, 64}})
     for (int n : {1, 2, 15, 16, 17, 64, 129})
       for (bool paper : {false, true})
         for (bool bilinear : {false, true}) {
@@ -24,8 +25,10 @@ TEST_CASE("coarse-to-fine cost upsampling equals the scalar reference", "[hierar
           cost_volume<std::uint8_t> coarse, fine;
           REQUIRE(coarse.resize(cw, ch, cn, padded_disparities<std::uint8_t, A>(cn)).ok());
           REQUIRE(fine.resize(s.w, s.h, n, padded_disparities<std::uint8_t, A>(n)).ok());
-          reference::volume rc{cw, ch, cn, std::vector<int>(static_cast<std::size_t>(cw) * ch * cn)};
-          reference::volume rf{s.w, s.h, n, std::vector<int>(static_cast<std::size_t>(s.w) * s.h * n)};
+          reference::volume rc{cw, ch, cn,
+                               std::vector<int>(static_cast<std::size_t>(cw) * ch * cn)};
+          reference::volume rf{s.w, s.h, n,
+                               std::vector<int>(static_cast<std::size_t>(s.w) * s.h * n)};
           for (int y = 0; y < ch; ++y)
             for (int x = 0; x < cw; ++x)
               for (int d = 0; d < coarse.view().pixel_stride; ++d) {
@@ -40,16 +43,19 @@ TEST_CASE("coarse-to-fine cost upsampling equals the scalar reference", "[hierar
                 fine.view().at(x, y)[d] = static_cast<std::uint8_t>(v);
                 rf.at(x, y, d) = v;
               }
-          std::vector<std::uint8_t> scratch(upsampling_scratch_bytes(coarse.view().pixel_stride) + 64);
-          const upsampling mode{paper ? disparity_interpolation::paper : disparity_interpolation::unbiased,
-                                bilinear ? spatial_interpolation::bilinear : spatial_interpolation::nearest};
+          std::vector<std::uint8_t> scratch(upsampling_scratch_bytes(coarse.view().pixel_stride) +
+                                            64);
+          const upsampling mode{
+              paper ? disparity_interpolation::paper : disparity_interpolation::unbiased,
+              bilinear ? spatial_interpolation::bilinear : spatial_interpolation::nearest};
           REQUIRE(add_upsampled<A>(coarse, fine.view(), mode, scratch.data()).ok());
           reference::add_upsampled(rc, rf, paper, bilinear);
           long mismatches = 0;
           for (int y = 0; y < s.h; ++y)
             for (int x = 0; x < s.w; ++x)
               for (int d = 0; d < n; ++d) mismatches += fine.view().at(x, y)[d] != rf.at(x, y, d);
-          INFO(s.w << "x" << s.h << " N = " << n << (paper ? " paper" : " unbiased") << (bilinear ? " bilinear" : " nearest"));
+          INFO(s.w << "x" << s.h << " N = " << n << (paper ? " paper" : " unbiased")
+                   << (bilinear ? " bilinear" : " nearest"));
           CHECK(mismatches == 0);
         }
 }

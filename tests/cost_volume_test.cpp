@@ -26,14 +26,15 @@ void check_cost(const size_case& s, int n, std::uint64_t seed) {
   cost_volume<std::uint8_t> volume;
   REQUIRE(volume.resize(s.w, s.h, n, n8).ok());
   REQUIRE(horizontal_cost<Window, A>(base.view(), partner.view(), volume.view()).ok());
-  const auto expected = reference::horizontal_cost(reference::census(left, Window::width, Window::height),
-                                                   reference::census(right, Window::width, Window::height), s.w, s.h, n,
-                                                   Window::bits);
+  const auto expected = reference::horizontal_cost(
+      reference::census(left, Window::width, Window::height),
+      reference::census(right, Window::width, Window::height), s.w, s.h, n, Window::bits);
   long mismatches = 0;
   for (int y = 0; y < s.h; ++y)
     for (int x = 0; x < s.w; ++x)
       for (int d = 0; d < n; ++d)
-        mismatches += volume.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * s.w + x) * n + d];
+        mismatches +=
+            volume.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * s.w + x) * n + d];
   INFO(Window::width << "x" << Window::height << " on " << s.w << "x" << s.h << ", N = " << n);
   CHECK(mismatches == 0);
 }

@@ -28,16 +28,19 @@ void check_sgm(int w, int h, int n, int max_cost, const sgm_penalties& pen, std:
   aligned_buffer memory(aggregation_workspace_bytes<Paths, A>(w, n, pen, max_cost));
   workspace ws(memory.data(), memory.size());
   REQUIRE(aggregate_paths<Paths, A>(costs, guide, pen, max_cost, sum.view(), ws).ok());
-  const auto expected = reference::sgm(flat, w, h, n, Paths, pen.p1, pen.p2, pen.adaptive_scale, guide);
+  const auto expected =
+      reference::sgm(flat, w, h, n, Paths, pen.p1, pen.p2, pen.adaptive_scale, guide);
   long mismatches = 0, padding = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       for (int d = 0; d < n; ++d)
-        mismatches += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
-      for (int d = n; d < sum.view().pixel_stride; ++d) padding += sum.view().at(x, y)[d] != no_cost;
+        mismatches +=
+            sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+      for (int d = n; d < sum.view().pixel_stride; ++d)
+        padding += sum.view().at(x, y)[d] != no_cost;
     }
-  INFO(Paths << " paths, " << w << "x" << h << ", N = " << n << ", P1 " << pen.p1 << ", P2 " << pen.p2 << ", adaptive "
-             << pen.adaptive_scale);
+  INFO(Paths << " paths, " << w << "x" << h << ", N = " << n << ", P1 " << pen.p1 << ", P2 "
+             << pen.p2 << ", adaptive " << pen.adaptive_scale);
   CHECK(mismatches == 0);
   CHECK(padding == 0);
 }

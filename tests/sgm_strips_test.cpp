@@ -36,7 +36,10 @@ struct strip_scene {
   image_view<const std::uint8_t> guide;
   std::vector<long> expected;
   strip_scene(int w_, int h_, int n_, std::uint64_t seed)
-      : w(w_), h(h_), n(n_), costs(random_costs(w, h, n, max_cost, seed, flat)),
+      : w(w_),
+        h(h_),
+        n(n_),
+        costs(random_costs(w, h, n, max_cost, seed, flat)),
         guide(reference::random_image(guide_storage, w, h, w, seed + 1)),
         expected(reference::sgm(flat, w, h, n, 8, pen.p1, pen.p2, pen.adaptive_scale, guide)) {}
   // S_f and S in one volume, and per row and strip what a test records: the pixels of the
@@ -47,12 +50,16 @@ struct strip_scene {
     const cost_volume_view<std::uint16_t> sum;
     std::vector<int>* spans = nullptr;  // [y][strip][2]
     std::vector<int>* doer = nullptr;   // [y][strip]
-    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride, int strip) const noexcept {
+    void cost(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride,
+              int strip) const noexcept {
       if (doer) (*doer)[static_cast<std::size_t>(y) * most + strip] = current_item;
-      std::memcpy(out, costs.at(x0, y), static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
+      std::memcpy(out, costs.at(x0, y),
+                  static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(stride));
     }
     const std::uint8_t* guide(int y) const noexcept { return base.row(y); }
-    std::uint8_t* forward(int y) const noexcept { return reinterpret_cast<std::uint8_t*>(sum.row(y)); }
+    std::uint8_t* forward(int y) const noexcept {
+      return reinterpret_cast<std::uint8_t*>(sum.row(y));
+    }
     std::uint16_t* total(int y, int) const noexcept { return sum.row(y); }
     void row_done(int y, int x0, int x1, int strip) const noexcept {
       if (!spans) return;
@@ -60,10 +67,13 @@ struct strip_scene {
       (*spans)[(static_cast<std::size_t>(y) * most + strip) * 2 + 1] = x1;
     }
   };
-  source source_for(const cost_volume<std::uint16_t>& sum) const { return {costs.view(), guide, sum.view()}; }
+  source source_for(const cost_volume<std::uint16_t>& sum) const {
+    return {costs.view(), guide, sum.view()};
+  }
   // an aggregation for this many strips, bound to memory; sum sized for it and zeroed (rows
   // no strip did would keep an earlier run's values)
-  void prepare(path_aggregation<8, A>& sgm, int strips, aligned_buffer& memory, cost_volume<std::uint16_t>& sum) const {
+  void prepare(path_aggregation<8, A>& sgm, int strips, aligned_buffer& memory,
+               cost_volume<std::uint16_t>& sum) const {
     REQUIRE(sgm.configure(w, n, pen, max_cost, strips).ok());
     REQUIRE(sgm.strips_for(strips) == strips);
     REQUIRE(memory.reset(aggregation_workspace_bytes<8, A>(w, n, pen, max_cost, strips)));
@@ -74,20 +84,24 @@ struct strip_scene {
   }
   void clear(cost_volume<std::uint16_t>& sum) const {
     for (int y = 0; y < h; ++y)
-      std::memset(sum.view().row(y), 0, static_cast<std::size_t>(w) * static_cast<std::size_t>(sum.view().pixel_stride) * 2);
+      std::memset(
+          sum.view().row(y), 0,
+          static_cast<std::size_t>(w) * static_cast<std::size_t>(sum.view().pixel_stride) * 2);
   }
   long mismatches(const cost_volume<std::uint16_t>& sum) const {
     long m = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        for (int d = 0; d < n; ++d) m += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
+        for (int d = 0; d < n; ++d)
+          m += sum.view().at(x, y)[d] != expected[(static_cast<std::size_t>(y) * w + x) * n + d];
     return m;
   }
 };
 
 }  // namespace
 
-TEST_CASE("SGM in column strips on several threads equals the reference, wherever the borders go", "[sgm][threads]") {
+TEST_CASE("SGM in column strips on several threads equals the reference, wherever the borders go",
+          "[sgm][threads]") {
   TRISTEREO_REQUIRE_CPU();
   // A sweep split into strips that run as a wavefront, with borders that move every row
   // (wander) or where the threads' timing puts them (adaptive): S must not change, every row
@@ -108,7 +122,8 @@ TEST_CASE("SGM in column strips on several threads equals the reference, whereve
       src.spans = &spans;
       thread_pool pool(threads);
       for (int round = 0; round < 4; ++round) {  // races, if any, get several chances
-        INFO((borders == strip_borders::wander ? "wander" : "adaptive") << ", " << threads << " threads, round " << round);
+        INFO((borders == strip_borders::wander ? "wander" : "adaptive")
+             << ", " << threads << " threads, round " << round);
         sgm.sweep<+1>(h, pixel_stride, src, pool, threads);
         sgm.sweep<-1>(h, pixel_stride, src, pool, threads);
         CHECK(scene.mismatches(sum) == 0);
@@ -131,7 +146,8 @@ TEST_CASE("SGM in column strips on several threads equals the reference, whereve
     }
 }
 
-TEST_CASE("SGM strips finish and equal the reference when a strip's thread starts late or never", "[sgm][threads]") {
+TEST_CASE("SGM strips finish and equal the reference when a strip's thread starts late or never",
+          "[sgm][threads]") {
   TRISTEREO_REQUIRE_CPU();
   // A strip kept waiting does the row it waits for when no thread has begun it: to the right
   // (inside its row) and to the left (before its row). The executors below leave strips
@@ -145,7 +161,8 @@ TEST_CASE("SGM strips finish and equal the reference when a strip's thread start
     aligned_buffer memory;
     cost_volume<std::uint16_t> sum;
     scene.prepare(sgm, strips, memory, sum);
-    std::vector<int> forward_doer(static_cast<std::size_t>(h) * most), backward_doer(forward_doer.size());
+    std::vector<int> forward_doer(static_cast<std::size_t>(h) * most),
+        backward_doer(forward_doer.size());
     // rows of strip s that another strip's item did, in the forward and the backward sweep
     auto done_by_others = [&](const std::vector<int>& doer, int s) {
       int rows = 0;

@@ -48,7 +48,8 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
     }
     {
       alignas(64) std::uint8_t small[64], got8[64];
-      for (auto& v : small) v = static_cast<std::uint8_t>(trial % 2 ? r.next() : 200 + r.uniform(0, 8));
+      for (auto& v : small)
+        v = static_cast<std::uint8_t>(trial % 2 ? r.next() : 200 + r.uniform(0, 8));
       const b8 vs = b8::load_aligned(small);
       std::uint8_t m8 = small[0];
       for (int i = 0; i < n8; ++i) m8 = small[i] < m8 ? small[i] : m8;
@@ -86,9 +87,10 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
       // near the top of the range too, where the word sums wrap
       alignas(64) std::uint8_t terms[5][64];
       for (auto& t : terms)
-        for (auto& v : t) v = static_cast<std::uint8_t>(trial % 3 == 0 ? 255 - r.uniform(0, 3) : r.next());
-      const b8 paths[4] = {b8::load_aligned(terms[0]), b8::load_aligned(terms[1]), b8::load_aligned(terms[2]),
-                           b8::load_aligned(terms[3])};
+        for (auto& v : t)
+          v = static_cast<std::uint8_t>(trial % 3 == 0 ? 255 - r.uniform(0, 3) : r.next());
+      const b8 paths[4] = {b8::load_aligned(terms[0]), b8::load_aligned(terms[1]),
+                           b8::load_aligned(terms[2]), b8::load_aligned(terms[3])};
       simd::widening_sum<2>(paths, b8::load_aligned(terms[4]), lo, hi);
       lo.store_aligned(low);
       hi.store_aligned(high);
@@ -100,7 +102,8 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
       simd::widening_sum<0>(two, b8(std::uint8_t{0}), lo, hi);
       lo.store_aligned(low);
       hi.store_aligned(high);
-      for (int i = 0; i < n8; ++i) REQUIRE((i < n16 ? low[i] : high[i - n16]) == terms[0][i] + terms[1][i]);
+      for (int i = 0; i < n8; ++i)
+        REQUIRE((i < n16 ? low[i] : high[i - n16]) == terms[0][i] + terms[1][i]);
     }
     int first = -1;
     for (int i = 0; i < n16 && first < 0; ++i)
@@ -133,7 +136,8 @@ TEST_CASE("simd operations equal their scalar definitions and the generic fallba
     }
     {
       alignas(64) std::uint16_t wide[64];
-      for (int i = 0; i < 64; ++i) wide[i] = static_cast<std::uint16_t>(r.uniform(0, trial % 3 == 0 ? 300 : 255));
+      for (int i = 0; i < 64; ++i)
+        wide[i] = static_cast<std::uint16_t>(r.uniform(0, trial % 3 == 0 ? 300 : 255));
       const b16 lo = b16::load_aligned(wide), hi = b16::load_aligned(wide + n16);
       simd::narrow<A>(lo, hi).store_aligned(got);
       simd::kernel::narrow<A>(lo, hi, xsimd::generic{}).store_aligned(gen8);
