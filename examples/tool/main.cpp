@@ -202,10 +202,15 @@ status run_wires(const match_config& c, image_view<const std::uint8_t> base,
   return s;
 }
 
-int cmd_match(const std::vector<std::string>& args) {
-  arguments a(
-      "match",
-      "Match a rectified base and right image (and optionally a top image) into a disparity map.");
+// Sets error and returns false: the steps below report this way, and their command fail()s
+// with the message.
+bool refuse(std::string& error, const std::string& message) {
+  error = message;
+  return false;
+}
+
+// The options of match, in the order --help lists them.
+void declare_match_options(arguments& a) {
   a.set_group("Files");
   a.add_text("--left", "FILE",
              "base image (PNG, PGM or PPM, 8 or 16 bit); required unless --polar-raw");
@@ -242,151 +247,235 @@ int cmd_match(const std::vector<std::string>& args) {
       "--timing\n"
       "(--timing keeps stdout pure JSON lines). Errors: one line on stderr, exit status 2, no "
       "output file.");
+}
+
+// Everything that can be refused before a file is read, in a fixed order so that the same
+// mistake always gives the same message; c gets the matching and polarization settings.
+bool check_match_options(const arguments& a, match_config& c, std::string& error) {
+  if (!read_match_config(a, true, c, error)) return false;
+  if (!a.has("--wires") &&
+      (a.has("--wire-prob-left") || a.has("--wire-prob-right") || a.has("--wire-prob-top")))
+    return refuse(error, "--wire-prob-left/-right/-top need --wires");
+  if (a.has("--wire-prob-top") && !a.has("--top"))
+    return refuse(error, "--wire-prob-top needs --top");
+  const bool polar = a.has("--polar-raw");
+  if (polar && a.has("--left"))
+    return refuse(error, "--polar-raw replaces --left: give one of them");
+  if (!polar && !a.has("--left"))
+    return refuse(error, "missing --left B.png (or --polar-raw P.png)");
+  if (!polar && (a.has("--dolp") || a.has("--polar-pattern") || a.has("--polar-bits") ||
+                 a.has("--no-plane-fill")))
+    return refuse(error,
+                  "--dolp, --polar-pattern, --polar-bits and --no-plane-fill need --polar-raw");
+  if (a.has("--dolp") && !ends_with(a.get("--dolp"), ".png"))
+    return refuse(error, "--dolp must name a .png file, got '" + a.get("--dolp") + "'");
+  if (polar && !read_polar_config(a, c, error)) return false;
+  if (!a.has("--right")) return refuse(error, "missing --right R.png");
+  if (!a.has("--output")) return refuse(error, "missing --output disp.pfm");
+  const std::string output = a.get("--output"), colour = a.get("--color");
+  if (!ends_with(output, ".pfm"))
+    return refuse(error, "--output must name a .pfm file, got '" + output + "'");
+  if (a.has("--color") && !ends_with(colour, ".png"))
+    return refuse(error, "--color must name a .png file, got '" + colour + "'");
+  if (a.has("--legend") && !a.has("--color"))
+    return refuse(error, "--legend needs --color FILE.png");
+  return true;
+}
+
+std::string size_text(int w, int h) {
+  return std::to_string(w) + "x" + std::to_string(h);
+}
+
+// match's input images; width and height are the base's (the mosaic's with --polar-raw).
+struct match_images {
+  bool polar = false;
+  image<std::uint8_t> left, right, top;  // left: empty with --polar-raw; top: without --top
+  decoded raw;                           // the mosaic, with --polar-raw
+  int width = 0, height = 0;
+};
+
+// The mosaic's checks; c.mosaic.bits gets its default from the file when not given.
+bool load_polar_raw(const arguments& a, match_config& c, decoded& raw, std::string& error) {
+  if (status s = load_image(a.get("--polar-raw"), raw); !s)
+    return refuse(error, "cannot read '" + a.get("--polar-raw") + "': " + s.message());
+  if (c.mosaic.bits == 0)
+    c.mosaic.bits = raw.bits == 8 ? 8 : 12;  // 16-bit PNGs carry 12-bit sensors by default
+  if (raw.significant_bits > c.mosaic.bits)
+    return refuse(error, "--polar-raw has samples of " + std::to_string(raw.significant_bits) +
+                             " bits but --polar-bits is " + std::to_string(c.mosaic.bits));
+  if (raw.grey.width() % 2 != 0 || raw.grey.height() % 2 != 0)
+    return refuse(error, "--polar-raw mosaic must have an even width and height, got " +
+                             size_text(raw.grey.width(), raw.grey.height()));
+  return true;
+}
+
+// One 8-bit image that must have the base's size; base_option names the base in the message.
+bool load_same_size(const arguments& a, const std::string& option, const std::string& base_option,
+                    int width, int height, image<std::uint8_t>& out, std::string& error) {
+  if (status s = load_grey8(a.get(option), out); !s)
+    return refuse(error, "cannot read '" + a.get(option) + "': " + s.message());
+  if (out.width() != width || out.height() != height)
+    return refuse(error, base_option + " is " + size_text(width, height) + " but " + option +
+                             " is " + size_text(out.width(), out.height()));
+  return true;
+}
+
+// Reads the base, right and top images; a top image makes c trinocular.
+bool load_match_images(const arguments& a, match_config& c, match_images& in, std::string& error) {
+  in.polar = a.has("--polar-raw");
+  if (in.polar) {
+    if (!load_polar_raw(a, c, in.raw, error)) return false;
+  } else if (status s = load_grey8(a.get("--left"), in.left); !s) {
+    return refuse(error, "cannot read '" + a.get("--left") + "': " + s.message());
+  }
+  in.width = in.polar ? in.raw.grey.width() : in.left.width();
+  in.height = in.polar ? in.raw.grey.height() : in.left.height();
+  const std::string base_option = in.polar ? "--polar-raw" : "--left";
+  if (!load_same_size(a, "--right", base_option, in.width, in.height, in.right, error))
+    return false;
+  if (a.has("--top")) {
+    if (!load_same_size(a, "--top", base_option, in.width, in.height, in.top, error)) return false;
+    c.cameras = 3;
+  }
+  return true;
+}
+
+// What the matcher leaves for the wires and the output files.
+struct match_result {
+  image<float> disparity;
+  double ms = 0;                        // the last run's
+  image<std::uint8_t> polar_intensity;  // with --polar-raw: the base image the wires see
+  std::string dolp_png;                 // with --dolp
+};
+
+// The polarized pipeline's degree of linear polarization as an 8-bit grey PNG.
+std::string dolp_png(const any_polarized& matcher, int w, int h) {
+  const image_view<const float> d = matcher.dolp();
+  std::vector<std::uint8_t> grey(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      grey[static_cast<std::size_t>(y) * w + x] =
+          static_cast<std::uint8_t>(std::lround(255.0f * d(x, y)));
+  return encode_png(grey.data(), w, h, 1);
+}
+
+// --repeat runs of the polarized pipeline, each with a JSON line under --timing.
+bool run_polarized(const arguments& a, const match_config& c, const match_images& in,
+                   match_result& r, std::string& error) {
+  const long repeat = a.get_int("--repeat", 1);
+  status st;
+  auto matcher = make_polarized(c, in.width, in.height, st);
+  if (!matcher) return refuse(error, st.message());
+  for (long run = 1; run <= repeat; ++run) {
+    if (status s = matcher->compute(in.raw.grey.view(), in.right.view(), in.top.view(),
+                                    r.disparity.view());
+        !s)
+      return refuse(error, s.message());
+    const polarized_timing& t = matcher->timing();
+    r.ms = t.total;
+    if (a.has("--timing"))
+      print_json_line({{"run", run},
+                       {"width", in.width},
+                       {"height", in.height},
+                       {"disparities", c.parameters.disparities},
+                       {"cameras", c.cameras},
+                       {"demosaic_ms", json_number(t.demosaic, 3)},
+                       {"match_ms", json_number(t.match, 3)},
+                       {"plane_fill_ms", json_number(t.fill, 3)},
+                       {"total_ms", json_number(t.total, 3)},
+                       {"specular_regions", matcher->regions()},
+                       {"filled_regions", matcher->filled_regions()}});
+  }
+  r.polar_intensity = intensity_of(*matcher);
+  if (a.has("--dolp")) r.dolp_png = dolp_png(*matcher, in.width, in.height);
+  return true;
+}
+
+// --repeat runs of the dense matcher, each with a JSON line under --timing.
+bool run_dense(const arguments& a, const match_config& c, const match_images& in, match_result& r,
+               std::string& error) {
+  const long repeat = a.get_int("--repeat", 1);
+  status st;
+  auto matcher = make_matcher(c, in.width, in.height, st);
+  if (!matcher) return refuse(error, st.message());
+  for (long run = 1; run <= repeat; ++run) {
+    if (status s =
+            matcher->compute(in.left.view(), in.right.view(), in.top.view(), r.disparity.view());
+        !s)
+      return refuse(error, s.message());
+    r.ms = matcher->timing().total;
+    if (a.has("--timing"))
+      print_timing(static_cast<int>(run), in.width, in.height, c, matcher->timing());
+  }
+  return true;
+}
+
+// --wires: the given probability maps (each the images' size), then the triangulation merged
+// into the disparity; its time counts in r.ms.
+bool match_wires(const arguments& a, const match_config& c, const match_images& in, match_result& r,
+                 std::string& error) {
+  image<std::uint8_t> maps[3];
+  image_view<const std::uint8_t> probabilities[3];
+  const char* names[3] = {"--wire-prob-left", "--wire-prob-right", "--wire-prob-top"};
+  for (int k = 0; k < 3; ++k) {
+    if (!a.has(names[k])) continue;
+    if (status s = load_grey8(a.get(names[k]), maps[k]); !s)
+      return refuse(error, "cannot read '" + a.get(names[k]) + "': " + s.message());
+    if (maps[k].width() != in.width || maps[k].height() != in.height)
+      return refuse(error, std::string(names[k]) + " is " +
+                               size_text(maps[k].width(), maps[k].height()) +
+                               " but the images are " + size_text(in.width, in.height));
+    probabilities[k] = maps[k].view();
+  }
+  long wire_pixels = 0;
+  const image_view<const std::uint8_t> base = in.polar ? r.polar_intensity.view() : in.left.view();
+  if (status s = run_wires(c, base, in.right.view(), in.top.view(), probabilities,
+                           r.disparity.view(), wire_pixels, r.ms);
+      !s)
+    return refuse(error, std::string("wires: ") + s.message());
+  if (a.has("--timing")) print_json_line({{"wire_pixels", wire_pixels}});
+  return true;
+}
+
+// The PFM, the colour PNG and the DoLP PNG together (all or none), then the summary line.
+bool write_match_outputs(const arguments& a, const match_config& c, const match_images& in,
+                         const match_result& r, std::string& error) {
+  const std::string output = a.get("--output"), colour = a.get("--color");
+  outputs out;
+  out.add(output, io::encode_pfm(r.disparity.view()));
+  if (a.has("--color"))
+    out.add(colour, colour_png(r.disparity, c.parameters.disparities, a.has("--legend")));
+  if (a.has("--dolp")) out.add(a.get("--dolp"), r.dolp_png);
+  if (!out.commit(error)) return false;
+  if (!a.has("--timing") && !a.has("--quiet")) {
+    const std::string wrote = output + (a.has("--color") ? " and " + colour : "") +
+                              (a.has("--dolp") ? " and " + a.get("--dolp") : "");
+    std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", in.width,
+                in.height, c.parameters.disparities, density(r.disparity.view()), r.ms,
+                wrote.c_str());
+  }
+  return true;
+}
+
+int cmd_match(const std::vector<std::string>& args) {
+  arguments a(
+      "match",
+      "Match a rectified base and right image (and optionally a top image) into a disparity map.");
+  declare_match_options(a);
   std::string error;
   int rc = 0;
   if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   match_config c;
-  if (!read_match_config(a, true, c, error)) return fail(error);
-  const bool wires = a.has("--wires");
-  if (!wires &&
-      (a.has("--wire-prob-left") || a.has("--wire-prob-right") || a.has("--wire-prob-top")))
-    return fail("--wire-prob-left/-right/-top need --wires");
-  if (a.has("--wire-prob-top") && !a.has("--top")) return fail("--wire-prob-top needs --top");
-  const bool polar = a.has("--polar-raw");
-  if (polar && a.has("--left")) return fail("--polar-raw replaces --left: give one of them");
-  if (!polar && !a.has("--left")) return fail("missing --left B.png (or --polar-raw P.png)");
-  if (!polar && (a.has("--dolp") || a.has("--polar-pattern") || a.has("--polar-bits") ||
-                 a.has("--no-plane-fill")))
-    return fail("--dolp, --polar-pattern, --polar-bits and --no-plane-fill need --polar-raw");
-  if (a.has("--dolp") && !ends_with(a.get("--dolp"), ".png"))
-    return fail("--dolp must name a .png file, got '" + a.get("--dolp") + "'");
-  if (polar && !read_polar_config(a, c, error)) return fail(error);
-  if (!a.has("--right")) return fail("missing --right R.png");
-  if (!a.has("--output")) return fail("missing --output disp.pfm");
-  const std::string output = a.get("--output"), colour = a.get("--color");
-  if (!ends_with(output, ".pfm"))
-    return fail("--output must name a .pfm file, got '" + output + "'");
-  if (a.has("--color") && !ends_with(colour, ".png"))
-    return fail("--color must name a .png file, got '" + colour + "'");
-  if (a.has("--legend") && !a.has("--color")) return fail("--legend needs --color FILE.png");
-  const long repeat = a.get_int("--repeat", 1);
-  const bool timing = a.has("--timing");
-
-  image<std::uint8_t> left, right;
-  decoded raw;
-  const std::string base_option = polar ? "--polar-raw" : "--left";
-  if (polar) {
-    if (status s = load_image(a.get("--polar-raw"), raw); !s)
-      return fail("cannot read '" + a.get("--polar-raw") + "': " + s.message());
-    if (c.mosaic.bits == 0)
-      c.mosaic.bits = raw.bits == 8 ? 8 : 12;  // 16-bit PNGs carry 12-bit sensors by default
-    if (raw.significant_bits > c.mosaic.bits)
-      return fail("--polar-raw has samples of " + std::to_string(raw.significant_bits) +
-                  " bits but --polar-bits is " + std::to_string(c.mosaic.bits));
-    if (raw.grey.width() % 2 != 0 || raw.grey.height() % 2 != 0)
-      return fail("--polar-raw mosaic must have an even width and height, got " +
-                  std::to_string(raw.grey.width()) + "x" + std::to_string(raw.grey.height()));
-  } else if (status s = load_grey8(a.get("--left"), left); !s) {
-    return fail("cannot read '" + a.get("--left") + "': " + s.message());
-  }
-  const int bw = polar ? raw.grey.width() : left.width(),
-            bh = polar ? raw.grey.height() : left.height();
-  if (status s = load_grey8(a.get("--right"), right); !s)
-    return fail("cannot read '" + a.get("--right") + "': " + s.message());
-  auto size_text = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
-  if (right.width() != bw || right.height() != bh)
-    return fail(base_option + " is " + size_text(bw, bh) + " but --right is " +
-                size_text(right.width(), right.height()));
-  image<std::uint8_t> top;
-  if (a.has("--top")) {
-    if (status s = load_grey8(a.get("--top"), top); !s)
-      return fail("cannot read '" + a.get("--top") + "': " + s.message());
-    if (top.width() != bw || top.height() != bh)
-      return fail(base_option + " is " + size_text(bw, bh) + " but --top is " +
-                  size_text(top.width(), top.height()));
-    c.cameras = 3;
-  }
-  if (!check_match_config(c, bw, error)) return fail(error);
-  status st;
-  image<float> disparity(bw, bh);
-  double ms = 0;  // the last run's
-  std::string dolp_png;
-  image<std::uint8_t> polar_intensity;
-  if (polar) {
-    auto matcher = make_polarized(c, bw, bh, st);
-    if (!matcher) return fail(st.message());
-    for (long run = 1; run <= repeat; ++run) {
-      if (status s = matcher->compute(raw.grey.view(), right.view(), top.view(), disparity.view());
-          !s)
-        return fail(s.message());
-      const polarized_timing& t = matcher->timing();
-      ms = t.total;
-      if (timing)
-        print_json_line({{"run", run},
-                         {"width", bw},
-                         {"height", bh},
-                         {"disparities", c.parameters.disparities},
-                         {"cameras", c.cameras},
-                         {"demosaic_ms", json_number(t.demosaic, 3)},
-                         {"match_ms", json_number(t.match, 3)},
-                         {"plane_fill_ms", json_number(t.fill, 3)},
-                         {"total_ms", json_number(t.total, 3)},
-                         {"specular_regions", matcher->regions()},
-                         {"filled_regions", matcher->filled_regions()}});
-    }
-    polar_intensity = intensity_of(*matcher);
-    if (a.has("--dolp")) {
-      const image_view<const float> d = matcher->dolp();
-      std::vector<std::uint8_t> grey(static_cast<std::size_t>(bw) * bh);
-      for (int y = 0; y < bh; ++y)
-        for (int x = 0; x < bw; ++x)
-          grey[static_cast<std::size_t>(y) * bw + x] =
-              static_cast<std::uint8_t>(std::lround(255.0f * d(x, y)));
-      dolp_png = encode_png(grey.data(), bw, bh, 1);
-    }
-  } else {
-    auto matcher = make_matcher(c, bw, bh, st);
-    if (!matcher) return fail(st.message());
-    for (long run = 1; run <= repeat; ++run) {
-      if (status s = matcher->compute(left.view(), right.view(), top.view(), disparity.view()); !s)
-        return fail(s.message());
-      ms = matcher->timing().total;
-      if (timing) print_timing(static_cast<int>(run), bw, bh, c, matcher->timing());
-    }
-  }
-  if (wires) {
-    image<std::uint8_t> maps[3];
-    image_view<const std::uint8_t> probabilities[3];
-    const char* names[3] = {"--wire-prob-left", "--wire-prob-right", "--wire-prob-top"};
-    for (int k = 0; k < 3; ++k) {
-      if (!a.has(names[k])) continue;
-      if (status s = load_grey8(a.get(names[k]), maps[k]); !s)
-        return fail("cannot read '" + a.get(names[k]) + "': " + s.message());
-      if (maps[k].width() != bw || maps[k].height() != bh)
-        return fail(std::string(names[k]) + " is " + size_text(maps[k].width(), maps[k].height()) +
-                    " but the images are " + size_text(bw, bh));
-      probabilities[k] = maps[k].view();
-    }
-    long wire_pixels = 0;
-    const image_view<const std::uint8_t> base = polar ? polar_intensity.view() : left.view();
-    if (status s = run_wires(c, base, right.view(), top.view(), probabilities, disparity.view(),
-                             wire_pixels, ms);
-        !s)
-      return fail(std::string("wires: ") + s.message());
-    if (timing) print_json_line({{"wire_pixels", wire_pixels}});
-  }
-  outputs out;
-  out.add(output, io::encode_pfm(disparity.view()));
-  if (a.has("--color"))
-    out.add(colour, colour_png(disparity, c.parameters.disparities, a.has("--legend")));
-  if (a.has("--dolp")) out.add(a.get("--dolp"), dolp_png);
-  if (!out.commit(error)) return fail(error);
-  if (!timing && !a.has("--quiet")) {
-    const std::string wrote = output + (a.has("--color") ? " and " + colour : "") +
-                              (a.has("--dolp") ? " and " + a.get("--dolp") : "");
-    std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", bw, bh,
-                c.parameters.disparities, density(disparity.view()), ms, wrote.c_str());
-  }
+  if (!check_match_options(a, c, error)) return fail(error);
+  match_images in;
+  if (!load_match_images(a, c, in, error)) return fail(error);
+  if (!check_match_config(c, in.width, error)) return fail(error);
+  match_result r;
+  r.disparity = image<float>(in.width, in.height);
+  if (!(in.polar ? run_polarized(a, c, in, r, error) : run_dense(a, c, in, r, error)))
+    return fail(error);
+  if (a.has("--wires") && !match_wires(a, c, in, r, error)) return fail(error);
+  if (!write_match_outputs(a, c, in, r, error)) return fail(error);
   return 0;
 }
 
@@ -469,11 +558,8 @@ std::string json_rows(const std::vector<scene_row>& rows) {
   return dump(all, 2) + "\n";
 }
 
-int cmd_eval(const std::vector<std::string>& args) {
-  arguments a("eval",
-              "Match every scene folder under --dataset (or the one scene folder it names) and "
-              "print a table of\n"
-              "bad-1/2/4 on all known pixels and on each mask, wire recall, density and time.");
+// The options of eval, in the order --help lists them.
+void declare_eval_options(arguments& a) {
   a.set_group("Dataset");
   a.add_text(
       "--dataset", "DIR",
@@ -490,118 +576,165 @@ int cmd_eval(const std::vector<std::string>& args) {
   a.set_group("Polarization (with --polarized)");
   add_polar_options(a);
   a.set_footer("The table goes to stdout, one progress line per scene to stderr.");
+}
+
+// What eval does to every scene, read once from its options.
+struct eval_options {
+  match_config base;
+  bool polar = false, wires = false, opencv = false;
+  bool given_ratio = false, given_disparities = false;  // else each scene's own is used
+};
+
+// The rows so far: ours and, with --baseline, OpenCV's; labels: every scene's masks, in order.
+struct eval_rows {
+  std::vector<scene_row> ours, theirs;
+  std::vector<std::string> labels;
+};
+
+// The scene's checks against the options, and its configuration: the scene's vertical
+// baseline ratio and disparities unless given.
+bool scene_config(const eval_options& o, const scene& s, const std::string& folder, match_config& c,
+                  std::string& error) {
+  if (s.truth.empty()) return refuse(error, "scene '" + folder + "' has no gt.pfm");
+  if (o.base.cameras == 3 && s.top.empty())
+    return refuse(error, "scene '" + folder + "' has no top.png (needed by --cameras 3)");
+  if (o.polar && s.polar_raw.empty())
+    return refuse(error, "scene '" + folder + "' has no polar_raw.png (needed by --polarized)");
+  c = o.base;
+  if (!o.given_ratio) c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
+  if (!o.given_disparities) {
+    if (s.disparities == 0)
+      return refuse(error, "scene '" + folder + "' gives no num_disparities; pass -d N");
+    c.parameters.disparities = match_config::default_parameters(s.disparities).disparities;
+  }
+  if (!check_match_config(c, s.left.width(), error))
+    return refuse(error, "scene '" + s.name + "': " + error);
+  return true;
+}
+
+// One run of the dense or the polarized matcher, then the wires; elapsed: their time in ms.
+// Errors are the bare messages (the caller names the scene).
+bool match_scene(const eval_options& o, match_config& c, const scene& s, image<float>& disparity,
+                 double& elapsed, std::string& error) {
+  status st;
+  image<std::uint8_t> intensity;  // the polarized pipeline's base image, for the wires
+  if (o.polar) {
+    if (s.polar_bits != 0) c.mosaic.bits = s.polar_bits;
+    for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = s.polar_pattern[i];
+    auto matcher = make_polarized(c, s.left.width(), s.left.height(), st);
+    if (!matcher) return refuse(error, st.message());
+    if (status r =
+            matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view());
+        !r)
+      return refuse(error, r.message());
+    elapsed = matcher->timing().total;
+    if (o.wires) intensity = intensity_of(*matcher);
+  } else {
+    auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
+    if (!matcher) return refuse(error, st.message());
+    if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
+        !r)
+      return refuse(error, r.message());
+    elapsed = matcher->timing().total;
+  }
+  if (!o.wires) return true;
+  const image_view<const std::uint8_t> none[3] = {};
+  long n = 0;
+  if (status r = run_wires(c, o.polar ? intensity.view() : s.left.view(), s.right.view(),
+                           c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{}, none,
+                           disparity.view(), n, elapsed);
+      !r)
+    return refuse(error, std::string("wires: ") + r.message());
+  return true;
+}
+
+// A row of the table: d against the scene's truth, on all known pixels and on each mask.
+scene_row score(const scene& s, const match_config& c, const image<float>& d, double ms) {
+  scene_row row;
+  row.name = s.name;
+  row.disparities = c.parameters.disparities;
+  row.all = evaluate(d.view(), s.truth.view());
+  for (const auto& m : s.masks)
+    row.masks.emplace_back(m.first, evaluate(d.view(), s.truth.view(), m.second.view()));
+  row.density = density(d.view());
+  row.ms = ms;
+  return row;
+}
+
+// One scene folder: its rows (ours, then OpenCV's) and a progress line for each on stderr.
+bool eval_scene(const eval_options& o, const std::string& folder, eval_rows& rows,
+                std::string& error) {
+  scene s;
+  if (!load_scene(folder, s, error)) return false;
+  match_config c;
+  if (!scene_config(o, s, folder, c, error)) return false;
+  for (const auto& m : s.masks)
+    if (std::find(rows.labels.begin(), rows.labels.end(), m.first) == rows.labels.end())
+      rows.labels.push_back(m.first);
+  image<float> disparity(s.left.width(), s.left.height());
+  double elapsed = 0;
+  if (!match_scene(o, c, s, disparity, elapsed, error))
+    return refuse(error, "scene '" + s.name + "': " + error);
+  rows.ours.push_back(score(s, c, disparity, elapsed));
+  std::fprintf(stderr, "tristereo eval: %s  %dx%d N=%d  bad-2 %.2f %%  %.1f ms\n", s.name.c_str(),
+               s.left.width(), s.left.height(), c.parameters.disparities,
+               rows.ours.back().all.bad2(), rows.ours.back().ms);
+  if (o.opencv) {
+    opencv_result r;
+    opencv_sgbm(s.left.view(), s.right.view(), c.parameters.disparities, disparity.view(), r,
+                sgbm_mode::sgbm, c.threads);
+    rows.theirs.push_back(score(s, c, disparity, r.milliseconds));
+    rows.theirs.back().method = "opencv-sgbm";
+    std::fprintf(stderr, "tristereo eval: %s  OpenCV SGBM bad-2 %.2f %%  %.1f ms\n", s.name.c_str(),
+                 rows.theirs.back().all.bad2(), r.milliseconds);
+  }
+  return true;
+}
+
+// The table (then OpenCV's under it); returns the rows for --json, each of ours followed by
+// OpenCV's on the same scene.
+std::vector<scene_row> print_eval_tables(const eval_rows& rows, bool opencv) {
+  print_table(rows.ours, rows.labels);
+  if (!opencv) return rows.ours;
+  std::printf("\nOpenCV %s StereoSGBM (MODE_SGBM, blockSize 7, P1 8*49, P2 32*49):\n\n",
+              opencv_version().c_str());
+  print_table(rows.theirs, rows.labels);
+  std::vector<scene_row> merged;
+  for (std::size_t i = 0; i < rows.ours.size(); ++i) {
+    merged.push_back(rows.ours[i]);
+    merged.push_back(rows.theirs[i]);
+  }
+  return merged;
+}
+
+int cmd_eval(const std::vector<std::string>& args) {
+  arguments a("eval",
+              "Match every scene folder under --dataset (or the one scene folder it names) and "
+              "print a table of\n"
+              "bad-1/2/4 on all known pixels and on each mask, wire recall, density and time.");
+  declare_eval_options(a);
   std::string error;
   int rc = 0;
   if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   if (!a.has("--dataset")) return fail("missing --dataset DIR");
-  match_config base;
-  if (!read_match_config(a, false, base, error)) return fail(error);
-  base.cameras = static_cast<int>(a.get_int("--cameras", 2));
-  const bool polar = a.has("--polarized"), wires = a.has("--wires");
-  if (polar && !read_polar_config(a, base, error)) return fail(error);
-  const bool opencv = a.has("--baseline");
-  if (opencv && !opencv_available())
+  eval_options o;
+  if (!read_match_config(a, false, o.base, error)) return fail(error);
+  o.base.cameras = static_cast<int>(a.get_int("--cameras", 2));
+  o.polar = a.has("--polarized");
+  o.wires = a.has("--wires");
+  if (o.polar && !read_polar_config(a, o.base, error)) return fail(error);
+  o.opencv = a.has("--baseline");
+  if (o.opencv && !opencv_available())
     return fail("--baseline opencv: this tristereo was built without OpenCV");
+  o.given_ratio = a.has("--vertical-ratio");
+  o.given_disparities = a.has("-d");
   const auto folders = list_scenes(a.get("--dataset"));
   if (folders.empty())
     return fail("no scene folders (with a left.png) under '" + a.get("--dataset") + "'");
-
-  std::vector<scene_row> ours, theirs;
-  std::vector<std::string> labels;
-  for (const auto& folder : folders) {
-    scene s;
-    if (!load_scene(folder, s, error)) return fail(error);
-    if (s.truth.empty()) return fail("scene '" + folder + "' has no gt.pfm");
-    if (base.cameras == 3 && s.top.empty())
-      return fail("scene '" + folder + "' has no top.png (needed by --cameras 3)");
-    if (polar && s.polar_raw.empty())
-      return fail("scene '" + folder + "' has no polar_raw.png (needed by --polarized)");
-    match_config c = base;
-    if (!a.has("--vertical-ratio"))
-      c.parameters.vertical_ratio = static_cast<float>(s.baseline_ratio);
-    if (!a.has("-d")) {
-      if (s.disparities == 0)
-        return fail("scene '" + folder + "' gives no num_disparities; pass -d N");
-      c.parameters.disparities = match_config::default_parameters(s.disparities).disparities;
-    }
-    if (!check_match_config(c, s.left.width(), error))
-      return fail("scene '" + s.name + "': " + error);
-    for (const auto& m : s.masks)
-      if (std::find(labels.begin(), labels.end(), m.first) == labels.end())
-        labels.push_back(m.first);
-    status st;
-    image<float> disparity(s.left.width(), s.left.height());
-    double elapsed = 0;
-    image<std::uint8_t> intensity;  // the polarized pipeline's base image, for the wires
-    if (polar) {
-      if (s.polar_bits != 0) c.mosaic.bits = s.polar_bits;
-      for (int i = 0; i < 4; ++i) c.mosaic.pattern.angles[i] = s.polar_pattern[i];
-      auto matcher = make_polarized(c, s.left.width(), s.left.height(), st);
-      if (!matcher) return fail("scene '" + s.name + "': " + st.message());
-      if (status r =
-              matcher->compute(s.polar_raw.view(), s.right.view(), s.top.view(), disparity.view());
-          !r)
-        return fail("scene '" + s.name + "': " + r.message());
-      elapsed = matcher->timing().total;
-      if (wires) intensity = intensity_of(*matcher);
-    } else {
-      auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
-      if (!matcher) return fail("scene '" + s.name + "': " + st.message());
-      if (status r =
-              matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
-          !r)
-        return fail("scene '" + s.name + "': " + r.message());
-      elapsed = matcher->timing().total;
-    }
-    if (wires) {
-      const image_view<const std::uint8_t> none[3] = {};
-      long n = 0;
-      if (status r = run_wires(c, polar ? intensity.view() : s.left.view(), s.right.view(),
-                               c.cameras == 3 ? s.top.view() : image_view<const std::uint8_t>{},
-                               none, disparity.view(), n, elapsed);
-          !r)
-        return fail("scene '" + s.name + "': wires: " + r.message());
-    }
-    auto score = [&](const image<float>& d, double ms, const std::string& name) {
-      scene_row row;
-      row.name = name;
-      row.disparities = c.parameters.disparities;
-      row.all = evaluate(d.view(), s.truth.view());
-      for (const auto& m : s.masks)
-        row.masks.emplace_back(m.first, evaluate(d.view(), s.truth.view(), m.second.view()));
-      row.density = density(d.view());
-      row.ms = ms;
-      return row;
-    };
-    ours.push_back(score(disparity, elapsed, s.name));
-    std::fprintf(stderr, "tristereo eval: %s  %dx%d N=%d  bad-2 %.2f %%  %.1f ms\n", s.name.c_str(),
-                 s.left.width(), s.left.height(), c.parameters.disparities, ours.back().all.bad2(),
-                 ours.back().ms);
-    if (opencv) {
-      opencv_result r;
-      opencv_sgbm(s.left.view(), s.right.view(), c.parameters.disparities, disparity.view(), r,
-                  sgbm_mode::sgbm, c.threads);
-      theirs.push_back(score(disparity, r.milliseconds, s.name));
-      theirs.back().method = "opencv-sgbm";
-      std::fprintf(stderr, "tristereo eval: %s  OpenCV SGBM bad-2 %.2f %%  %.1f ms\n",
-                   s.name.c_str(), theirs.back().all.bad2(), r.milliseconds);
-    }
-  }
-  std::vector<scene_row> all = ours;
-  if (opencv) {
-    std::vector<scene_row> merged;
-    for (std::size_t i = 0; i < ours.size(); ++i) {
-      merged.push_back(ours[i]);
-      merged.push_back(theirs[i]);
-    }
-    print_table(ours, labels);
-    std::printf("\nOpenCV %s StereoSGBM (MODE_SGBM, blockSize 7, P1 8*49, P2 32*49):\n\n",
-                opencv_version().c_str());
-    print_table(theirs, labels);
-    all = merged;
-  } else {
-    print_table(ours, labels);
-  }
+  eval_rows rows;
+  for (const auto& folder : folders)
+    if (!eval_scene(o, folder, rows, error)) return fail(error);
+  const std::vector<scene_row> all = print_eval_tables(rows, o.opencv);
   if (a.has("--json")) {
     if (status s = io::write_file(a.get("--json"), json_rows(all)); !s)
       return fail("cannot write '" + a.get("--json") + "': " + s.message());
@@ -626,56 +759,62 @@ bool make_folders(const std::string& path) {
   }
 }
 
-int cmd_demo(const std::vector<std::string>& args) {
-  arguments a("demo",
-              "Match the built-in cones scene (Middlebury 2003), print its accuracy and speed, and "
-              "write the\n"
-              "disparity (PFM) and its colour picture with a legend (PNG) into --out.");
-  a.add_text("--scene", "DIR", "the scene folder to match",
-             "the source tree's cones (" TRISTEREO_DEMO_SCENE
-             "), else the installed copy (" TRISTEREO_DEMO_SCENE_INSTALLED ")");
-  a.add_text("--out", "DIR", "folder for the outputs, created if missing; never the scene folder",
-             "./tristereo-demo");
-  a.add_int("--threads", 1, 256, "worker threads", "1");
-  std::string error;
-  int rc = 0;
-  if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
-  const std::string folder = a.has("--scene") ? a.get("--scene") : default_demo_scene();
+// The scene folder and the output folder (no trailing slash), which must differ.
+bool demo_folders(const arguments& a, std::string& folder, std::string& out_dir,
+                  std::string& error) {
+  folder = a.has("--scene") ? a.get("--scene") : default_demo_scene();
   if (folder.empty())
-    return fail("no demo scene: neither " TRISTEREO_DEMO_SCENE
-                " nor " TRISTEREO_DEMO_SCENE_INSTALLED " exists; pass --scene DIR");
-  std::string out_dir = a.get("--out", "tristereo-demo");
+    return refuse(error, "no demo scene: neither " TRISTEREO_DEMO_SCENE
+                         " nor " TRISTEREO_DEMO_SCENE_INSTALLED " exists; pass --scene DIR");
+  out_dir = a.get("--out", "tristereo-demo");
   while (out_dir.size() > 1 && out_dir.back() == '/') out_dir.pop_back();
   if (is_dir(out_dir) && absolute(out_dir) == absolute(folder))
-    return fail("--out " + out_dir +
-                " is the scene folder; the demo writes its outputs elsewhere (pick another --out)");
-  scene s;
-  if (!load_scene(folder, s, error)) return fail(error);
-  if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities");
-  match_config c;
+    return refuse(
+        error,
+        "--out " + out_dir +
+            " is the scene folder; the demo writes its outputs elsewhere (pick another --out)");
+  return true;
+}
+
+// The scene's default configuration, matched five times; best: the fastest run's ms.
+bool run_demo(const scene& s, int threads, match_config& c, image<float>& disparity, double& best,
+              std::string& error) {
   c.parameters = match_config::default_parameters(s.disparities);
-  c.threads = static_cast<int>(a.get_int("--threads", 1));
-  if (!check_match_config(c, s.left.width(), error)) return fail(error);
+  c.threads = threads;
+  if (!check_match_config(c, s.left.width(), error)) return false;
   status st;
   auto matcher = make_matcher(c, s.left.width(), s.left.height(), st);
-  if (!matcher) return fail(st.message());
-  image<float> disparity(s.left.width(), s.left.height());
+  if (!matcher) return refuse(error, st.message());
   if (status r = matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
       !r)
-    return fail(r.message());
-  double best = matcher->timing().total;
+    return refuse(error, r.message());
+  best = matcher->timing().total;
   for (int i = 0; i < 4; ++i) {  // the first run warms caches; report the best of five
     matcher->compute(s.left.view(), s.right.view(), s.top.view(), disparity.view());
     best = std::min(best, matcher->timing().total);
   }
-  if (!make_folders(out_dir))
-    return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));
-  const std::string png = absolute(out_dir) + "/tristereo_disparity.png",
-                    pfm = absolute(out_dir) + "/tristereo_disparity.pfm";
-  outputs out;
-  out.add(pfm, io::encode_pfm(disparity.view()));
-  out.add(png, colour_png(disparity, s.disparities, true));
-  if (!out.commit(error)) return fail(error);
+  return true;
+}
+
+// OpenCV's StereoSGBM on the same scene, best of 3; its bad-2 where the scene has a truth.
+void print_demo_opencv(const scene& s, const match_config& c) {
+  image<float> theirs(s.left.width(), s.left.height());
+  opencv_result r;
+  double their_best = 1e30;
+  for (int i = 0; i < 3; ++i) {
+    opencv_sgbm(s.left.view(), s.right.view(), s.disparities, theirs.view(), r, sgbm_mode::sgbm,
+                c.threads);
+    their_best = std::min(their_best, r.milliseconds);
+  }
+  if (!s.truth.empty())
+    std::printf("  OpenCV %s StereoSGBM: bad-2 %.2f %%, %.1f ms (best of 3)\n",
+                opencv_version().c_str(), evaluate(theirs.view(), s.truth.view()).bad2(),
+                their_best);
+}
+
+// The report: the scene and configuration, bad-2 where there is a truth, speed, files.
+void print_demo_report(const scene& s, const match_config& c, const image<float>& disparity,
+                       double best, const std::string& png, const std::string& pfm) {
   std::printf(
       "tristereo demo: scene %s, %dx%d, %d disparities, census %s, %d paths, %d pyramid levels\n",
       s.name.c_str(), s.left.width(), s.left.height(), s.disparities, c.census.c_str(), c.paths,
@@ -691,21 +830,42 @@ int cmd_demo(const std::vector<std::string>& args) {
       "  time: %.1f ms (best of 5, %d thread%s), %.0f million disparity evaluations per second\n",
       best, c.threads, c.threads == 1 ? "" : "s",
       static_cast<double>(s.left.width()) * s.left.height() * s.disparities / (best * 1e3));
-  if (opencv_available()) {
-    image<float> theirs(s.left.width(), s.left.height());
-    opencv_result r;
-    double their_best = 1e30;
-    for (int i = 0; i < 3; ++i) {
-      opencv_sgbm(s.left.view(), s.right.view(), s.disparities, theirs.view(), r, sgbm_mode::sgbm,
-                  c.threads);
-      their_best = std::min(their_best, r.milliseconds);
-    }
-    if (!s.truth.empty())
-      std::printf("  OpenCV %s StereoSGBM: bad-2 %.2f %%, %.1f ms (best of 3)\n",
-                  opencv_version().c_str(), evaluate(theirs.view(), s.truth.view()).bad2(),
-                  their_best);
-  }
+  if (opencv_available()) print_demo_opencv(s, c);
   std::printf("  wrote %s and %s\n", png.c_str(), pfm.c_str());
+}
+
+int cmd_demo(const std::vector<std::string>& args) {
+  arguments a("demo",
+              "Match the built-in cones scene (Middlebury 2003), print its accuracy and speed, and "
+              "write the\n"
+              "disparity (PFM) and its colour picture with a legend (PNG) into --out.");
+  a.add_text("--scene", "DIR", "the scene folder to match",
+             "the source tree's cones (" TRISTEREO_DEMO_SCENE
+             "), else the installed copy (" TRISTEREO_DEMO_SCENE_INSTALLED ")");
+  a.add_text("--out", "DIR", "folder for the outputs, created if missing; never the scene folder",
+             "./tristereo-demo");
+  a.add_int("--threads", 1, 256, "worker threads", "1");
+  std::string error, folder, out_dir;
+  int rc = 0;
+  if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
+  if (!demo_folders(a, folder, out_dir, error)) return fail(error);
+  scene s;
+  if (!load_scene(folder, s, error)) return fail(error);
+  if (s.disparities == 0) return fail("scene '" + folder + "' gives no num_disparities");
+  match_config c;
+  image<float> disparity(s.left.width(), s.left.height());
+  double best = 0;
+  if (!run_demo(s, static_cast<int>(a.get_int("--threads", 1)), c, disparity, best, error))
+    return fail(error);
+  if (!make_folders(out_dir))
+    return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));
+  const std::string png = absolute(out_dir) + "/tristereo_disparity.png",
+                    pfm = absolute(out_dir) + "/tristereo_disparity.pfm";
+  outputs out;
+  out.add(pfm, io::encode_pfm(disparity.view()));
+  out.add(png, colour_png(disparity, s.disparities, true));
+  if (!out.commit(error)) return fail(error);
+  print_demo_report(s, c, disparity, best, png, pfm);
   return 0;
 }
 
