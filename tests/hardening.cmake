@@ -29,6 +29,8 @@ tristereo_add_arch_test(hardening_checksum SOURCES hardening_checksum_test.cpp)
 # Replays: the harness sources with a main of their own instead of libFuzzer (any compiler).
 # They check statuses and invariants over a corpus, not speed: -O1 in Release, where the
 # pipeline harnesses (every census x paths x levels) took two minutes each to build at -O3.
+# (At -O1 GCC 12 gives a false -Wmaybe-uninitialized in Eigen's AVX-512 code, as in the
+# sanitizer build: off for these programs only.)
 # The sanitizer build leaves them out (TRISTEREO_FUZZ_REPLAYS=OFF): in CI, `make fuzz` runs the
 # same seeds and regressions first, under AddressSanitizer and UndefinedBehaviorSanitizer.
 option(TRISTEREO_FUZZ_REPLAYS "Replay the fuzz corpus and regressions in ctest" ON)
@@ -45,7 +47,7 @@ foreach(harness IN LISTS tristereo_fuzz_harnesses)
   add_executable(${replay} "${TRISTEREO_FUZZ_DIR}/${harness}.cpp" "${TRISTEREO_FUZZ_DIR}/replay_main.cpp")
   target_link_libraries(${replay} PRIVATE tristereo::tristereo)
   target_include_directories(${replay} PRIVATE "${TRISTEREO_FUZZ_DIR}")
-  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} $<$<CONFIG:Release>:-O1>)
+  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} "$<$<CONFIG:Release>:-O1;-Wno-maybe-uninitialized>")
   add_test(NAME ${replay} COMMAND ${replay} "${TRISTEREO_FUZZ_DIR}/corpus/${harness}" "${TRISTEREO_FUZZ_DIR}/regressions/${harness}")
 endforeach()
 if(TARGET fuzz_replay_image)
