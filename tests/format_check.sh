@@ -4,15 +4,12 @@
 set -eu
 clang_format=$1 src=$2
 cd "$src"
-bad=0
-while IFS= read -r f; do
-  if ! "$clang_format" --dry-run -Werror "$f" >/dev/null 2>&1; then
-    echo "not formatted: $f"
-    bad=$((bad + 1))
-  fi
-done < <(git ls-files '*.hpp' '*.cpp' 2>/dev/null || find include tests examples benchmarks -name '*.[ch]pp')
-if [ "$bad" -ne 0 ]; then
-  echo "$bad file(s) not formatted; run: make format"
+files=$(git ls-files '*.hpp' '*.cpp' 2>/dev/null || find include tests examples benchmarks -name '*.[ch]pp')
+# one run over every file (clang-format's start-up dominates one run per file); its warnings
+# name each file and line that differs
+if ! printf '%s\n' $files | xargs "$clang_format" --dry-run -Werror 2>"${TMPDIR:-/tmp}/tristereo_format_check.log"; then
+  grep -o '^[^:]*:' "${TMPDIR:-/tmp}/tristereo_format_check.log" | sort -u | sed 's/:$//; s/^/not formatted: /'
+  echo "run: make format"
   exit 1
 fi
-echo "every C++ file is formatted"
+echo "every C++ file is formatted ($(printf '%s\n' $files | wc -l) files)"
