@@ -143,7 +143,6 @@ check-threads: deps
 	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" \
 	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF $(CMAKE_FLAGS)
-	cmake --build $(TSAN_BUILD) -j $(JOBS) --target pipeline_test stages_sse2 trinocular_sse2
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target pipeline_test arch_tests_sse2
 	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/pipeline_test "[threads]"
-	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/stages_sse2 "[threads]"
-	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/trinocular_sse2 "[threads]"
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/arch_tests_sse2 "[threads]"

@@ -11,14 +11,26 @@ target_link_libraries(tristereo_catch_main PUBLIC Catch2::Catch2)
 # with the build type's flags.
 set(TRISTEREO_TEST_OPTIMIZATION "-O2" CACHE STRING "Optimization of the test programs in Release builds")
 set(TRISTEREO_TEST_OPTIONS "$<$<CONFIG:Release>:${TRISTEREO_TEST_OPTIMIZATION}>")
+# Programs that check behaviour rather than computed bits (statuses and invariants over the fuzz
+# corpus, allocations, the firmware build, the pipeline's contract) build without optimization
+# (-Og where they compute whole frames) in Release: optimized, theirs were the slowest builds of
+# the suite, and they run in a second or two either way. The Catch main too (it only runs them).
+set(TRISTEREO_BEHAVIOUR_TEST_OPTIONS "$<$<CONFIG:Release>:-O0>")
+target_compile_options(tristereo_catch_main PRIVATE ${TRISTEREO_BEHAVIOUR_TEST_OPTIONS})
 
-# tristereo_add_test(<name> SOURCES ... [LIBS ...] [OPTIONS ...]): a test program and its ctest entry.
+# tristereo_add_test(<name> SOURCES ... [LIBS ...] [OPTIONS ...] [BEHAVIOUR]): a test program and
+# its ctest entry; BEHAVIOUR: built with TRISTEREO_BEHAVIOUR_TEST_OPTIONS.
 function(tristereo_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
+  cmake_parse_arguments(ARG "BEHAVIOUR" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE tristereo_catch_main tristereo::tristereo ${ARG_LIBS})
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_options(${name} PRIVATE ${TRISTEREO_WARNINGS} ${ARG_OPTIONS} ${TRISTEREO_TEST_OPTIONS})
+  if(ARG_BEHAVIOUR)
+    set(optimization ${TRISTEREO_BEHAVIOUR_TEST_OPTIONS})
+  else()
+    set(optimization ${TRISTEREO_TEST_OPTIONS})
+  endif()
+  target_compile_options(${name} PRIVATE ${TRISTEREO_WARNINGS} ${optimization} ${ARG_OPTIONS})
   target_compile_definitions(${name} PRIVATE TRISTEREO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
@@ -28,43 +40,66 @@ if(TRISTEREO_WITH_RENDER)
   include("${CMAKE_CURRENT_SOURCE_DIR}/render.cmake")
 endif()
 
-# Stage kernels against their scalar references, one program per arch. Each is built on any
-# x86-64 host; ctest runs those this CPU can execute (the others are reported at configure time).
+# The arches of the per-arch tests (the stage kernels against their scalar references, ...).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set(TRISTEREO_TEST_ARCHS sse2 sse4_2 avx2 avx512bw avx512_icelake)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   set(TRISTEREO_TEST_ARCHS neon64)
 endif()
 
-# tristereo_add_arch_test(<name> SOURCES ... [LIBS ...]): programs <name>_<arch> compiled with
-# that arch's flags and TRISTEREO_TEST_ARCH (see arch.hpp), and ctest entries <name>.<arch>.
-# TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON (the sanitizer build) leaves out the arches this CPU
-# cannot run instead of building them.
-option(TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS "Build the per-arch tests only for the arches this CPU runs" OFF)
+# tristereo_add_arch_test(<name> SOURCES ...): test files run once per arch, as the ctest
+# entries <name>.<arch>. For each arch, all such files build into one program,
+# arch_tests_<arch>, compiled with that arch's flags and TRISTEREO_TEST_ARCH (see arch.hpp), as
+# one translation unit: the files share their headers and most of their pipeline
+# instantiations, which are the bulk of the build. Each entry runs its own files (Catch's file
+# tags, -#). tristereo_add_arch_programs() makes the programs once every group is known.
 function(tristereo_add_arch_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY TRISTEREO_ARCH_TEST_GROUPS ${name})
+  set_property(GLOBAL PROPERTY TRISTEREO_ARCH_TEST_SOURCES_${name} ${ARG_SOURCES})
+endfunction()
+
+# Every arch is built on any x86-64 host, and ctest runs those this CPU can execute (the others
+# are reported at configure time). TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON (the sanitizer build)
+# leaves out the arches this CPU cannot run instead of building them.
+option(TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS "Build the per-arch tests only for the arches this CPU runs" OFF)
+function(tristereo_add_arch_programs)
+  get_property(groups GLOBAL PROPERTY TRISTEREO_ARCH_TEST_GROUPS)
+  set(sources "")
+  foreach(group IN LISTS groups)
+    get_property(files GLOBAL PROPERTY TRISTEREO_ARCH_TEST_SOURCES_${group})
+    list(APPEND sources ${files})
+  endforeach()
   foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
     tristereo_cpu_supports(${arch} can_run)
     if(TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS AND NOT can_run)
-      message(STATUS "tristereo: this CPU cannot run ${arch}; ${name}_${arch} is not built")
+      message(STATUS "tristereo: this CPU cannot run ${arch}; arch_tests_${arch} is not built")
       continue()
     endif()
     tristereo_arch_flags(${arch} flags)
     tristereo_arch_type(${arch} type)
-    add_executable(${name}_${arch} ${ARG_SOURCES})
-    # a program's test files (one per stage) compile as one translation unit: each would
-    # otherwise parse the same headers and instantiate the same kernels again
-    set_target_properties(${name}_${arch} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-    target_link_libraries(${name}_${arch} PRIVATE tristereo_catch_main tristereo::tristereo ${ARG_LIBS})
-    target_include_directories(${name}_${arch} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-    target_compile_options(${name}_${arch} PRIVATE ${TRISTEREO_WARNINGS} ${flags} ${TRISTEREO_TEST_OPTIONS})
-    target_compile_definitions(${name}_${arch} PRIVATE TRISTEREO_TEST_ARCH=${type}
+    set(program arch_tests_${arch})
+    add_executable(${program} ${sources})
+    set_target_properties(${program} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+    target_link_libraries(${program} PRIVATE tristereo_catch_main tristereo::tristereo)
+    target_include_directories(${program} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_options(${program} PRIVATE ${TRISTEREO_WARNINGS} ${flags} ${TRISTEREO_TEST_OPTIONS})
+    target_compile_definitions(${program} PRIVATE TRISTEREO_TEST_ARCH=${type}
                                TRISTEREO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-    if(can_run)
-      add_test(NAME ${name}.${arch} COMMAND ${name}_${arch})
-    else()
-      message(STATUS "tristereo: this CPU cannot run ${arch}; ${name}_${arch} is built but not run")
+    if(NOT can_run)
+      message(STATUS "tristereo: this CPU cannot run ${arch}; ${program} is built but not run")
+      continue()
     endif()
+    foreach(group IN LISTS groups)
+      get_property(files GLOBAL PROPERTY TRISTEREO_ARCH_TEST_SOURCES_${group})
+      set(spec "")
+      foreach(file IN LISTS files)
+        get_filename_component(stem ${file} NAME_WE)
+        list(APPEND spec "[#${stem}]")
+      endforeach()
+      string(REPLACE ";" "," spec "${spec}")
+      add_test(NAME ${group}.${arch} COMMAND ${program} "-#" "${spec}" -w NoTests)
+    endforeach()
   endforeach()
 endfunction()
 
@@ -80,7 +115,7 @@ foreach(part polarization wires)
 endforeach()
 
 # The pipeline on analytic scenes, bad input, caller memory, threads; file helpers.
-tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS} "$<$<CONFIG:Release>:-Og>" BEHAVIOUR)
 if(CMAKE_CROSSCOMPILING)  # run under an emulator (qemu-user), whose kernel calls are not the kernel's
   target_compile_definitions(pipeline_test PRIVATE TRISTEREO_TEST_EMULATED=1)
 endif()
@@ -154,6 +189,31 @@ endif()
 tristereo_add_test(wire_triangulation_test SOURCES wire_triangulation_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/hardening.cmake" OPTIONAL)
+
+tristereo_add_arch_programs()
+
+# The tests that need nothing x86-only carry the label `portable` (make check-aarch64 builds
+# their programs, the target tristereo_portable_tests, and runs them under qemu).
+set(tristereo_portable_tests pipeline_test io_test hardening_firmware hardening_allocations hardening_regressions)
+set(tristereo_portable_programs ${tristereo_portable_tests})
+foreach(harness IN LISTS tristereo_fuzz_harnesses)
+  string(REPLACE "fuzz_" "fuzz_replay_" replay ${harness})
+  list(APPEND tristereo_portable_tests ${replay})
+  list(APPEND tristereo_portable_programs ${replay})
+endforeach()
+get_property(tristereo_arch_groups GLOBAL PROPERTY TRISTEREO_ARCH_TEST_GROUPS)
+foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
+  if(TARGET arch_tests_${arch})
+    list(APPEND tristereo_portable_programs arch_tests_${arch})
+  endif()
+  foreach(group IN LISTS tristereo_arch_groups)
+    if(TEST ${group}.${arch})
+      list(APPEND tristereo_portable_tests ${group}.${arch})
+    endif()
+  endforeach()
+endforeach()
+set_tests_properties(${tristereo_portable_tests} PROPERTIES LABELS portable)
+add_custom_target(tristereo_portable_tests DEPENDS ${tristereo_portable_programs})
 
 # The runtime-dispatch example picks an arch this CPU runs and gets the right answer.
 if(TARGET dispatch_example)

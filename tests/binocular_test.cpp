@@ -1,5 +1,5 @@
 // The binocular pipeline against the composed scalar references (census, hierarchy, SGM,
-// selection), bit for bit (stages_<arch>).
+// selection), bit for bit (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -12,41 +12,13 @@
 
 #include "arch.hpp"
 #include "reference/census.hpp"
-#include "reference/hierarchy.hpp"
+#include "reference/pair_costs.hpp"
 #include "reference/random.hpp"
 #include "reference/selection.hpp"
 #include "reference/sgm.hpp"
 #include "stage_checks.hpp"
 
 namespace {
-
-// The whole cost of the pipeline, by the references: each level's census costs, weighted, added
-// coarse to fine.
-reference::volume hierarchical_cost(const reference::grey& left, const reference::grey& right,
-                                    int window_w, int window_h, int bits, int n, int levels,
-                                    const matcher_parameters& p) {
-  std::vector<reference::volume> v;
-  reference::grey l = left, r = right;
-  for (int level = 0; level < levels; ++level) {
-    if (level > 0) {
-      l = reference::downsample(l);
-      r = reference::downsample(r);
-      n = coarser_disparities(n);
-    }
-    reference::volume c{l.w, l.h, n,
-                        reference::horizontal_cost(reference::census(l.view(), window_w, window_h),
-                                                   reference::census(r.view(), window_w, window_h),
-                                                   l.w, l.h, n, bits)};
-    for (int& e : c.c) e *= p.level_weights[level];
-    v.push_back(std::move(c));
-  }
-  for (int level = levels - 2; level >= 0; --level)
-    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1],
-                             v[static_cast<std::size_t>(level)],
-                             p.upsample.disparity == disparity_interpolation::paper,
-                             p.upsample.spatial == spatial_interpolation::bilinear);
-  return v[0];
-}
 
 template <class Window, int Paths, int Levels>
 void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p,
@@ -70,8 +42,8 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   REQUIRE(m.compute(left, right, fixed.view()).ok());
 
   const auto cost =
-      hierarchical_cost(reference::to_grey(left), reference::to_grey(right), Window::width,
-                        Window::height, Window::bits, p.disparities, Levels, p);
+      reference::pair_costs(reference::to_grey(left), reference::to_grey(right), false,
+                            Window::width, Window::height, Window::bits, p.disparities, Levels, p);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
                                   p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
   const auto expected =

@@ -1,5 +1,5 @@
 // Canny against its scalar reference and on analytic images (a disc, a step edge, noise), and
-// its argument checks (wires_<arch>).
+// its argument checks (ctest: wires.<arch>).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // The census transform against its scalar reference, bit for bit, at awkward sizes
-// (stages_<arch>).
+// (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>

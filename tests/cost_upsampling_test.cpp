@@ -1,5 +1,5 @@
 // The hierarchy: coarse-to-fine cost upsampling and the box pyramid against their scalar
-// references, bit for bit (stages_<arch>).
+// references, bit for bit (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>

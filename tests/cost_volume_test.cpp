@@ -1,5 +1,5 @@
 // The Hamming cost volume against its scalar reference, bit for bit, at awkward sizes and
-// disparity counts (stages_<arch>).
+// disparity counts (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>

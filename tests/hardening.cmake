@@ -10,27 +10,24 @@
 #                               values on every arch (NEON included)
 #   fuzz_replay_<harness>       the fuzz harnesses of tests/fuzz over their seed corpus and every
 #                               crash input kept as a regression (tests/fuzz/regressions/<harness>)
-# Tests that need nothing x86-only carry the label `portable`, and the target
-# tristereo_portable_tests builds their programs (make check-aarch64 builds and runs just those).
 
 set(TRISTEREO_FUZZ_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 
 add_executable(hardening_firmware hardening_firmware.cpp)
 target_link_libraries(hardening_firmware PRIVATE tristereo::tristereo)
 target_compile_options(hardening_firmware PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} -fno-exceptions -fno-rtti
-                       ${TRISTEREO_TEST_OPTIONS})
+                       ${TRISTEREO_BEHAVIOUR_TEST_OPTIONS})
 add_test(NAME hardening_firmware COMMAND hardening_firmware)
 
-tristereo_add_test(hardening_allocations SOURCES hardening_allocations_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
-tristereo_add_test(hardening_regressions SOURCES hardening_regressions_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+tristereo_add_test(hardening_allocations SOURCES hardening_allocations_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS} BEHAVIOUR)
+tristereo_add_test(hardening_regressions SOURCES hardening_regressions_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS} BEHAVIOUR)
 tristereo_add_arch_test(hardening_overflow SOURCES hardening_overflow_test.cpp)
 tristereo_add_arch_test(hardening_checksum SOURCES hardening_checksum_test.cpp)
 
 # Replays: the harness sources with a main of their own instead of libFuzzer (any compiler).
-# They check statuses and invariants over a corpus, not speed: -O1 in Release, where the
-# pipeline harnesses (every census x paths x levels) took two minutes each to build at -O3.
-# (At -O1 GCC 12 gives a false -Wmaybe-uninitialized in Eigen's AVX-512 code, as in the
-# sanitizer build: off for these programs only.)
+# They check statuses and invariants over a corpus, not speed: unoptimized in Release (the
+# pipeline harnesses, every census x paths x levels, took 75-92 s each to build at -O1, 24 s at
+# -O0, and replay their corpus in 0.4 s).
 # The sanitizer build leaves them out (TRISTEREO_FUZZ_REPLAYS=OFF): in CI, `make fuzz` runs the
 # same seeds and regressions first, under AddressSanitizer and UndefinedBehaviorSanitizer.
 option(TRISTEREO_FUZZ_REPLAYS "Replay the fuzz corpus and regressions in ctest" ON)
@@ -47,7 +44,7 @@ foreach(harness IN LISTS tristereo_fuzz_harnesses)
   add_executable(${replay} "${TRISTEREO_FUZZ_DIR}/${harness}.cpp" "${TRISTEREO_FUZZ_DIR}/replay_main.cpp")
   target_link_libraries(${replay} PRIVATE tristereo::tristereo)
   target_include_directories(${replay} PRIVATE "${TRISTEREO_FUZZ_DIR}")
-  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} "$<$<CONFIG:Release>:-O1;-Wno-maybe-uninitialized>")
+  target_compile_options(${replay} PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS} ${TRISTEREO_BEHAVIOUR_TEST_OPTIONS})
   add_test(NAME ${replay} COMMAND ${replay} "${TRISTEREO_FUZZ_DIR}/corpus/${harness}" "${TRISTEREO_FUZZ_DIR}/regressions/${harness}")
 endforeach()
 if(TARGET fuzz_replay_image)
@@ -59,24 +56,3 @@ if(TARGET fuzz_replay_image)
   set_source_files_properties("${tristereo_image_io}" PROPERTIES
     COMPILE_OPTIONS "-Wno-missing-field-initializers;-Wno-shadow;-Wno-unused-function;-fno-sanitize=nonnull-attribute")
 endif()
-
-# The portable tests and their programs.
-set(tristereo_portable_tests pipeline_test io_test hardening_firmware hardening_allocations hardening_regressions)
-set(tristereo_portable_programs pipeline_test io_test hardening_firmware hardening_allocations hardening_regressions)
-foreach(harness IN LISTS tristereo_fuzz_harnesses)
-  string(REPLACE "fuzz_" "fuzz_replay_" replay ${harness})
-  list(APPEND tristereo_portable_tests ${replay})
-  list(APPEND tristereo_portable_programs ${replay})
-endforeach()
-foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
-  foreach(name stages trinocular polarization wires hardening_overflow hardening_checksum)
-    if(TARGET ${name}_${arch})
-      list(APPEND tristereo_portable_programs ${name}_${arch})
-    endif()
-    if(TEST ${name}.${arch})
-      list(APPEND tristereo_portable_tests ${name}.${arch})
-    endif()
-  endforeach()
-endforeach()
-set_tests_properties(${tristereo_portable_tests} PROPERTIES LABELS portable)
-add_custom_target(tristereo_portable_tests DEPENDS ${tristereo_portable_programs})

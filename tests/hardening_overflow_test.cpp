@@ -22,6 +22,7 @@
 #include "arch.hpp"
 #include "reference/census.hpp"
 #include "reference/hierarchy.hpp"
+#include "reference/pair_costs.hpp"
 #include "reference/selection.hpp"
 #include "reference/sgm.hpp"
 #include "reference/trinocular.hpp"
@@ -34,36 +35,6 @@ namespace {
 // The largest P2 with paths x (max cost + P2) < 65535 (path_aggregation::configure's test).
 int largest_p2(int paths, int max_cost) {
   return (0xFFFF - 1) / paths - max_cost;
-}
-
-// One pair's hierarchical costs by the references: each level's census costs, weighted, added
-// coarse to fine.
-reference::volume pair_costs(const reference::grey& base, const reference::grey& partner,
-                             bool vertical, int window_w, int window_h, int bits, int n, int levels,
-                             const matcher_parameters& p) {
-  std::vector<reference::volume> v;
-  reference::grey b = base, q = partner;
-  for (int level = 0; level < levels; ++level) {
-    if (level > 0) {
-      b = reference::downsample(b);
-      q = reference::downsample(q);
-      n = coarser_disparities(n);
-    }
-    const auto cb = reference::census(b.view(), window_w, window_h),
-               cq = reference::census(q.view(), window_w, window_h);
-    reference::volume c =
-        vertical
-            ? reference::vertical_cost(cb, cq, b.w, b.h, n, bits)
-            : reference::volume{b.w, b.h, n, reference::horizontal_cost(cb, cq, b.w, b.h, n, bits)};
-    for (int& e : c.c) e *= p.level_weights[level];
-    v.push_back(std::move(c));
-  }
-  for (int level = levels - 2; level >= 0; --level)
-    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1],
-                             v[static_cast<std::size_t>(level)],
-                             p.upsample.disparity == disparity_interpolation::paper,
-                             p.upsample.spatial == spatial_interpolation::bilinear);
-  return v[0];
 }
 
 enum class scene { free_disparity, complement };
@@ -138,8 +109,8 @@ void check_binocular(scene s, int w, int h, const std::uint8_t (&weights)[3], bo
   REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
   REQUIRE(m.compute(left.view(), right.view(), fixed.view()).ok());
 
-  const auto cost = pair_costs(left, right, false, Window::width, Window::height, Window::bits,
-                               p.disparities, levels_used, p);
+  const auto cost = reference::pair_costs(left, right, false, Window::width, Window::height,
+                                          Window::bits, p.disparities, levels_used, p);
   int largest_cost = 0;
   for (int c : cost.c) largest_cost = c > largest_cost ? c : largest_cost;
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, paths, p.penalties.p1,
@@ -207,8 +178,8 @@ TEST_CASE("the 3-level trinocular pipeline at the worst case equals the referenc
     image<std::int16_t> fixed(w, h);
     REQUIRE(m.compute(base.view(), right.view(), top.view(), out.view()).ok());
     REQUIRE(m.compute(base.view(), right.view(), top.view(), fixed.view()).ok());
-    const auto ch = pair_costs(base, right, false, 9, 7, 62, p.disparities, 3, p);
-    const auto cv = pair_costs(base, top, true, 9, 7, 62, p.disparities, 3, p);
+    const auto ch = reference::pair_costs(base, right, false, 9, 7, 62, p.disparities, 3, p);
+    const auto cv = reference::pair_costs(base, top, true, 9, 7, 62, p.disparities, 3, p);
     const auto wh = reference::weights(base, 9, 7, p.weight_regularization);
     const auto cost = reference::combine(ch, cv, wh, 64);
     const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2,

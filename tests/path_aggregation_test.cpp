@@ -1,5 +1,5 @@
 // SGM path aggregation against the scalar recurrence, bit for bit, and at the worst case of
-// 16-bit sums (stages_<arch>).
+// 16-bit sums (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>

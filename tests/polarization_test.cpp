@@ -1,4 +1,4 @@
-// Polarization stages on the arch this program is compiled for (polarization_sse2, _avx2, ...):
+// Polarization stages on the arch this program is compiled for (ctest: polarization.<arch>):
 // the float conversions of simd/ops.hpp, bilinear and superpixel demosaicing against the scalar
 // reference at awkward sizes, Stokes/DoLP/AoP against analytic values, and bad input.
 #include <catch2/catch.hpp>
@@ -12,6 +12,7 @@
 #include <tristereo/polarization/stokes.hpp>
 
 #include "arch.hpp"
+#include "cases.hpp"
 #include "reference/polarization.hpp"
 #include "reference/random.hpp"
 
@@ -22,7 +23,6 @@ namespace {
 
 constexpr float sentinel = -12345.0f;
 constexpr std::uint8_t byte_sentinel = 0xA5;
-constexpr double pi = 3.14159265358979323846;
 
 // A float or byte image in a buffer whose padding (stride > width, and a tail) holds a sentinel,
 // so a write outside the view is seen.
@@ -142,12 +142,8 @@ raw_image<T> random_mosaic(int w, int h, std::ptrdiff_t stride, int bits, const 
   return r;
 }
 
-struct size_case {
-  int w, h;
-  std::ptrdiff_t stride;
-};
-const size_case sizes[] = {{2, 2, 2},   {2, 2, 3},    {6, 4, 7},    {10, 6, 13},
-                           {18, 2, 18}, {34, 18, 37}, {66, 10, 66}, {630, 478, 640}};
+const size_case mosaic_sizes[] = {{2, 2, 2},   {2, 2, 3},    {6, 4, 7},    {10, 6, 13},
+                                  {18, 2, 18}, {34, 18, 37}, {66, 10, 66}, {630, 478, 640}};
 const int patterns[][4] = {{90, 45, 135, 0}, {0, 45, 135, 90}, {0, 90, 45, 135}, {45, 135, 0, 90}};
 
 template <class T>
@@ -250,7 +246,7 @@ TEST_CASE("bilinear demosaicing equals the scalar reference at awkward sizes",
           "[polarization][demosaic]") {
   TRISTEREO_REQUIRE_CPU();
   std::uint64_t seed = 100;
-  for (const auto& s : sizes) {
+  for (const auto& s : mosaic_sizes) {
     const bool big = s.w * s.h > 10000;
     for (const auto& pattern : patterns) {
       check_demosaic<std::uint16_t>(s, 12, pattern, demosaic_mode::bilinear, seed++);
@@ -265,7 +261,7 @@ TEST_CASE("bilinear demosaicing equals the scalar reference at awkward sizes",
 TEST_CASE("superpixel demosaicing equals the scalar reference", "[polarization][demosaic]") {
   TRISTEREO_REQUIRE_CPU();
   std::uint64_t seed = 500;
-  for (const auto& s : sizes)
+  for (const auto& s : mosaic_sizes)
     for (const auto& pattern : patterns) {
       check_demosaic<std::uint16_t>(s, 12, pattern, demosaic_mode::superpixel, seed++);
       check_demosaic<std::uint8_t>(s, 8, pattern, demosaic_mode::superpixel, seed++);

@@ -1,5 +1,5 @@
 // The ridge detector against its double reference and on synthetic wires over textures
-// (wires_<arch>).
+// (ctest: wires.<arch>).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

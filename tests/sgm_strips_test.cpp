@@ -1,6 +1,6 @@
 // SGM in column strips on several threads (the [threads] tests, run under TSan by `make
 // check-threads`): S equals the reference wherever the borders go and whichever strip's thread
-// starts late or never (stages_<arch>).
+// starts late or never (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>

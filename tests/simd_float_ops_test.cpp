@@ -1,5 +1,6 @@
 // The float SIMD operations the wire stages add (min, max, sqrt) against their scalar
-// definitions and the generic fallback, on the arch this program is compiled for (wires_<arch>).
+// definitions and the generic fallback, on the arch this program is compiled for (ctest:
+// wires.<arch>).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // The SIMD operations of simd/ops.hpp against their scalar definitions and xsimd's generic
-// fallback, on the arch this program is compiled for (stages_<arch>).
+// fallback, on the arch this program is compiled for (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstdint>

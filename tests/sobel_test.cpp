@@ -1,5 +1,5 @@
 // Sobel, gradient magnitude and direction bit for bit against the scalar reference at awkward
-// sizes, and their argument checks (wires_<arch>).
+// sizes, and their argument checks (ctest: wires.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>
@@ -55,7 +55,7 @@ void check_sobel(image_view<const std::uint8_t> img) {
 TEST_CASE("Sobel, magnitude and direction equal the scalar reference at awkward sizes", "[sobel]") {
   TRISTEREO_REQUIRE_CPU();
   std::uint64_t seed = 21;
-  for (const auto& s : sizes) {
+  for (const auto& s : wire_sizes) {
     std::vector<std::uint8_t> storage;
     check_sobel(reference::random_image(storage, s.w, s.h, s.stride, seed++));
     check_sobel(binary_image(storage, s.w, s.h, s.stride, seed++));  // |H|, |V| up to 1020

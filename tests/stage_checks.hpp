@@ -12,15 +12,12 @@
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
+#include "cases.hpp"
 #include "reference/random.hpp"
 
 using namespace tristereo;
 using A = test_arch;
 
-struct size_case {
-  int w, h;
-  std::ptrdiff_t stride;
-};
 // 1x1, 7x3, widths no multiple of any lane count, and libSGM's 631x479 with a pitch of 640.
 inline const size_case sizes[] = {
     {1, 1, 1}, {7, 3, 7}, {33, 17, 40}, {97, 5, 101}, {631, 479, 640}};

@@ -13,6 +13,7 @@
 #include "executors.hpp"
 #include "reference/census.hpp"
 #include "reference/hierarchy.hpp"
+#include "reference/pair_costs.hpp"
 #include "reference/random.hpp"
 #include "reference/selection.hpp"
 #include "reference/sgm.hpp"
@@ -124,32 +125,6 @@ TEST_CASE("structure-tensor weights equal the brute-force reference and lie in [
 
 namespace {
 
-reference::volume pair_costs(const reference::grey& base, const reference::grey& partner,
-                             bool vertical, int n, int levels, const matcher_parameters& p) {
-  std::vector<reference::volume> v;
-  reference::grey b = base, q = partner;
-  for (int level = 0; level < levels; ++level) {
-    if (level > 0) {
-      b = reference::downsample(b);
-      q = reference::downsample(q);
-      n = coarser_disparities(n);
-    }
-    const auto cb = reference::census(b.view(), 9, 7), cq = reference::census(q.view(), 9, 7);
-    reference::volume c =
-        vertical
-            ? reference::vertical_cost(cb, cq, b.w, b.h, n, 62)
-            : reference::volume{b.w, b.h, n, reference::horizontal_cost(cb, cq, b.w, b.h, n, 62)};
-    for (int& e : c.c) e *= p.level_weights[level];
-    v.push_back(std::move(c));
-  }
-  for (int level = levels - 2; level >= 0; --level)
-    reference::add_upsampled(v[static_cast<std::size_t>(level) + 1],
-                             v[static_cast<std::size_t>(level)],
-                             p.upsample.disparity == disparity_interpolation::paper,
-                             p.upsample.spatial == spatial_interpolation::bilinear);
-  return v[0];
-}
-
 template <int Levels>
 void check_trinocular(int w, int h, const matcher_parameters& p, std::uint64_t seed) {
   std::vector<std::uint8_t> bs, rs, ts;
@@ -170,8 +145,8 @@ void check_trinocular(int w, int h, const matcher_parameters& p, std::uint64_t s
   const int nv = ratio64 == 64 ? p.disparities : (ratio64 * (p.disparities - 1) + 63) / 64 + 2;
   const auto gb = reference::to_grey(base), gr = reference::to_grey(right),
              gt = reference::to_grey(top);
-  const auto ch = pair_costs(gb, gr, false, p.disparities, Levels, p);
-  auto cv = pair_costs(gb, gt, true, nv, Levels, p);
+  const auto ch = reference::pair_costs(gb, gr, false, 9, 7, 62, p.disparities, Levels, p);
+  auto cv = reference::pair_costs(gb, gt, true, 9, 7, 62, nv, Levels, p);
   if (ratio64 != 64) cv = reference::resample(cv, p.disparities, ratio64);
   const auto wh = p.weighting == trinocular_weighting::sum
                       ? std::vector<int>(static_cast<std::size_t>(w) * h, 32)

@@ -1,5 +1,5 @@
 // Selection: winner-takes-all, uniqueness, sub-pixel and the left-right check against the
-// scalar reference, bit for bit (stages_<arch>).
+// scalar reference, bit for bit (ctest: stages.<arch>).
 #include <catch2/catch.hpp>
 
 #include <cstddef>

@@ -10,20 +10,15 @@
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
+#include "cases.hpp"
 #include "reference/wires.hpp"
 
 using namespace tristereo;
 using A = test_arch;
 namespace rw = reference::wires;
 
-inline constexpr double pi = 3.14159265358979323846;
-
-struct size_case {
-  int w, h;
-  std::ptrdiff_t stride;
-};
-inline const size_case sizes[] = {{1, 1, 1},    {2, 1, 2},    {1, 9, 1},      {7, 3, 7},
-                                  {33, 17, 40}, {97, 5, 101}, {631, 479, 640}};
+inline const size_case wire_sizes[] = {{1, 1, 1},    {2, 1, 2},    {1, 9, 1},      {7, 3, 7},
+                                       {33, 17, 40}, {97, 5, 101}, {631, 479, 640}};
 
 // An int16 image in a buffer whose padding (past the width, and one row after) holds a marker.
 struct guarded16 {

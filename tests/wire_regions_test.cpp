@@ -1,5 +1,5 @@
 // The wire regions: thresholded disc dilation against brute force, edges outside the regions,
-// and the errors of bad maps (wires_<arch>).
+// and the errors of bad maps (ctest: wires.<arch>).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

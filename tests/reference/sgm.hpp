@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <tristereo/core/image.hpp>
@@ -32,9 +33,11 @@ inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, 
                              bool compact = false) {
   const std::vector<direction> directions = sgm_directions(paths);
   const long top = compact ? 255 : std::numeric_limits<long>::max();
-  std::vector<std::vector<long>> each;
+  auto is_forward = [](direction r) { return r.dy > 0 || (r.dy == 0 && r.dx > 0); };
+  // S adds each path as it is done; compact keeps the forward paths for their averages
+  std::vector<long> sum(cost.size(), 0), l(cost.size());
+  std::vector<std::pair<direction, std::vector<long>>> forward_paths;
   for (const direction r : directions) {
-    std::vector<long> l(cost.size(), 0);
     const int y0 = r.dy >= 0 ? 0 : h - 1, y1 = r.dy >= 0 ? h : -1, sy = r.dy >= 0 ? 1 : -1;
     const int x0 = r.dx >= 0 ? 0 : w - 1, x1 = r.dx >= 0 ? w : -1, sx = r.dx >= 0 ? 1 : -1;
     for (int y = y0; y != y1; y += sy)
@@ -61,20 +64,17 @@ inline std::vector<long> sgm(const std::vector<int>& cost, int w, int h, int n, 
           l[p + d] = std::min(top, cost[p + d] + best - pmin);
         }
       }
-    each.push_back(std::move(l));
-  }
-  auto find = [&](int dx, int dy) -> const std::vector<long>& {
-    for (std::size_t i = 0; i < directions.size(); ++i)
-      if (directions[i].dx == dx && directions[i].dy == dy) return each[i];
-    return each[0];
-  };
-  std::vector<long> sum(cost.size(), 0);
-  for (std::size_t i = 0; i < directions.size(); ++i) {
-    const bool forward = directions[i].dy > 0 || (directions[i].dy == 0 && directions[i].dx > 0);
-    if (compact && forward) continue;
-    for (std::size_t c = 0; c < sum.size(); ++c) sum[c] += each[i][c];
+    if (compact && is_forward(r))
+      forward_paths.emplace_back(r, l);
+    else
+      for (std::size_t c = 0; c < sum.size(); ++c) sum[c] += l[c];
   }
   if (compact) {
+    auto find = [&](int dx, int dy) -> const std::vector<long>& {
+      for (const auto& f : forward_paths)
+        if (f.first.dx == dx && f.first.dy == dy) return f.second;
+      return forward_paths.front().second;
+    };
     // the forward sweep's paths in its order: from the left, then the row above at x-1, x, x+1
     auto up = [](long a, long b) { return (a + b + 1) / 2; };
     const auto& left = find(1, 0);
