@@ -10,6 +10,9 @@ add_library(tristereo_tool_support STATIC
   tool/image_io.cpp tool/matcher.cpp tool/options.cpp tool/scene.cpp tool/opencv_baseline.cpp)
 # The pipelines the tool chooses among at run time: tool/pipelines.cpp once per family (census
 # window and camera count), so that they compile in parallel (see tool/matcher_pipelines.hpp).
+# TRISTEREO_TOOL_PIPELINE_OPTIONS: more options for them alone (the sanitizer build compiles them
+# uninstrumented: library code, which the library's own tests check under the sanitizers).
+set(TRISTEREO_TOOL_PIPELINE_OPTIONS "" CACHE STRING "Extra compile options of the tool's pipeline instantiations")
 foreach(census 5x5 7x7 9x7)
   foreach(cameras 2 3)
     set(family "${CMAKE_CURRENT_BINARY_DIR}/tool_pipelines/pipelines_${census}_${cameras}.cpp")
@@ -21,6 +24,7 @@ foreach(census 5x5 7x7 9x7)
            "#define TRISTEREO_TOOL_POLARIZED ${polarized}\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/tool/pipelines.cpp\"\n")
     file(CONFIGURE OUTPUT "${family}" CONTENT "${content}" @ONLY)
     target_sources(tristereo_tool_support PRIVATE "${family}")
+    set_source_files_properties("${family}" PROPERTIES COMPILE_OPTIONS "${TRISTEREO_TOOL_PIPELINE_OPTIONS}")
   endforeach()
 endforeach()
 target_include_directories(tristereo_tool_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/tool" SYSTEM PRIVATE "${STB_INCLUDE_DIR}")

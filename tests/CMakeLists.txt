@@ -10,27 +10,28 @@ target_link_libraries(tristereo_catch_main PUBLIC Catch2::Catch2)
 # went to vectorizing the scalar references. TRISTEREO_TEST_OPTIMIZATION= (empty) builds them
 # with the build type's flags.
 set(TRISTEREO_TEST_OPTIMIZATION "-O2" CACHE STRING "Optimization of the test programs in Release builds")
-set(TRISTEREO_TEST_OPTIONS "$<$<CONFIG:Release>:${TRISTEREO_TEST_OPTIMIZATION}>")
 # Programs that check behaviour rather than computed bits (statuses and invariants over the fuzz
-# corpus, allocations, the firmware build, the pipeline's contract) build without optimization
-# (-Og where they compute whole frames) in Release: optimized, theirs were the slowest builds of
-# the suite, and they run in a second or two either way. The Catch main too (it only runs them).
-set(TRISTEREO_BEHAVIOUR_TEST_OPTIONS "$<$<CONFIG:Release>:-O0>")
-target_compile_options(tristereo_catch_main PRIVATE ${TRISTEREO_BEHAVIOUR_TEST_OPTIONS})
+# corpus, allocations, the firmware build, the regressions) build at -O0 in Release, and those
+# that check whole scenes against bounds (the pipeline's contract, accuracy) at -Og: optimized,
+# theirs were among the slowest builds of the suite, and they run in a second or two either way.
+# The Catch main at -O0 too (it only runs them).
+set(TRISTEREO_TEST_OPTIONS "$<$<CONFIG:Release>:${TRISTEREO_TEST_OPTIMIZATION}>")
+target_compile_options(tristereo_catch_main PRIVATE "$<$<CONFIG:Release>:-O0>")
 
-# tristereo_add_test(<name> SOURCES ... [LIBS ...] [OPTIONS ...] [BEHAVIOUR]): a test program and
-# its ctest entry; BEHAVIOUR: built with TRISTEREO_BEHAVIOUR_TEST_OPTIONS.
+# tristereo_add_test(<name> SOURCES ... [LIBS ...] [OPTIONS ...] [OPTIMIZATION <flag>]): a test
+# program and its ctest entry; OPTIMIZATION: its level in Release (TRISTEREO_TEST_OPTIMIZATION).
 function(tristereo_add_test name)
-  cmake_parse_arguments(ARG "BEHAVIOUR" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
+  cmake_parse_arguments(ARG "" "OPTIMIZATION" "SOURCES;LIBS;OPTIONS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE tristereo_catch_main tristereo::tristereo ${ARG_LIBS})
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  if(ARG_BEHAVIOUR)
-    set(optimization ${TRISTEREO_BEHAVIOUR_TEST_OPTIONS})
-  else()
-    set(optimization ${TRISTEREO_TEST_OPTIONS})
+  if(NOT DEFINED ARG_OPTIMIZATION)
+    set(ARG_OPTIMIZATION ${TRISTEREO_TEST_OPTIMIZATION})
+  elseif(ARG_OPTIMIZATION STREQUAL "-Og")
+    # GCC 12 warns falsely of uninitialized values in its own AVX-512 headers at -Og
+    list(APPEND ARG_OPTIMIZATION -Wno-maybe-uninitialized)
   endif()
-  target_compile_options(${name} PRIVATE ${TRISTEREO_WARNINGS} ${optimization} ${ARG_OPTIONS})
+  target_compile_options(${name} PRIVATE ${TRISTEREO_WARNINGS} ${ARG_OPTIONS} "$<$<CONFIG:Release>:${ARG_OPTIMIZATION}>")
   target_compile_definitions(${name} PRIVATE TRISTEREO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
@@ -40,12 +41,14 @@ if(TRISTEREO_WITH_RENDER)
   include("${CMAKE_CURRENT_SOURCE_DIR}/render.cmake")
 endif()
 
-# The arches of the per-arch tests (the stage kernels against their scalar references, ...).
+# The arches of the per-arch tests (the stage kernels against their scalar references, ...):
+# every arch the library has for this processor, unless the cache variable names fewer.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set(TRISTEREO_TEST_ARCHS sse2 sse4_2 avx2 avx512bw avx512_icelake)
+  set(tristereo_all_test_archs sse2 sse4_2 avx2 avx512bw avx512_icelake)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-  set(TRISTEREO_TEST_ARCHS neon64)
+  set(tristereo_all_test_archs neon64)
 endif()
+set(TRISTEREO_TEST_ARCHS "${tristereo_all_test_archs}" CACHE STRING "The arches of the per-arch tests")
 
 # tristereo_add_arch_test(<name> SOURCES ...): test files run once per arch, as the ctest
 # entries <name>.<arch>. For each arch, all such files build into one program,
@@ -115,7 +118,7 @@ foreach(part polarization wires)
 endforeach()
 
 # The pipeline on analytic scenes, bad input, caller memory, threads; file helpers.
-tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS} "$<$<CONFIG:Release>:-Og>" BEHAVIOUR)
+tristereo_add_test(pipeline_test SOURCES pipeline_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS} OPTIMIZATION -Og)
 if(CMAKE_CROSSCOMPILING)  # run under an emulator (qemu-user), whose kernel calls are not the kernel's
   target_compile_definitions(pipeline_test PRIVATE TRISTEREO_TEST_EMULATED=1)
 endif()
@@ -123,7 +126,7 @@ tristereo_add_test(io_test SOURCES io_test.cpp)
 target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 
 # Accuracy on the Middlebury scenes of tests/data.
-tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support)
+tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support OPTIMIZATION -Og)
 
 # Every C++ file as clang-format writes it (`make format`).
 find_program(TRISTEREO_CLANG_FORMAT NAMES clang-format-14 clang-format)
@@ -182,11 +185,11 @@ tristereo_add_arch_test(trinocular SOURCES trinocular_test.cpp)
 
 # The polarization-aware pipeline on a rendered window scene (needs the renderer).
 if(TRISTEREO_WITH_RENDER)
-  tristereo_add_test(polarized_test SOURCES polarized_test.cpp LIBS tristereo_tool_support)
+  tristereo_add_test(polarized_test SOURCES polarized_test.cpp LIBS tristereo_tool_support OPTIMIZATION -Og)
 endif()
 
 # Semantic wire triangulation on analytic wires.
-tristereo_add_test(wire_triangulation_test SOURCES wire_triangulation_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS})
+tristereo_add_test(wire_triangulation_test SOURCES wire_triangulation_test.cpp OPTIONS ${TRISTEREO_MACHINE_FLAGS} OPTIMIZATION -Og)
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/hardening.cmake" OPTIONAL)
 
