@@ -53,6 +53,7 @@ demo: configure
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@$(BUILD)/tests/arch_coverage
 
 bench: deps-bench configure
 	cmake --build $(BUILD) -j $(JOBS) --target tristereo_benchmarks

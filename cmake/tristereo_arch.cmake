@@ -68,9 +68,7 @@ function(tristereo_cpu_supports arch out)
       set(features "")
     endif()
     set(src "${CMAKE_BINARY_DIR}/tristereo_cpu_${arch}.cpp")
-    file(WRITE "${src}" "int main() { __builtin_cpu_init(); const char* f[] = {${features}}; int ok = 1;\n"
-                        "for (const char* s : f) ok = ok && __builtin_cpu_supports(s); return ok ? 0 : 1; }\n")
-    # __builtin_cpu_supports needs literal strings; expand the loop instead
+    # __builtin_cpu_supports needs literal strings: one call per feature
     set(checks "")
     string(REPLACE "," ";" feature_list "${features}")
     foreach(feat IN LISTS feature_list)
