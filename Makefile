@@ -1,7 +1,7 @@
 # tristereo — the two commands of the README, and a few more.
-#   make demo    build the tool alone and run the main job on built-in data (Middlebury cones);
-#                its outputs go to $(BUILD)/demo (DEMO_OUT=DIR for another folder)
-#   make test    build everything and run the whole test suite
+#   make demo    build the tool alone (with the demo's pipelines only) and run the main job on
+#                built-in data (Middlebury cones); its outputs go to $(BUILD)/demo (DEMO_OUT=DIR)
+#   make test    build the tests, the tool and the examples, and run the whole test suite
 #   make bench   the benchmarks, with OpenCV's StereoSGBM in the same run
 #   make format  clang-format every C++ file (make test fails on an unformatted one)
 # Each installs the Debian packages it needs when they are missing (apt-get when root,
@@ -39,19 +39,26 @@ deps:
 deps-bench:
 	$(call ensure_packages,$(BENCH_PACKAGES))
 
+# The tool's pipeline families (examples/CMakeLists.txt): all, except for the demo's build.
+TOOL_FAMILIES ?= all
+
 configure: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DTRISTEREO_TOOL_FAMILIES="$(TOOL_FAMILIES)" $(CMAKE_FLAGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 DEMO_OUT ?= $(BUILD)/demo
 
+# the demo's pipelines only (the 9x7 census, two cameras): `make build` adds the others
+demo: TOOL_FAMILIES = 9x7_2
 demo: configure
 	cmake --build $(BUILD) -j $(JOBS) --target tristereo_cli
 	$(BUILD)/examples/tristereo demo --out $(DEMO_OUT)
 
-test: build
+# what the suite runs: the tests, the tool and the examples (not the benchmarks: make bench)
+test: configure
+	cmake --build $(BUILD) -j $(JOBS) --target tristereo_tests
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@$(BUILD)/tests/arch_coverage
 

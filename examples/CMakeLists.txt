@@ -13,8 +13,16 @@ add_library(tristereo_tool_support STATIC
 # TRISTEREO_TOOL_PIPELINE_OPTIONS: more options for them alone (the sanitizer build compiles them
 # uninstrumented: library code, which the library's own tests check under the sanitizers).
 set(TRISTEREO_TOOL_PIPELINE_OPTIONS "" CACHE STRING "Extra compile options of the tool's pipeline instantiations")
+# TRISTEREO_TOOL_FAMILIES: all of them, or a list such as 9x7_2 (what `make demo` builds, the
+# family the demo runs): the tool then refuses the others, saying how to build them.
+set(TRISTEREO_TOOL_FAMILIES "all" CACHE STRING "The tool's pipeline families: all, or a list of <census>_<cameras> (e.g. 9x7_2)")
 foreach(census 5x5 7x7 9x7)
   foreach(cameras 2 3)
+    if(NOT TRISTEREO_TOOL_FAMILIES STREQUAL "all" AND NOT "${census}_${cameras}" IN_LIST TRISTEREO_TOOL_FAMILIES)
+      set_property(SOURCE tool/matcher.cpp APPEND PROPERTY COMPILE_DEFINITIONS TRISTEREO_TOOL_HAS_${census}_${cameras}=0)
+      continue()
+    endif()
+    set_property(SOURCE tool/matcher.cpp APPEND PROPERTY COMPILE_DEFINITIONS TRISTEREO_TOOL_HAS_${census}_${cameras}=1)
     set(family "${CMAKE_CURRENT_BINARY_DIR}/tool_pipelines/pipelines_${census}_${cameras}.cpp")
     set(polarized 0)
     if(census STREQUAL "9x7")

@@ -234,3 +234,10 @@ add_custom_target(tristereo_portable_tests DEPENDS ${tristereo_portable_programs
 if(TARGET dispatch_example)
   add_test(NAME dispatch_example COMMAND dispatch_example)
 endif()
+
+# Everything the suite runs (make test builds this, not the benchmarks).
+get_property(tristereo_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+add_custom_target(tristereo_tests DEPENDS ${tristereo_test_targets} tristereo_cli)
+if(TARGET dispatch_example)
+  add_dependencies(tristereo_tests dispatch_example)
+endif()

@@ -2,6 +2,7 @@
 #include "matcher_pipelines.hpp"
 
 #include <cstdio>
+#include <string>
 
 #include <tristereo/core/thread_pool.hpp>
 #include <tristereo/wires/wire_triangulation.hpp>
@@ -224,18 +225,59 @@ bool read_polar_config(const arguments& args, match_config& c, std::string& erro
   return true;
 }
 
+namespace {
+
+// Stands for a pipeline family this build left out (TRISTEREO_TOOL_FAMILIES, e.g. make demo's).
+template <class Pipeline>
+std::unique_ptr<Pipeline> not_built(const match_config& c, int, int, status& error) {
+  static thread_local std::string message;
+  message = "this tristereo was built without the " + c.census + " census pipelines for " +
+            std::to_string(c.cameras) +
+            " cameras (make demo builds only the demo's); `make build` builds them all";
+  error = {errc::bad_parameter, message.c_str()};
+  return nullptr;
+}
+
+using dense_maker = std::unique_ptr<any_matcher> (*)(const match_config&, int, int, status&);
+
+// make_dense<Census, Cameras, Paths> where its family is built (TRISTEREO_TOOL_HAS_<family>)
+template <class Census, int Cameras, int Paths, bool Built>
+constexpr dense_maker dense() {
+  if constexpr (Built)
+    return pipelines::make_dense<Census, Cameras, Paths>;
+  else
+    return not_built<any_matcher>;
+}
+
+using polarized_maker = std::unique_ptr<any_polarized> (*)(const match_config&, int, int, status&);
+
+// make_polarized<Cameras, Paths> where the 9x7 family of Cameras is built
+template <int Cameras, int Paths, bool Built>
+constexpr polarized_maker polarized() {
+  if constexpr (Built)
+    return pipelines::make_polarized<Cameras, Paths>;
+  else
+    return not_built<any_polarized>;
+}
+
+}  // namespace
+
 std::unique_ptr<any_matcher> make_matcher(const match_config& c, int width, int height,
                                           status& error) {
-  using pipelines::make_dense;
-  using maker = std::unique_ptr<any_matcher> (*)(const match_config&, int, int, status&);
   // [census 5x5, 7x7, 9x7][cameras 2, 3][paths 4, 8]
-  static constexpr maker makers[3][2][2] = {
-      {{make_dense<census_5x5, 2, 4>, make_dense<census_5x5, 2, 8>},
-       {make_dense<census_5x5, 3, 4>, make_dense<census_5x5, 3, 8>}},
-      {{make_dense<census_7x7, 2, 4>, make_dense<census_7x7, 2, 8>},
-       {make_dense<census_7x7, 3, 4>, make_dense<census_7x7, 3, 8>}},
-      {{make_dense<census_9x7, 2, 4>, make_dense<census_9x7, 2, 8>},
-       {make_dense<census_9x7, 3, 4>, make_dense<census_9x7, 3, 8>}}};
+  static constexpr dense_maker makers[3][2][2] = {
+      {{dense<census_5x5, 2, 4, TRISTEREO_TOOL_HAS_5x5_2>(),
+        dense<census_5x5, 2, 8, TRISTEREO_TOOL_HAS_5x5_2>()},
+       {dense<census_5x5, 3, 4, TRISTEREO_TOOL_HAS_5x5_3>(),
+        dense<census_5x5, 3, 8, TRISTEREO_TOOL_HAS_5x5_3>()}},
+      {{dense<census_7x7, 2, 4, TRISTEREO_TOOL_HAS_7x7_2>(),
+        dense<census_7x7, 2, 8, TRISTEREO_TOOL_HAS_7x7_2>()},
+       {dense<census_7x7, 3, 4, TRISTEREO_TOOL_HAS_7x7_3>(),
+        dense<census_7x7, 3, 8, TRISTEREO_TOOL_HAS_7x7_3>()}},
+      {{dense<census_9x7, 2, 4, TRISTEREO_TOOL_HAS_9x7_2>(),
+        dense<census_9x7, 2, 8, TRISTEREO_TOOL_HAS_9x7_2>()},
+       {dense<census_9x7, 3, 4, TRISTEREO_TOOL_HAS_9x7_3>(),
+        dense<census_9x7, 3, 8, TRISTEREO_TOOL_HAS_9x7_3>()}}};
   const int census = c.census == "5x5" ? 0 : c.census == "7x7" ? 1 : 2;
   return makers[census][c.cameras == 3][c.paths == 8](c, width, height, error);
 }
@@ -246,10 +288,9 @@ std::unique_ptr<any_polarized> make_polarized(const match_config& c, int raw_wid
     error = {errc::bad_parameter, "the polarized pipeline in the tool uses the 9x7 census"};
     return nullptr;
   }
-  using pipelines::make_polarized;
-  using maker = std::unique_ptr<any_polarized> (*)(const match_config&, int, int, status&);
-  static constexpr maker makers[2][2] = {{make_polarized<2, 4>, make_polarized<2, 8>},
-                                         {make_polarized<3, 4>, make_polarized<3, 8>}};
+  static constexpr polarized_maker makers[2][2] = {
+      {polarized<2, 4, TRISTEREO_TOOL_HAS_9x7_2>(), polarized<2, 8, TRISTEREO_TOOL_HAS_9x7_2>()},
+      {polarized<3, 4, TRISTEREO_TOOL_HAS_9x7_3>(), polarized<3, 8, TRISTEREO_TOOL_HAS_9x7_3>()}};
   return makers[c.cameras == 3][c.paths == 8](c, raw_width, raw_height, error);
 }
 
