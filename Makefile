@@ -87,6 +87,7 @@ TSAN_BUILD     ?= build-tsan
 FUZZ_SECONDS   ?= 20
 FUZZ_RSS_MB    ?= 2048
 FUZZ_FLAGS     ?=
+FUZZ_OPT       ?= -O1
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 SANITIZE_ENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
                   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -123,10 +124,12 @@ check-sanitize: deps
 # Each harness runs FUZZ_SECONDS from its committed seeds (tests/fuzz/corpus/<harness>, read
 # only); what it finds goes to $(FUZZ_BUILD)/corpus/<harness>, crashes to $(FUZZ_BUILD)/crashes.
 # FUZZ_FLAGS: more libFuzzer options (CI passes -seed=1, so that its run is repeatable).
+# FUZZ_OPT: the harnesses' optimization (-O1; CI's smoke run -O0, see tests/fuzz/CMakeLists.txt).
 # A crash fails the target; copy the input to tests/fuzz/regressions/<harness>/ (replayed by
 # the fuzz_replay tests of every build) and fix it.
 fuzz: deps-fuzz
-	cmake -S tests/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+	cmake -S tests/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DTRISTEREO_FUZZ_OPTIMIZATION=$(FUZZ_OPT) $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	@mkdir -p $(FUZZ_BUILD)/crashes; status=0; \
 	for h in $(FUZZ_HARNESSES); do \
