@@ -51,20 +51,91 @@ TEST_CASE("a fronto-parallel textured plane gives its disparity away from the bo
         REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
       }
       const double tolerance = variant == 2 ? 1.0 : 0.5;
-      long wrong = 0, total = 0;
+      long wrong = 0;
       double worst = 0;
       for (int y = 4; y < 86; ++y)
         for (int x = static_cast<int>(d) + 5; x < 155; ++x) {
-          ++total;
           const double e = std::fabs(out(x, y) - d);
           worst = std::max(worst, std::isfinite(out(x, y)) ? e : 1e9);
           wrong += !(e < tolerance);
         }
       INFO("d = " << d << ", variant " << variant << ", worst error " << worst);
       CHECK(wrong == 0);
-      CHECK(total > 10000);
     }
   }
+}
+
+namespace {
+// A matcher's errors on a plane away from the borders: the mean |error| (capped at 1 px) and
+// the share of pixels off by more than a quarter pixel, percent (invalid ones count as off).
+struct subpixel_errors {
+  double mean = 0, over_quarter = 0;
+};
+template <class M>
+subpixel_errors plane_errors(const image<std::uint8_t>& left, const image<std::uint8_t>& right,
+                             const reference::slanted_plane& d, bool subpixel) {
+  matcher_parameters p = params(48);
+  p.subpixel = subpixel;
+  M m(left.width(), left.height(), p);
+  image<float> out(left.width(), left.height());
+  REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
+  double sum = 0;
+  long over = 0, total = 0;
+  for (int y = 5; y < left.height() - 5; ++y)
+    for (int x = 48; x < left.width() - 5; ++x, ++total) {
+      const double e = std::isfinite(out(x, y)) ? std::fabs(out(x, y) - d.at(x, y)) : 1.0;
+      sum += std::min(e, 1.0);
+      over += !(e <= 0.25);
+    }
+  return {sum / total, 100.0 * over / total};
+}
+}  // namespace
+
+TEST_CASE("slanted planes and fractional disparities are found to a fraction of a pixel",
+          "[sgm][analytic][subpixel]") {
+  // Bounds: the worst of seeds 31 and 32 plus a small margin. The same matchers without the
+  // parabola fit (subpixel = false) measure mean errors of 0.25-0.31 px and 49-53 % over a
+  // quarter pixel on the slanted planes, 0.5 px and 100 % at 7.5, and must fail them.
+  // A flat plane at 20.3 is left out: the costs lock to the whole pixel there (0.25 px with the
+  // fit against 0.30 without).
+  struct plane_case {
+    reference::slanted_plane d;
+    int variant;  // 0: 9x7 8 paths 1 level; 1: 5x5 4 paths 1 level; 2: 9x7 8 paths 3 levels
+    double mean, over_quarter;  // measured worst: mean |error| px, share over 0.25 px %
+  };
+  const reference::slanted_plane flat{7.5, 0, 0}, rising{20.3, 0.07, 0}, falling{40.6, -0.08, 0},
+      tilted{11.2, 0.05, 0.06};
+  const plane_case cases[] = {
+      {flat, 0, 0.134, 11.9},   {flat, 1, 0.182, 28.1},    {rising, 0, 0.080, 2.1},
+      {rising, 1, 0.117, 6.7},  {rising, 2, 0.190, 30.0},  {falling, 0, 0.078, 1.5},
+      {falling, 1, 0.130, 8.7}, {falling, 2, 0.189, 30.4}, {tilted, 0, 0.078, 1.7},
+      {tilted, 1, 0.084, 2.1},  {tilted, 2, 0.187, 29.6},
+  };
+  for (const plane_case& c : cases)
+    for (std::uint64_t seed : {31, 32}) {
+      image<std::uint8_t> left, right;
+      reference::slanted_pair(left, right, 200, 90, c.d, seed);
+      subpixel_errors fit, whole;
+      for (bool subpixel : {true, false}) {
+        subpixel_errors& e = subpixel ? fit : whole;
+        if (c.variant == 0)
+          e = plane_errors<binocular<census_9x7, sgm<8>, levels<1>>>(left, right, c.d, subpixel);
+        else if (c.variant == 1)
+          e = plane_errors<binocular<census_5x5, sgm<4>, levels<1>>>(left, right, c.d, subpixel);
+        else
+          e = plane_errors<binocular<census_9x7, sgm<8>, levels<3>>>(left, right, c.d, subpixel);
+      }
+      const double mean_bound = c.mean + 0.01, over_bound = c.over_quarter + 2.0;
+      INFO("d = " << c.d.c << " + " << c.d.a << " x + " << c.d.b << " y, variant " << c.variant
+                  << ", seed " << seed << ": mean error " << fit.mean << " px, " << fit.over_quarter
+                  << " % over 0.25 px; without the fit " << whole.mean << " px, "
+                  << whole.over_quarter << " %");
+      CHECK(fit.mean < mean_bound);
+      CHECK(fit.over_quarter < over_bound);
+      // the control: whole-pixel disparities fail the same bounds
+      CHECK_FALSE(whole.mean < mean_bound);
+      CHECK_FALSE(whole.over_quarter < over_bound);
+    }
 }
 
 TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
@@ -72,7 +143,9 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
   // than two pixels away from it must be right, and at two pixels all but a few rows. Its left edge
   // hides a strip of background from the right camera; there the edge row by row lands within a
   // pixel at the median, and the edge of any row stays within the census window's radius of the
-  // truth.
+  // truth. The left-right check invalidates most of the hidden strip (measured 601-653 of its 700
+  // pixels over the seeds; none without the check) and none of the visible background beside it
+  // (measured 0 of 980).
   const int w = 240, h = 80, begin = 80, end = 170, fg = 14, bg = 4;
   for (std::uint64_t seed : {7, 8, 9}) {
     image<std::uint8_t> left, right;
@@ -82,12 +155,11 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
     binocular<census_9x7, sgm<8>, levels<1>> m(w, h, p);
     image<float> out(w, h);
     REQUIRE(m.compute(left.view(), right.view(), out.view()).ok());
-    long misplaced = 0, checked = 0, off_by_two = 0;
+    long misplaced = 0, off_by_two = 0, hidden_invalid = 0, visible_invalid = 0;
     std::vector<int> edges;
     for (int y = 5; y < h - 5; ++y) {
       for (int x = end - 20; x < end + 20; ++x) {
         if (std::abs(x - end) <= 1) continue;
-        ++checked;
         const bool wrong = !(std::fabs(out(x, y) - (x < end ? fg : bg)) <= 1.0f);
         if (std::abs(x - end) == 2)
           off_by_two += wrong;
@@ -103,15 +175,20 @@ TEST_CASE("a step edge lands within a pixel", "[sgm][analytic]") {
       }
       edges.push_back(edge);
       for (int x = begin - 25; x < begin - (fg - bg) - 1;
-           ++x)  // visible background left of the strip
+           ++x) {  // visible background left of the strip
         misplaced += std::isfinite(out(x, y)) && !(std::fabs(out(x, y) - bg) <= 1.0f);
+        visible_invalid += !std::isfinite(out(x, y));
+      }
+      for (int x = begin - (fg - bg); x < begin; ++x) hidden_invalid += !std::isfinite(out(x, y));
     }
     std::sort(edges.begin(), edges.end());
     INFO("seed " << seed << ": occluding edge from " << edges.front() << " to " << edges.back()
-                 << ", true " << begin);
+                 << ", true " << begin << "; invalid: " << hidden_invalid
+                 << " hidden pixels of 700, " << visible_invalid << " visible of 980");
     CHECK(misplaced == 0);
-    CHECK(off_by_two <= 2);  // of 140 pixels two columns from the edge
-    CHECK(checked > 2500);
+    CHECK(off_by_two <= 2);        // of 140 pixels two columns from the edge
+    CHECK(hidden_invalid >= 560);  // 80 % of the (h - 10) x (fg - bg) hidden pixels
+    CHECK(visible_invalid <= 10);  // 1 %
     CHECK(std::abs(edges[edges.size() / 2] - begin) <= 1);
     CHECK(edges.front() >= begin - census_9x7::radius_x);
     CHECK(edges.back() <= begin + census_9x7::radius_x);

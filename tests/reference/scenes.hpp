@@ -50,6 +50,28 @@ inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<st
     }
 }
 
+// A slanted plane d(x, y) = c + a x + b y (a < 1), at any real disparity: left(x) = T(x) and
+// right(xr) = T(x) for the x with x - d(x, y) = xr, so base pixel (x, y) lies at exactly
+// xr = x - d(x, y) in the right image. Both sample the same continuous texture, so that is the
+// truth to a fraction of a pixel.
+struct slanted_plane {
+  double c, a, b;
+  double at(double x, double y) const { return c + a * x + b * y; }
+};
+
+inline void slanted_pair(tristereo::image<std::uint8_t>& left,
+                         tristereo::image<std::uint8_t>& right, int w, int h,
+                         const slanted_plane& d, std::uint64_t seed) {
+  texture t(seed);
+  left.resize(w, h);
+  right.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      left(x, y) = to_pixel(t(x, y));
+      right(x, y) = to_pixel(t((x + d.c + d.b * y) / (1.0 - d.a), y));
+    }
+}
+
 // A foreground plane (disparity fg) over left-image columns [begin, end), in front of a
 // background plane (disparity bg). The foreground hides background pixels
 // [begin - (fg - bg), begin) of the left image from the right camera; its right edge at `end`
