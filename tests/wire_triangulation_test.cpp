@@ -21,9 +21,7 @@ struct outcome {
   long matched = 0, outside = 0;  // matched chain pixels; of those, not on a wire edge pixel
 };
 
-outcome run(double degrees, double thickness) {
-  reference::wire_scene s;
-  reference::wire_triple(s, w, h, degrees, thickness, fg, bg, 21);
+outcome run(const reference::wire_scene& s) {
   matcher_parameters p;
   p.disparities = n;
   trinocular<> dense(w, h, p);
@@ -59,12 +57,20 @@ outcome run(double degrees, double thickness) {
   o.dense = 100.0 * good_dense / total;
   return o;
 }
+
+outcome run(double degrees, double thickness) {
+  reference::wire_scene s;
+  reference::wire_triple(s, w, h, degrees, thickness, fg, bg, 21);
+  return run(s);
+}
 }  // namespace
 
 TEST_CASE("wires of known depth are recovered within a pixel", "[wires]") {
-  // Measured: 3 px wires 100 % at 0, 25 and 60 degrees; 1 px wires 100 % horizontal, 83 % at 25
-  // and 65 % at 60 degrees (the dense matcher alone: 62 and 59 %). A one-pixel oblique digital
-  // line has two Canny edges that meet at every step, so its chains come in short pieces.
+  // Measured: 3 px wires 100 % at 0, 25 and 60 degrees, and 1 px wires horizontally, where the
+  // dense matcher alone has them too (99.5-100 %); 1 px wires 82.1 % at 25 and 63.7 % at 60
+  // degrees (the dense matcher alone: 61.8 and 58.1 %), bounds 2 points below. A one-pixel
+  // oblique digital line has two Canny edges that meet at every step, so its chains come in
+  // short pieces.
   for (double degrees : {0.0, 25.0, 60.0})
     for (double thickness : {1.0, 3.0}) {
       const outcome o = run(degrees, thickness);
@@ -72,9 +78,9 @@ TEST_CASE("wires of known depth are recovered within a pixel", "[wires]") {
                       << " % within 1 px (dense alone " << o.dense << " %), " << o.matched
                       << " chain pixels matched");
       const bool thin_oblique = thickness < 2 && degrees > 0;
-      CHECK(o.on_wire >= (thin_oblique ? 60.0 : 95.0));
+      CHECK(o.on_wire >= (!thin_oblique ? 98.0 : degrees < 45 ? 80.0 : 61.5));
       CHECK(o.on_wire >= o.dense);  // merging never loses the wire the dense matcher had
-      if (thin_oblique && degrees < 45) CHECK(o.on_wire >= o.dense + 10.0);
+      if (thin_oblique && degrees < 45) CHECK(o.on_wire >= o.dense + 15.0);
       CHECK(o.matched > 0);
       CHECK(o.outside == 0);  // only wire edge pixels are ever matched
     }
@@ -131,4 +137,34 @@ TEST_CASE("wire probability maps of the wrong size or with NaN are refused", "[w
         errc::bad_disparity_range);
   CHECK(wire_triangulation<>(64, 48, 16, 4, wire_parameters{}).state().code() ==
         errc::bad_parameter);
+}
+
+TEST_CASE("thin wires along the horizontal baseline are the wire stage's, not the dense matcher's",
+          "[wires]") {
+  // Wires of 0.5 to 1 px, antialiased, within 12 degrees of the horizontal baseline, in front of
+  // the textured background: the census windows see mostly background, so the dense
+  // (trinocular) matcher gives most wire pixels the background's depth; the wire stage matches
+  // their edges in the vertical pair. Bounds: the measured share less 2 points (3 of the 160-320
+  // wire pixels); the dense matcher alone, the stage switched off, fails every one of them.
+  struct thin_case {
+    double degrees, thickness, stage, dense;  // measured: % within 1 px with the stage, without
+  };
+  const thin_case cases[] = {
+      {0, 0.5, 99.37, 72.78},  {4, 0.5, 93.04, 24.68},   {4, 0.75, 98.73, 53.16},
+      {8, 0.5, 85.53, 16.35},  {8, 0.75, 98.74, 38.36},  {8, 1.0, 100.0, 60.38},
+      {12, 0.5, 82.50, 13.12}, {12, 0.75, 98.75, 38.75}, {12, 1.0, 100.0, 58.75},
+      {-6, 0.5, 96.23, 17.61}, {-6, 0.75, 100.0, 61.64},
+  };
+  for (const thin_case& c : cases) {
+    reference::wire_scene s;
+    reference::thin_wire_triple(s, w, h, c.degrees, c.thickness, fg, bg, 0.35, 21);
+    const outcome o = run(s);
+    INFO("wire at " << c.degrees << " degrees, " << c.thickness << " px: " << o.on_wire
+                    << " % within 1 px (measured " << c.stage << "), dense alone " << o.dense
+                    << " % (measured " << c.dense << "), " << o.matched << " chain pixels matched");
+    const double bound = c.stage - 2.0;
+    CHECK(o.on_wire >= bound);
+    CHECK(o.dense < bound);  // the control: without the stage the test fails
+    CHECK(o.outside == 0);
+  }
 }

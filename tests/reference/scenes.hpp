@@ -168,4 +168,43 @@ inline void wire_triple(wire_scene& s, int w, int h, double degrees, double thic
     }
 }
 
+// A wire of sub-pixel thickness, antialiased: each pixel mixes the wire into the background by
+// the share of its area the band covers (8 x 8 samples), in all three cameras. texture scales
+// the background's contrast (wire_triple's is 0.35). wire(x, y) marks the pixels the wire's
+// centre line crosses, whose depth is the wire's.
+inline void thin_wire_triple(wire_scene& s, int w, int h, double degrees, double thickness,
+                             double fg, double bg, double texture_scale, std::uint64_t seed) {
+  texture back(seed);
+  const double a = degrees * 3.14159265358979 / 180.0;
+  s.x0 = w / 2.0;
+  s.y0 = h / 2.0 + 0.3;  // off the pixel grid
+  s.nx = -std::sin(a);
+  s.ny = std::cos(a);
+  s.half = 0.5;
+  s.base.resize(w, h);
+  s.right.resize(w, h);
+  s.top.resize(w, h);
+  const double dark = 30.0;
+  auto background = [&](double u, double v) {
+    return 140.0 + texture_scale * (back(u, v) - 128.0);
+  };
+  // the share of the pixel at (x, y) that the band covers
+  auto cover = [&](double x, double y) {
+    int in = 0;
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        const double u = x - 0.4375 + 0.125 * i, v = y - 0.4375 + 0.125 * j;
+        in += std::fabs((u - s.x0) * s.nx + (v - s.y0) * s.ny) <= thickness / 2;
+      }
+    return in / 64.0;
+  };
+  auto mix = [&](double c, double b) { return to_pixel(c * dark + (1 - c) * b); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      s.base(x, y) = mix(cover(x, y), background(x, y));
+      s.right(x, y) = mix(cover(x + fg, y), background(x + bg, y));
+      s.top(x, y) = mix(cover(x, y - fg), background(x, y - bg));
+    }
+}
+
 }  // namespace reference
