@@ -50,6 +50,28 @@ inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<st
     }
 }
 
+// A slanted plane d(x, y) = c + a x + b y (a < 1), at any real disparity: left(x) = T(x) and
+// right(xr) = T(x) for the x with x - d(x, y) = xr, so base pixel (x, y) lies at exactly
+// xr = x - d(x, y) in the right image. Both sample the same continuous texture, so that is the
+// truth to a fraction of a pixel.
+struct slanted_plane {
+  double c, a, b;
+  double at(double x, double y) const { return c + a * x + b * y; }
+};
+
+inline void slanted_pair(tristereo::image<std::uint8_t>& left,
+                         tristereo::image<std::uint8_t>& right, int w, int h,
+                         const slanted_plane& d, std::uint64_t seed) {
+  texture t(seed);
+  left.resize(w, h);
+  right.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      left(x, y) = to_pixel(t(x, y));
+      right(x, y) = to_pixel(t((x + d.c + d.b * y) / (1.0 - d.a), y));
+    }
+}
+
 // A foreground plane (disparity fg) over left-image columns [begin, end), in front of a
 // background plane (disparity bg). The foreground hides background pixels
 // [begin - (fg - bg), begin) of the left image from the right camera; its right edge at `end`
@@ -143,6 +165,45 @@ inline void wire_triple(wire_scene& s, int w, int h, double degrees, double thic
       // right(xr) shows base(xr + d); top(yt) shows base(yt - d)
       s.right(x, y) = to_pixel(s.wire(x + fg, y) ? dark : background(x + bg, y));
       s.top(x, y) = to_pixel(s.wire(x, y - fg) ? dark : background(x, y - bg));
+    }
+}
+
+// A wire of sub-pixel thickness, antialiased: each pixel mixes the wire into the background by
+// the share of its area the band covers (8 x 8 samples), in all three cameras. texture scales
+// the background's contrast (wire_triple's is 0.35). wire(x, y) marks the pixels the wire's
+// centre line crosses, whose depth is the wire's.
+inline void thin_wire_triple(wire_scene& s, int w, int h, double degrees, double thickness,
+                             double fg, double bg, double texture_scale, std::uint64_t seed) {
+  texture back(seed);
+  const double a = degrees * 3.14159265358979 / 180.0;
+  s.x0 = w / 2.0;
+  s.y0 = h / 2.0 + 0.3;  // off the pixel grid
+  s.nx = -std::sin(a);
+  s.ny = std::cos(a);
+  s.half = 0.5;
+  s.base.resize(w, h);
+  s.right.resize(w, h);
+  s.top.resize(w, h);
+  const double dark = 30.0;
+  auto background = [&](double u, double v) {
+    return 140.0 + texture_scale * (back(u, v) - 128.0);
+  };
+  // the share of the pixel at (x, y) that the band covers
+  auto cover = [&](double x, double y) {
+    int in = 0;
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        const double u = x - 0.4375 + 0.125 * i, v = y - 0.4375 + 0.125 * j;
+        in += std::fabs((u - s.x0) * s.nx + (v - s.y0) * s.ny) <= thickness / 2;
+      }
+    return in / 64.0;
+  };
+  auto mix = [&](double c, double b) { return to_pixel(c * dark + (1 - c) * b); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      s.base(x, y) = mix(cover(x, y), background(x, y));
+      s.right(x, y) = mix(cover(x + fg, y), background(x + bg, y));
+      s.top(x, y) = mix(cover(x, y - fg), background(x, y - bg));
     }
 }
 
