@@ -234,3 +234,6 @@ add_custom_target(tristereo_portable_tests DEPENDS ${tristereo_portable_programs
 if(TARGET dispatch_example)
   add_test(NAME dispatch_example COMMAND dispatch_example)
 endif()
+
+# The speckle filter (scalar code, once) against its reference.
+tristereo_add_test(speckle_filter_test SOURCES speckle_filter_test.cpp)

@@ -1,14 +1,15 @@
 // The public parameters of the SGM pipelines (binocular, trinocular, polarized): the
 // compile-time tags that shape a matcher, the runtime parameters it checks once at
-// construction, the disparity encodings of its output and the timing of its last compute().
+// construction and the timing of its last compute() (the disparity encodings of its output are
+// in stages/disparity_encoding.hpp).
 #pragma once
 
 #include "../core/config.hpp"
 
 #include <cstdint>
-#include <limits>
 
 #include "../stages/cost_upsampling.hpp"     // upsampling
+#include "../stages/disparity_encoding.hpp"  // invalid_disparity, invalid_fixed_disparity
 #include "../stages/path_aggregation.hpp"    // sgm_penalties
 #include "../stages/trinocular_weights.hpp"  // trinocular_weighting
 #include "../stages/wavefront.hpp"           // strip_borders
@@ -29,12 +30,6 @@ struct levels {
   static_assert(Levels >= 1 && Levels <= 3, "1 to 3 pyramid levels");
   static constexpr int count = Levels;
 };
-
-// Fixed-point disparities: int16 with 4 fractional bits; invalid pixels hold this sentinel
-// (-1.0, the value OpenCV's StereoSGBM uses with minDisparity = 0).
-inline constexpr int disparity_fraction_bits = 4;
-inline constexpr std::int16_t invalid_fixed_disparity = -16;
-inline constexpr float invalid_disparity = std::numeric_limits<float>::infinity();
 
 struct matcher_parameters {
   int disparities = 64;       // N: disparities 0 .. N-1 are searched
