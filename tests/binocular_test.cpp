@@ -16,6 +16,7 @@
 #include "reference/random.hpp"
 #include "reference/selection.hpp"
 #include "reference/sgm.hpp"
+#include "reference/speckle.hpp"
 #include "stage_checks.hpp"
 
 namespace {
@@ -46,24 +47,34 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
                             Window::width, Window::height, Window::bits, p.disparities, Levels, p);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
                                   p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
-  const auto expected =
-      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+  reference::disparity_grid<float> expected{
+      w, h, reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel)};
+  reference::disparity_grid<std::int16_t> fixed_expected{w, h, {}};
+  for (const float e : expected.px)
+    fixed_expected.px.push_back(std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16))
+                                                 : invalid_fixed_disparity);
+  // the speckle filter on each encoding of the selected disparities
+  long long removed = 0;
+  if (p.speckle_size > 0) {
+    removed = reference::speckle_filter(expected, p.speckle_size, p.speckle_range);
+    CHECK(reference::speckle_filter(fixed_expected, p.speckle_size, p.speckle_range) == removed);
+  }
   long mismatches = 0, fixed_mismatches = 0, valid = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float e = expected[static_cast<std::size_t>(y) * w + x];
+      const float e = expected.at(x, y);
       const float g = out(x, y);
       mismatches += std::memcmp(&e, &g, sizeof e) != 0;
-      const std::int16_t fe = std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16))
-                                               : invalid_fixed_disparity;
-      fixed_mismatches += fixed(x, y) != fe;
+      fixed_mismatches += fixed(x, y) != fixed_expected.at(x, y);
       valid += std::isfinite(e);
     }
   INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels
-                     << " levels, " << w << "x" << h << " N = " << p.disparities);
+                     << " levels, " << w << "x" << h << " N = " << p.disparities << ", speckle "
+                     << p.speckle_size << " / " << p.speckle_range << " px");
   CHECK(mismatches == 0);
   CHECK(fixed_mismatches == 0);
   CHECK(valid > 0);
+  CHECK((p.speckle_size == 0 || removed > 0));
 }
 
 }  // namespace
@@ -86,6 +97,10 @@ TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline
     p.uniqueness = 0.1f;
     p.lr_tolerance = 1;
     check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 3);
+    p.speckle_size = 6;  // and the speckle filter after selection
+    p.speckle_range = 1.5f;
+    check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 3);
+    p.speckle_size = 0;
     p.upsample = {disparity_interpolation::paper, spatial_interpolation::bilinear};
     p.level_weights[1] = 2;
     check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 13);
@@ -95,6 +110,9 @@ TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline
     p.upsample = {disparity_interpolation::unbiased, spatial_interpolation::bilinear};
     p.level_weights[0] = 2;
     p.level_weights[1] = 1;
+    check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
+    p.speckle_size = 40;  // integer disparities, equal ones only
+    p.speckle_range = 0.0f;
     check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 4);
     // the sweep's pixel loops with the vector count fixed at compile time (1, 2 and 4 vectors
     // a pixel, depending on the arch) and the general one

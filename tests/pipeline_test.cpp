@@ -454,3 +454,81 @@ TEST_CASE("thread counts give bit-identical results", "[threads]") {
         }
       }
 }
+
+TEST_CASE("the speckle filter after selection is the stage on the pipelines' output", "[speckle]") {
+  const int w = 120, h = 60;
+  image<std::uint8_t> left, right;
+  reference::plane_pair(left, right, w, h, 7.0, 17);
+  // noise in a patch of the right image: mismatches there, many of them small regions
+  std::uint32_t noise = 12345;
+  for (int y = 20; y < 45; ++y)
+    for (int x = 40; x < 90; ++x) {
+      noise = noise * 1664525u + 1013904223u;
+      right(x, y) = static_cast<std::uint8_t>(noise >> 24);
+    }
+  matcher_parameters off = params(24), on = off;
+  on.speckle_size = 20;
+  on.speckle_range = 1.0f;
+  speckle_filter stage(w, h, {on.speckle_size, on.speckle_range});
+  REQUIRE(stage.state().ok());
+  auto same = [&](const image<float>& a, const image<float>& b) {
+    return std::memcmp(a.row(0), b.row(0),
+                       static_cast<std::size_t>(a.stride()) * h * sizeof(float)) == 0;
+  };
+  {
+    binocular<> a(w, h, off), b(w, h, on);
+    image<float> plain(w, h), filtered(w, h), threaded(w, h);
+    REQUIRE(a.compute(left.view(), right.view(), plain.view()).ok());
+    REQUIRE(b.compute(left.view(), right.view(), filtered.view()).ok());
+    thread_pool pool(3);
+    REQUIRE(b.compute(left.view(), right.view(), threaded.view(), pool).ok());
+    REQUIRE(stage.compute(plain.view()).ok());
+    CHECK(stage.removed() > 20);
+    CHECK(same(plain, filtered));
+    CHECK(same(threaded, filtered));
+  }
+  {
+    image<std::uint8_t> top(w, h);  // the base image again: a vertical pair at disparity 0
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) top(x, y) = left(x, y);
+    trinocular<> a(w, h, off), b(w, h, on);
+    image<float> plain(w, h), filtered(w, h);
+    REQUIRE(a.compute(left.view(), right.view(), top.view(), plain.view()).ok());
+    REQUIRE(b.compute(left.view(), right.view(), top.view(), filtered.view()).ok());
+    REQUIRE(stage.compute(plain.view()).ok());
+    CHECK(same(plain, filtered));
+  }
+  // its memory, 5 bytes a pixel, is in the block; off, the block is what it was
+  CHECK(binocular<>::required_bytes(w, h, on) >=
+        binocular<>::required_bytes(w, h, off) + 5u * w * h);
+  matcher_parameters zero = off;
+  zero.speckle_range = 7.0f;  // unused when off
+  CHECK(binocular<>::required_bytes(w, h, zero) == binocular<>::required_bytes(w, h, off));
+}
+
+TEST_CASE("speckle parameters out of range are rejected", "[speckle][errors]") {
+  matcher_parameters p = params(8);
+  p.speckle_size = -1;
+  CHECK(binocular<>::validate(10, 10, p).code() == errc::bad_parameter);
+  CHECK(std::string(binocular<>::validate(10, 10, p).message()).find("speckle size") !=
+        std::string::npos);
+  CHECK(trinocular<>(10, 10, p).state().code() == errc::bad_parameter);
+  p.speckle_size = 0;
+  p.speckle_range = NAN;
+  CHECK(binocular<>::validate(10, 10, p).code() == errc::bad_parameter);
+  p.speckle_size = 50;
+  CHECK(binocular<>::validate(10, 10, p).code() == errc::bad_parameter);
+  CHECK(std::string(binocular<>::validate(10, 10, p).message()).find("speckle range") !=
+        std::string::npos);
+  p.speckle_range = -0.5f;
+  CHECK(binocular<>::validate(10, 10, p).code() == errc::bad_parameter);
+  CHECK(binocular<>::required_bytes(10, 10, p) == 0);
+  p.speckle_range = INFINITY;
+  CHECK(binocular<>(10, 10, p).state().ok());
+  p.speckle_range = 0.0f;
+  CHECK(binocular<>(10, 10, p).state().ok());
+  // the filter's queue holds 16-bit coordinates
+  CHECK(binocular<>::validate(70000, 2, p).code() == errc::bad_parameter);
+  p.speckle_size = 0;
+  CHECK(binocular<>::validate(70000, 2, p).ok());
+}

@@ -1,7 +1,7 @@
 // The binocular matcher: census -> Hamming costs (1 to 3 pyramid levels, added coarse to fine;
 // one by default, measured best on Middlebury and the synthetic set, see README)
 // -> SGM (4 or 8 paths) -> winner-takes-all, uniqueness, sub-pixel parabola, optional
-// left-right check. Composed at compile time:
+// left-right check, optional speckle filter. Composed at compile time:
 //
 //     tristereo::binocular<tristereo::census_9x7, tristereo::sgm<8>, tristereo::levels<3>> m(w, h,
 //     params); if (!m.state()) ...                      // all checks and the one allocation are
@@ -10,8 +10,8 @@
 // Memory: one block at construction (required_bytes()): the forward path sum, one uint16 per
 // (pixel, padded disparity); the coarse levels' cost volumes (1/8 and 1/64 of the cells, one
 // byte each, runs padded to whole vectors); O(width x disparities) of row state and the census
-// codes. Full-resolution costs are recomputed from the census codes in each sweep instead of
-// being stored.
+// codes; with the speckle filter, 5 bytes per pixel. Full-resolution costs are recomputed from
+// the census codes in each sweep instead of being stored.
 #pragma once
 
 #include "../core/config.hpp"
@@ -106,7 +106,7 @@ class binocular {
   }
 
   // The stages in order (DESIGN.md): census -> cost volume / hierarchy -> aggregation ->
-  // selection -> consistency check.
+  // selection -> consistency check -> speckle filter.
   template <class T, class Executor>
   status run(const image_view<const std::uint8_t>& left,
              const image_view<const std::uint8_t>& right, const image_view<T>& out,
@@ -126,6 +126,8 @@ class binocular {
     // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
     // and the left-right check into out
     core_.aggregate_backward_and_select(cost_rows, left, out, executor, timing_);
+    // the speckle filter (speckle_size > 0): small regions of disparity become invalid
+    core_.filter_speckles(out, timing_);
     timing_.total = detail::ms_since(t0);
     return {};
   }

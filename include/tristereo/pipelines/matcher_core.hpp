@@ -20,6 +20,7 @@
 #include "../stages/consistency_check.hpp"
 #include "../stages/cost_volume.hpp"
 #include "../stages/path_aggregation.hpp"
+#include "../stages/speckle_filter.hpp"
 #include "../stages/subpixel.hpp"
 #include "../stages/trinocular_weights.hpp"
 #include "../stages/winner_takes_all.hpp"
@@ -47,6 +48,13 @@ class matcher_core {
       return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
     if (!(p.uniqueness >= 0.0f && p.uniqueness < 1.0f))
       return {errc::bad_parameter, "uniqueness ratio must be in [0, 1)"};
+    if (p.speckle_size < 0)
+      return {errc::bad_parameter, "speckle size must be at least 0 pixels (0: no speckle filter)"};
+    if (!(p.speckle_range >= 0.0f))
+      return {errc::bad_parameter, "speckle range must be a number >= 0 (pixels)"};
+    if (p.speckle_size > 0)
+      if (status s = speckle_filter::validate(width, height, {p.speckle_size, p.speckle_range}); !s)
+        return s;
     int weight = 0;
     for (int l = 0; l < Levels; ++l) weight += p.level_weights[l];
     if (p.level_weights[0] < 1)
@@ -81,6 +89,7 @@ class matcher_core {
       right_[s] = ws.take<std::uint16_t>(static_cast<std::size_t>(width_));
       ok = ok && candidates_[s] && right_[s];
     }
+    if (parameters_.speckle_size > 0) ok = speckle_scratch_.take(ws, width_, height_) && ok;
     return sgm_.bind(ws, cost_stride_) && ok;
   }
 
@@ -128,6 +137,17 @@ class matcher_core {
     timing.backward = ms_since(t0);
   }
 
+  // The speckle filter on the selected disparities (when speckle_size > 0), in one thread: a
+  // region can span the whole image.
+  template <class T>
+  void filter_speckles(const image_view<T>& out, matcher_timing& timing) noexcept {
+    timing.speckle = 0;
+    if (parameters_.speckle_size == 0) return;
+    const auto t0 = clock::now();
+    remove_speckles(out, speckle(), speckle_scratch_);
+    timing.speckle = ms_since(t0);
+  }
+
  private:
   static constexpr int max_ring = 2 * path_aggregation<Paths, A>::max_strips + 2;
 
@@ -163,6 +183,9 @@ class matcher_core {
   };
 
   bool adaptive() const noexcept { return parameters_.penalties.adaptive_scale != 0; }
+  speckle_parameters speckle() const noexcept {
+    return {parameters_.speckle_size, parameters_.speckle_range};
+  }
   std::uint16_t* total_row(int slot) const noexcept {
     return total_ + static_cast<std::ptrdiff_t>(slot) * width_ * sgm_.sum_stride();
   }
@@ -220,6 +243,7 @@ class matcher_core {
   int ring_ = 1;
   std::atomic<int> finished_[max_ring]{};  // strips done with the ring slot's row
   std::atomic<int> selected_[max_ring]{};  // the step last selected from the slot
+  speckle_scratch speckle_scratch_{};      // the speckle filter's, when speckle_size > 0
   disparity_candidate* candidates_[path_aggregation<Paths, A>::max_strips] = {};
   std::uint16_t* right_[path_aggregation<Paths, A>::max_strips] = {};
 };

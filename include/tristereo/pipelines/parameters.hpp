@@ -37,7 +37,12 @@ struct matcher_parameters {
   float uniqueness = 0.0f;    // in [0, 1): see is_unique()
   int lr_tolerance = -1;      // left-right check tolerance in pixels; < 0 turns it off
   bool subpixel = true;       // parabola fit; false gives integer disparities
-  upsampling upsample{};      // hierarchy: disparity and spatial interpolation
+  // speckle filter after selection (stages/speckle_filter.hpp; OpenCV's speckleWindowSize and
+  // speckleRange): 4-connected regions of at most speckle_size pixels whose neighbours differ
+  // by at most speckle_range px become invalid. speckle_size 0 (the default) turns it off.
+  int speckle_size = 0;        // pixels, >= 0
+  float speckle_range = 2.0f;  // px, >= 0
+  upsampling upsample{};       // hierarchy: disparity and spatial interpolation
   // hierarchy: the weight of each level's own costs (full resolution first; unused levels are
   // ignored) in w0 C0 + up(w1 C1 + up(w2 C2)); the sum must fit a byte: census bits x
   // (sum of the used weights) <= 255, and w0 >= 1
@@ -70,7 +75,7 @@ struct matcher_parameters {
 
 // Milliseconds spent in each part of the last compute().
 struct matcher_timing {
-  double census = 0, hierarchy = 0, forward = 0, backward = 0, total = 0;
+  double census = 0, hierarchy = 0, forward = 0, backward = 0, speckle = 0, total = 0;
 };
 
 TRISTEREO_NAMESPACE_END

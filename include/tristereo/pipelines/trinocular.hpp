@@ -241,7 +241,8 @@ class trinocular {
   }
 
   // The stages in order (DESIGN.md): census -> cost volumes / hierarchy (both pairs) ->
-  // trinocular weights -> aggregation -> selection -> consistency check.
+  // trinocular weights -> aggregation -> selection -> consistency check -> speckle
+  // filter.
   template <class T, class Executor>
   status run(const image_view<const std::uint8_t>& base,
              const image_view<const std::uint8_t>& right, const image_view<const std::uint8_t>& top,
@@ -265,6 +266,8 @@ class trinocular {
     // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
     // and the left-right check into out
     core_.aggregate_backward_and_select(cost_rows, base, out, executor, timing_);
+    // the speckle filter (speckle_size > 0): small regions of disparity become invalid
+    core_.filter_speckles(out, timing_);
     timing_.total = detail::ms_since(t0);
     return {};
   }
