@@ -235,6 +235,9 @@ if(TARGET dispatch_example)
   add_test(NAME dispatch_example COMMAND dispatch_example)
 endif()
 
+# The speckle filter (scalar code, once) against its reference.
+tristereo_add_test(speckle_filter_test SOURCES speckle_filter_test.cpp)
+
 # Everything the suite runs (make test builds this, not the benchmarks).
 get_property(tristereo_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 add_custom_target(tristereo_tests DEPENDS ${tristereo_test_targets} tristereo_cli)

@@ -1,14 +1,15 @@
 // The public parameters of the SGM pipelines (binocular, trinocular, polarized): the
 // compile-time tags that shape a matcher, the runtime parameters it checks once at
-// construction, the disparity encodings of its output and the timing of its last compute().
+// construction and the timing of its last compute() (the disparity encodings of its output are
+// in stages/disparity_encoding.hpp).
 #pragma once
 
 #include "../core/config.hpp"
 
 #include <cstdint>
-#include <limits>
 
 #include "../stages/cost_upsampling.hpp"     // upsampling
+#include "../stages/disparity_encoding.hpp"  // invalid_disparity, invalid_fixed_disparity
 #include "../stages/path_aggregation.hpp"    // sgm_penalties
 #include "../stages/trinocular_weights.hpp"  // trinocular_weighting
 #include "../stages/wavefront.hpp"           // strip_borders
@@ -30,19 +31,18 @@ struct levels {
   static constexpr int count = Levels;
 };
 
-// Fixed-point disparities: int16 with 4 fractional bits; invalid pixels hold this sentinel
-// (-1.0, the value OpenCV's StereoSGBM uses with minDisparity = 0).
-inline constexpr int disparity_fraction_bits = 4;
-inline constexpr std::int16_t invalid_fixed_disparity = -16;
-inline constexpr float invalid_disparity = std::numeric_limits<float>::infinity();
-
 struct matcher_parameters {
   int disparities = 64;       // N: disparities 0 .. N-1 are searched
   sgm_penalties penalties{};  // P1, P2 and the adaptive P2 scale
   float uniqueness = 0.0f;    // in [0, 1): see is_unique()
   int lr_tolerance = -1;      // left-right check tolerance in pixels; < 0 turns it off
   bool subpixel = true;       // parabola fit; false gives integer disparities
-  upsampling upsample{};      // hierarchy: disparity and spatial interpolation
+  // speckle filter after selection (stages/speckle_filter.hpp; OpenCV's speckleWindowSize and
+  // speckleRange): 4-connected regions of at most speckle_size pixels whose neighbours differ
+  // by at most speckle_range px become invalid. speckle_size 0 (the default) turns it off.
+  int speckle_size = 0;        // pixels, >= 0
+  float speckle_range = 2.0f;  // px, >= 0
+  upsampling upsample{};       // hierarchy: disparity and spatial interpolation
   // hierarchy: the weight of each level's own costs (full resolution first; unused levels are
   // ignored) in w0 C0 + up(w1 C1 + up(w2 C2)); the sum must fit a byte: census bits x
   // (sum of the used weights) <= 255, and w0 >= 1
@@ -75,7 +75,7 @@ struct matcher_parameters {
 
 // Milliseconds spent in each part of the last compute().
 struct matcher_timing {
-  double census = 0, hierarchy = 0, forward = 0, backward = 0, total = 0;
+  double census = 0, hierarchy = 0, forward = 0, backward = 0, speckle = 0, total = 0;
 };
 
 TRISTEREO_NAMESPACE_END
