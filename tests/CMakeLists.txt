@@ -10,12 +10,12 @@ target_link_libraries(tristereo_catch_main PUBLIC Catch2::Catch2)
 # went to vectorizing the scalar references. TRISTEREO_TEST_OPTIMIZATION= (empty) builds them
 # with the build type's flags.
 set(TRISTEREO_TEST_OPTIMIZATION "-O2" CACHE STRING "Optimization of the test programs in Release builds")
+set(TRISTEREO_TEST_OPTIONS "$<$<CONFIG:Release>:${TRISTEREO_TEST_OPTIMIZATION}>")
 # Programs that check behaviour rather than computed bits (statuses and invariants over the fuzz
 # corpus, allocations, the firmware build, the regressions) build at -O0 in Release, and those
 # that check whole scenes against bounds (the pipeline's contract, accuracy) at -Og: optimized,
 # theirs were among the slowest builds of the suite, and they run in a second or two either way.
 # The Catch main at -O0 too (it only runs them).
-set(TRISTEREO_TEST_OPTIONS "$<$<CONFIG:Release>:${TRISTEREO_TEST_OPTIMIZATION}>")
 target_compile_options(tristereo_catch_main PRIVATE "$<$<CONFIG:Release>:-O0>")
 
 # tristereo_add_test(<name> SOURCES ... [LIBS ...] [OPTIONS ...] [OPTIMIZATION <flag>]): a test
@@ -68,10 +68,17 @@ endfunction()
 option(TRISTEREO_TEST_ONLY_RUNNABLE_ARCHS "Build the per-arch tests only for the arches this CPU runs" OFF)
 function(tristereo_add_arch_programs)
   get_property(groups GLOBAL PROPERTY TRISTEREO_ARCH_TEST_GROUPS)
+  # every group's files, and the Catch test spec that selects them: [#file],[#file],...
   set(sources "")
   foreach(group IN LISTS groups)
     get_property(files GLOBAL PROPERTY TRISTEREO_ARCH_TEST_SOURCES_${group})
     list(APPEND sources ${files})
+    set(spec_${group} "")
+    foreach(file IN LISTS files)
+      get_filename_component(stem ${file} NAME_WE)
+      list(APPEND spec_${group} "[#${stem}]")
+    endforeach()
+    string(REPLACE ";" "," spec_${group} "${spec_${group}}")
   endforeach()
   set(coverage "")
   foreach(arch IN LISTS TRISTEREO_TEST_ARCHS)
@@ -100,14 +107,7 @@ function(tristereo_add_arch_programs)
       continue()
     endif()
     foreach(group IN LISTS groups)
-      get_property(files GLOBAL PROPERTY TRISTEREO_ARCH_TEST_SOURCES_${group})
-      set(spec "")
-      foreach(file IN LISTS files)
-        get_filename_component(stem ${file} NAME_WE)
-        list(APPEND spec "[#${stem}]")
-      endforeach()
-      string(REPLACE ";" "," spec "${spec}")
-      add_test(NAME ${group}.${arch} COMMAND ${program} "-#" "${spec}" -w NoTests)
+      add_test(NAME ${group}.${arch} COMMAND ${program} "-#" "${spec_${group}}" -w NoTests)
     endforeach()
   endforeach()
   # which arches ran and which were skipped, checked against the CPU (make test prints it)

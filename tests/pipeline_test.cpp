@@ -573,6 +573,7 @@ TEST_CASE("the speckle filter after selection is the stage on the pipelines' out
     REQUIRE(a.compute(left.view(), right.view(), top.view(), plain.view()).ok());
     REQUIRE(b.compute(left.view(), right.view(), top.view(), filtered.view()).ok());
     REQUIRE(stage.compute(plain.view()).ok());
+    CHECK(stage.removed() > 0);  // else a trinocular that skipped the filter would pass
     CHECK(same(plain, filtered));
   }
   // its memory, 5 bytes a pixel, is in the block; off, the block is what it was

@@ -37,19 +37,6 @@ inline std::uint8_t to_pixel(double v) {
   return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : std::lround(v)));
 }
 
-// Fronto-parallel plane at disparity d: left(x) = T(x), right(x) = T(x + d).
-inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right,
-                       int w, int h, double d, std::uint64_t seed) {
-  texture t(seed);
-  left.resize(w, h);
-  right.resize(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      left(x, y) = to_pixel(t(x, y));
-      right(x, y) = to_pixel(t(x + d, y));
-    }
-}
-
 // A slanted plane d(x, y) = c + a x + b y (a < 1), at any real disparity: left(x) = T(x) and
 // right(xr) = T(x) for the x with x - d(x, y) = xr, so base pixel (x, y) lies at exactly
 // xr = x - d(x, y) in the right image. Both sample the same continuous texture, so that is the
@@ -70,6 +57,12 @@ inline void slanted_pair(tristereo::image<std::uint8_t>& left,
       left(x, y) = to_pixel(t(x, y));
       right(x, y) = to_pixel(t((x + d.c + d.b * y) / (1.0 - d.a), y));
     }
+}
+
+// Fronto-parallel plane at disparity d: left(x) = T(x), right(x) = T(x + d).
+inline void plane_pair(tristereo::image<std::uint8_t>& left, tristereo::image<std::uint8_t>& right,
+                       int w, int h, double d, std::uint64_t seed) {
+  slanted_pair(left, right, w, h, {d, 0.0, 0.0}, seed);
 }
 
 // A foreground plane (disparity fg) over left-image columns [begin, end), in front of a
