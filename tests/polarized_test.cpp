@@ -78,9 +78,15 @@ TEST_CASE("plane fill corrects the reflected depth on windows", "[polarized]") {
                          << filled_regions << " of " << m.region_count() << " regions filled");
   CHECK(specular->width() == s.left.width());
   CHECK(after.pixels > 1000);
-  CHECK(after.bad2() < 0.6 * before.bad2());
-  CHECK(all_after.bad2() < all_before.bad2());
-  CHECK(filled_regions > 0);
+  // Measured: specular bad-2 7.14 -> 0.50 %, all pixels 12.50 -> 11.21 %, 25 of 28 regions
+  // filled. Bounds a point (the specular pixels) and 0.3 points (all, of which they are a
+  // ninth) above; without the fill the same numbers must fail them.
+  const double specular_bound = 1.5, all_bound = 11.5;
+  CHECK(after.bad2() < specular_bound);
+  CHECK(all_after.bad2() < all_bound);
+  CHECK(filled_regions >= 24);
+  CHECK_FALSE(before.bad2() < specular_bound);
+  CHECK_FALSE(all_before.bad2() < all_bound);
   // only pixels of specular regions and those of the reflections step are filled, and only
   // there does the output change
   long outside = 0, changed_outside = 0, reflections = 0;
