@@ -83,23 +83,28 @@ TEST_CASE("ridge detector equals its double reference", "[ridge]") {
     image<float> p(r.w, r.h);
     REQUIRE(det.compute(strided, p.view()).ok());
     const auto ref = rw::ridge(img.view(), *r.p);
-    long off_p = 0, off_r = 0, outside = 0, seen = 0;
-    double worst_p = 0;
+    long off_r = 0, outside = 0, seen = 0;
+    double worst_p = 0, worst_r = 0;  // worst_r: |dR| in units of the allowance below
     for (int y = 0; y < r.h; ++y)
       for (int x = 0; x < r.w; ++x) {
         const std::size_t k = static_cast<std::size_t>(y) * r.w + x;
         const double dp = std::abs(p(x, y) - ref.probability[k]);
         worst_p = std::max(worst_p, dp);
-        off_p += dp > 0.01;
-        off_r += std::abs(det.response()(x, y) - ref.response[k]) > 0.02 + 1e-3 * ref.response[k];
+        const double dr = std::abs(det.response()(x, y) - ref.response[k]),
+                     allowance = 0.02 + 1e-3 * ref.response[k];
+        off_r += dr > allowance;
+        worst_r = std::max(worst_r, dr / allowance);
         outside += !(p(x, y) >= 0.0f && p(x, y) <= 1.0f);
         seen += ref.response[k] > 1.0;
       }
-    INFO(r.w << "x" << r.h << " worst |dp| " << worst_p << ", " << off_p << " pixels off in p, "
-             << off_r << " in R");
-    // float against double: a handful of pixels may sit on a bin border or a scale tie
-    CHECK(off_p <= static_cast<long>(r.w) * r.h / 500);
+    INFO(r.w << "x" << r.h << " worst |dp| " << worst_p << "; " << off_r
+             << " pixels off in R, the worst by " << worst_r << " times the allowance");
+    // float against double: every probability within 0.01 (measured 0.0061 at most over the
+    // runs and arches), and a handful of responses beyond 0.02 + 1e-3 R (a bin border or a
+    // scale tie), by at most 1.5 times that (measured 1.11)
+    CHECK(worst_p < 0.01);
     CHECK(off_r <= static_cast<long>(r.w) * r.h / 500);
+    CHECK(worst_r < 1.5);
     CHECK(outside == 0);
     if (r.w * r.h > 1000) CHECK(seen > 50);  // the comparison covered responses, not only zeros
   }
