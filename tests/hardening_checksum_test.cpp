@@ -24,6 +24,7 @@
 #include "reference/census.hpp"
 #include "reference/hierarchy.hpp"
 #include "reference/pair_costs.hpp"
+#include "reference/plane_fill.hpp"
 #include "reference/polarization.hpp"
 #include "reference/selection.hpp"
 #include "reference/sgm.hpp"
@@ -271,7 +272,7 @@ namespace {
 
 // The polarized pipeline's products by the composed scalar references: demosaicing (bilinear),
 // the dense matcher (binocular 9x7, 8 paths, 1 level) on its intensity, the specular regions
-// and, with fill_planes, the plane fill (tests/reference/polarization.hpp).
+// and, with fill_planes, the plane fill (tests/reference/polarization.hpp, plane_fill.hpp).
 struct polarized_oracle {
   image<std::uint8_t> intensity{width, height};
   std::vector<float> dolp, disparity;

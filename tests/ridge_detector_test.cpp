@@ -101,7 +101,7 @@ TEST_CASE("ridge detector equals its double reference", "[ridge]") {
              << " pixels off in R, the worst by " << worst_r << " times the allowance");
     // float against double: every probability within 0.01 (measured 0.0061 at most over the
     // runs and arches), and a handful of responses beyond 0.02 + 1e-3 R (a bin border or a
-    // scale tie), by at most 1.5 times that (measured 1.11)
+    // scale tie), by at most 1.5 times that (measured 1.15; 0-3 such pixels)
     CHECK(worst_p < 0.01);
     CHECK(off_r <= static_cast<long>(r.w) * r.h / 500);
     CHECK(worst_r < 1.5);
