@@ -139,14 +139,9 @@ inline std::vector<std::uint8_t> morph(const std::vector<std::uint8_t>& m, int w
   return out;
 }
 
-inline labelling specular_labels(tristereo::image_view<const float> dolp, float threshold, int r,
-                                 int min_area, bool eight) {
-  const int w = dolp.width, h = dolp.height;
-  std::vector<std::uint8_t> m(static_cast<std::size_t>(w) * h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) m[static_cast<std::size_t>(y) * w + x] = dolp(x, y) >= threshold;
-  if (r > 0)
-    m = morph(morph(morph(morph(m, w, h, r, true), w, h, r, false), w, h, r, false), w, h, r, true);
+// The components of a mask by flood fill, those below min_area dropped.
+inline labelling components(const std::vector<std::uint8_t>& m, int w, int h, int min_area,
+                            bool eight) {
   labelling out;
   out.w = w;
   out.h = h;
@@ -186,6 +181,51 @@ inline labelling specular_labels(tristereo::image_view<const float> dolp, float 
     for (int j : c) out.label[static_cast<std::size_t>(j)] = out.count;
   }
   return out;
+}
+
+// fill_spans: along every row, then along every column, a run of at most max_gap unlabelled
+// pixels between two pixels of one region, all with DoLP >= min_dolp, joins that region.
+inline void fill_spans(labelling& l, tristereo::image_view<const float> dolp, int max_gap,
+                       float min_dolp) {
+  std::vector<std::uint8_t> polarized(l.label.size());
+  for (int y = 0; y < l.h; ++y)
+    for (int x = 0; x < l.w; ++x)
+      polarized[static_cast<std::size_t>(y) * l.w + x] = dolp(x, y) >= min_dolp;
+  auto pass = [&](int lines, int length, auto index) {
+    for (int a = 0; a < lines; ++a)
+      for (int i = 0; i < length; ++i) {
+        const int left = l.label[index(a, i)];
+        if (left == 0) continue;
+        int j = i + 1;  // the run of unlabelled pixels after i: [i + 1, j)
+        while (j < length && l.label[index(a, j)] == 0) ++j;
+        if (j == i + 1 || j == length || j - i - 1 > max_gap || l.label[index(a, j)] != left)
+          continue;
+        bool all = true;
+        for (int k = i + 1; k < j; ++k) all = all && polarized[index(a, k)];
+        if (all)
+          for (int k = i + 1; k < j; ++k) l.label[index(a, k)] = left;
+      }
+  };
+  const int w = l.w;
+  pass(l.h, l.w, [w](int y, int x) { return static_cast<std::size_t>(y) * w + x; });
+  pass(l.w, l.h, [w](int x, int y) { return static_cast<std::size_t>(y) * w + x; });
+}
+
+// specular_regions: threshold, cleanup, components; with spans (max_gap > 0) the components
+// filled across their gaps and found again.
+inline labelling specular_labels(tristereo::image_view<const float> dolp, float threshold, int r,
+                                 int min_area, bool eight, int max_gap = 0, float min_dolp = 0) {
+  const int w = dolp.width, h = dolp.height;
+  std::vector<std::uint8_t> m(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) m[static_cast<std::size_t>(y) * w + x] = dolp(x, y) >= threshold;
+  if (r > 0)
+    m = morph(morph(morph(morph(m, w, h, r, true), w, h, r, false), w, h, r, false), w, h, r, true);
+  labelling out = components(m, w, h, min_area, eight);
+  if (max_gap <= 0 || out.count == 0) return out;
+  fill_spans(out, dolp, max_gap, min_dolp);
+  for (std::size_t i = 0; i < m.size(); ++i) m[i] = out.label[i] != 0;
+  return components(m, w, h, min_area, eight);
 }
 
 }  // namespace reference
