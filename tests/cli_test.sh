@@ -45,6 +45,9 @@ expect_error "P2 overflows" "overflow 16 bits.*use --p2 at most" "${match[@]}" -
 expect_error "P2 above 254 without --exact-sums" "--p2 300 needs --exact-sums" "${match[@]}" --p2 300
 expect_error "N larger than the width, with the numbers" "-d 1000 exceeds the image width 450 (use -d at most 450" match --left "$cones/left.png" --right "$cones/right.png" -d 1000 --output "$work/out.pfm"
 expect_error "uniqueness out of range" "--uniqueness" "${match[@]}" --uniqueness 1.5
+expect_error "negative speckle size" "--speckle-size must be in \[0, " "${match[@]}" --speckle-size -1
+expect_error "speckle range not a number" "--speckle-range must be a number in \[0, 4096\]" "${match[@]}" --speckle-size 100 --speckle-range nan
+expect_error "negative speckle range" "--speckle-range must be a number" "${match[@]}" --speckle-size 100 --speckle-range -1
 expect_error "bad census" "--census must be" "${match[@]}" --census 3x3
 expect_error "bad paths" "--paths must be 4 or 8" "${match[@]}" --paths 6
 # bad command lines
@@ -139,11 +142,12 @@ expect_help() {
 expect_help "" match eval demo "COMMAND --help"
 expect_help match --left --right --top --output --color --legend "-d N" "--census 5x5|7x7|9x7" "default 9x7" "--paths 4|8" \
   "default 8" "--p1" "default 24" "--p2" "default 160" "--uniqueness" "--lr-check" "--threads" "--repeat" "--timing" \
-  "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
+  "--speckle-size" "--speckle-range" "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
   "--no-subpixel" "--exact-sums" "--weighting" "--polar-raw" "--polar-pattern" "--polar-bits" "--dolp" \
   "--dolp-threshold" "--specular-cleanup" "--span-gap" "--reflection-reach" "--no-plane-fill" "--wires" \
   "--wire-prob-left" "--wire-prob-right" "--wire-prob-top" "[1, 4096]"
-expect_help eval --dataset --json --baseline --cameras --polarized --wires "-d N" "--census" "--threads" "--polar-bits"
+expect_help eval --dataset --json --baseline --cameras --polarized --wires "-d N" "--census" "--threads" "--polar-bits" \
+  "--speckle-size" "--speckle-range"
 expect_help demo --scene --out --threads tristereo-demo
 "$tool" match --help >"$work/help"
 legend_rows=$(grep -o 'in [0-9]* extra rows' "$work/help" | grep -o '[0-9]*')

@@ -145,6 +145,7 @@ matcher_parameters parameters() {
   p.disparities = 24;
   p.lr_tolerance = 1;
   p.uniqueness = 0.05f;
+  p.speckle_size = 20;  // and the speckle filter (in the polarized pipeline after its fill)
   return p;
 }
 
@@ -224,6 +225,19 @@ TEST_CASE("the counting operator new sees allocations", "[memory]") {
 TEST_CASE("compute() makes no heap allocation on the serial executor", "[memory]") {
   serial_executor serial;
   check_all(serial);
+}
+
+TEST_CASE("the speckle filter stage makes no heap allocation in compute()", "[memory]") {
+  images im;
+  speckle_filter f(width, height, {20, 1.0f});
+  REQUIRE(f.state().ok());
+  status s, t;
+  CHECK(heap_calls([&] {
+          s = f.compute(im.out.view());
+          t = f.compute(im.fixed.view());
+        }) == 0);
+  CHECK(s.ok());
+  CHECK(t.ok());
 }
 
 TEST_CASE("compute() makes no heap allocation on a thread pool", "[memory][threads]") {

@@ -498,9 +498,9 @@ TEST_CASE("the speckle filter after selection is the stage on the pipelines' out
     REQUIRE(stage.compute(plain.view()).ok());
     CHECK(same(plain, filtered));
   }
-  // its memory, 5 bytes a pixel, is in the block; off, the block is what it was
+  // its memory, 8 bytes a pixel, is in the block; off, the block is what it was
   CHECK(binocular<>::required_bytes(w, h, on) >=
-        binocular<>::required_bytes(w, h, off) + 5u * w * h);
+        binocular<>::required_bytes(w, h, off) + 8u * w * h);
   matcher_parameters zero = off;
   zero.speckle_range = 7.0f;  // unused when off
   CHECK(binocular<>::required_bytes(w, h, zero) == binocular<>::required_bytes(w, h, off));
@@ -527,8 +527,8 @@ TEST_CASE("speckle parameters out of range are rejected", "[speckle][errors]") {
   CHECK(binocular<>(10, 10, p).state().ok());
   p.speckle_range = 0.0f;
   CHECK(binocular<>(10, 10, p).state().ok());
-  // the filter's queue holds 16-bit coordinates
-  CHECK(binocular<>::validate(70000, 2, p).code() == errc::bad_parameter);
-  p.speckle_size = 0;
-  CHECK(binocular<>::validate(70000, 2, p).ok());
+  // the filter's labels are int32
+  CHECK(binocular<>::validate(1 << 16, 1 << 15, p).code() == errc::bad_parameter);
+  CHECK(std::string(binocular<>::validate(1 << 16, 1 << 15, p).message()).find("speckle") !=
+        std::string::npos);
 }

@@ -307,8 +307,8 @@ TEST_CASE("fixed-point disparities: the sentinel is invalid, max_difference is x
 TEST_CASE("the speckle filter rejects bad sizes, parameters and images", "[speckle][errors]") {
   CHECK(speckle_filter(0, 5).state().code() == errc::empty_image);
   CHECK(speckle_filter(5, -1).state().code() == errc::empty_image);
-  CHECK(speckle_filter(65536, 1).state().code() == errc::bad_parameter);
-  CHECK(speckle_filter(1, 65536).state().code() == errc::bad_parameter);
+  CHECK(speckle_filter(1 << 16, 1 << 15).state().code() == errc::bad_parameter);  // 2^31 px
+  CHECK(speckle_filter::validate(1 << 16, (1 << 15) - 1, {}).ok());
   CHECK(speckle_filter(5, 5, {0, 1.0f}).state().code() == errc::bad_parameter);
   CHECK(speckle_filter(5, 5, {-3, 1.0f}).state().code() == errc::bad_parameter);
   CHECK(speckle_filter(5, 5, {10, not_a_number}).state().code() == errc::bad_parameter);
@@ -341,7 +341,7 @@ TEST_CASE("the speckle filter runs in caller memory", "[speckle][memory]") {
   const int w = 45, h = 31;
   const speckle_parameters p{25, 1.5f};
   const std::size_t bytes = speckle_filter::required_bytes(w, h, p);
-  CHECK(bytes >= static_cast<std::size_t>(w) * h * 5);
+  CHECK(bytes >= static_cast<std::size_t>(w) * h * 8);
   aligned_buffer block;
   REQUIRE(block.reset(bytes + cache_line));
   speckle_filter mine(w, h, p, block.data(), bytes);

@@ -151,6 +151,7 @@ void print_timing(int run, int width, int height, const match_config& c, const m
                    {"hierarchy_ms", json_number(t.hierarchy, 3)},
                    {"forward_ms", json_number(t.forward, 3)},
                    {"backward_ms", json_number(t.backward, 3)},
+                   {"speckle_ms", json_number(t.speckle, 3)},
                    {"total_ms", json_number(t.total, 3)},
                    {"mde_per_s", json_number(mde, 1)}});
 }
@@ -382,6 +383,7 @@ bool run_polarized(const arguments& a, const match_config& c, const match_images
                        {"demosaic_ms", json_number(t.demosaic, 3)},
                        {"match_ms", json_number(t.match, 3)},
                        {"plane_fill_ms", json_number(t.fill, 3)},
+                       {"speckle_ms", json_number(t.speckle, 3)},
                        {"total_ms", json_number(t.total, 3)},
                        {"specular_regions", matcher->regions()},
                        {"filled_regions", matcher->filled_regions()}});

@@ -39,6 +39,14 @@ void add_match_options(arguments& a, bool require_disparities) {
   a.add_number("--uniqueness", 0.0, 0.99, "uniqueness ratio (0: off)", "0");
   a.add_int("--lr-check", -1, 4096, "left-right check tolerance in px (-1: off)",
             std::to_string(p.lr_tolerance));
+  a.add_int("--speckle-size", 0, 1 << 24,
+            "speckle filter: 4-connected regions of at most N px become invalid (0: off)",
+            std::to_string(p.speckle_size));
+  char range[32];
+  std::snprintf(range, sizeof range, "%g", p.speckle_range);
+  a.add_number("--speckle-range", 0.0, 4096.0,
+               "speckle filter: largest disparity step in px within a region (with --speckle-size)",
+               range);
   a.add_int("--threads", 1, 256, "worker threads", std::to_string(c.threads));
   a.add_choice("--upsample", {"unbiased", "paper"}, "disparity upsampling between pyramid levels",
                "unbiased");
@@ -121,6 +129,8 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
       static_cast<std::uint16_t>(args.get_int("--adaptive-p2", p.penalties.adaptive_scale));
   p.uniqueness = static_cast<float>(args.get_double("--uniqueness", p.uniqueness));
   p.lr_tolerance = static_cast<int>(args.get_int("--lr-check", p.lr_tolerance));
+  p.speckle_size = static_cast<int>(args.get_int("--speckle-size", p.speckle_size));
+  p.speckle_range = static_cast<float>(args.get_double("--speckle-range", p.speckle_range));
   c.threads = static_cast<int>(args.get_int("--threads", c.threads));
   if (args.has("--no-subpixel")) p.subpixel = false;
   if (args.has("--exact-sums")) p.exact_sums = true;

@@ -1,14 +1,15 @@
 // Scalar speckle-filter reference, from the rule of stages/speckle_filter.hpp and written apart
-// from it: union-find over the 4-neighbour edges that join (both pixels valid, |a - b| in 1/16 px
-// at most floor(16 r)), then every component of at most max_size pixels becomes invalid. No
-// flood fill and no scan order: the stage must give the same regions.
+// from it: a breadth-first flood fill from each valid pixel not yet in a region, over the
+// 4-neighbours that join (both valid, |a - b| in 1/16 px at most floor(16 r)); a region of at
+// most max_size pixels becomes invalid. (The stage labels in two raster passes with
+// union-find: the two must find the same regions.)
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <numeric>
+#include <utility>
 #include <vector>
 
 namespace reference {
@@ -42,39 +43,38 @@ inline std::int16_t speckle_invalid(std::int16_t) {
   return -16;
 }
 
-inline int speckle_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
 // Filters g in place; returns the pixels made invalid.
 template <class T>
 long long speckle_filter(disparity_grid<T>& g, int max_size, double max_difference) {
-  const int n = g.w * g.h;
   const double limit = std::floor(16.0 * max_difference);
-  std::vector<int> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto joins = [&](int a, int b) {
-    const T da = g.px[static_cast<std::size_t>(a)], db = g.px[static_cast<std::size_t>(b)];
-    if (!speckle_valid(da) || !speckle_valid(db)) return false;
-    return static_cast<double>(std::llabs(speckle_units(da) - speckle_units(db))) <= limit;
-  };
-  for (int y = 0; y < g.h; ++y)
-    for (int x = 0; x < g.w; ++x) {
-      const int i = y * g.w + x;
-      for (const int j : {x + 1 < g.w ? i + 1 : -1, y + 1 < g.h ? i + g.w : -1})
-        if (j >= 0 && joins(i, j)) parent[speckle_root(parent, i)] = speckle_root(parent, j);
-    }
-  std::vector<int> size(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < n; ++i) ++size[static_cast<std::size_t>(speckle_root(parent, i))];
+  std::vector<char> seen(g.px.size(), 0);
+  std::vector<std::pair<int, int>> region;
   long long removed = 0;
-  for (int i = 0; i < n; ++i) {
-    T& d = g.px[static_cast<std::size_t>(i)];
-    if (speckle_valid(d) && size[static_cast<std::size_t>(speckle_root(parent, i))] <= max_size) {
-      d = speckle_invalid(d);
-      ++removed;
+  for (int y0 = 0; y0 < g.h; ++y0)
+    for (int x0 = 0; x0 < g.w; ++x0) {
+      if (seen[static_cast<std::size_t>(y0) * g.w + x0] || !speckle_valid(g.at(x0, y0))) continue;
+      // breadth first: region holds the pixels found so far, next the first one not expanded
+      region.assign(1, {x0, y0});
+      seen[static_cast<std::size_t>(y0) * g.w + x0] = 1;
+      for (std::size_t next = 0; next < region.size(); ++next) {
+        const int x = region[next].first, y = region[next].second;
+        const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+        for (int k = 0; k < 4; ++k) {
+          const int nx = x + dx[k], ny = y + dy[k];
+          if (nx < 0 || ny < 0 || nx >= g.w || ny >= g.h) continue;
+          char& s = seen[static_cast<std::size_t>(ny) * g.w + nx];
+          const T n = g.at(nx, ny);
+          if (s || !speckle_valid(n)) continue;
+          if (static_cast<double>(std::llabs(speckle_units(n) - speckle_units(g.at(x, y)))) > limit)
+            continue;
+          s = 1;
+          region.push_back({nx, ny});
+        }
+      }
+      if (static_cast<long long>(region.size()) > max_size) continue;
+      for (const auto& q : region) g.at(q.first, q.second) = speckle_invalid(T{});
+      removed += static_cast<long long>(region.size());
     }
-  }
   return removed;
 }
 

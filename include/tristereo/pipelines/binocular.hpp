@@ -10,7 +10,7 @@
 // Memory: one block at construction (required_bytes()): the forward path sum, one uint16 per
 // (pixel, padded disparity); the coarse levels' cost volumes (1/8 and 1/64 of the cells, one
 // byte each, runs padded to whole vectors); O(width x disparities) of row state and the census
-// codes; with the speckle filter, 5 bytes per pixel. Full-resolution costs are recomputed from
+// codes; with the speckle filter, 8 bytes per pixel. Full-resolution costs are recomputed from
 // the census codes in each sweep instead of being stored.
 #pragma once
 

@@ -36,6 +36,21 @@ inline double ms_since(clock::time_point t0) noexcept {
   return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 }
 
+inline speckle_parameters speckle_of(const matcher_parameters& p) noexcept {
+  return {p.speckle_size, p.speckle_range};
+}
+
+// The speckle options' checks (the polarized pipeline, which runs the filter itself, makes
+// them too).
+inline status check_speckle(int width, int height, const matcher_parameters& p) noexcept {
+  if (p.speckle_size < 0)
+    return {errc::bad_parameter, "speckle size must be at least 0 pixels (0: no speckle filter)"};
+  if (!(p.speckle_range >= 0.0f))
+    return {errc::bad_parameter, "speckle range must be a number >= 0 (pixels)"};
+  if (p.speckle_size > 0) return speckle_filter::validate(width, height, speckle_of(p));
+  return {};
+}
+
 template <class Census, int Paths, int Levels, class A>
 class matcher_core {
  public:
@@ -48,13 +63,7 @@ class matcher_core {
       return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
     if (!(p.uniqueness >= 0.0f && p.uniqueness < 1.0f))
       return {errc::bad_parameter, "uniqueness ratio must be in [0, 1)"};
-    if (p.speckle_size < 0)
-      return {errc::bad_parameter, "speckle size must be at least 0 pixels (0: no speckle filter)"};
-    if (!(p.speckle_range >= 0.0f))
-      return {errc::bad_parameter, "speckle range must be a number >= 0 (pixels)"};
-    if (p.speckle_size > 0)
-      if (status s = speckle_filter::validate(width, height, {p.speckle_size, p.speckle_range}); !s)
-        return s;
+    if (status s = check_speckle(width, height, p); !s) return s;
     int weight = 0;
     for (int l = 0; l < Levels; ++l) weight += p.level_weights[l];
     if (p.level_weights[0] < 1)
@@ -144,7 +153,7 @@ class matcher_core {
     timing.speckle = 0;
     if (parameters_.speckle_size == 0) return;
     const auto t0 = clock::now();
-    remove_speckles(out, speckle(), speckle_scratch_);
+    remove_speckles(out, speckle_of(parameters_), speckle_scratch_);
     timing.speckle = ms_since(t0);
   }
 
@@ -183,9 +192,6 @@ class matcher_core {
   };
 
   bool adaptive() const noexcept { return parameters_.penalties.adaptive_scale != 0; }
-  speckle_parameters speckle() const noexcept {
-    return {parameters_.speckle_size, parameters_.speckle_range};
-  }
   std::uint16_t* total_row(int slot) const noexcept {
     return total_ + static_cast<std::ptrdiff_t>(slot) * width_ * sgm_.sum_stride();
   }

@@ -8,9 +8,14 @@
 //     tristereo::polarized<tristereo::binocular<>> m(raw_width, raw_height, params);
 //     m.compute(raw_mosaic, right, disparity);                 // trinocular<>: raw, right, top
 //
+// The speckle filter (matcher.speckle_size > 0) runs last, after the plane fill, rather than in
+// the dense matcher: the fill's reflections step repairs patches of reflection by their
+// disparities, which the filter would have made invalid first (facade_office_1: bad-2 2.4 % ->
+// 12.9 % with the filter before the fill, see docs/ACCURACY.md).
+//
 // The dense matcher, the specular-region stage and the plane fill keep their own memory; this
-// pipeline's images are one more block, all allocated at construction. Output is float disparity
-// (+inf invalid) at the demosaiced size.
+// pipeline's images (and the speckle filter's labels) are one more block, all allocated at
+// construction. Output is float disparity (+inf invalid) at the demosaiced size.
 #pragma once
 
 #include "../core/config.hpp"
@@ -55,7 +60,7 @@ struct polarized_parameters {
 };
 
 struct polarized_timing {
-  double demosaic = 0, match = 0, fill = 0, total = 0;
+  double demosaic = 0, match = 0, fill = 0, speckle = 0, total = 0;
 };
 
 template <class Dense>
@@ -68,7 +73,7 @@ class polarized {
       : params_(p),
         width_(demosaiced_width(raw_width, p.demosaic)),
         height_(demosaiced_height(raw_height, p.demosaic)),
-        dense_(width_ > 0 ? width_ : 1, height_ > 0 ? height_ : 1, p.matcher),
+        dense_(width_ > 0 ? width_ : 1, height_ > 0 ? height_ : 1, without_speckle(p.matcher)),
         specular_(width_, height_, p.specular),
         fill_(width_, height_, p.fill) {
     state_ = configure(raw_width, raw_height);
@@ -120,6 +125,12 @@ class polarized {
   }
 
  private:
+  // The dense matcher's parameters: the speckle filter runs here, after the fill.
+  static matcher_parameters without_speckle(matcher_parameters p) noexcept {
+    p.speckle_size = 0;
+    return p;
+  }
+
   status configure(int raw_width, int raw_height) noexcept {
     if (raw_width <= 0 || raw_height <= 0)
       return {errc::empty_image, "mosaic size must be positive"};
@@ -127,6 +138,7 @@ class polarized {
       return {errc::bad_format, "mosaic width and height must be even"};
     if (status s = check_demosaic_mode(params_.demosaic); !s) return s;
     if (status s = check_mosaic_format(params_.mosaic); !s) return s;
+    if (status s = detail::check_speckle(width_, height_, params_.matcher); !s) return s;
     if (!specular_.state()) return specular_.state();
     if (!fill_.state()) return fill_.state();
     if (!dense_.state()) return dense_.state();
@@ -156,8 +168,9 @@ class polarized {
     labels_ = take_image<std::int32_t>(ws, width_, height_);
     filled_ = take_image<std::uint8_t>(ws, width_, height_);
     results_ = ws.take<plane_fill_result>(region_capacity_);
+    const bool speckle = params_.matcher.speckle_size == 0 || speckle_.take(ws, width_, height_);
     return !ws.sizing() && !ws.overflowed() && intensity_.data && dolp_.data && labels_.data &&
-           filled_.data && results_;
+           filled_.data && results_ && speckle;
   }
 
   template <class T, class Executor>
@@ -195,13 +208,17 @@ class polarized {
         for (int x = 0; x < width_; ++x) filled_(x, y) = 0;
     }
     const auto t3 = clock::now();
+    if (params_.matcher.speckle_size > 0)
+      detail::remove_speckles(disparity, detail::speckle_of(params_.matcher), speckle_);
+    const auto t4 = clock::now();
     auto ms = [](clock::time_point a, clock::time_point b) {
       return std::chrono::duration<double, std::milli>(b - a).count();
     };
     timing_.demosaic = ms(t0, t1);
     timing_.match = ms(t1, t2);
     timing_.fill = ms(t2, t3);
-    timing_.total = ms(t0, t3);
+    timing_.speckle = ms(t3, t4);
+    timing_.total = ms(t0, t4);
     return {};
   }
 
@@ -217,6 +234,7 @@ class polarized {
   image_view<std::int32_t> labels_{};
   image_view<std::uint8_t> filled_{};
   plane_fill_result* results_ = nullptr;
+  detail::speckle_scratch speckle_{};  // when matcher.speckle_size > 0
   specular_regions specular_;
   plane_fill fill_;
 };

@@ -15,12 +15,12 @@
 // output with speckleRange = max_difference. (A float disparity of -1, whose encoding is the
 // invalid sentinel, is the one value on which the two can differ.)
 //
-// Every region is a connected component of the input, whatever order the flood fill takes:
-// a pixel joins at most one region, and only pixels already assigned are removed.
+// Regions are the connected components of the input image, found before anything is removed,
+// so the result does not depend on the order of the search.
 //
 // A speckle_filter object is built for one image size: its constructor checks the parameters
-// and takes its memory (its own, or the caller's: required_bytes()), a byte and a queue slot per
-// pixel; compute() never allocates.
+// and takes its memory (its own, or the caller's: required_bytes()), two int32 per pixel and two
+// rows; compute() never allocates.
 #pragma once
 
 #include "../core/config.hpp"
@@ -28,7 +28,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
+#include <limits>
 
 #include "../core/image.hpp"
 #include "../core/memory.hpp"
@@ -45,25 +45,22 @@ struct speckle_parameters {
 
 namespace detail {
 
-// Queue slots hold two 16-bit coordinates (half the memory of a pair of ints), hence the
-// largest image side.
-inline constexpr int speckle_max_side = 65535;
-
-struct speckle_pixel {
-  std::uint16_t x, y;
-};
-
 inline bool speckle_valid(float d) noexcept {
   return std::isfinite(d);
 }
 inline bool speckle_valid(std::int16_t d) noexcept {
   return d != invalid_fixed_disparity;
 }
-// A disparity in 1/16 px, as the fixed-point output holds it (see the top).
-inline double speckle_units(float d) noexcept {
-  return std::round(d * static_cast<float>(1 << disparity_fraction_bits));
+// A disparity in 1/16 px, as the fixed-point output holds it (see the top): rounded half away
+// from zero as std::lround, written out because std::round is a library call on most targets.
+inline float speckle_units(float d) noexcept {
+  const float x = d * static_cast<float>(1 << disparity_fraction_bits);
+  if (!(std::fabs(x) < 8388608.0f)) return x;  // 2^23: floats this large are whole (or inf)
+  const float t = static_cast<float>(static_cast<std::int32_t>(x));  // toward zero
+  const float f = x - t;                                             // exact
+  return t + static_cast<float>(int{f >= 0.5f} - int{f <= -0.5f});   // no branch: f is random
 }
-inline double speckle_units(std::int16_t d) noexcept {
+inline float speckle_units(std::int16_t d) noexcept {
   return d;
 }
 inline void speckle_invalidate(float& d) noexcept {
@@ -74,14 +71,17 @@ inline void speckle_invalidate(std::int16_t& d) noexcept {
 }
 
 struct speckle_scratch {
-  std::uint8_t* visited = nullptr;  // a byte per pixel: assigned to a region
-  speckle_pixel* queue = nullptr;   // a slot per pixel: a region can be the whole image
+  std::int32_t* labels = nullptr;  // a provisional region label per pixel, -1: invalid
+  // per label: its parent, or minus the region's size at a root (union by size)
+  std::int32_t* parent = nullptr;
+  float* units = nullptr;  // two rows of disparities in 1/16 px, NaN where invalid
 
   bool take(workspace& ws, int width, int height) noexcept {
     const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    visited = ws.take<std::uint8_t>(pixels);
-    queue = ws.take<speckle_pixel>(pixels);
-    return visited && queue;
+    labels = ws.take<std::int32_t>(pixels);
+    parent = ws.take<std::int32_t>(pixels);  // a label per pixel at most
+    units = ws.take<float>(2 * static_cast<std::size_t>(width));
+    return labels && parent && units;
   }
 };
 
@@ -90,8 +90,9 @@ inline status check_speckle_parameters(int width, int height,
                                        const speckle_parameters& p) noexcept {
   if (width < 1 || height < 1)
     return {errc::empty_image, "speckle filter: image size must be positive"};
-  if (width > speckle_max_side || height > speckle_max_side)
-    return {errc::bad_parameter, "speckle filter: image width and height must be at most 65535"};
+  if (static_cast<std::int64_t>(width) * height > std::numeric_limits<std::int32_t>::max())
+    return {errc::bad_parameter,
+            "speckle filter: images of at most 2^31 - 1 pixels (int32 labels)"};
   if (p.max_size < 1)
     return {errc::bad_parameter, "speckle filter: max_size must be at least 1 pixel"};
   if (!(p.max_difference >= 0.0f))
@@ -99,45 +100,80 @@ inline status check_speckle_parameters(int width, int height,
   return {};
 }
 
-// Breadth-first flood fill from each valid pixel not yet in a region, in raster order; a
-// region's pixels stay in the queue, so a small one is invalidated from there. Returns the
-// pixels removed.
+inline std::int32_t speckle_root(std::int32_t* parent, std::int32_t i) noexcept {
+  std::int32_t root = i;
+  while (parent[root] >= 0) root = parent[root];
+  while (parent[i] >= 0) {  // path compression
+    const std::int32_t next = parent[i];
+    parent[i] = root;
+    i = next;
+  }
+  return root;
+}
+inline std::int32_t speckle_unite(std::int32_t* parent, std::int32_t a, std::int32_t b) noexcept {
+  a = speckle_root(parent, a);
+  b = speckle_root(parent, b);
+  if (a == b) return a;
+  if (parent[a] > parent[b]) {  // the larger region stays the root
+    const std::int32_t t = a;
+    a = b;
+    b = t;
+  }
+  parent[a] += parent[b];
+  parent[b] = a;
+  return a;
+}
+
+// Two raster passes with union-find (about twice as fast as a flood fill, whose neighbour
+// visits jump between rows): the first joins each valid pixel to its left and upper neighbours
+// and counts each region's size at its root, the second invalidates the pixels of the small
+// ones. Returns the pixels removed.
 template <class T>
 std::size_t remove_speckles(const image_view<T>& d, const speckle_parameters& p,
                             const speckle_scratch& s) noexcept {
   const int w = d.width, h = d.height;
   // units are whole: |a - b| <= 16 r exactly when |a - b| <= floor(16 r)
-  const double limit = std::floor(static_cast<double>(p.max_difference) *
-                                  static_cast<double>(1 << disparity_fraction_bits));
-  const std::size_t max_size = static_cast<std::size_t>(p.max_size);
-  std::memset(s.visited, 0, static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const float limit =
+      std::floor(p.max_difference * static_cast<float>(1 << disparity_fraction_bits));
+  const float none = std::numeric_limits<float>::quiet_NaN();  // joins nothing
+  std::int32_t next = 0;
+  for (int y = 0; y < h; ++y) {
+    const T* row = d.row(y);
+    float* units = s.units + (y & 1) * static_cast<std::ptrdiff_t>(w);
+    const float* up = s.units + ((y + 1) & 1) * static_cast<std::ptrdiff_t>(w);
+    for (int x = 0; x < w; ++x) units[x] = speckle_valid(row[x]) ? speckle_units(row[x]) : none;
+    std::int32_t* label = s.labels + static_cast<std::ptrdiff_t>(y) * w;
+    const std::int32_t* label_up = label - w;
+    for (int x = 0; x < w; ++x) {
+      const float u = units[x];
+      if (std::isnan(u)) {
+        label[x] = -1;
+        continue;
+      }
+      // (a NaN difference, of two units overflowed to inf, fails these too)
+      std::int32_t id = -1;
+      if (x > 0 && std::fabs(u - units[x - 1]) <= limit) id = label[x - 1];
+      if (y > 0 && std::fabs(u - up[x]) <= limit)
+        id = id < 0 ? label_up[x] : speckle_unite(s.parent, id, label_up[x]);
+      if (id < 0) {
+        id = next++;
+        s.parent[id] = -1;
+      } else {
+        id = speckle_root(s.parent, id);
+        --s.parent[id];
+      }
+      label[x] = id;
+    }
+  }
+  const std::int32_t max_size = p.max_size;
   std::size_t removed = 0;
   for (int y = 0; y < h; ++y) {
+    T* row = d.row(y);
+    const std::int32_t* label = s.labels + static_cast<std::ptrdiff_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      std::uint8_t& seed = s.visited[static_cast<std::size_t>(y) * w + x];
-      if (seed || !speckle_valid(d.row(y)[x])) continue;
-      seed = 1;
-      s.queue[0] = {static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)};
-      std::size_t tail = 1;
-      for (std::size_t head = 0; head < tail; ++head) {
-        const int px = s.queue[head].x, py = s.queue[head].y;
-        const double units = speckle_units(d.row(py)[px]);
-        auto visit = [&](int nx, int ny) noexcept {
-          std::uint8_t& v = s.visited[static_cast<std::size_t>(ny) * w + nx];
-          const T n = d.row(ny)[nx];
-          // written so that a NaN difference (units overflowed to inf) joins nothing
-          if (v || !speckle_valid(n) || !(std::fabs(speckle_units(n) - units) <= limit)) return;
-          v = 1;
-          s.queue[tail++] = {static_cast<std::uint16_t>(nx), static_cast<std::uint16_t>(ny)};
-        };
-        if (px > 0) visit(px - 1, py);
-        if (px + 1 < w) visit(px + 1, py);
-        if (py > 0) visit(px, py - 1);
-        if (py + 1 < h) visit(px, py + 1);
-      }
-      if (tail > max_size) continue;
-      for (std::size_t i = 0; i < tail; ++i) speckle_invalidate(d.row(s.queue[i].y)[s.queue[i].x]);
-      removed += tail;
+      if (label[x] < 0 || -s.parent[speckle_root(s.parent, label[x])] > max_size) continue;
+      speckle_invalidate(row[x]);
+      ++removed;
     }
   }
   return removed;
