@@ -12,8 +12,8 @@
 // disparities are rounded as the fixed-point output rounds them (half away from zero), so a
 // float image and its fixed-point encoding lose the same pixels. The test is then
 // |round(16 a) - round(16 b)| <= 16 max_difference, which is OpenCV's on StereoSGBM's CV_16S
-// output with speckleRange = max_difference. (A float disparity of -1, whose encoding is the
-// invalid sentinel, is the one value on which the two can differ.)
+// output with speckleRange = max_difference. (A float disparity that rounds to -1, whose
+// encoding is the invalid sentinel, is the one case where the two can differ.)
 //
 // Regions are the connected components of the input image, found before anything is removed,
 // so the result does not depend on the order of the search.
