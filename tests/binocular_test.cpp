@@ -31,8 +31,9 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   reference::rng r(seed + 2);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const int shift = x < w / 2 ? 3 : 7;
-      if (x + shift < w && r.uniform(0, 9) != 0)
+      // shifts inside the range searched (they move with min_disparity)
+      const int shift = p.min_disparity + (x < w / 2 ? 3 : 7);
+      if (x + shift >= 0 && x + shift < w && r.uniform(0, 9) != 0)
         right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
     }
   binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);
@@ -42,22 +43,27 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   image<std::int16_t> fixed(w, h);
   REQUIRE(m.compute(left, right, fixed.view()).ok());
 
-  const auto cost =
-      reference::pair_costs(reference::to_grey(left), reference::to_grey(right), false,
-                            Window::width, Window::height, Window::bits, p.disparities, Levels, p);
+  const auto cost = reference::pair_costs(reference::to_grey(left), reference::to_grey(right),
+                                          false, Window::width, Window::height, Window::bits,
+                                          p.disparities, Levels, p, p.min_disparity);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
                                   p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
   reference::disparity_grid<float> expected{
-      w, h, reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel)};
+      w, h,
+      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel,
+                        p.min_disparity)};
+  // OpenCV's invalid value, (min_disparity - 1) x 16, where -1 is inside the range
+  const std::int16_t invalid = p.min_disparity < 0 ? (p.min_disparity - 1) * 16 : -16;
   reference::disparity_grid<std::int16_t> fixed_expected{w, h, {}};
   for (const float e : expected.px)
     fixed_expected.px.push_back(std::isfinite(e) ? static_cast<std::int16_t>(std::lround(e * 16))
-                                                 : invalid_fixed_disparity);
+                                                 : invalid);
   // the speckle filter on each encoding of the selected disparities
   long long removed = 0;
   if (p.speckle_size > 0) {
     removed = reference::speckle_filter(expected, p.speckle_size, p.speckle_range);
-    CHECK(reference::speckle_filter(fixed_expected, p.speckle_size, p.speckle_range) == removed);
+    CHECK(reference::speckle_filter(fixed_expected, p.speckle_size, p.speckle_range, invalid) ==
+          removed);
   }
   long mismatches = 0, fixed_mismatches = 0, valid = 0;
   for (int y = 0; y < h; ++y)
@@ -69,8 +75,9 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
       valid += std::isfinite(e);
     }
   INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels
-                     << " levels, " << w << "x" << h << " N = " << p.disparities << ", speckle "
-                     << p.speckle_size << " / " << p.speckle_range << " px");
+                     << " levels, " << w << "x" << h << " N = " << p.disparities << " from "
+                     << p.min_disparity << ", speckle " << p.speckle_size << " / "
+                     << p.speckle_range << " px");
   CHECK(mismatches == 0);
   CHECK(fixed_mismatches == 0);
   CHECK(valid > 0);
@@ -123,4 +130,80 @@ TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline
       check_pipeline<census_9x7, 8, 1>(230, 6, 256, p, 5 + static_cast<std::uint64_t>(n));
     }
   }
+}
+
+TEST_CASE("binocular pipeline with a minimum disparity equals the composed scalar references",
+          "[pipeline]") {
+  TRISTEREO_REQUIRE_CPU();
+  for (bool exact : {false, true}) {
+    INFO((exact ? "exact" : "compact") << " sums");
+    matcher_parameters p;
+    p.exact_sums = exact;
+    p.disparities = 16;
+    p.lr_tolerance = 1;
+    p.min_disparity = -5;  // converging cameras: the range straddles 0
+    check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 21);
+    p.min_disparity = -60;  // the range's ends at the image's: few pixels have any partner
+    check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 22);
+    p.min_disparity = 45;
+    check_pipeline<census_9x7, 4, 1>(61, 29, 64, p, 23);
+    p.disparities = 17;
+    p.min_disparity = 7;
+    p.uniqueness = 0.1f;
+    p.speckle_size = 6;
+    p.speckle_range = 1.5f;
+    check_pipeline<census_7x7, 8, 1>(83, 21, 90, p, 24);
+    p.min_disparity = -7;  // the fixed-point invalid value moves below the range
+    check_pipeline<census_7x7, 8, 1>(83, 21, 90, p, 25);
+    p.speckle_size = 0;
+    p.uniqueness = 0;
+    p.disparities = 20;
+    p.min_disparity = -6;  // the coarse level from -3
+    p.lr_tolerance = 0;
+    check_pipeline<census_7x7, 8, 2>(83, 21, 90, p, 26);
+    p.disparities = 33;
+    p.min_disparity = 8;
+    p.subpixel = false;
+    p.upsample = {disparity_interpolation::unbiased, spatial_interpolation::bilinear};
+    check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 27);
+    p.min_disparity = -12;
+    p.subpixel = true;
+    check_pipeline<census_5x5, 8, 3>(120, 17, 128, p, 28);
+  }
+}
+
+TEST_CASE("binocular pipeline refuses a disparity range off the image", "[pipeline]") {
+  TRISTEREO_REQUIRE_CPU();
+  const auto refused = [](int scales, int min_disparity, int n) {
+    matcher_parameters p;
+    p.disparities = n;
+    p.min_disparity = min_disparity;
+    const status s = scales == 1 ? binocular<census_9x7, sgm<8>, levels<1>, A>::validate(64, 32, p)
+                     : scales == 2
+                         ? binocular<census_9x7, sgm<8>, levels<2>, A>::validate(64, 32, p)
+                         : binocular<census_9x7, sgm<8>, levels<3>, A>::validate(64, 32, p);
+    INFO(scales << " levels, " << n << " disparities from " << min_disparity << ": "
+                << s.message());
+    return !s && s.code() == errc::bad_disparity_range;
+  };
+  CHECK_FALSE(refused(1, -63, 16));  // -63 .. -48: inside (-64, 64)
+  CHECK_FALSE(refused(1, 48, 16));   // 48 .. 63
+  CHECK(refused(1, -64, 16));
+  CHECK(refused(1, 49, 16));
+  CHECK(refused(1, 1000, 16));
+  CHECK(refused(2, -7, 16));  // odd with two levels
+  CHECK_FALSE(refused(2, -8, 16));
+  CHECK(refused(3, -6, 16));  // not a multiple of 4 with three
+  CHECK_FALSE(refused(3, 8, 16));
+  // what the fixed-point output holds: [-2047, 2047]
+  matcher_parameters p;
+  p.disparities = 16;
+  p.min_disparity = 2040;
+  CHECK(binocular<census_9x7, sgm<8>, levels<1>, A>::validate(5000, 8, p).code() ==
+        errc::bad_disparity_range);
+  p.min_disparity = -2047;
+  CHECK(binocular<census_9x7, sgm<8>, levels<1>, A>::validate(5000, 8, p).ok());
+  p.min_disparity = -2048;
+  CHECK(binocular<census_9x7, sgm<8>, levels<1>, A>::validate(5000, 8, p).code() ==
+        errc::bad_disparity_range);
 }

@@ -48,6 +48,9 @@ expect_error "uniqueness out of range" "--uniqueness" "${match[@]}" --uniqueness
 expect_error "negative speckle size" "--speckle-size must be in \[0, " "${match[@]}" --speckle-size -1
 expect_error "speckle range not a number" "--speckle-range must be a number in \[0, 4096\]" "${match[@]}" --speckle-size 100 --speckle-range nan
 expect_error "negative speckle range" "--speckle-range must be a number" "${match[@]}" --speckle-size 100 --speckle-range -1
+expect_error "disparity range off the image" "must lie inside (-width, width)" "${match[@]}" --min-disparity 400
+expect_error "odd minimum disparity with 2 levels" "min_disparity must be even" "${match[@]}" --min-disparity -3 --scales 2
+expect_error "minimum disparity not a number" "--min-disparity needs an integer" "${match[@]}" --min-disparity x
 expect_error "bad census" "--census must be" "${match[@]}" --census 3x3
 expect_error "bad paths" "--paths must be 4 or 8" "${match[@]}" --paths 6
 # bad command lines
@@ -142,7 +145,7 @@ expect_help() {
 expect_help "" match eval demo "COMMAND --help"
 expect_help match --left --right --top --output --color --legend "-d N" "--census 5x5|7x7|9x7" "default 9x7" "--paths 4|8" \
   "default 8" "--p1" "default 24" "--p2" "default 160" "--uniqueness" "--lr-check" "--threads" "--repeat" "--timing" \
-  "--speckle-size" "--speckle-range" "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
+  "--speckle-size" "--speckle-range" "--min-disparity" "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
   "--no-subpixel" "--exact-sums" "--weighting" "--polar-raw" "--polar-pattern" "--polar-bits" "--dolp" \
   "--dolp-threshold" "--specular-cleanup" "--span-gap" "--reflection-reach" "--no-plane-fill" "--wires" \
   "--wire-prob-left" "--wire-prob-right" "--wire-prob-top" "[1, 4096]"
@@ -177,6 +180,25 @@ if "$tool" "${match[@]}" --legend --quiet >"$work/stdout" 2>"$work/stderr"; then
     || fail "--legend: PNG is $(png_size "$work/out.png"), want 450 $((375 + legend_rows))"
 else
   fail "--legend: $(cat "$work/stderr")"
+fi
+
+# a range that starts below 0: every valid disparity inside it, most pixels valid
+rm -f "$work"/out.*
+if "$tool" match --left "$cones/left.png" --right "$cones/right.png" -d 80 --min-disparity -16 \
+    --output "$work/out.pfm" --color "$work/out.png" --legend --quiet 2>"$work/stderr"; then
+  python3 - "$work/out.pfm" <<'PY' && echo "ok: --min-disparity -16 -d 80" || fail "--min-disparity -16 -d 80"
+import math, struct, sys
+f = open(sys.argv[1], "rb")
+assert f.readline().strip() == b"Pf"
+w, h = map(int, f.readline().split())
+scale = float(f.readline())
+v = struct.unpack(("<" if scale < 0 else ">") + "%df" % (w * h), f.read(4 * w * h))
+valid = [d for d in v if math.isfinite(d)]
+assert len(valid) > 0.9 * w * h, len(valid)
+assert min(valid) >= -16 and max(valid) <= 63, (min(valid), max(valid))
+PY
+else
+  fail "--min-disparity -16: $(cat "$work/stderr")"
 fi
 
 # every --timing line is JSON (binocular with wires here, polarized below)

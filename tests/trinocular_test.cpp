@@ -131,39 +131,47 @@ void check_trinocular(int w, int h, const matcher_parameters& p, std::uint64_t s
   const auto base = reference::random_image(bs, w, h, w + 1, seed, 200);
   const auto right = reference::random_image(rs, w, h, w + 1, seed + 1, 200);
   const auto top = reference::random_image(ts, w, h, w + 1, seed + 2, 200);
+  const int dh = p.min_disparity + 4, dv = p.min_disparity + 3;  // inside the range searched
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      if (x + 4 < w) right(x, y) = base(x + 4, y);
-      if (y >= 3) top(x, y) = base(x, y - 3);  // base(x, y) at top(x, y + 3)
+      if (x + dh >= 0 && x + dh < w) right(x, y) = base(x + dh, y);
+      if (y - dv >= 0 && y - dv < h) top(x, y) = base(x, y - dv);  // base(x, y) at top(x, y + dv)
     }
   trinocular<census_9x7, sgm<8>, levels<Levels>, A> m(w, h, p);
   REQUIRE(m.state().ok());
   image<float> out(w, h);
   REQUIRE(m.compute(base, right, top, out.view()).ok());
 
-  const int ratio64 = static_cast<int>(std::lround(p.vertical_ratio * 64));
-  const int nv = ratio64 == 64 ? p.disparities : (ratio64 * (p.disparities - 1) + 63) / 64 + 2;
+  // the top camera's range (DESIGN.md step 6): ratio x [m, m + N - 1] in whole disparities
+  // from a multiple of 2^(levels - 1), and one more for the interpolation
+  const int ratio64 = static_cast<int>(std::lround(p.vertical_ratio * 64)), m0 = p.min_disparity;
+  const int step = 1 << (Levels - 1);
+  int mv = m0, nv = p.disparities;
+  if (ratio64 != 64) {
+    mv = static_cast<int>(std::floor(std::floor(ratio64 * m0 / 64.0) / step)) * step;
+    nv = static_cast<int>(std::ceil(ratio64 * (m0 + p.disparities - 1) / 64.0)) - mv + 2;
+  }
   const auto gb = reference::to_grey(base), gr = reference::to_grey(right),
              gt = reference::to_grey(top);
-  const auto ch = reference::pair_costs(gb, gr, false, 9, 7, 62, p.disparities, Levels, p);
-  auto cv = reference::pair_costs(gb, gt, true, 9, 7, 62, nv, Levels, p);
-  if (ratio64 != 64) cv = reference::resample(cv, p.disparities, ratio64);
+  const auto ch = reference::pair_costs(gb, gr, false, 9, 7, 62, p.disparities, Levels, p, m0);
+  auto cv = reference::pair_costs(gb, gt, true, 9, 7, 62, nv, Levels, p, mv);
+  if (ratio64 != 64) cv = reference::resample(cv, p.disparities, ratio64, m0, mv);
   const auto wh = p.weighting == trinocular_weighting::sum
                       ? std::vector<int>(static_cast<std::size_t>(w) * h, 32)
                       : reference::weights(gb, 9, 7, p.weight_regularization);
-  const auto cost = reference::combine(ch, cv, wh, ratio64);
+  const auto cost = reference::combine(ch, cv, wh, ratio64, m0);
   const auto sum = reference::sgm(cost.c, w, h, p.disparities, 8, p.penalties.p1, p.penalties.p2,
                                   p.penalties.adaptive_scale, base, !p.exact_sums);
   const auto expected =
-      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel);
+      reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel, m0);
   long mismatches = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float e = expected[static_cast<std::size_t>(y) * w + x], g = out(x, y);
       mismatches += std::memcmp(&e, &g, sizeof e) != 0;
     }
-  INFO(Levels << " levels, " << w << "x" << h << ", N = " << p.disparities << ", ratio "
-              << p.vertical_ratio);
+  INFO(Levels << " levels, " << w << "x" << h << ", N = " << p.disparities << " from " << m0
+              << ", ratio " << p.vertical_ratio);
   CHECK(mismatches == 0);
 }
 
@@ -186,6 +194,39 @@ TEST_CASE("trinocular pipeline equals the composed scalar references", "[trinocu
   check_trinocular<1>(64, 40, p, 5);
   p.vertical_ratio = 1.5f;
   check_trinocular<3>(64, 40, p, 6);
+}
+
+TEST_CASE("trinocular pipeline with a minimum disparity equals the composed scalar references",
+          "[trinocular][pipeline]") {
+  TRISTEREO_REQUIRE_CPU();
+  matcher_parameters p;
+  p.disparities = 16;
+  p.min_disparity = -5;  // both pairs' ranges straddle 0
+  check_trinocular<1>(61, 37, p, 11);
+  p.min_disparity = 9;
+  p.lr_tolerance = 1;
+  check_trinocular<1>(61, 37, p, 12);
+  p.min_disparity = -8;
+  p.upsample.spatial = spatial_interpolation::bilinear;
+  check_trinocular<3>(61, 37, p, 13);
+  p.disparities = 17;
+  p.vertical_ratio = 0.75f;  // the top camera's range from floor(0.75 m), resampled
+  p.min_disparity = -7;
+  check_trinocular<1>(64, 40, p, 14);
+  p.vertical_ratio = 1.5f;
+  p.min_disparity = 6;
+  check_trinocular<2>(64, 40, p, 15);
+  p.vertical_ratio = 0.6f;  // ratio x m not whole, and the range's start rounded down to 4
+  p.min_disparity = -12;
+  check_trinocular<3>(64, 40, p, 16);
+  // refused: the top camera's range off the image
+  p = matcher_parameters{};
+  p.disparities = 16;
+  p.min_disparity = 30;  // 30 .. 45 fits the width of 64, not the height of 40
+  CHECK(trinocular<census_9x7, sgm<8>, levels<1>, A>(64, 40, p).state().code() ==
+        errc::bad_disparity_range);
+  p.min_disparity = 24;
+  CHECK(trinocular<census_9x7, sgm<8>, levels<1>, A>(64, 40, p).state().ok());
 }
 
 TEST_CASE("trinocular thread counts give bit-identical results", "[trinocular][threads]") {

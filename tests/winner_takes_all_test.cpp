@@ -49,7 +49,7 @@ TEST_CASE("winner-takes-all, uniqueness, sub-pixel and left-right check equal th
             for (int x = 0; x < w; ++x) {
               const auto& c = cand[static_cast<std::size_t>(x)];
               const bool valid = is_unique(c, uniqueness) &&
-                                 (lr < 0 || is_consistent(x, c.disparity, right.data(), lr));
+                                 (lr < 0 || is_consistent(x, c.disparity, right.data(), lr, w));
               const float got =
                   valid ? (sub ? subpixel_disparity(c) : float(c.disparity)) : invalid_disparity;
               const float want = expected[static_cast<std::size_t>(y) * w + x];

@@ -250,10 +250,11 @@ void turbo(double t, std::uint8_t* c) {
   c[2] = q(b);
 }
 
-// Digits 0-9 in a 3x5 font: one row per entry, bit 2 the left column.
-constexpr std::uint8_t digits[10][5] = {
-    {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
-    {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+// Digits 0-9 and a minus sign in a 3x5 font: one row per entry, bit 2 the left column.
+constexpr std::uint8_t digits[11][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7},
+                                        {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7},
+                                        {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7},
+                                        {7, 5, 7, 1, 7}, {0, 0, 7, 0, 0}};
 constexpr int font_scale = 2;  // each font pixel is 2x2 image pixels
 constexpr int glyph_width = 3 * font_scale, glyph_gap = font_scale;
 constexpr int bar_top = 2, bar_rows = 12, tick_rows = 3,
@@ -270,7 +271,8 @@ void draw_text(const std::string& text, int left, int width, std::uint8_t* rgb) 
       for (int col = 0; col < glyph_width; ++col) {
         const int x = left + static_cast<int>(i) * (glyph_width + glyph_gap) + col;
         if (x < 0 || x >= width ||
-            !(digits[text[i] - '0'][row / font_scale] & (4 >> (col / font_scale))))
+            !(digits[text[i] == '-' ? 10 : text[i] - '0'][row / font_scale] &
+              (4 >> (col / font_scale))))
           continue;
         std::uint8_t* c = rgb + 3 * (static_cast<std::size_t>(text_top + row) * width + x);
         c[0] = c[1] = c[2] = 255;
@@ -279,8 +281,10 @@ void draw_text(const std::string& text, int left, int width, std::uint8_t* rgb) 
 
 }  // namespace
 
-void colourise(image_view<const float> disparity, float max_disparity, std::uint8_t* rgb) {
-  const float scale = max_disparity > 0 ? 1.0f / max_disparity : 1.0f;
+void colourise(image_view<const float> disparity, float min_disparity, float max_disparity,
+               std::uint8_t* rgb) {
+  const float span = max_disparity - min_disparity;
+  const float scale = span > 0 ? 1.0f / span : 1.0f;
   for (int y = 0; y < disparity.height; ++y)
     for (int x = 0; x < disparity.width; ++x) {
       std::uint8_t* c = rgb + 3 * (static_cast<std::size_t>(y) * disparity.width + x);
@@ -288,17 +292,17 @@ void colourise(image_view<const float> disparity, float max_disparity, std::uint
       if (!std::isfinite(d)) {
         c[0] = c[1] = c[2] = 0;
       } else {
-        turbo(d * scale, c);
+        turbo((d - min_disparity) * scale, c);
       }
     }
 }
 
-void colour_legend(int width, int max_disparity, std::uint8_t* rgb) {
+void colour_legend(int width, int min_disparity, int max_disparity, std::uint8_t* rgb) {
   std::fill(rgb, rgb + static_cast<std::size_t>(width) * legend_rows * 3, std::uint8_t{0});
   if (width < 1) return;
-  const double span = std::max(1, max_disparity);
+  const double span = std::max(1, max_disparity - min_disparity);
   auto x_of = [&](double d) {
-    return width == 1 ? 0 : static_cast<int>(std::lround(d / span * (width - 1)));
+    return width == 1 ? 0 : static_cast<int>(std::lround((d - min_disparity) / span * (width - 1)));
   };
   for (int x = 0; x < width; ++x) {
     std::uint8_t c[3];
@@ -306,17 +310,21 @@ void colour_legend(int width, int max_disparity, std::uint8_t* rgb) {
     for (int y = bar_top; y < bar_top + bar_rows; ++y)
       std::copy(c, c + 3, rgb + 3 * (static_cast<std::size_t>(y) * width + x));
   }
-  // A labelled tick at 0, at max_disparity, and at round steps (1, 2 or 5 times a power of ten)
-  // far enough apart for their numbers.
-  const int label_room = text_width(std::to_string(max_disparity)) + 3 * glyph_width;
+  // A labelled tick at both ends, and at the multiples of a round step (1, 2 or 5 times a power
+  // of ten) between them far enough apart for their numbers.
+  const int label_room = std::max(text_width(std::to_string(max_disparity)),
+                                  text_width(std::to_string(min_disparity))) +
+                         3 * glyph_width;
   int step = 1;
-  for (int k = 0; step < max_disparity && step * static_cast<double>(width) / span < label_room;
-       ++k)
+  for (int k = 0; step < span && step * static_cast<double>(width) / span < label_room; ++k)
     step = k % 3 == 1 ? step * 5 / 2 : step * 2;  // 1, 2, 5, 10, 20, 50, ...
-  std::vector<int> ticks = {0};
-  for (int d = step; d < max_disparity; d += step)
-    if ((x_of(max_disparity) - x_of(d)) >= label_room) ticks.push_back(d);
-  if (max_disparity > 0) ticks.push_back(max_disparity);
+  std::vector<int> ticks = {min_disparity};
+  // the first multiple of step above the start (floor division: the start may be negative)
+  const int start = min_disparity >= 0 ? min_disparity / step : -((-min_disparity) / step);
+  for (int d = (start + 1) * step; d < max_disparity; d += step)
+    if (x_of(d) - x_of(min_disparity) >= label_room && x_of(max_disparity) - x_of(d) >= label_room)
+      ticks.push_back(d);
+  if (max_disparity > min_disparity) ticks.push_back(max_disparity);
   for (std::size_t i = 0; i < ticks.size(); ++i) {
     const int x = x_of(ticks[i]);
     for (int y = bar_top + bar_rows; y < bar_top + bar_rows + tick_rows; ++y) {

@@ -34,17 +34,19 @@ status save_png(const std::string& path, const std::uint8_t* pixels, int width, 
                 int channels);
 status save_png16(const std::string& path, image_view<const std::uint16_t> img);
 
-// Disparity to colour: the Turbo colour map over [0, max_disparity], started at a clearly visible
-// dark blue (Turbo's own near-black low end is cut off) so that pure black means only invalid
+// Disparity to colour: the Turbo colour map over [min_disparity, max_disparity], started at a
+// clearly visible dark blue (Turbo's own near-black low end is cut off) so that pure black means
+// only invalid
 // (+inf).
-void colourise(image_view<const float> disparity, float max_disparity, std::uint8_t* rgb);
+void colourise(image_view<const float> disparity, float min_disparity, float max_disparity,
+               std::uint8_t* rgb);
 
 // The rows colour_legend draws under a colourised image.
 constexpr int legend_rows = 30;
-// A legend for colourise over [0, max_disparity]: a colour bar the image's width, ticks, and the
-// numbers (0, max_disparity and round steps between) in a built-in 3x5 bitmap font, white on
-// black. rgb: width x legend_rows pixels, 3 bytes each.
-void colour_legend(int width, int max_disparity, std::uint8_t* rgb);
+// A legend for colourise over [min_disparity, max_disparity]: a colour bar the image's width,
+// ticks, and the numbers (both ends and round steps between) in a built-in 3x5 bitmap font, white
+// on black. rgb: width x legend_rows pixels, 3 bytes each.
+void colour_legend(int width, int min_disparity, int max_disparity, std::uint8_t* rgb);
 
 }  // namespace tool
 }  // namespace tristereo

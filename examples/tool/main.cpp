@@ -120,12 +120,16 @@ std::string absolute(const std::string& path) {
   return ::realpath(path.c_str(), buffer) ? std::string(buffer) : path;
 }
 
-// The colour PNG: colourise over [0, N-1], then the legend's rows under it when asked.
-std::string colour_png(const image<float>& disparity, int disparities, bool legend) {
+// The colour PNG: colourise over [M, M+N-1], then the legend's rows under it when asked.
+std::string colour_png(const image<float>& disparity, int disparities, bool legend,
+                       int min_disparity = 0) {
   const int w = disparity.width(), h = disparity.height(), rows = h + (legend ? legend_rows : 0);
+  const int last = min_disparity + std::max(1, disparities - 1);
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * rows * 3);
-  colourise(disparity.view(), static_cast<float>(std::max(1, disparities - 1)), rgb.data());
-  if (legend) colour_legend(w, disparities - 1, rgb.data() + static_cast<std::size_t>(w) * h * 3);
+  colourise(disparity.view(), static_cast<float>(min_disparity), static_cast<float>(last),
+            rgb.data());
+  if (legend)
+    colour_legend(w, min_disparity, last, rgb.data() + static_cast<std::size_t>(w) * h * 3);
   return encode_png(rgb.data(), w, rows, 3);
 }
 
@@ -218,10 +222,10 @@ void declare_match_options(arguments& a) {
   a.add_text("--right", "FILE", "right image, the base's size; required");
   a.add_text("--top", "FILE", "top image, the base's size: trinocular matching");
   a.add_text("--output", "FILE.pfm", "disparity map, +inf where invalid; required");
-  a.add_text(
-      "--color", "FILE.png",
-      "the disparity in colour: Turbo from dark blue (0) to dark red (N-1), pure black = invalid");
-  a.add_flag("--legend", "with --color: a colour bar labelled 0 ... N-1 in " +
+  a.add_text("--color", "FILE.png",
+             "the disparity in colour: Turbo from dark blue (M) to dark red (M+N-1), pure black = "
+             "invalid");
+  a.add_flag("--legend", "with --color: a colour bar labelled M ... M+N-1 in " +
                              std::to_string(legend_rows) +
                              " extra rows at the PNG's bottom (off by default)");
   a.set_group("Matching");
@@ -446,7 +450,8 @@ bool write_match_outputs(const arguments& a, const match_config& c, const match_
   outputs out;
   out.add(output, io::encode_pfm(r.disparity.view()));
   if (a.has("--color"))
-    out.add(colour, colour_png(r.disparity, c.parameters.disparities, a.has("--legend")));
+    out.add(colour, colour_png(r.disparity, c.parameters.disparities, a.has("--legend"),
+                               c.parameters.min_disparity));
   if (a.has("--dolp")) out.add(a.get("--dolp"), r.dolp_png);
   if (!out.commit(error)) return false;
   if (!a.has("--timing") && !a.has("--quiet")) {

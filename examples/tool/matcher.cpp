@@ -24,9 +24,14 @@ void add_match_options(arguments& a, bool require_disparities) {
   const match_config c;
   const matcher_parameters p = match_config::default_parameters(64);
   a.add_int("-d", 1, 4096,
-            std::string("number of disparities searched (0 to N-1), at most the image width") +
+            std::string("number of disparities searched (M to M+N-1, M: --min-disparity), at most "
+                        "the image width") +
                 (require_disparities ? "; required" : ""),
             require_disparities ? "" : "the scene's num_disparities");
+  a.add_int("--min-disparity", -4095, 4095,
+            "smallest disparity searched (negative: converging cameras); with --scales S a "
+            "multiple of 2^(S-1)",
+            std::to_string(p.min_disparity));
   a.add_choice("--census", {"5x5", "7x7", "9x7"}, "census window", c.census);
   a.add_choice("--paths", {"4", "8"}, "SGM aggregation paths", std::to_string(c.paths));
   a.add_int("--scales", 1, 3, "pyramid levels (the paper's hierarchy)", std::to_string(c.scales));
@@ -130,6 +135,7 @@ bool read_match_config(const arguments& args, bool require_disparities, match_co
       static_cast<std::uint16_t>(args.get_int("--adaptive-p2", p.penalties.adaptive_scale));
   p.uniqueness = static_cast<float>(args.get_double("--uniqueness", p.uniqueness));
   p.lr_tolerance = static_cast<int>(args.get_int("--lr-check", p.lr_tolerance));
+  p.min_disparity = static_cast<int>(args.get_int("--min-disparity", p.min_disparity));
   p.speckle_size = static_cast<int>(args.get_int("--speckle-size", p.speckle_size));
   p.speckle_range = static_cast<float>(args.get_double("--speckle-range", p.speckle_range));
   c.threads = static_cast<int>(args.get_int("--threads", c.threads));
@@ -190,8 +196,9 @@ status apply_wires(const match_config& c, image_view<const std::uint8_t> base,
                    const image_view<const std::uint8_t> (&probabilities)[3],
                    image_view<float> disparity, long& wire_pixels) {
   const int cameras = top.empty() ? 2 : 3;
-  wire_triangulation<> wires(base.width, base.height, c.parameters.disparities, cameras,
-                             wire_parameters{});
+  wire_parameters wp;
+  wp.min_disparity = c.parameters.min_disparity;
+  wire_triangulation<> wires(base.width, base.height, c.parameters.disparities, cameras, wp);
   if (!wires.state()) return wires.state();
   wire_inputs in;
   in.base = base;

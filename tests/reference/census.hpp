@@ -33,19 +33,21 @@ inline std::vector<std::uint64_t> census(tristereo::image_view<const std::uint8_
   return out;
 }
 
-// Hamming cost of the horizontal pair; the largest cost (window bits) where x - d < 0.
-// Returned as cost[(y * w + x) * n + d].
+// Hamming cost of the horizontal pair at d = m + k (m: the smallest disparity); the largest
+// cost (window bits) where x - d is outside the image. Returned as cost[(y * w + x) * n + k].
 inline std::vector<int> horizontal_cost(const std::vector<std::uint64_t>& base,
                                         const std::vector<std::uint64_t>& right, int w, int h,
-                                        int n, int bits) {
+                                        int n, int bits, int m = 0) {
   std::vector<int> c(static_cast<std::size_t>(w) * h * n);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      for (int d = 0; d < n; ++d) {
-        const std::size_t i = (static_cast<std::size_t>(y) * w + x) * n + d;
-        c[i] = x - d < 0 ? bits
-                         : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^
-                                                right[static_cast<std::size_t>(y) * w + x - d]);
+      for (int k = 0; k < n; ++k) {
+        const std::size_t i = (static_cast<std::size_t>(y) * w + x) * n + k;
+        const int xr = x - m - k;
+        c[i] = xr < 0 || xr >= w
+                   ? bits
+                   : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^
+                                          right[static_cast<std::size_t>(y) * w + xr]);
       }
   return c;
 }

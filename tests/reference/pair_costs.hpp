@@ -15,9 +15,10 @@
 
 namespace reference {
 
+// m: the pair's smallest disparity (p.min_disparity for the horizontal pair), level l's m / 2^l.
 inline volume pair_costs(const grey& base, const grey& partner, bool vertical, int window_w,
                          int window_h, int bits, int n, int levels,
-                         const tristereo::matcher_parameters& p) {
+                         const tristereo::matcher_parameters& p, int m = 0) {
   std::vector<volume> v;
   grey b = base, q = partner;
   for (int level = 0; level < levels; ++level) {
@@ -27,8 +28,9 @@ inline volume pair_costs(const grey& base, const grey& partner, bool vertical, i
       n = (n + 1) / 2 + 1;  // every fine d keeps its coarse partners (DESIGN.md step 3)
     }
     const auto cb = census(b.view(), window_w, window_h), cq = census(q.view(), window_w, window_h);
-    volume c = vertical ? vertical_cost(cb, cq, b.w, b.h, n, bits)
-                        : volume{b.w, b.h, n, horizontal_cost(cb, cq, b.w, b.h, n, bits)};
+    const int ml = m / (1 << level);
+    volume c = vertical ? vertical_cost(cb, cq, b.w, b.h, n, bits, ml)
+                        : volume{b.w, b.h, n, horizontal_cost(cb, cq, b.w, b.h, n, bits, ml)};
     for (int& e : c.c) e *= p.level_weights[level];
     v.push_back(std::move(c));
   }

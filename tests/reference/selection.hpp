@@ -36,34 +36,38 @@ inline selected select_pixel(const long* s, int n) {
   return r;
 }
 
-// The whole disparity image (+inf where invalid) from S[(y*w+x)*n+d].
+// The whole disparity image (+inf where invalid) from S[(y*w+x)*n+k], where S holds
+// disparity min_disparity + k at k (the result is that float sum).
 inline std::vector<float> select(const std::vector<long>& sum, int w, int h, int n,
-                                 float uniqueness, int lr_tolerance, bool subpixel) {
+                                 float uniqueness, int lr_tolerance, bool subpixel,
+                                 int min_disparity = 0) {
   std::vector<float> out(static_cast<std::size_t>(w) * h);
   std::vector<int> right(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
     const long* row = sum.data() + static_cast<std::size_t>(y) * w * n;
     for (int xr = 0; xr < w; ++xr) {
       long best = std::numeric_limits<long>::max();
-      int bd = 0;
-      for (int d = 0; d < n && xr + d < w; ++d)
-        if (row[(xr + d) * n + d] < best) {
-          best = row[(xr + d) * n + d];
-          bd = d;
+      int bk = 0;
+      for (int k = 0; k < n; ++k) {
+        const int x = xr + min_disparity + k;  // the base pixel that sees xr at this k
+        if (x >= 0 && x < w && row[x * n + k] < best) {
+          best = row[x * n + k];
+          bk = k;
         }
-      right[xr] = bd;
+      }
+      right[xr] = bk;
     }
     for (int x = 0; x < w; ++x) {
       const selected s = select_pixel(row + static_cast<std::size_t>(x) * n, n);
       bool valid =
           s.second < 0 || static_cast<double>(s.second - s.best) >=
                               static_cast<double>(uniqueness) * static_cast<double>(s.second);
+      const int xr = x - min_disparity - s.disparity;
       if (lr_tolerance >= 0)
-        valid = valid && x - s.disparity >= 0 &&
-                std::abs(s.disparity - right[x - s.disparity]) <= lr_tolerance;
+        valid = valid && xr >= 0 && xr < w && std::abs(s.disparity - right[xr]) <= lr_tolerance;
+      const float k = subpixel ? s.refined : static_cast<float>(s.disparity);
       out[static_cast<std::size_t>(y) * w + x] =
-          valid ? (subpixel ? s.refined : static_cast<float>(s.disparity))
-                : std::numeric_limits<float>::infinity();
+          valid ? k + static_cast<float>(min_disparity) : std::numeric_limits<float>::infinity();
     }
   }
   return out;

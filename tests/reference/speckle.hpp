@@ -23,11 +23,11 @@ struct disparity_grid {
   T at(int x, int y) const { return px[static_cast<std::size_t>(y) * w + x]; }
 };
 
-inline bool speckle_valid(float d) {
+inline bool speckle_valid(float d, int) {
   return std::isfinite(d);
 }
-inline bool speckle_valid(std::int16_t d) {
-  return d != -16;
+inline bool speckle_valid(std::int16_t d, int invalid) {
+  return d != invalid;
 }
 // 1/16 px, rounded half away from zero as the pipelines' fixed-point output (std::lround)
 inline long long speckle_units(float d) {
@@ -36,23 +36,25 @@ inline long long speckle_units(float d) {
 inline long long speckle_units(std::int16_t d) {
   return d;
 }
-inline float speckle_invalid(float) {
+inline float speckle_invalid(float, int) {
   return std::numeric_limits<float>::infinity();
 }
-inline std::int16_t speckle_invalid(std::int16_t) {
-  return -16;
+inline std::int16_t speckle_invalid(std::int16_t, int invalid) {
+  return static_cast<std::int16_t>(invalid);
 }
 
-// Filters g in place; returns the pixels made invalid.
+// Filters g in place; returns the pixels made invalid. invalid: the fixed-point invalid value.
 template <class T>
-long long speckle_filter(disparity_grid<T>& g, int max_size, double max_difference) {
+long long speckle_filter(disparity_grid<T>& g, int max_size, double max_difference,
+                         int invalid = -16) {
   const double limit = std::floor(16.0 * max_difference);
   std::vector<char> seen(g.px.size(), 0);
   std::vector<std::pair<int, int>> region;
   long long removed = 0;
   for (int y0 = 0; y0 < g.h; ++y0)
     for (int x0 = 0; x0 < g.w; ++x0) {
-      if (seen[static_cast<std::size_t>(y0) * g.w + x0] || !speckle_valid(g.at(x0, y0))) continue;
+      if (seen[static_cast<std::size_t>(y0) * g.w + x0] || !speckle_valid(g.at(x0, y0), invalid))
+        continue;
       // breadth first: region holds the pixels found so far, next the first one not expanded
       region.assign(1, {x0, y0});
       seen[static_cast<std::size_t>(y0) * g.w + x0] = 1;
@@ -64,7 +66,7 @@ long long speckle_filter(disparity_grid<T>& g, int max_size, double max_differen
           if (nx < 0 || ny < 0 || nx >= g.w || ny >= g.h) continue;
           char& s = seen[static_cast<std::size_t>(ny) * g.w + nx];
           const T n = g.at(nx, ny);
-          if (s || !speckle_valid(n)) continue;
+          if (s || !speckle_valid(n, invalid)) continue;
           if (static_cast<double>(std::llabs(speckle_units(n) - speckle_units(g.at(x, y)))) > limit)
             continue;
           s = 1;
@@ -72,7 +74,7 @@ long long speckle_filter(disparity_grid<T>& g, int max_size, double max_differen
         }
       }
       if (static_cast<long long>(region.size()) > max_size) continue;
-      for (const auto& q : region) g.at(q.first, q.second) = speckle_invalid(T{});
+      for (const auto& q : region) g.at(q.first, q.second) = speckle_invalid(T{}, invalid);
       removed += static_cast<long long>(region.size());
     }
   return removed;

@@ -11,17 +11,20 @@
 
 namespace reference {
 
-// base(x, y) against top(x, y + d); the largest cost past the last row
+// base(x, y) against top(x, y + d), d = m + k at k; the largest cost outside the image
 inline volume vertical_cost(const std::vector<std::uint64_t>& base,
-                            const std::vector<std::uint64_t>& top, int w, int h, int n, int bits) {
+                            const std::vector<std::uint64_t>& top, int w, int h, int n, int bits,
+                            int m = 0) {
   volume v{w, h, n, std::vector<int>(static_cast<std::size_t>(w) * h * n)};
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      for (int d = 0; d < n; ++d)
-        v.at(x, y, d) = y + d >= h
+      for (int k = 0; k < n; ++k) {
+        const int yt = y + m + k;
+        v.at(x, y, k) = yt < 0 || yt >= h
                             ? bits
                             : __builtin_popcountll(base[static_cast<std::size_t>(y) * w + x] ^
-                                                   top[static_cast<std::size_t>(y + d) * w + x]);
+                                                   top[static_cast<std::size_t>(yt) * w + x]);
+      }
   return v;
 }
 
@@ -51,30 +54,35 @@ inline std::vector<int> weights(const grey& g, int ww, int wh, int reg) {
   return out;
 }
 
-// top costs at ratio x d (ratio64 in 64ths), linear between the nearest two
-inline volume resample(const volume& raw, int n, int ratio64) {
+// top costs at ratio x d (ratio64 in 64ths), d = m + k, linear between the nearest two; the
+// raw costs hold the top camera's disparities from mv on
+inline volume resample(const volume& raw, int n, int ratio64, int m = 0, int mv = 0) {
   volume v{raw.w, raw.h, n, std::vector<int>(static_cast<std::size_t>(raw.w) * raw.h * n)};
   for (int y = 0; y < raw.h; ++y)
     for (int x = 0; x < raw.w; ++x)
-      for (int d = 0; d < n; ++d) {
-        const int pos = ratio64 * d, i = pos / 64, f = pos % 64;
-        v.at(x, y, d) = ((64 - f) * raw.at(x, y, i) + f * raw.at(x, y, i + 1) + 32) / 64;
+      for (int k = 0; k < n; ++k) {
+        const int pos = ratio64 * (m + k) - 64 * mv, i = pos / 64, f = pos % 64;
+        v.at(x, y, k) = ((64 - f) * raw.at(x, y, i) + f * raw.at(x, y, i + 1) + 32) / 64;
       }
   return v;
 }
 
-// (w Ch + (64 - w) Cv + 32) / 64, one pair alone where the other has no partner pixel:
-// the horizontal one where x - d < 0, the vertical one where ratio x d passes the last row
-inline volume combine(const volume& ch, const volume& cv, const std::vector<int>& wh, int ratio64) {
+// (w Ch + (64 - w) Cv + 32) / 64 at d = m + k, one pair alone where the other has no partner
+// pixel: the horizontal one where x - d is outside the image, the vertical one where
+// y + ratio x d is
+inline volume combine(const volume& ch, const volume& cv, const std::vector<int>& wh, int ratio64,
+                      int m = 0) {
   volume v{ch.w, ch.h, ch.n, std::vector<int>(ch.c.size())};
   for (int y = 0; y < ch.h; ++y)
     for (int x = 0; x < ch.w; ++x)
-      for (int d = 0; d < ch.n; ++d) {
-        const bool h_ok = x - d >= 0;
-        const bool v_ok = static_cast<long>(ratio64) * d <= static_cast<long>(ch.h - 1 - y) * 64;
+      for (int k = 0; k < ch.n; ++k) {
+        const int d = m + k;
+        const bool h_ok = x - d >= 0 && x - d < ch.w;
+        const long top = 64L * y + static_cast<long>(ratio64) * d;  // in 64ths of a row
+        const bool v_ok = top >= 0 && top <= 64L * (ch.h - 1);
         const int w0 = wh[static_cast<std::size_t>(y) * ch.w + x];
         const int w = h_ok ? (v_ok ? w0 : 64) : (v_ok ? 0 : w0);
-        v.at(x, y, d) = (w * ch.at(x, y, d) + (64 - w) * cv.at(x, y, d) + 32) / 64;
+        v.at(x, y, k) = (w * ch.at(x, y, k) + (64 - w) * cv.at(x, y, k) + 32) / 64;
       }
   return v;
 }

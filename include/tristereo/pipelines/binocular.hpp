@@ -78,7 +78,8 @@ class binocular {
                  image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
     return run(left, right, disparity, executor);
   }
-  // Fixed-point disparity (4 fractional bits); invalid_fixed_disparity where invalid.
+  // Fixed-point disparity (4 fractional bits); invalid_fixed_disparity_for(min_disparity) where
+  // invalid (-16 unless min_disparity < 0).
   template <class Executor = serial_executor>
   status compute(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
                  image_view<std::int16_t> disparity, Executor&& executor = Executor{}) noexcept {
@@ -101,7 +102,7 @@ class binocular {
     if (status s = core_.configure(width, height, p); !s) return s;
     width_ = width;
     height_ = height;
-    pair_.configure(width, height, p.disparities, p.hierarchy());
+    pair_.configure(width, height, p.disparities, p.hierarchy(), p.min_disparity);
     return {};
   }
 

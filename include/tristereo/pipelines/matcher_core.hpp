@@ -37,7 +37,30 @@ inline double ms_since(clock::time_point t0) noexcept {
 }
 
 inline speckle_parameters speckle_of(const matcher_parameters& p) noexcept {
-  return {p.speckle_size, p.speckle_range};
+  return {p.speckle_size, p.speckle_range, invalid_fixed_disparity_for(p.min_disparity)};
+}
+
+// The disparity range's checks, against the image's extent along the baseline (width, or
+// height for a vertical pair; the fixed-point output's int16 bounds them too).
+inline status check_disparity_range(int extent, int min_disparity, int disparities,
+                                    int levels) noexcept {
+  if (disparities < 1)
+    return {errc::bad_disparity_range, "number of disparities must be at least 1"};
+  if (disparities > extent)
+    return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
+  if (min_disparity <= -extent || min_disparity > extent - disparities)
+    return {errc::bad_disparity_range,
+            "disparity range min_disparity .. min_disparity + N - 1 must lie inside "
+            "(-width, width)"};
+  constexpr int fixed_limit = 32767 >> disparity_fraction_bits;  // 2047 px
+  if (min_disparity - 1 < -fixed_limit - 1 || min_disparity + disparities - 1 > fixed_limit)
+    return {errc::bad_disparity_range,
+            "disparities must lie in [-2047, 2047] (the int16 fixed-point output)"};
+  if (min_disparity % (1 << (levels - 1)) != 0)
+    return {errc::bad_disparity_range,
+            levels == 2 ? "with 2 pyramid levels min_disparity must be even"
+                        : "with 3 pyramid levels min_disparity must be a multiple of 4"};
+  return {};
 }
 
 // The speckle options' checks (the polarized pipeline, which runs the filter itself, makes
@@ -57,10 +80,8 @@ class matcher_core {
   // The checks of every pipeline; max_cost: the largest summed cost of a cell.
   status configure(int width, int height, const matcher_parameters& p) noexcept {
     if (width <= 0 || height <= 0) return {errc::empty_image, "image size must be positive"};
-    if (p.disparities < 1)
-      return {errc::bad_disparity_range, "number of disparities must be at least 1"};
-    if (p.disparities > width)
-      return {errc::bad_disparity_range, "number of disparities exceeds the image width"};
+    if (status s = check_disparity_range(width, p.min_disparity, p.disparities, Levels); !s)
+      return s;
     if (!(p.uniqueness >= 0.0f && p.uniqueness < 1.0f))
       return {errc::bad_parameter, "uniqueness ratio must be in [0, 1)"};
     if (status s = check_speckle(width, height, p); !s) return s;
@@ -221,24 +242,29 @@ class matcher_core {
     winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(),
                             candidates, parameters_.uniqueness > 0.0f);
     const bool lr = parameters_.lr_tolerance >= 0;
-    if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right);
+    const int m = parameters_.min_disparity;
+    if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right, m);
     for (int x = x0; x < x1; ++x) {
       const disparity_candidate& c = candidates[x - x0];
-      const bool valid = is_unique(c, parameters_.uniqueness) &&
-                         (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance));
-      const float d =
+      const bool valid =
+          is_unique(c, parameters_.uniqueness) &&
+          (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance, width_, m));
+      // the candidate's disparity counts from min_disparity
+      const float k =
           parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
-      out[x] = encoded<T>(valid, d);
+      out[x] = encoded<T>(valid, k, m);
     }
   }
-  // A disparity as the output type holds it: float (+inf where invalid) or fixed point.
+  // A disparity, min_disparity + k, as the output type holds it: float (+inf where invalid) or
+  // that float in fixed point.
   template <class T>
-  static T encoded(bool valid, float d) noexcept {
+  static T encoded(bool valid, float k, int min_disparity) noexcept {
+    const float d = k + static_cast<float>(min_disparity);
     if constexpr (std::is_same<T, float>::value)
       return valid ? d : invalid_disparity;
     else
       return valid ? static_cast<std::int16_t>(std::lround(d * (1 << disparity_fraction_bits)))
-                   : invalid_fixed_disparity;
+                   : invalid_fixed_disparity_for(min_disparity);
   }
 
   matcher_parameters parameters_{};

@@ -32,7 +32,11 @@ struct levels {
 };
 
 struct matcher_parameters {
-  int disparities = 64;       // N: disparities 0 .. N-1 are searched
+  int disparities = 64;  // N: disparities min_disparity .. min_disparity + N - 1 are searched
+  // the smallest disparity searched (OpenCV's minDisparity, libSGM's min_disp): negative for
+  // converging cameras; with L pyramid levels a multiple of 2^(L - 1). Fixed-point outputs mark
+  // invalid pixels with invalid_fixed_disparity_for(min_disparity).
+  int min_disparity = 0;
   sgm_penalties penalties{};  // P1, P2 and the adaptive P2 scale
   float uniqueness = 0.0f;    // in [0, 1): see is_unique()
   int lr_tolerance = -1;      // left-right check tolerance in pixels; < 0 turns it off

@@ -1,8 +1,9 @@
 // One camera pair of a pipeline: the census codes of the base and the partner image at every
 // pyramid level, the coarse levels' summed cost volumes, and the full-resolution cost row on
 // demand. A horizontal pair matches base(x, y) with partner(x - d, y); a vertical pair matches
-// base(x, y) with partner(x, y + d) on the transposed partner image, so that its disparity runs
-// along memory too, and on base codes in the image's layout (see vertical_cost_rows).
+// base(x, y) with partner(x, y + d) (d from the pair's min_disparity on) on the transposed partner
+// image, so that its disparity runs along memory too, and on base codes in the image's layout (see
+// vertical_cost_rows).
 #pragma once
 
 #include "../core/config.hpp"
@@ -41,11 +42,14 @@ class stereo_pair {
   using base_window = std::conditional_t<Orientation == pair_orientation::vertical,
                                          column_major_window<Census>, Census>;
 
-  // Sizes only; checks are the pipeline's. disparities: of the full-resolution level.
-  void configure(int width, int height, int disparities, const hierarchy_parameters& h) noexcept {
+  // Sizes only; checks are the pipeline's. disparities: of the full-resolution level, from
+  // min_disparity on (a multiple of 2^(Levels - 1): level l searches from min_disparity / 2^l).
+  void configure(int width, int height, int disparities, const hierarchy_parameters& h,
+                 int min_disparity = 0) noexcept {
     width_ = width;
     height_ = height;
     disparities_ = disparities;
+    min_disparity_ = min_disparity;
     hierarchy_ = h;
     largest_run_ = 0;
     for (int l = 1, n = disparities; l < Levels; ++l) {
@@ -171,6 +175,7 @@ class stereo_pair {
   }
 
   int disparities() const noexcept { return disparities_; }
+  int min_disparity() const noexcept { return min_disparity_; }
 
  private:
   struct level {
@@ -196,13 +201,14 @@ class stereo_pair {
                        std::ptrdiff_t stride, int x0, int x1) const noexcept {
     const level& v = levels_[l];
     const int n = l == 0 ? disparities_ : v.costs.disparities;
+    const int m = min_disparity_ / (1 << l);  // exact (see configure)
     if (vertical()) {
       vertical_cost_rows<window, A>(v.base_census, v.partner_census, y0, rows, n, out, row_stride,
-                                    stride, x0, x1);
+                                    stride, x0, x1, m);
     } else {
       for (int r = 0; r < rows; ++r)
         horizontal_cost_row<window, A>(v.base_census, v.partner_census, y0 + r, n,
-                                       out + r * row_stride, stride, x0, x1);
+                                       out + r * row_stride, stride, x0, x1, m);
     }
   }
 
@@ -219,11 +225,13 @@ class stereo_pair {
     c.stride = census_stride(w, overread);
     c.plane_stride = c.stride * h;
     c.mirrored = mirrored;
-    c.data = ws.take<std::uint8_t>(static_cast<std::size_t>(c.plane_stride) * window::planes);
+    c.data = ws.take<std::uint8_t>(census_front +
+                                   static_cast<std::size_t>(c.plane_stride) * window::planes);
+    if (c.data) c.data += census_front;
     return c;
   }
 
-  int width_ = 0, height_ = 0, disparities_ = 0;
+  int width_ = 0, height_ = 0, disparities_ = 0, min_disparity_ = 0;
   hierarchy_parameters hierarchy_{};
   level levels_[Levels]{};
   image_view<std::uint8_t> scratch_{};

@@ -127,28 +127,44 @@ class trinocular {
     width_ = width;
     height_ = height;
     ratio64_ = static_cast<int>(std::lround(p.vertical_ratio * weight_one));
-    // the top camera's range: ratio x (N - 1), plus one for the interpolation partner
-    vertical_disparities_ = resampled()
-                                ? (ratio64_ * (p.disparities - 1) + weight_one - 1) / weight_one + 2
-                                : p.disparities;
+    const int m = p.min_disparity, step = 1 << (level_count - 1);
+    if (resampled()) {
+      // the top camera's range: ratio x [m, m + N - 1] in whole disparities, from a multiple
+      // of the hierarchy's step, plus one for the interpolation partner
+      vertical_min_ = floor_div(floor_div(ratio64_ * m, weight_one), step) * step;
+      vertical_disparities_ =
+          -floor_div(-ratio64_ * (m + p.disparities - 1), weight_one) - vertical_min_ + 2;
+    } else {
+      vertical_min_ = m;
+      vertical_disparities_ = p.disparities;
+    }
     if (vertical_disparities_ > height)
       return {errc::bad_disparity_range,
               "disparity range of the top camera exceeds the image height"};
+    if (vertical_min_ <= -height || vertical_min_ + vertical_disparities_ > height)
+      return {errc::bad_disparity_range,
+              "disparity range of the top camera must lie inside (-height, height)"};
     raw_stride_ = padded_disparities<std::uint8_t, A>(vertical_disparities_);
-    horizontal_.configure(width, height, p.disparities, p.hierarchy());
-    vertical_.configure(width, height, vertical_disparities_, p.hierarchy());
+    horizontal_.configure(width, height, p.disparities, p.hierarchy(), m);
+    vertical_.configure(width, height, vertical_disparities_, p.hierarchy(), vertical_min_);
     return {};
   }
 
-  // Vertical costs at ratio x d, linear between the two nearest top-camera disparities.
-  void resample_row(const std::uint8_t* raw_row, std::uint8_t* vertical_row, int count,
-                    int n) const noexcept {
+  static int floor_div(int a, int b) noexcept {  // b > 0
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+  }
+
+  // Vertical costs at ratio x d, d = min_disparity + k, linear between the two nearest
+  // top-camera disparities (the raw costs start at vertical_min_).
+  void resample_row(const std::uint8_t* raw_row, std::uint8_t* vertical_row, int count, int n,
+                    int min_disparity) const noexcept {
     for (int x = 0; x < count; ++x) {
       const std::uint8_t* raw = raw_row + x * raw_stride_;
       std::uint8_t* out = vertical_row + x * core_.cost_stride();
-      for (int d = 0; d < n; ++d) {
-        const int pos = ratio64_ * d, i = pos / weight_one, f = pos % weight_one;
-        out[d] = static_cast<std::uint8_t>(
+      for (int k = 0; k < n; ++k) {
+        const int pos = ratio64_ * (min_disparity + k) - weight_one * vertical_min_,
+                  i = pos / weight_one, f = pos % weight_one;
+        out[k] = static_cast<std::uint8_t>(
             ((weight_one - f) * raw[i] + f * raw[i + 1] + weight_one / 2) / weight_one);
       }
     }
@@ -225,18 +241,20 @@ class trinocular {
 
   void cost_row(int y, int x0, int x1, std::uint8_t* out, std::ptrdiff_t stride,
                 int strip) noexcept {
-    const int n = core_.parameters().disparities;
+    const int n = core_.parameters().disparities, m = core_.parameters().min_disparity;
     const strip_scratch scratch = scratch_of(strip);
     const std::uint8_t* vertical = vertical_costs(y, x0, x1, strip);
-    // the vertical pair has no partner where ratio x d passes the last row
-    const int rows = resampled() ? (height_ - 1 - y) * weight_one / ratio64_ + y + 1 : height_;
+    // the k whose top-camera row y + ratio x (m + k) is inside the image
+    const int v_first = -floor_div(weight_one * y, ratio64_) - m,
+              v_last = floor_div(weight_one * (height_ - 1 - y), ratio64_) - m;
     for (int c0 = x0; c0 < x1; c0 += chunk) {
       const int c1 = c0 + chunk < x1 ? c0 + chunk : x1;
       horizontal_.cost_row(y, c0, c1, scratch.horizontal, stride, scratch.horizontal_pair);
       const std::uint8_t* v = vertical + (c0 - x0) * block_stride();
-      if (resampled()) resample_row(v, scratch.vertical, c1 - c0, n);
+      if (resampled()) resample_row(v, scratch.vertical, c1 - c0, n, m);
       combine_pair_costs<A>(scratch.horizontal, resampled() ? scratch.vertical : v, weights_.row(y),
-                            width_, rows, y, n, stride, out + (c0 - x0) * stride, c0, c1);
+                            width_, v_first, v_last, n, stride, out + (c0 - x0) * stride, c0, c1,
+                            m);
     }
   }
 
@@ -289,8 +307,8 @@ class trinocular {
   status state_{errc::not_initialized, "matcher not constructed"};
   matcher_timing timing_{};
   int width_ = 0, height_ = 0;
-  int ratio64_ = weight_one;  // vertical baseline ratio in 64ths
-  int vertical_disparities_ = 0;
+  int ratio64_ = weight_one;                         // vertical baseline ratio in 64ths
+  int vertical_disparities_ = 0, vertical_min_ = 0;  // the top camera's range
   std::ptrdiff_t raw_stride_ = 0;
   detail::matcher_core<Census, paths, level_count, A> core_{};
   stereo_pair<Census, level_count, pair_orientation::horizontal, A> horizontal_{};

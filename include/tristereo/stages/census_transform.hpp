@@ -97,6 +97,9 @@ inline std::ptrdiff_t census_stride(int width, int overread = 0) noexcept {
   return static_cast<std::ptrdiff_t>(
       round_up(static_cast<std::size_t>(width + overread), cache_line) + cache_line);
 }
+// Bytes readable before a census buffer's first row: the cost kernels' vectors may start up to
+// a vector before a row (the rows before the first are the previous rows' padding).
+inline constexpr std::size_t census_front = cache_line;
 
 // Scratch of the census transform: the image with replicated borders, one row per image row.
 template <class Window>
@@ -121,9 +124,10 @@ class census_image {
     view_.stride = census_stride(width, overread);
     view_.plane_stride = view_.stride * height;
     view_.mirrored = mirrored;
-    if (!memory_.reset(static_cast<std::size_t>(view_.plane_stride) * Window::planes))
+    if (!memory_.reset(census_front +
+                       static_cast<std::size_t>(view_.plane_stride) * Window::planes))
       return {errc::out_of_memory, "census: cannot allocate"};
-    view_.data = reinterpret_cast<std::uint8_t*>(memory_.data());
+    view_.data = reinterpret_cast<std::uint8_t*>(memory_.data()) + census_front;
     return {};
   }
   const census_view& view() const noexcept { return view_; }

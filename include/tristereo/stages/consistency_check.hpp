@@ -1,7 +1,7 @@
 // Left-right consistency check. The right image's disparity comes from the same aggregated
 // volume read along its diagonal, D_R(xr) = argmin_d S(xr + d, d) (lowest d on ties), so no
 // second matching run is needed. A base pixel keeps its disparity d when
-// |d - D_R(x - d)| <= tolerance.
+// |d - D_R(x - d)| <= tolerance. The volume holds d = min_disparity + k at k, and so do these.
 #pragma once
 
 #include "../core/config.hpp"
@@ -11,28 +11,34 @@
 
 TRISTEREO_NAMESPACE_BEGIN
 
+// right[xr]: the k of D_R(xr) (0 where no base pixel sees xr).
 inline void right_disparity_row(const std::uint16_t* sum, int width, int disparities,
-                                std::ptrdiff_t stride, std::uint16_t* right) noexcept {
+                                std::ptrdiff_t stride, std::uint16_t* right,
+                                int min_disparity = 0) noexcept {
   for (int xr = 0; xr < width; ++xr) {
-    const int last = disparities < width - xr ? disparities : width - xr;
-    const std::uint16_t* s = sum + xr * stride;
+    // the k whose base pixel xr + min_disparity + k is in the image
+    const int first = -xr - min_disparity > 0 ? -xr - min_disparity : 0;
+    const int end =
+        width - xr - min_disparity < disparities ? width - xr - min_disparity : disparities;
     std::uint16_t best = 0xFFFF;
-    int bd = 0;
-    for (int d = 0; d < last; ++d, s += stride + 1) {
-      if (*s < best) {
-        best = *s;
-        bd = d;
+    int bk = 0;
+    for (int k = first; k < end; ++k) {
+      const std::uint16_t s = sum[(xr + min_disparity + k) * stride + k];
+      if (s < best) {
+        best = s;
+        bk = k;
       }
     }
-    right[xr] = static_cast<std::uint16_t>(bd);
+    right[xr] = static_cast<std::uint16_t>(bk);
   }
 }
 
-inline bool is_consistent(int x, int disparity, const std::uint16_t* right,
-                          int tolerance) noexcept {
-  const int xr = x - disparity;
-  if (xr < 0) return false;
-  const int diff = disparity - right[xr];
+// k: the base pixel x's disparity, min_disparity + k.
+inline bool is_consistent(int x, int k, const std::uint16_t* right, int tolerance, int width,
+                          int min_disparity = 0) noexcept {
+  const int xr = x - min_disparity - k;
+  if (xr < 0 || xr >= width) return false;
+  const int diff = k - right[xr];
   return (diff < 0 ? -diff : diff) <= tolerance;
 }
 

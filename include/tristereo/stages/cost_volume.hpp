@@ -1,6 +1,8 @@
 // Matching cost: the Hamming distance between census codes, one value per (pixel, disparity),
 // disparity innermost. For the horizontal pair, base(x, y) matches partner(x - d, y); where
-// x - d < 0 there is no partner pixel and the cost is the largest possible (every bit differs).
+// x - d is outside the image there is no partner pixel and the cost is the largest possible
+// (every bit differs). The disparities searched are d = min_disparity + k, k in [0, N): the
+// volume holds them at k (min_disparity may be negative: converging cameras).
 #pragma once
 
 #include "../core/config.hpp"
@@ -75,14 +77,15 @@ class cost_volume {
   cost_volume_view<T> view_;
 };
 
-// Costs of row y of `base` against a mirrored census of the partner, for d in [0, disparities).
-// Writes whole vectors: pixel_stride must be a multiple of lanes<uint8_t, A>(), and the partner's
-// rows must be readable round_up(disparities, lanes) bytes past their end (census_stride).
+// Costs of row y of `base` against a mirrored census of the partner, for d = min_disparity + k,
+// k in [0, disparities), at k. Writes whole vectors: pixel_stride must be a multiple of
+// lanes<uint8_t, A>(), and the partner's rows must be readable round_up(disparities, lanes)
+// bytes past their end and a vector before their start (census_stride, census_front).
 // x0, x1: the pixels to do ([0, width) by default); pixel x goes to out + (x - x0) * pixel_stride.
 template <class Window, class A>
 inline void horizontal_cost_row(const census_view& base, const census_view& partner, int y,
                                 int disparities, std::uint8_t* out, std::ptrdiff_t pixel_stride,
-                                int x0 = 0, int x1 = -1) noexcept {
+                                int x0 = 0, int x1 = -1, int min_disparity = 0) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base.width;
@@ -97,28 +100,34 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
   if (x1 < 0) x1 = w;
   for (int x = x0; x < x1; ++x) {
     std::uint8_t* o = out + (x - x0) * pixel_stride;
+    // the k with a partner pixel, 0 <= x - min_disparity - k < w: [first, last]
+    const int last = x - min_disparity, first = last - (w - 1);
     b8 code[Window::planes];  // broadcast once per pixel (a byte broadcast costs a shuffle)
     TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) code[j] = b8(brow[j][x]);
-    for (int d0 = 0; d0 < disparities; d0 += n) {
-      b8 acc(std::uint8_t{0});
-      TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) acc =
-          acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + d0 - x));
-      if (d0 + n - 1 > x) {  // some lanes have d > x: no partner pixel
-        const int t = x - d0;
-        acc = t < 0 ? worst : simd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+    for (int k0 = 0; k0 < disparities; k0 += n) {
+      b8 acc = worst;
+      if (k0 <= last && k0 + n - 1 >= first) {  // some lane has a partner (else nothing to load)
+        const std::ptrdiff_t at = min_disparity + k0 - x;
+        acc = b8(std::uint8_t{0});
+        TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) acc =
+            acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + at));
+        if (k0 + n - 1 > last)
+          acc = simd::select(iota > b8(static_cast<std::uint8_t>(last - k0)), worst, acc);
+        if (k0 < first)  // only with min_disparity < 0
+          acc = simd::select(iota < b8(static_cast<std::uint8_t>(first - k0)), worst, acc);
       }
-      simd::store(o + d0, acc);
+      simd::store(o + k0, acc);
     }
   }
 }
 
-// Vertical pair: base(x, y) matches partner(x, y + d); the largest cost where y + d is past the
-// last row. The partner's census is of the *transposed* image (pixel (x, y) at row x, column y,
-// computed with Window::transposed), which makes the run partner(x, y + d), d = 0, 1, ...
-// ascending in memory; the base codes are in the image's own layout, in the same bit order
-// (census_transform with column_major_window<Window>), so that a row of them is read along
-// memory too. The partner's rows must be readable round_up(disparities, lanes) bytes past
-// their end.
+// Vertical pair: base(x, y) matches partner(x, y + d), d = min_disparity + k at k; the largest
+// cost where y + d is outside the image. The partner's census is of the *transposed* image
+// (pixel (x, y) at row x, column y, computed with Window::transposed), which makes the run
+// partner(x, y + d), d = 0, 1, ... ascending in memory; the base codes are in the image's own
+// layout, in the same bit order (census_transform with column_major_window<Window>), so that a
+// row of them is read along memory too. The partner's rows must be readable
+// round_up(disparities, lanes) bytes past their end and a vector before their start.
 //
 // Rows y0 .. y0 + rows - 1 for pixels [x0, x1): pixel x of row y0 + r at
 // out + r * row_stride + (x - x0) * pixel_stride. The pixels are the outer loop: the partner
@@ -128,7 +137,7 @@ template <class Window, class A>
 inline void vertical_cost_rows(const census_view& base, const census_view& partner_t, int y0,
                                int rows, int disparities, std::uint8_t* out,
                                std::ptrdiff_t row_stride, std::ptrdiff_t pixel_stride, int x0 = 0,
-                               int x1 = -1) noexcept {
+                               int x1 = -1, int min_disparity = 0) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const int w = base.width, h = base.height;
@@ -140,19 +149,24 @@ inline void vertical_cost_rows(const census_view& base, const census_view& partn
     for (int j = 0; j < Window::planes; ++j) prow[j] = partner_t.row(j, x);
     for (int r = 0; r < rows; ++r) {
       const int y = y0 + r;
-      const int last = h - 1 - y;  // the largest disparity with a partner row
+      // the k with a partner row, 0 <= y + min_disparity + k < h: [first, last]
+      const int first = -y - min_disparity, last = h - 1 + first;
       std::uint8_t* o = out + r * row_stride + (x - x0) * pixel_stride;
       b8 code[Window::planes];
       for (int j = 0; j < Window::planes; ++j) code[j] = b8(base.row(j, y)[x]);
-      for (int d0 = 0; d0 < disparities; d0 += n) {
-        b8 acc(std::uint8_t{0});
-        for (int j = 0; j < Window::planes; ++j)
-          acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + y + d0));
-        if (d0 + n - 1 > last) {
-          const int t = last - d0;
-          acc = t < 0 ? worst : simd::select(iota > b8(static_cast<std::uint8_t>(t)), worst, acc);
+      for (int k0 = 0; k0 < disparities; k0 += n) {
+        b8 acc = worst;
+        if (k0 <= last && k0 + n - 1 >= first) {
+          const std::ptrdiff_t at = y + min_disparity + k0;
+          acc = b8(std::uint8_t{0});
+          for (int j = 0; j < Window::planes; ++j)
+            acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + at));
+          if (k0 + n - 1 > last)
+            acc = simd::select(iota > b8(static_cast<std::uint8_t>(last - k0)), worst, acc);
+          if (k0 < first)
+            acc = simd::select(iota < b8(static_cast<std::uint8_t>(first - k0)), worst, acc);
         }
-        simd::store(o + d0, acc);
+        simd::store(o + k0, acc);
       }
     }
   }
@@ -181,7 +195,8 @@ inline status check_cost_volume(const census_view& partner, int matched_width,
 // The whole volume, row by row.
 template <class Window, class A = simd::default_arch>
 inline status horizontal_cost(const census_view& base, const census_view& partner,
-                              const cost_volume_view<std::uint8_t>& out) noexcept {
+                              const cost_volume_view<std::uint8_t>& out,
+                              int min_disparity = 0) noexcept {
   if (base.width != partner.width || base.height != partner.height || out.width != base.width ||
       out.height != base.height)
     return {errc::size_mismatch, "cost volume: census images and volume differ in size"};
@@ -189,14 +204,16 @@ inline status horizontal_cost(const census_view& base, const census_view& partne
     return {errc::bad_parameter, "cost volume: partner census must be mirrored"};
   if (status s = detail::check_cost_volume<A>(partner, base.width, out); !s) return s;
   for (int y = 0; y < base.height; ++y)
-    horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride);
+    horizontal_cost_row<Window, A>(base, partner, y, out.disparities, out.row(y), out.pixel_stride,
+                                   0, -1, min_disparity);
   return {};
 }
 
 // The whole vertical volume (base and out in the base image's layout, partner_t transposed).
 template <class Window, class A = simd::default_arch>
 inline status vertical_cost(const census_view& base, const census_view& partner_t,
-                            const cost_volume_view<std::uint8_t>& out) noexcept {
+                            const cost_volume_view<std::uint8_t>& out,
+                            int min_disparity = 0) noexcept {
   if (base.width != partner_t.height || base.height != partner_t.width || out.width != base.width ||
       out.height != base.height)
     return {errc::size_mismatch,
@@ -205,7 +222,7 @@ inline status vertical_cost(const census_view& base, const census_view& partner_
     return {errc::bad_parameter, "cost volume: vertical pair is not mirrored"};
   if (status s = detail::check_cost_volume<A>(partner_t, base.height, out); !s) return s;
   vertical_cost_rows<Window, A>(base, partner_t, 0, out.height, out.disparities, out.data,
-                                out.row_stride, out.pixel_stride);
+                                out.row_stride, out.pixel_stride, 0, -1, min_disparity);
   return {};
 }
 

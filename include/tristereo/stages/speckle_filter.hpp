@@ -7,13 +7,13 @@
 //
 // Both encodings of the pipelines' output (disparity_encoding.hpp) are filtered in place:
 // float, where a pixel that is not finite (+inf, NaN) is invalid, joins no region and is left
-// as it is, and removed pixels become +inf; int16 with 4 fractional bits, where
-// invalid_fixed_disparity is invalid. Differences are measured in 1/16 px in both: float
-// disparities are rounded as the fixed-point output rounds them (half away from zero), so a
-// float image and its fixed-point encoding lose the same pixels. The test is then
-// |round(16 a) - round(16 b)| <= 16 max_difference, which is OpenCV's on StereoSGBM's CV_16S
-// output with speckleRange = max_difference. (A float disparity that rounds to -1, whose
-// encoding is the invalid sentinel, is the one case where the two can differ.)
+// as it is, and removed pixels become +inf; int16 with 4 fractional bits, where invalid_fixed
+// (invalid_fixed_disparity, or a pipeline's invalid_fixed_disparity_for its range) is invalid.
+// Differences are measured in 1/16 px in both: float disparities are rounded as the fixed-point
+// output rounds them (half away from zero), so a float image and its fixed-point encoding lose the
+// same pixels. The test is then |round(16 a) - round(16 b)| <= 16 max_difference, which is OpenCV's
+// on StereoSGBM's CV_16S output with speckleRange = max_difference. (A float disparity that rounds
+// to -1, whose encoding is the invalid sentinel, is the one case where the two can differ.)
 //
 // Regions are the connected components of the input image, found before anything is removed,
 // so the result does not depend on the order of the search.
@@ -41,15 +41,17 @@ TRISTEREO_NAMESPACE_BEGIN
 struct speckle_parameters {
   int max_size = 100;           // pixels, >= 1: regions of at most this many become invalid
   float max_difference = 2.0f;  // pixels, >= 0 (+inf: any valid neighbour joins)
+  // the invalid value of fixed-point images (disparity_encoding.hpp)
+  std::int16_t invalid_fixed = invalid_fixed_disparity;
 };
 
 namespace detail {
 
-inline bool speckle_valid(float d) noexcept {
+inline bool speckle_valid(float d, std::int16_t) noexcept {
   return std::isfinite(d);
 }
-inline bool speckle_valid(std::int16_t d) noexcept {
-  return d != invalid_fixed_disparity;
+inline bool speckle_valid(std::int16_t d, std::int16_t invalid) noexcept {
+  return d != invalid;
 }
 // A disparity in 1/16 px, as the fixed-point output holds it (see the top): rounded half away
 // from zero as std::lround, written out because std::round is a library call on most targets.
@@ -63,11 +65,11 @@ inline float speckle_units(float d) noexcept {
 inline float speckle_units(std::int16_t d) noexcept {
   return d;
 }
-inline void speckle_invalidate(float& d) noexcept {
+inline void speckle_invalidate(float& d, std::int16_t) noexcept {
   d = invalid_disparity;
 }
-inline void speckle_invalidate(std::int16_t& d) noexcept {
-  d = invalid_fixed_disparity;
+inline void speckle_invalidate(std::int16_t& d, std::int16_t invalid) noexcept {
+  d = invalid;
 }
 
 struct speckle_scratch {
@@ -141,7 +143,8 @@ std::size_t remove_speckles(const image_view<T>& d, const speckle_parameters& p,
     const T* row = d.row(y);
     float* units = s.units + (y & 1) * static_cast<std::ptrdiff_t>(w);
     const float* up = s.units + ((y + 1) & 1) * static_cast<std::ptrdiff_t>(w);
-    for (int x = 0; x < w; ++x) units[x] = speckle_valid(row[x]) ? speckle_units(row[x]) : none;
+    for (int x = 0; x < w; ++x)
+      units[x] = speckle_valid(row[x], p.invalid_fixed) ? speckle_units(row[x]) : none;
     std::int32_t* label = s.labels + static_cast<std::ptrdiff_t>(y) * w;
     const std::int32_t* label_up = label - w;
     for (int x = 0; x < w; ++x) {
@@ -172,7 +175,7 @@ std::size_t remove_speckles(const image_view<T>& d, const speckle_parameters& p,
     const std::int32_t* label = s.labels + static_cast<std::ptrdiff_t>(y) * w;
     for (int x = 0; x < w; ++x) {
       if (label[x] < 0 || -s.parent[speckle_root(s.parent, label[x])] > max_size) continue;
-      speckle_invalidate(row[x]);
+      speckle_invalidate(row[x], p.invalid_fixed);
       ++removed;
     }
   }
@@ -222,7 +225,7 @@ class speckle_filter {
   // Pixels the last compute() made invalid.
   std::size_t removed() const noexcept { return removed_; }
 
-  // In place: float disparities (+inf invalid) or fixed point (invalid_fixed_disparity).
+  // In place: float disparities (+inf invalid) or fixed point (parameters().invalid_fixed).
   status compute(image_view<float> disparity) noexcept { return run(disparity); }
   status compute(image_view<std::int16_t> disparity) noexcept { return run(disparity); }
 

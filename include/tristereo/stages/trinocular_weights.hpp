@@ -104,38 +104,51 @@ inline status structure_tensor_weights(image_view<const std::uint8_t> base,
   return {};
 }
 
-// Combines the horizontal and vertical cost rows of base row y (image height h) into out.
-// weights: the row's horizontal weights in 64ths. Runs of `stride` bytes, whole vectors.
-// x0, x1: the pixels to do ([0, width) by default); pixel x of the three cost rows is at
-// (x - x0) * stride, weights[x] is its weight.
+namespace detail {
+// The lanes i with lo <= k0 + i <= hi, k0 the vector's first disparity.
+template <class A>
+inline simd::batch_bool<std::uint8_t, A> lanes_within(const simd::batch<std::uint8_t, A>& iota,
+                                                      int k0, int lo, int hi) noexcept {
+  using b8 = simd::batch<std::uint8_t, A>;
+  constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
+  const int a = lo - k0, b = hi - k0;
+  if (b < 0 || a > n - 1) return iota > b8(std::uint8_t{255});  // none
+  return (iota >= b8(static_cast<std::uint8_t>(a > 0 ? a : 0))) &
+         (iota <= b8(static_cast<std::uint8_t>(b < n ? b : n)));
+}
+}  // namespace detail
+
+// Combines the horizontal and vertical cost rows of a base row into out, at the disparities
+// min_disparity + k. weights: the row's horizontal weights in 64ths. Where one pair has no
+// partner pixel the other's cost stands alone: the horizontal pair has one for the k with
+// 0 <= x - min_disparity - k < width, the vertical pair for k in [v_first, v_last] (the row's,
+// which the pipeline knows: the top camera's range and resampling are its). Runs of `stride`
+// bytes, whole vectors. x0, x1: the pixels to do ([0, width) by default); pixel x of the three
+// cost rows is at (x - x0) * stride, weights[x] is its weight.
 template <class A = simd::default_arch>
 inline void combine_pair_costs(const std::uint8_t* horizontal, const std::uint8_t* vertical,
-                               const std::uint8_t* weights, int width, int height, int y,
+                               const std::uint8_t* weights, int width, int v_first, int v_last,
                                int disparities, std::ptrdiff_t stride, std::uint8_t* out,
-                               int x0 = 0, int x1 = -1) noexcept {
+                               int x0 = 0, int x1 = -1, int min_disparity = 0) noexcept {
   using b8 = simd::batch<std::uint8_t, A>;
   constexpr int n = static_cast<int>(simd::lanes<std::uint8_t, A>());
   const b8 iota = simd::iota<std::uint8_t, A>();
   const b8 one(static_cast<std::uint8_t>(weight_one)), none(std::uint8_t{0});
-  const int vertical_last = height - 1 - y;  // the largest d with a partner row
   if (x1 < 0) x1 = width;
   for (int x = x0; x < x1; ++x) {
     const std::ptrdiff_t o = (x - x0) * stride;
     const b8 w(weights[x]);
-    for (int d0 = 0; d0 < disparities; d0 += n) {
+    const int h_last = x - min_disparity, h_first = h_last - (width - 1);
+    for (int k0 = 0; k0 < disparities; k0 += n) {
       b8 lane_weight = w;
-      if (d0 + n - 1 > x || d0 + n - 1 > vertical_last) {
-        // d - d0 past these has no partner in that pair (clamped: below 0 means every lane)
-        const int th = x - d0, tv = vertical_last - d0;
-        const auto h_ok = th < 0 ? iota > b8(std::uint8_t{255})
-                                 : iota <= b8(static_cast<std::uint8_t>(th < n ? th : n));
-        const auto v_ok = tv < 0 ? iota > b8(std::uint8_t{255})
-                                 : iota <= b8(static_cast<std::uint8_t>(tv < n ? tv : n));
+      if (k0 < h_first || k0 + n - 1 > h_last || k0 < v_first || k0 + n - 1 > v_last) {
+        const auto h_ok = detail::lanes_within<A>(iota, k0, h_first, h_last);
+        const auto v_ok = detail::lanes_within<A>(iota, k0, v_first, v_last);
         lane_weight = simd::select(h_ok, simd::select(v_ok, w, one), simd::select(v_ok, none, w));
       }
-      simd::store(out + o + d0, simd::weighted_average<A>(
-                                    simd::load<std::uint8_t, A>(horizontal + o + d0),
-                                    simd::load<std::uint8_t, A>(vertical + o + d0), lane_weight));
+      simd::store(out + o + k0, simd::weighted_average<A>(
+                                    simd::load<std::uint8_t, A>(horizontal + o + k0),
+                                    simd::load<std::uint8_t, A>(vertical + o + k0), lane_weight));
     }
   }
 }

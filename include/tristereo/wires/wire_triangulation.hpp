@@ -57,6 +57,8 @@ struct wire_parameters {
   // pixels at least `min_straightness` (a sagging wire stays near 1, a leaf's outline does not).
   int straight_window = 24;
   float min_straightness = 0.9f;
+  // the disparities searched: min_disparity .. min_disparity + N - 1, as the dense matcher's
+  int min_disparity = 0;
 };
 
 // The images of one frame. top empty: binocular. Wire probability maps, per image either 8-bit
@@ -149,6 +151,10 @@ class wire_triangulation {
       return {errc::empty_image, "wires: image size must be positive"};
     if (disparities_ < 1 || disparities_ > width_)
       return {errc::bad_disparity_range, "wires: disparities must be in [1, width]"};
+    if (params_.min_disparity <= -width_ || params_.min_disparity > width_ - disparities_)
+      return {errc::bad_disparity_range,
+              "wires: disparity range min_disparity .. min_disparity + N - 1 must lie inside "
+              "(-width, width)"};
     if (cameras_ != 2 && cameras_ != 3) return {errc::bad_parameter, "wires: 2 or 3 cameras"};
     if (!(params_.p1 >= 0 && params_.p2 >= params_.p1))
       return {errc::bad_parameter, "wires: need 0 <= P1 <= P2"};
@@ -241,7 +247,7 @@ class wire_triangulation {
   // Costs, both 1-D SGM passes and the selection for one piece of a chain.
   void match_chain(const image_view<const std::uint8_t> (&images)[3], const chain_point* points,
                    int n) noexcept {
-    const int nd = disparities_;
+    const int nd = disparities_, m = params_.min_disparity;
     const image_view<const std::int16_t> hb = canny_[0].horizontal(), vb = canny_[0].vertical();
     for (int i = 0; i < n; ++i) {
       const int x = points[i].x, y = points[i].y;
@@ -250,21 +256,21 @@ class wire_triangulation {
                   gv = cameras_ == 3 ? static_cast<float>(std::abs(vb(x, y))) : 0.0f;
       const float norm = 1.0f / (gh + gv + 1.0f);
       float* c = chain_costs_ + static_cast<std::size_t>(i) * nd;
-      for (int d = 0; d < nd; ++d) {
+      for (int k = 0; k < nd; ++k) {  // at disparity m + k
         float h = params_.missing;
-        const int xr = x - d;
-        if (xr >= 0 && edges_[1](xr, y) != 0)
+        const int xr = x - m - k;
+        if (xr >= 0 && xr < width_ && edges_[1](xr, y) != 0)
           h = static_cast<float>(std::abs(ib - images[1](xr, y)) +
                                  std::abs(hb(x, y) - canny_[1].horizontal()(xr, y)));
         float v = 0.0f;
         if (cameras_ == 3) {
           v = params_.missing;
-          const int yt = y + d;
-          if (yt < height_ && edges_[2](x, yt) != 0)
+          const int yt = y + m + k;
+          if (yt >= 0 && yt < height_ && edges_[2](x, yt) != 0)
             v = static_cast<float>(std::abs(ib - images[2](x, yt)) +
                                    std::abs(vb(x, y) - canny_[2].vertical()(x, yt)));
         }
-        c[d] = (h * gh + v * gv) * norm;
+        c[k] = (h * gh + v * gv) * norm;
       }
     }
     run_paths(n, chain_costs_, forward_sums_, +1);
@@ -297,7 +303,7 @@ class wire_triangulation {
         const float denominator = 2.0f * (s[best - 1] - 2.0f * s[best] + s[best + 1]);
         if (denominator > 0) refined += (s[best - 1] - s[best + 1]) / denominator;
       }
-      wire_disparity_(points[i].x, points[i].y) = refined;
+      wire_disparity_(points[i].x, points[i].y) = refined + static_cast<float>(m);
       ++matched_;
     }
   }
