@@ -135,6 +135,7 @@ TEST_CASE("binocular pipeline equals the composed scalar references", "[pipeline
 TEST_CASE("binocular pipeline with a minimum disparity equals the composed scalar references",
           "[pipeline]") {
   TRISTEREO_REQUIRE_CPU();
+  // (the configurations of the test above: each new one costs every arch's build a pipeline)
   for (bool exact : {false, true}) {
     INFO((exact ? "exact" : "compact") << " sums");
     matcher_parameters p;
@@ -146,15 +147,15 @@ TEST_CASE("binocular pipeline with a minimum disparity equals the composed scala
     p.min_disparity = -60;  // the range's ends at the image's: few pixels have any partner
     check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 22);
     p.min_disparity = 45;
-    check_pipeline<census_9x7, 4, 1>(61, 29, 64, p, 23);
+    check_pipeline<census_9x7, 8, 1>(61, 29, 64, p, 23);
     p.disparities = 17;
     p.min_disparity = 7;
     p.uniqueness = 0.1f;
     p.speckle_size = 6;
     p.speckle_range = 1.5f;
-    check_pipeline<census_7x7, 8, 1>(83, 21, 90, p, 24);
+    check_pipeline<census_5x5, 4, 1>(83, 21, 90, p, 24);
     p.min_disparity = -7;  // the fixed-point invalid value moves below the range
-    check_pipeline<census_7x7, 8, 1>(83, 21, 90, p, 25);
+    check_pipeline<census_5x5, 4, 1>(83, 21, 90, p, 25);
     p.speckle_size = 0;
     p.uniqueness = 0;
     p.disparities = 20;
@@ -168,7 +169,7 @@ TEST_CASE("binocular pipeline with a minimum disparity equals the composed scala
     check_pipeline<census_9x7, 4, 3>(120, 17, 128, p, 27);
     p.min_disparity = -12;
     p.subpixel = true;
-    check_pipeline<census_5x5, 8, 3>(120, 17, 128, p, 28);
+    check_pipeline<census_5x5, 4, 3>(120, 17, 128, p, 28);
   }
 }
 
