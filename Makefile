@@ -13,9 +13,12 @@ CMAKE_FLAGS ?=
 
 BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-dev catch2 libbenchmark-dev \
                   libcli11-dev nlohmann-json3-dev clang-format
-BENCH_PACKAGES := $(BASE_PACKAGES) libopencv-dev
+# OpenCV: the adapter's test and example (include/tristereo/opencv.hpp), and the benchmarks'
+# StereoSGBM; the library itself never needs it
+TEST_PACKAGES  := $(BASE_PACKAGES) libopencv-dev
+BENCH_PACKAGES := $(TEST_PACKAGES)
 
-.PHONY: all build demo test bench deps deps-bench configure clean format
+.PHONY: all build demo test bench deps deps-test deps-bench configure clean format
 .PHONY: check-sanitize fuzz check-aarch64 check-threads deps-fuzz deps-aarch64
 
 all: build
@@ -35,6 +38,9 @@ endef
 
 deps:
 	$(call ensure_packages,$(BASE_PACKAGES))
+
+deps-test:
+	$(call ensure_packages,$(TEST_PACKAGES))
 
 deps-bench:
 	$(call ensure_packages,$(BENCH_PACKAGES))
@@ -57,7 +63,7 @@ demo: configure
 	$(BUILD)/examples/tristereo demo --out $(DEMO_OUT)
 
 # what the suite runs: the tests, the tool and the examples (not the benchmarks: make bench)
-test: configure
+test: deps-test configure
 	cmake --build $(BUILD) -j $(JOBS) --target tristereo_tests
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@$(BUILD)/tests/arch_coverage

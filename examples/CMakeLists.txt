@@ -80,3 +80,12 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   target_link_libraries(dispatch_example PRIVATE tristereo_dispatch_arch tristereo::tristereo)
   target_compile_options(dispatch_example PRIVATE ${TRISTEREO_WARNINGS})
 endif()
+
+# The OpenCV adapter (include/tristereo/opencv.hpp): a StereoSGBM program switched to tristereo
+# by one line. Only where OpenCV is found; the library never needs it.
+if(OpenCV_FOUND AND TARGET opencv_imgproc AND TARGET opencv_imgcodecs)
+  add_executable(opencv_switch opencv_switch.cpp)
+  target_link_libraries(opencv_switch PRIVATE tristereo::tristereo opencv_core opencv_imgproc opencv_calib3d
+                        opencv_imgcodecs)
+  target_compile_options(opencv_switch PRIVATE ${TRISTEREO_WARNINGS} ${TRISTEREO_MACHINE_FLAGS})
+endif()

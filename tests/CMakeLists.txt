@@ -139,6 +139,23 @@ target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CU
 # Accuracy on the Middlebury scenes of tests/data.
 tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support OPTIMIZATION -Og)
 
+# The OpenCV adapter (include/tristereo/opencv.hpp) against the native API, where OpenCV is found
+# (make test installs it); elsewhere a ctest entry says that it is skipped.
+if(OpenCV_FOUND AND TARGET opencv_imgproc AND TARGET opencv_imgcodecs)
+  tristereo_add_test(opencv_adapter_test SOURCES opencv_adapter_test.cpp OPTIMIZATION -Og
+                     LIBS tristereo_tool_support opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
+  target_compile_definitions(opencv_adapter_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+else()
+  if(TRISTEREO_WITH_OPENCV)
+    set(tristereo_opencv_skip "OpenCV not found (Debian: libopencv-dev)")
+  else()
+    set(tristereo_opencv_skip "TRISTEREO_WITH_OPENCV is OFF")
+  endif()
+  message(STATUS "tristereo: ${tristereo_opencv_skip}; opencv_adapter_test is skipped")
+  add_test(NAME opencv_adapter_test COMMAND sh -c "echo 'skipped: ${tristereo_opencv_skip}'; exit 77")
+  set_tests_properties(opencv_adapter_test PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Every C++ file as clang-format writes it (`make format`).
 find_program(TRISTEREO_CLANG_FORMAT NAMES clang-format-14 clang-format)
 if(TRISTEREO_CLANG_FORMAT)
@@ -235,12 +252,20 @@ if(TARGET dispatch_example)
   add_test(NAME dispatch_example COMMAND dispatch_example)
 endif()
 
+# The OpenCV adapter's example runs on a Middlebury scene and writes its colourised disparity.
+if(TARGET opencv_switch)
+  add_test(NAME opencv_switch_example COMMAND opencv_switch "${CMAKE_CURRENT_SOURCE_DIR}/data/middlebury/tsukuba/left.png"
+           "${CMAKE_CURRENT_SOURCE_DIR}/data/middlebury/tsukuba/right.png" "${CMAKE_CURRENT_BINARY_DIR}/opencv_switch_tsukuba.png" 16)
+endif()
+
 # The speckle filter (scalar code, once) against its reference.
 tristereo_add_test(speckle_filter_test SOURCES speckle_filter_test.cpp)
 
 # Everything the suite runs (make test builds this, not the benchmarks).
 get_property(tristereo_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 add_custom_target(tristereo_tests DEPENDS ${tristereo_test_targets} tristereo_cli)
-if(TARGET dispatch_example)
-  add_dependencies(tristereo_tests dispatch_example)
-endif()
+foreach(example dispatch_example opencv_switch)
+  if(TARGET ${example})
+    add_dependencies(tristereo_tests ${example})
+  endif()
+endforeach()
