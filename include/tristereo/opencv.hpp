@@ -194,9 +194,10 @@ class basic_cv_stereo_sgm : public cv::StereoSGBM {
   matcher_parameters parameters() const {
     const opencv_settings& s = settings_;
     matcher_parameters p = base_;
-    // minDisparity: matcher_parameters has no min_disparity yet (issue 26). Its mapping goes
-    // here, p.min_disparity = s.min_disparity (searched: min .. min + N - 1), and compute()
-    // must then write (minDisparity - 1) * 16 where the matcher writes invalid_fixed_disparity.
+    // MIN_DISPARITY (issue 26), the one place its mapping goes: matcher_parameters has no
+    // min_disparity yet. Once it has: p.min_disparity = s.min_disparity (searched: min ..
+    // min + N - 1), this check goes, and compute() writes (minDisparity - 1) * 16 where the
+    // matcher writes invalid_fixed_disparity (-16, a valid disparity when min < 0).
     if (s.min_disparity != 0)
       detail::opencv_fail(
           cv::Error::StsOutOfRange,
