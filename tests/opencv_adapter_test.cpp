@@ -214,6 +214,30 @@ TEST_CASE("StereoSGBM's parameters map to matcher_parameters and round-trip", "[
   CHECK(sgm->matcher()->parameters().exact_sums);
 }
 
+TEST_CASE("minDisparity: the native API's range, and StereoSGBM's invalid value", "[opencv]") {
+  const cv::Mat left = grey(read("left.png")), right = grey(read("right.png"));
+  for (int m : {-8, 5}) {
+    INFO("minDisparity " << m);
+    cv::Ptr<cv_stereo_sgm> sgm = cv_stereo_sgm::create(m, 24);
+    sgm->setDisp12MaxDiff(1);  // so that some pixels are invalid
+    const matcher_parameters p = sgm->parameters();
+    CHECK(p.min_disparity == m);
+    cv::Mat d;
+    sgm->compute(left, right, d);
+    cv::Mat expected = native(left, right, p);
+    // StereoSGBM's invalid value is (minDisparity - 1) * 16 for every minDisparity; tristereo's
+    // is -16 where that lies below the range
+    const auto opencv_invalid = static_cast<std::int16_t>((m - 1) * 16);
+    CHECK(invalid(expected) + cv::countNonZero(expected == opencv_invalid) > 1000);
+    expected.setTo(opencv_invalid, expected == invalid_fixed_disparity_for(m));
+    CHECK(same(d, expected));
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(d, &lo, &hi, nullptr, nullptr, d != opencv_invalid);
+    CHECK(lo >= m * 16);
+    CHECK(hi <= (m + 23) * 16);
+  }
+}
+
 TEST_CASE("bad input and parameters raise cv::Exception with the reason", "[opencv]") {
   cv::Mat left(40, 60, CV_8UC1), right(40, 60, CV_8UC1), d;
   cv::randu(left, 0, 256);
@@ -239,8 +263,8 @@ TEST_CASE("bad input and parameters raise cv::Exception with the reason", "[open
   sgm->setNumDisparities(61);
   CHECK_THROWS_WITH(sgm->compute(left, right, d), Contains("exceeds the image width"));
   sgm->setNumDisparities(16);
-  sgm->setMinDisparity(-4);
-  CHECK_THROWS_WITH(sgm->compute(left, right, d), Contains("minDisparity -4 is not supported"));
+  sgm->setMinDisparity(50);  // 50 .. 65 passes the width of 60
+  CHECK_THROWS_WITH(sgm->compute(left, right, d), Contains("must lie inside (-width, width)"));
   sgm->setMinDisparity(0);
   sgm->setP1(200);
   sgm->setP2(100);

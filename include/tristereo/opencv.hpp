@@ -106,12 +106,14 @@ inline image_view<const std::uint8_t> opencv_grey8(const cv::Mat& in, cv::Mat& g
 //
 // compute() takes CV_8U or CV_16U images, grey or BGR, of any size and row step (ROI views
 // too), left and right of one size and type, and writes CV_16S disparities of the left image
-// as StereoSGBM does: 4 fractional bits, (minDisparity - 1) * 16 = -16 where invalid.
+// as StereoSGBM does: 4 fractional bits, (minDisparity - 1) * 16 where invalid (-16 with
+// minDisparity 0).
 //
 // The StereoSGBM parameters, as set (the getters return them) and as mapped to
 // matcher_parameters (parameters() gives the result):
-//   minDisparity       only 0 for now (compute() throws otherwise)
-//   numDisparities     disparities: 0 .. N-1 are searched; any N from 1 to the image width
+//   minDisparity       min_disparity: minDisparity .. minDisparity + N - 1 are searched
+//                      (negative allowed; a multiple of 2^(levels - 1) with a hierarchy)
+//   numDisparities     disparities: any N from 1 to the image width
 //                      (OpenCV's multiple of 16 is not needed)
 //   blockSize          ignored: the census window is the Census parameter (census_5x5,
 //                      census_7x7 or census_9x7)
@@ -186,6 +188,15 @@ class basic_cv_stereo_sgm : public cv::StereoSGBM {
                                        static_cast<std::ptrdiff_t>(d.step1()));
     if (status s = matcher_->compute(base, other, out, detail::opencv_executor{}); !s)
       detail::opencv_fail(s);
+    // tristereo marks invalid pixels with -16 unless the range reaches below 0
+    // (invalid_fixed_disparity_for); StereoSGBM always with (minDisparity - 1) * 16
+    const int m = matcher_->parameters().min_disparity;
+    if (m > 0) {
+      const auto invalid = static_cast<std::int16_t>((m - 1) * (1 << disparity_fraction_bits));
+      for (int y = 0; y < out.height; ++y)
+        for (std::int16_t& v : cv::Mat_<std::int16_t>(d.row(y)))
+          if (v == invalid_fixed_disparity) v = invalid;
+    }
   }
 
   // The matcher_parameters compute() uses: the base ones (set_parameters) with the values that
@@ -194,14 +205,7 @@ class basic_cv_stereo_sgm : public cv::StereoSGBM {
   matcher_parameters parameters() const {
     const opencv_settings& s = settings_;
     matcher_parameters p = base_;
-    // MIN_DISPARITY (issue 26), the one place its mapping goes: matcher_parameters has no
-    // min_disparity yet. Once it has: p.min_disparity = s.min_disparity (searched: min ..
-    // min + N - 1), this check goes, and compute() writes (minDisparity - 1) * 16 where the
-    // matcher writes invalid_fixed_disparity (-16, a valid disparity when min < 0).
-    if (s.min_disparity != 0)
-      detail::opencv_fail(
-          cv::Error::StsOutOfRange,
-          cv::format("minDisparity %d is not supported yet (only 0)", s.min_disparity));
+    p.min_disparity = s.min_disparity;
     p.disparities = s.num_disparities;
     if (s.p1 > 0) p.penalties.p1 = penalty(s.p1, "P1");
     if (s.p2 > 0) p.penalties.p2 = penalty(s.p2, "P2");
