@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include <tristereo/core/thread_pool.hpp>
 #include <tristereo/tristereo.hpp>
 
 #include "arch.hpp"
@@ -154,7 +155,8 @@ TEST_CASE("binocular pipeline with a minimum disparity equals the composed scala
     p.speckle_size = 6;
     p.speckle_range = 1.5f;
     check_pipeline<census_5x5, 4, 1>(83, 21, 90, p, 24);
-    p.min_disparity = -7;  // the fixed-point invalid value moves below the range
+    p.min_disparity = -7;     // the fixed-point invalid value moves below the range
+    p.speckle_range = 0.25f;  // (at 1.5 px this scene has no small region)
     check_pipeline<census_5x5, 4, 1>(83, 21, 90, p, 25);
     p.speckle_size = 0;
     p.uniqueness = 0;
@@ -207,4 +209,84 @@ TEST_CASE("binocular pipeline refuses a disparity range off the image", "[pipeli
   p.min_disparity = -2048;
   CHECK(binocular<census_9x7, sgm<8>, levels<1>, A>::validate(5000, 8, p).code() ==
         errc::bad_disparity_range);
+}
+
+namespace {
+
+// The optional outputs (confidence, the right view) against the reference selection, in one
+// thread and in three (whose strips select whole rows from the ring).
+template <class Window, int Paths, int Levels>
+void check_outputs(int w, int h, const matcher_parameters& p, std::uint64_t seed) {
+  std::vector<std::uint8_t> ls, rs;
+  const auto left = reference::random_image(ls, w, h, w, seed, 200);
+  const auto right = reference::random_image(rs, w, h, w, seed + 1, 200);
+  reference::rng r(seed + 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int shift = p.min_disparity + (x < w / 2 ? 3 : 6);
+      if (x + shift >= 0 && x + shift < w && r.uniform(0, 9) != 0)
+        right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
+    }
+  const auto cost = reference::pair_costs(reference::to_grey(left), reference::to_grey(right),
+                                          false, Window::width, Window::height, Window::bits,
+                                          p.disparities, Levels, p, p.min_disparity);
+  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
+                                  p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
+  const auto want = reference::select_views(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance,
+                                            p.subpixel, p.min_disparity);
+  binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);
+  REQUIRE(m.state().ok());
+  for (int threads : {1, 3}) {
+    image<float> d(w, h), confidence(w, h), right_view(w, h);
+    thread_pool pool(threads);
+    REQUIRE(m.compute(left, right, d.view(), {confidence.view(), right_view.view()}, pool).ok());
+    long mismatches[3] = {}, right_valid = 0, ranked = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        const float got[3] = {d(x, y), confidence(x, y), right_view(x, y)};
+        const float expected[3] = {want.disparity[i], want.confidence[i], want.right[i]};
+        for (int k = 0; k < 3; ++k)
+          mismatches[k] += std::memcmp(&got[k], &expected[k], sizeof(float)) != 0;
+        right_valid += std::isfinite(want.right[i]);
+        ranked += want.confidence[i] > 0.0f && want.confidence[i] < 1.0f;
+      }
+    INFO(Window::width << "x" << Window::height << ", " << Paths << " paths, " << Levels
+                       << " levels, N = " << p.disparities << " from " << p.min_disparity << ", lr "
+                       << p.lr_tolerance << ", " << threads << " threads");
+    CHECK(mismatches[0] == 0);
+    CHECK(mismatches[1] == 0);
+    CHECK(mismatches[2] == 0);
+    CHECK(right_valid > w * h / 2);
+    CHECK(ranked > w * h / 2);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("binocular confidence and right view equal the reference selection", "[pipeline]") {
+  TRISTEREO_REQUIRE_CPU();
+  matcher_parameters p;
+  p.right_view = true;
+  p.disparities = 16;
+  check_outputs<census_9x7, 8, 1>(200, 23, p, 31);
+  p.lr_tolerance = 1;  // the right view's mirror check
+  p.uniqueness = 0.05f;
+  p.min_disparity = -3;
+  check_outputs<census_9x7, 8, 1>(200, 23, p, 32);
+  p.lr_tolerance = -1;
+  p.subpixel = false;
+  p.min_disparity = 4;
+  check_outputs<census_9x7, 4, 3>(200, 23, p, 33);
+  // the right view is asked for at construction
+  matcher_parameters q;
+  q.disparities = 16;
+  binocular<census_9x7, sgm<8>, levels<1>, A> m(64, 16, q);
+  image<std::uint8_t> img(64, 16);
+  image<float> d(64, 16), other(64, 16), small(63, 16);
+  CHECK(m.compute(img.view(), img.view(), d.view(), {{}, other.view()}).code() ==
+        errc::bad_parameter);
+  CHECK(m.compute(img.view(), img.view(), d.view(), {small.view(), {}}).code() ==
+        errc::size_mismatch);
+  CHECK(m.compute(img.view(), img.view(), d.view(), {other.view(), {}}).ok());
 }

@@ -51,6 +51,8 @@ expect_error "negative speckle range" "--speckle-range must be a number" "${matc
 expect_error "disparity range off the image" "must lie inside (-width, width)" "${match[@]}" --min-disparity 400
 expect_error "odd minimum disparity with 2 levels" "min_disparity must be even" "${match[@]}" --min-disparity -3 --scales 2
 expect_error "minimum disparity not a number" "--min-disparity needs an integer" "${match[@]}" --min-disparity x
+expect_error "confidence not PFM or PNG" "--confidence must name a .pfm or .png" "${match[@]}" --confidence "$work/out.tif"
+expect_error "right output not PFM" "--right-output must name a .pfm" "${match[@]}" --right-output "$work/out.right.png"
 expect_error "bad census" "--census must be" "${match[@]}" --census 3x3
 expect_error "bad paths" "--paths must be 4 or 8" "${match[@]}" --paths 6
 # bad command lines
@@ -145,7 +147,7 @@ expect_help() {
 expect_help "" match eval demo "COMMAND --help"
 expect_help match --left --right --top --output --color --legend "-d N" "--census 5x5|7x7|9x7" "default 9x7" "--paths 4|8" \
   "default 8" "--p1" "default 24" "--p2" "default 160" "--uniqueness" "--lr-check" "--threads" "--repeat" "--timing" \
-  "--speckle-size" "--speckle-range" "--min-disparity" "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
+  "--speckle-size" "--speckle-range" "--min-disparity" "--confidence" "--right-output" "--quiet" "--weight-regularization" "--vertical-ratio" "--level-weights" "--upsample" "--spatial" "--adaptive-p2" \
   "--no-subpixel" "--exact-sums" "--weighting" "--polar-raw" "--polar-pattern" "--polar-bits" "--dolp" \
   "--dolp-threshold" "--specular-cleanup" "--span-gap" "--reflection-reach" "--no-plane-fill" "--wires" \
   "--wire-prob-left" "--wire-prob-right" "--wire-prob-top" "[1, 4096]"
@@ -199,6 +201,44 @@ assert min(valid) >= -16 and max(valid) <= 63, (min(valid), max(valid))
 PY
 else
   fail "--min-disparity -16: $(cat "$work/stderr")"
+fi
+
+# the confidence (PFM and PNG) and the right view beside the disparity, written together
+rm -f "$work"/out.*
+if "$tool" "${match[@]}" --lr-check 1 --confidence "$work/out.conf.pfm" --right-output "$work/out.right.pfm" \
+    --quiet 2>"$work/stderr" &&
+   "$tool" "${match[@]}" --confidence "$work/out.conf.png" --quiet 2>>"$work/stderr"; then
+  python3 - "$work/out.pfm" "$work/out.conf.pfm" "$work/out.right.pfm" "$work/out.conf.png" <<'PY' \
+    && echo "ok: --confidence and --right-output" || fail "--confidence and --right-output"
+import math, struct, sys
+def pfm(p):
+    f = open(p, "rb")
+    assert f.readline().strip() == b"Pf"
+    w, h = map(int, f.readline().split())
+    s = float(f.readline())
+    return w, h, struct.unpack(("<" if s < 0 else ">") + "%df" % (w * h), f.read(4 * w * h))
+w, h, d = pfm(sys.argv[1])
+_, _, c = pfm(sys.argv[2])
+_, _, r = pfm(sys.argv[3])
+assert all(0 <= v <= 1 for v in c)
+assert all(v == 0 for v, e in zip(c, d) if not math.isfinite(e))  # invalid: confidence 0
+assert sum(math.isfinite(v) for v in r) > 0.7 * w * h
+# the right view: right pixel xr sees base pixel xr + D_R, whose disparity mostly agrees
+agree = total = 0
+for y in range(h):
+    for xr in range(w):
+        dr = r[(h - 1 - y) * w + xr]
+        if not math.isfinite(dr): continue
+        x = xr + int(round(dr))
+        if 0 <= x < w and math.isfinite(d[(h - 1 - y) * w + x]):
+            total += 1
+            agree += abs(d[(h - 1 - y) * w + x] - dr) <= 1.5
+assert total > 0 and agree > 0.95 * total, (agree, total)
+png = open(sys.argv[4], "rb").read(24)
+assert png[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", png[16:24]) == (w, h)
+PY
+else
+  fail "--confidence / --right-output: $(cat "$work/stderr")"
 fi
 
 # every --timing line is JSON (binocular with wires here, polarized below)

@@ -173,6 +173,21 @@ void check_trinocular(int w, int h, const matcher_parameters& p, std::uint64_t s
   INFO(Levels << " levels, " << w << "x" << h << ", N = " << p.disparities << " from " << m0
               << ", ratio " << p.vertical_ratio);
   CHECK(mismatches == 0);
+  if (p.right_view) {  // the confidence and the right view from the combined costs
+    const auto want = reference::select_views(sum, w, h, p.disparities, p.uniqueness,
+                                              p.lr_tolerance, p.subpixel, m0);
+    image<float> confidence(w, h), right_view(w, h);
+    REQUIRE(m.compute(base, right, top, out.view(), {confidence.view(), right_view.view()}).ok());
+    long other = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        other += std::memcmp(&want.confidence[i], &confidence(x, y), sizeof(float)) != 0;
+        other += std::memcmp(&want.right[i], &right_view(x, y), sizeof(float)) != 0;
+        other += std::memcmp(&want.disparity[i], &out(x, y), sizeof(float)) != 0;
+      }
+    CHECK(other == 0);
+  }
 }
 
 }  // namespace
@@ -219,6 +234,11 @@ TEST_CASE("trinocular pipeline with a minimum disparity equals the composed scal
   p.vertical_ratio = 0.6f;  // ratio x m not whole, and the range's start rounded down to 4
   p.min_disparity = -12;
   check_trinocular<3>(64, 40, p, 16);
+  p.right_view = true;  // and the optional outputs
+  p.vertical_ratio = 1.0f;
+  p.min_disparity = -4;
+  check_trinocular<1>(61, 37, p, 17);
+  p.right_view = false;
   // refused: the top camera's range off the image
   p = matcher_parameters{};
   p.disparities = 16;

@@ -228,6 +228,11 @@ void declare_match_options(arguments& a) {
   a.add_flag("--legend", "with --color: a colour bar labelled M ... M+N-1 in " +
                              std::to_string(legend_rows) +
                              " extra rows at the PNG's bottom (off by default)");
+  a.add_text("--confidence", "FILE.pfm|FILE.png",
+             "per-pixel confidence in [0, 1] (the aggregated cost's margin to the best "
+             "non-adjacent disparity; 0 where invalid): float PFM, or 8-bit PNG (255 = 1)");
+  a.add_text("--right-output", "FILE.pfm",
+             "the right image's disparity from the same costs, +inf where invalid");
   a.set_group("Matching");
   add_match_options(a, true);
   a.set_group("Output");
@@ -284,6 +289,14 @@ bool check_match_options(const arguments& a, match_config& c, std::string& error
     return refuse(error, "--color must name a .png file, got '" + colour + "'");
   if (a.has("--legend") && !a.has("--color"))
     return refuse(error, "--legend needs --color FILE.png");
+  const std::string confidence = a.get("--confidence"), right_output = a.get("--right-output");
+  if (a.has("--confidence") && !ends_with(confidence, ".pfm") && !ends_with(confidence, ".png"))
+    return refuse(error, "--confidence must name a .pfm or .png file, got '" + confidence + "'");
+  if (a.has("--right-output") && !ends_with(right_output, ".pfm"))
+    return refuse(error, "--right-output must name a .pfm file, got '" + right_output + "'");
+  if (polar && (a.has("--confidence") || a.has("--right-output")))
+    return refuse(error, "--confidence and --right-output are not offered with --polar-raw");
+  c.parameters.right_view = a.has("--right-output");
   return true;
 }
 
@@ -348,10 +361,24 @@ bool load_match_images(const arguments& a, match_config& c, match_images& in, st
 // What the matcher leaves for the wires and the output files.
 struct match_result {
   image<float> disparity;
+  image<float> confidence, right;       // with --confidence, --right-output
   double ms = 0;                        // the last run's
   image<std::uint8_t> polar_intensity;  // with --polar-raw: the base image the wires see
   std::string dolp_png;                 // with --dolp
 };
+
+// Values in [0, 1] as an 8-bit grey PNG (255 = 1).
+std::string unit_png(const image<float>& v) {
+  const int w = v.width(), h = v.height();
+  std::vector<std::uint8_t> grey(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float u = v(x, y);
+      grey[static_cast<std::size_t>(y) * w + x] =
+          static_cast<std::uint8_t>(std::lround(255.0f * (u > 0 ? (u < 1 ? u : 1.0f) : 0.0f)));
+    }
+  return encode_png(grey.data(), w, h, 1);
+}
 
 // The polarized pipeline's degree of linear polarization as an 8-bit grey PNG.
 std::string dolp_png(const any_polarized& matcher, int w, int h) {
@@ -404,9 +431,12 @@ bool run_dense(const arguments& a, const match_config& c, const match_images& in
   status st;
   auto matcher = make_matcher(c, in.width, in.height, st);
   if (!matcher) return refuse(error, st.message());
+  if (a.has("--confidence")) r.confidence = image<float>(in.width, in.height);
+  if (a.has("--right-output")) r.right = image<float>(in.width, in.height);
+  const matcher_outputs more{r.confidence.view(), r.right.view()};
   for (long run = 1; run <= repeat; ++run) {
-    if (status s =
-            matcher->compute(in.left.view(), in.right.view(), in.top.view(), r.disparity.view());
+    if (status s = matcher->compute(in.left.view(), in.right.view(), in.top.view(),
+                                    r.disparity.view(), more);
         !s)
       return refuse(error, s.message());
     r.ms = matcher->timing().total;
@@ -453,10 +483,17 @@ bool write_match_outputs(const arguments& a, const match_config& c, const match_
     out.add(colour, colour_png(r.disparity, c.parameters.disparities, a.has("--legend"),
                                c.parameters.min_disparity));
   if (a.has("--dolp")) out.add(a.get("--dolp"), r.dolp_png);
+  const std::string confidence = a.get("--confidence"), right_output = a.get("--right-output");
+  if (a.has("--confidence"))
+    out.add(confidence, ends_with(confidence, ".pfm") ? io::encode_pfm(r.confidence.view())
+                                                      : unit_png(r.confidence));
+  if (a.has("--right-output")) out.add(right_output, io::encode_pfm(r.right.view()));
   if (!out.commit(error)) return false;
   if (!a.has("--timing") && !a.has("--quiet")) {
     const std::string wrote = output + (a.has("--color") ? " and " + colour : "") +
-                              (a.has("--dolp") ? " and " + a.get("--dolp") : "");
+                              (a.has("--dolp") ? " and " + a.get("--dolp") : "") +
+                              (a.has("--confidence") ? " and " + confidence : "") +
+                              (a.has("--right-output") ? " and " + right_output : "");
     std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", in.width,
                 in.height, c.parameters.disparities, density(r.disparity.view()), r.ms,
                 wrote.c_str());

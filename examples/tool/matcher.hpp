@@ -53,6 +53,10 @@ class any_matcher {
   // top: the third camera's image for a trinocular matcher (ignored by a binocular one)
   virtual status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
                          image_view<const std::uint8_t> top, image_view<float> disparity) = 0;
+  // the same, with the optional outputs (confidence, the right view: parameters.hpp)
+  virtual status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                         image_view<const std::uint8_t> top, image_view<float> disparity,
+                         const matcher_outputs& more) = 0;
   virtual const matcher_timing& timing() const = 0;
   virtual std::size_t memory_bytes() const = 0;
 };

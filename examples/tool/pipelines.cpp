@@ -32,6 +32,14 @@ class pipeline_matcher final : public any_matcher {
     else
       return matcher_.compute(base, right, disparity, pool_);
   }
+  status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<float> disparity,
+                 const matcher_outputs& more) override {
+    if constexpr (Trinocular)
+      return matcher_.compute(base, right, top, disparity, more, pool_);
+    else
+      return matcher_.compute(base, right, disparity, more, pool_);
+  }
   const matcher_timing& timing() const override { return matcher_.timing(); }
   std::size_t memory_bytes() const override { return bytes_; }
 

@@ -73,17 +73,24 @@ class binocular {
   int height() const noexcept { return height_; }
 
   // Disparity of the base (left) image; +inf where invalid.
-  template <class Executor = serial_executor>
+  template <class Executor = serial_executor, detail::not_outputs<Executor> = 0>
   status compute(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
                  image_view<float> disparity, Executor&& executor = Executor{}) noexcept {
-    return run(left, right, disparity, executor);
+    return run(left, right, disparity, {}, executor);
   }
   // Fixed-point disparity (4 fractional bits); invalid_fixed_disparity_for(min_disparity) where
   // invalid (-16 unless min_disparity < 0).
-  template <class Executor = serial_executor>
+  template <class Executor = serial_executor, detail::not_outputs<Executor> = 0>
   status compute(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
                  image_view<std::int16_t> disparity, Executor&& executor = Executor{}) noexcept {
-    return run(left, right, disparity, executor);
+    return run(left, right, disparity, {}, executor);
+  }
+  // Either, with the optional outputs (parameters.hpp: the confidence, the right view).
+  template <class T, class Executor = serial_executor>
+  status compute(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
+                 image_view<T> disparity, const matcher_outputs& more,
+                 Executor&& executor = Executor{}) noexcept {
+    return run(left, right, disparity, more, executor);
   }
 
   // For detail::allocate_stage / place_stage.
@@ -111,9 +118,11 @@ class binocular {
   template <class T, class Executor>
   status run(const image_view<const std::uint8_t>& left,
              const image_view<const std::uint8_t>& right, const image_view<T>& out,
-             Executor& executor) noexcept {
+             const matcher_outputs& more, Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = detail::check_images(width_, height_, {left, right}, out); !s) return s;
+    if (status s = detail::check_outputs(width_, height_, more, core_.parameters().right_view); !s)
+      return s;
     const auto t0 = detail::clock::now();
     // census of both images, and the coarse levels' cost volumes (the hierarchy) with it
     pair_.build(left, right, executor);
@@ -126,7 +135,7 @@ class binocular {
     core_.aggregate_forward(cost_rows, left, executor, timing_);
     // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
     // and the left-right check into out
-    core_.aggregate_backward_and_select(cost_rows, left, out, executor, timing_);
+    core_.aggregate_backward_and_select(cost_rows, left, out, more, executor, timing_);
     // the speckle filter (speckle_size > 0): small regions of disparity become invalid
     core_.filter_speckles(out, timing_);
     timing_.total = detail::ms_since(t0);

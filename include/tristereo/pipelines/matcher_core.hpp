@@ -110,14 +110,17 @@ class matcher_core {
     // the left-right check with several strips selects whole rows from a ring of totals;
     // without it each strip selects its own pixels from a row of its own (the strips' borders
     // move from row to row, so that pixels of a row shared by two strips a row apart could mix)
-    ring_ =
-        parameters_.lr_tolerance >= 0 && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : sgm_.strips();
+    ring_ = whole_rows() && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : sgm_.strips();
     total_ = ws.take<std::uint16_t>(sum_row * ring_);
     bool ok = forward_ && total_;
     for (int s = 0; s < sgm_.strips(); ++s) {
       candidates_[s] = ws.take<disparity_candidate>(static_cast<std::size_t>(width_));
       right_[s] = ws.take<std::uint16_t>(static_cast<std::size_t>(width_));
       ok = ok && candidates_[s] && right_[s];
+      if (parameters_.right_view) {
+        right_candidates_[s] = ws.take<disparity_candidate>(static_cast<std::size_t>(width_));
+        ok = ok && right_candidates_[s];
+      }
     }
     if (parameters_.speckle_size > 0) ok = speckle_scratch_.take(ws, width_, height_) && ok;
     return sgm_.bind(ws, cost_stride_) && ok;
@@ -139,7 +142,7 @@ class matcher_core {
   void aggregate_forward(CostRows& cost_rows, image_view<const std::uint8_t> guide,
                          Executor& executor, matcher_timing& timing) noexcept {
     const int strips = sgm_.strips_for(concurrency_of(executor));
-    pipeline_rows<CostRows, float> rows{*this, cost_rows,  guide,
+    pipeline_rows<CostRows, float> rows{*this, cost_rows,  guide, {},
                                         {},    adaptive(), 0};  // (no selection)
     const auto t0 = clock::now();
     sgm_.template sweep<+1>(height_, cost_stride_, rows, executor, strips);
@@ -151,13 +154,14 @@ class matcher_core {
   // select_row, into out. Each strip selects its own pixels (the totals of a row never reach
   // memory); the left-right check needs whole rows: with more than one strip the backward
   // sweep leaves them in a ring, and the strip that completes a row selects it.
+  // more: the optional outputs (confidence, the right view: see parameters.hpp).
   template <class CostRows, class T, class Executor>
   void aggregate_backward_and_select(CostRows& cost_rows, image_view<const std::uint8_t> guide,
-                                     const image_view<T>& out, Executor& executor,
-                                     matcher_timing& timing) noexcept {
+                                     const image_view<T>& out, const matcher_outputs& more,
+                                     Executor& executor, matcher_timing& timing) noexcept {
     const int strips = sgm_.strips_for(concurrency_of(executor));
-    const int sharing_strips = strips == 1 || parameters_.lr_tolerance < 0 ? 0 : strips;
-    pipeline_rows<CostRows, T> rows{*this, cost_rows, guide, out, adaptive(), sharing_strips};
+    const int sharing_strips = strips == 1 || !whole_rows() ? 0 : strips;
+    pipeline_rows<CostRows, T> rows{*this, cost_rows, guide, out, more, adaptive(), sharing_strips};
     for (int k = 0; k < ring_; ++k) {
       finished_[k].store(0, std::memory_order_relaxed);
       selected_[k].store(k - ring_, std::memory_order_relaxed);
@@ -190,6 +194,7 @@ class matcher_core {
     CostRows& cost_rows;
     image_view<const std::uint8_t> guide_image;
     image_view<T> out;
+    matcher_outputs more;
     bool adaptive;       // the adaptive P2 reads the guide
     int sharing_strips;  // strips that complete each row of the ring; 0: no ring
     void cost(int y, int x0, int x1, std::uint8_t* row, std::ptrdiff_t stride, int strip) noexcept {
@@ -206,13 +211,18 @@ class matcher_core {
     }
     void row_done(int y, int x0, int x1, int strip) noexcept {
       if (sharing_strips == 0)
-        core.select_row(core.total_row(strip), out.row(y), strip, x0, x1);
+        core.select_row(core.total_row(strip), out, more, y, strip, x0, x1);
       else
-        core.ring_row_done(y, strip, sharing_strips, out.row(y));
+        core.ring_row_done(y, strip, sharing_strips, out, more);
     }
   };
 
   bool adaptive() const noexcept { return parameters_.penalties.adaptive_scale != 0; }
+  // selection needs whole rows of S: the left-right check and the right view read them along
+  // their diagonals
+  bool whole_rows() const noexcept {
+    return parameters_.lr_tolerance >= 0 || parameters_.right_view;
+  }
   std::uint16_t* total_row(int slot) const noexcept {
     return total_ + static_cast<std::ptrdiff_t>(slot) * width_ * sgm_.sum_stride();
   }
@@ -224,36 +234,72 @@ class matcher_core {
   }
   // A strip has left its pixels of row y in the ring: the last of the sharing strips selects it.
   template <class T>
-  void ring_row_done(int y, int strip, int sharing_strips, T* out_row) noexcept {
+  void ring_row_done(int y, int strip, int sharing_strips, const image_view<T>& out,
+                     const matcher_outputs& more) noexcept {
     const int step = height_ - 1 - y, slot = step % ring_;
     if (finished_[slot].fetch_add(1, std::memory_order_acq_rel) + 1 < sharing_strips) return;
     finished_[slot].store(0, std::memory_order_relaxed);
-    select_row(total_row(slot), out_row, strip, 0, width_);
+    select_row(total_row(slot), out, more, y, strip, 0, width_);
     selected_[slot].store(step, std::memory_order_release);
   }
 
-  // Selection on pixels [x0, x1) of a row of totals (the whole row with the left-right check):
-  // winner-takes-all with the uniqueness test, the sub-pixel parabola, the left-right check.
+  // Selection on pixels [x0, x1) of row y's totals (the whole row with the left-right check or
+  // the right view): winner-takes-all with the uniqueness test, the sub-pixel parabola, the
+  // left-right check; the confidence and the right view where asked for.
   template <class T>
-  void select_row(const std::uint16_t* total, T* out, int strip, int x0, int x1) noexcept {
-    const int n = parameters_.disparities;
+  void select_row(const std::uint16_t* total, const image_view<T>& out_image,
+                  const matcher_outputs& more, int y, int strip, int x0, int x1) noexcept {
+    const int n = parameters_.disparities, m = parameters_.min_disparity;
+    const float ratio = parameters_.uniqueness;
     disparity_candidate* candidates = candidates_[strip];
     std::uint16_t* right = right_[strip];
+    T* out = out_image.row(y);
+    float* confidence = more.confidence.empty() ? nullptr : more.confidence.row(y);
+    float* right_out = more.right_disparity.empty() || !parameters_.right_view
+                           ? nullptr
+                           : more.right_disparity.row(y);
     winner_takes_all_row<A>(total + x0 * sgm_.sum_stride(), x1 - x0, n, sgm_.sum_stride(),
-                            candidates, parameters_.uniqueness > 0.0f);
+                            candidates, ratio > 0.0f || confidence);
     const bool lr = parameters_.lr_tolerance >= 0;
-    const int m = parameters_.min_disparity;
-    if (lr) right_disparity_row(total, width_, n, sgm_.sum_stride(), right, m);
+    if (right_out) {  // the right image's candidates: their D_R serves the left-right check too
+      disparity_candidate* r = right_candidates_[strip];
+      right_candidates_row(total, width_, n, sgm_.sum_stride(), r, m);
+      for (int xr = 0; xr < width_; ++xr)
+        right[xr] = r[xr].disparity == no_cost ? 0 : r[xr].disparity;
+    } else if (lr) {
+      right_disparity_row(total, width_, n, sgm_.sum_stride(), right, m);
+    }
     for (int x = x0; x < x1; ++x) {
       const disparity_candidate& c = candidates[x - x0];
       const bool valid =
-          is_unique(c, parameters_.uniqueness) &&
+          is_unique(c, ratio) &&
           (!lr || is_consistent(x, c.disparity, right, parameters_.lr_tolerance, width_, m));
       // the candidate's disparity counts from min_disparity
       const float k =
           parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
       out[x] = encoded<T>(valid, k, m);
+      if (confidence) confidence[x] = valid ? margin(c) : 0.0f;
     }
+    if (right_out) {
+      const disparity_candidate* r = right_candidates_[strip];
+      for (int xr = 0; xr < width_; ++xr) {
+        const disparity_candidate& c = r[xr];
+        bool valid = c.disparity != no_cost && is_unique(c, ratio);
+        if (valid && lr) {  // the left-right check's mirror: the base pixel it sees agrees
+          const int diff = c.disparity - candidates[xr + m + c.disparity].disparity;
+          valid = (diff < 0 ? -diff : diff) <= parameters_.lr_tolerance;
+        }
+        const float k =
+            parameters_.subpixel ? subpixel_disparity(c) : static_cast<float>(c.disparity);
+        right_out[xr] = valid ? k + static_cast<float>(m) : invalid_disparity;
+      }
+    }
+  }
+  // The confidence of a selected disparity (parameters.hpp, matcher_outputs).
+  static float margin(const disparity_candidate& c) noexcept {
+    if (c.second == no_cost) return 1.0f;
+    return c.second > c.cost ? static_cast<float>(c.second - c.cost) / static_cast<float>(c.second)
+                             : 0.0f;
   }
   // A disparity, min_disparity + k, as the output type holds it: float (+inf where invalid) or
   // that float in fixed point.
@@ -277,8 +323,25 @@ class matcher_core {
   std::atomic<int> selected_[max_ring]{};  // the step last selected from the slot
   speckle_scratch speckle_scratch_{};      // the speckle filter's, when speckle_size > 0
   disparity_candidate* candidates_[path_aggregation<Paths, A>::max_strips] = {};
+  disparity_candidate* right_candidates_[path_aggregation<Paths, A>::max_strips] = {};
   std::uint16_t* right_[path_aggregation<Paths, A>::max_strips] = {};
 };
+
+// The checks of compute()'s optional outputs.
+inline status check_outputs(int width, int height, const matcher_outputs& more,
+                            bool right_view) noexcept {
+  for (const image_view<float>* v : {&more.confidence, &more.right_disparity}) {
+    if (v->empty()) continue;
+    if (v->stride < v->width) return {errc::bad_stride, "output stride smaller than its width"};
+    if (!v->same_size(width, height))
+      return {errc::size_mismatch, "output differs from the size the matcher was built for"};
+  }
+  if (!more.right_disparity.empty() && !right_view)
+    return {
+        errc::bad_parameter,
+        "the right image's disparity needs matcher_parameters::right_view (set at construction)"};
+  return {};
+}
 
 // The checks every compute() makes on its images.
 template <class T>

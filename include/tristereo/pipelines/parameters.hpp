@@ -7,6 +7,9 @@
 #include "../core/config.hpp"
 
 #include <cstdint>
+#include <type_traits>
+
+#include "../core/image.hpp"
 
 #include "../stages/cost_upsampling.hpp"     // upsampling
 #include "../stages/disparity_encoding.hpp"  // invalid_disparity, invalid_fixed_disparity
@@ -68,6 +71,10 @@ struct matcher_parameters {
   // them towards the thread the host holds back (the numbers are the same for every choice;
   // binocular only: the trinocular pipeline makes its vertical costs for fixed strips)
   strip_borders borders = strip_borders::adaptive;
+  // compute() may also write the right image's disparity (matcher_outputs): with several
+  // threads, selection then works on whole rows of S, as the left-right check does (a ring of
+  // rows: more memory)
+  bool right_view = false;
 
   hierarchy_parameters hierarchy() const noexcept {
     hierarchy_parameters h;
@@ -76,6 +83,26 @@ struct matcher_parameters {
     return h;
   }
 };
+
+// What compute() can write beside the base image's disparity; an empty view is not written.
+// confidence: per base pixel in [0, 1], the aggregated cost's margin (second - best) / second,
+// the best non-adjacent disparity's cost against the best one's (1 where there is no other), 0
+// where the disparity is invalid. right_disparity: the right image's disparity (+inf where
+// invalid) from the same aggregated costs along their diagonal, D_R(xr) = argmin_d S(xr + d, d),
+// with the uniqueness test, the sub-pixel fit and, with the left-right check, its mirror
+// (|D_R(xr) - D_L(xr + D_R(xr))| within the tolerance); needs matcher_parameters::right_view.
+// Both are the base image's size.
+struct matcher_outputs {
+  image_view<float> confidence{};
+  image_view<float> right_disparity{};
+};
+
+namespace detail {
+// The compute() overloads without matcher_outputs take any executor but those.
+template <class Executor>
+using not_outputs =
+    std::enable_if_t<!std::is_same<std::decay_t<Executor>, matcher_outputs>::value, int>;
+}  // namespace detail
 
 // Milliseconds spent in each part of the last compute().
 struct matcher_timing {

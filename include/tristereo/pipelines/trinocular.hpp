@@ -64,17 +64,24 @@ class trinocular {
   image_view<const std::uint8_t> weights() const noexcept { return weights_; }
 
   // Disparity of the base image (+inf where invalid) from the base, right and top images.
-  template <class Executor = serial_executor>
+  template <class Executor = serial_executor, detail::not_outputs<Executor> = 0>
   status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
                  image_view<const std::uint8_t> top, image_view<float> disparity,
                  Executor&& executor = Executor{}) noexcept {
-    return run(base, right, top, disparity, executor);
+    return run(base, right, top, disparity, {}, executor);
   }
-  template <class Executor = serial_executor>
+  template <class Executor = serial_executor, detail::not_outputs<Executor> = 0>
   status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
                  image_view<const std::uint8_t> top, image_view<std::int16_t> disparity,
                  Executor&& executor = Executor{}) noexcept {
-    return run(base, right, top, disparity, executor);
+    return run(base, right, top, disparity, {}, executor);
+  }
+  // Either, with the optional outputs (parameters.hpp: the confidence, the right view).
+  template <class T, class Executor = serial_executor>
+  status compute(image_view<const std::uint8_t> base, image_view<const std::uint8_t> right,
+                 image_view<const std::uint8_t> top, image_view<T> disparity,
+                 const matcher_outputs& more, Executor&& executor = Executor{}) noexcept {
+    return run(base, right, top, disparity, more, executor);
   }
 
   bool layout(workspace& ws) noexcept {
@@ -264,9 +271,11 @@ class trinocular {
   template <class T, class Executor>
   status run(const image_view<const std::uint8_t>& base,
              const image_view<const std::uint8_t>& right, const image_view<const std::uint8_t>& top,
-             const image_view<T>& out, Executor& executor) noexcept {
+             const image_view<T>& out, const matcher_outputs& more, Executor& executor) noexcept {
     if (!state_) return {errc::not_initialized, state_.message()};
     if (status s = detail::check_images(width_, height_, {base, right, top}, out); !s) return s;
+    if (status s = detail::check_outputs(width_, height_, more, core_.parameters().right_view); !s)
+      return s;
     const auto t0 = detail::clock::now();
     // census of the three images, and each pair's coarse cost volumes (the hierarchy) with it
     horizontal_.build(base, right, executor);
@@ -283,7 +292,7 @@ class trinocular {
     core_.aggregate_forward(cost_rows, base, executor, timing_);
     // SGM: the backward half, and each row of S through winner-takes-all, uniqueness, sub-pixel
     // and the left-right check into out
-    core_.aggregate_backward_and_select(cost_rows, base, out, executor, timing_);
+    core_.aggregate_backward_and_select(cost_rows, base, out, more, executor, timing_);
     // the speckle filter (speckle_size > 0): small regions of disparity become invalid
     core_.filter_speckles(out, timing_);
     timing_.total = detail::ms_since(t0);
