@@ -116,13 +116,16 @@ deps-aarch64:
 # Per-arch tests for one arch of each vector width (SANITIZE_ARCHS: 16, 32 and 64 bytes on
 # x86-64): what the sanitizers check, the loads and stores and the scalar code, is the same
 # for the arches of one width, which differ in instructions. The tool's pipelines are
-# compiled uninstrumented (library code, checked here through the library's tests).
+# compiled uninstrumented (library code, checked here through the library's tests), and only
+# the families the suite runs (the 9x7 census, two and three cameras: the other windows are
+# the same code, which the per-arch tests check under the sanitizers).
 SANITIZE_ARCHS ?= $(if $(filter x86_64,$(shell uname -m)),sse2;avx2;avx512_icelake)
 check-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS) -Wno-maybe-uninitialized" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
 	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF -DTRISTEREO_CONSUMER_TESTS=OFF \
 	  -DTRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON -DTRISTEREO_FUZZ_REPLAYS=OFF -DTRISTEREO_TOOL_PIPELINE_OPTIONS=-fno-sanitize=all \
+	  -DTRISTEREO_TOOL_FAMILIES="9x7_2;9x7_3" \
 	  $(if $(SANITIZE_ARCHS),-DTRISTEREO_TEST_ARCHS="$(SANITIZE_ARCHS)") $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)

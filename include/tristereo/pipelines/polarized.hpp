@@ -75,7 +75,7 @@ class polarized {
         height_(demosaiced_height(raw_height, p.demosaic)),
         dense_(width_ > 0 ? width_ : 1, height_ > 0 ? height_ : 1, without_speckle(p.matcher)),
         specular_(width_, height_, p.specular),
-        fill_(width_, height_, p.fill) {
+        fill_(width_, height_, in_range(p.fill, p.matcher)) {
     state_ = configure(raw_width, raw_height);
   }
 
@@ -129,6 +129,12 @@ class polarized {
   static matcher_parameters without_speckle(matcher_parameters p) noexcept {
     p.speckle_size = 0;
     return p;
+  }
+  // the plane fill's reflections step stays in the matcher's range
+  static plane_fill_parameters in_range(plane_fill_parameters f,
+                                        const matcher_parameters& m) noexcept {
+    f.min_disparity = static_cast<float>(m.min_disparity);
+    return f;
   }
 
   status configure(int raw_width, int raw_height) noexcept {

@@ -72,6 +72,9 @@ struct plane_fill_parameters {
   int reflection_reach = 0;         // px, 0..4096
   float reflection_margin = 2.0f;   // px, > 0
   float reflection_support = 0.6f;  // share of a component's border, in [0, 1]
+  // the smallest disparity the reflections step gives (the matcher's min_disparity: a plane
+  // extrapolated below it lies beyond the range searched)
+  float min_disparity = 0.0f;
 };
 
 enum class fill_outcome : std::uint8_t {
@@ -172,6 +175,7 @@ class plane_fill {
                                                   params_.reflection_reach,
                                                   params_.reflection_margin,
                                                   params_.reflection_support,
+                                                  params_.min_disparity,
                                                   visited_by_,
                                                   component_};
       for (int i = 0; i < count; ++i)

@@ -26,12 +26,12 @@ inline pixel_box grown(const pixel_box& b, int r, int width, int height) noexcep
 
 // The step over one image, in plane_fill's memory: visited_by_pixels (per pixel the last region
 // that visited it, -1 once given a plane; zero before the first region) and component, width x
-// height each. reach, margin and support_share: plane_fill_parameters' reflection_reach,
-// reflection_margin and reflection_support.
+// height each. reach, margin, support_share and min_disparity: plane_fill_parameters'
+// reflection_reach, reflection_margin, reflection_support and min_disparity.
 struct plane_reflections {
   int width, height;
   int reach;
-  float margin, support_share;
+  float margin, support_share, min_disparity;
   std::int32_t* visited_by_pixels;
   std::int32_t* component;
 
@@ -49,10 +49,10 @@ struct plane_reflections {
       return x >= window.x0 && x <= window.x1 && y >= window.y0 && y <= window.y1;
     };
     // unlabelled, not given a plane yet (-1), and behind the plane (NaN and +inf compare
-    // false), where it is not negative
+    // false), where that lies in the range searched
     auto behind = [&](int x, int y) {
       const float d = static_cast<float>(plane.at(x, y));
-      return labels(x, y) == 0 && visited_by(x, y) >= 0 && d >= 0.0f &&
+      return labels(x, y) == 0 && visited_by(x, y) >= 0 && d >= min_disparity &&
              disparity(x, y) < d - margin;
     };
     auto joins = [&](int x, int y) { return inside(x, y) && behind(x, y); };
