@@ -46,6 +46,11 @@ struct cost_volume_view {
   T* row(int y) const noexcept { return data + y * row_stride; }
 };
 
+// v clamped to [lo, hi].
+constexpr int clamp_to(int v, int lo, int hi) noexcept {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
 // Disparities padded to whole vectors of T on arch A.
 template <class T, class A>
 constexpr int padded_disparities(int disparities) noexcept {
@@ -93,32 +98,41 @@ inline void horizontal_cost_row(const census_view& base, const census_view& part
   const std::uint8_t* prow[Window::planes];
   for (int j = 0; j < Window::planes; ++j) {
     brow[j] = base.row(j, y);
-    prow[j] = partner.row(j, y) + (w - 1);  // prow[j][d - x] is partner(x - d)
+    // prow[j][k - x] is partner(x - d), d = min_disparity + k
+    prow[j] = partner.row(j, y) + (w - 1) + min_disparity;
   }
   const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
   const b8 iota = simd::iota<std::uint8_t, A>();
   if (x1 < 0) x1 = w;
-  for (int x = x0; x < x1; ++x) {
+  // one pixel's run; Checked: some lanes may lack a partner (near the image's ends)
+  auto pixel = [&](int x, auto checked) {
+    constexpr bool check = decltype(checked)::value;
     std::uint8_t* o = out + (x - x0) * pixel_stride;
     // the k with a partner pixel, 0 <= x - min_disparity - k < w: [first, last]
     const int last = x - min_disparity, first = last - (w - 1);
     b8 code[Window::planes];  // broadcast once per pixel (a byte broadcast costs a shuffle)
     TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) code[j] = b8(brow[j][x]);
     for (int k0 = 0; k0 < disparities; k0 += n) {
-      b8 acc = worst;
-      if (k0 <= last && k0 + n - 1 >= first) {  // some lane has a partner (else nothing to load)
-        const std::ptrdiff_t at = min_disparity + k0 - x;
-        acc = b8(std::uint8_t{0});
-        TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) acc =
-            acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + at));
-        if (k0 + n - 1 > last)
-          acc = simd::select(iota > b8(static_cast<std::uint8_t>(last - k0)), worst, acc);
-        if (k0 < first)  // only with min_disparity < 0
-          acc = simd::select(iota < b8(static_cast<std::uint8_t>(first - k0)), worst, acc);
+      if (check && (k0 > last || k0 + n - 1 < first)) {  // no lane has one: nothing to load
+        simd::store(o + k0, worst);
+        continue;
       }
+      b8 acc(std::uint8_t{0});
+      TRISTEREO_UNROLL for (int j = 0; j < Window::planes; ++j) acc =
+          acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + (k0 - x)));
+      if (check && k0 + n - 1 > last)
+        acc = simd::select(iota > b8(static_cast<std::uint8_t>(last - k0)), worst, acc);
+      if (check && k0 < first)  // only with min_disparity < 0
+        acc = simd::select(iota < b8(static_cast<std::uint8_t>(first - k0)), worst, acc);
       simd::store(o + k0, acc);
     }
-  }
+  };
+  // every lane of every vector has a partner for x in [min_disparity + end - 1, min_disparity + w)
+  const int end = padded_disparities<std::uint8_t, A>(disparities);
+  const int a = clamp_to(min_disparity + end - 1, x0, x1), b = clamp_to(min_disparity + w, a, x1);
+  for (int x = x0; x < a; ++x) pixel(x, std::true_type{});
+  for (int x = a; x < b; ++x) pixel(x, std::false_type{});
+  for (int x = b; x < x1; ++x) pixel(x, std::true_type{});
 }
 
 // Vertical pair: base(x, y) matches partner(x, y + d), d = min_disparity + k at k; the largest
@@ -144,10 +158,16 @@ inline void vertical_cost_rows(const census_view& base, const census_view& partn
   const b8 worst(static_cast<std::uint8_t>(Window::max_cost));
   const b8 iota = simd::iota<std::uint8_t, A>();
   if (x1 < 0) x1 = w;
+  // every lane has a partner row for y in [-min_disparity, h - min_disparity - end]
+  const int end = padded_disparities<std::uint8_t, A>(disparities);
+  const int ra = clamp_to(-min_disparity - y0, 0, rows),
+            rb = clamp_to(h - min_disparity - end + 1 - y0, ra, rows);
   for (int x = x0; x < x1; ++x) {
     const std::uint8_t* prow[Window::planes];
     for (int j = 0; j < Window::planes; ++j) prow[j] = partner_t.row(j, x);
-    for (int r = 0; r < rows; ++r) {
+    // one row's run of pixel x; Checked: some lanes may lack a partner row
+    auto run = [&](int r, auto checked) {
+      constexpr bool check = decltype(checked)::value;
       const int y = y0 + r;
       // the k with a partner row, 0 <= y + min_disparity + k < h: [first, last]
       const int first = -y - min_disparity, last = h - 1 + first;
@@ -155,20 +175,24 @@ inline void vertical_cost_rows(const census_view& base, const census_view& partn
       b8 code[Window::planes];
       for (int j = 0; j < Window::planes; ++j) code[j] = b8(base.row(j, y)[x]);
       for (int k0 = 0; k0 < disparities; k0 += n) {
-        b8 acc = worst;
-        if (k0 <= last && k0 + n - 1 >= first) {
-          const std::ptrdiff_t at = y + min_disparity + k0;
-          acc = b8(std::uint8_t{0});
-          for (int j = 0; j < Window::planes; ++j)
-            acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(prow[j] + at));
-          if (k0 + n - 1 > last)
-            acc = simd::select(iota > b8(static_cast<std::uint8_t>(last - k0)), worst, acc);
-          if (k0 < first)
-            acc = simd::select(iota < b8(static_cast<std::uint8_t>(first - k0)), worst, acc);
+        if (check && (k0 > last || k0 + n - 1 < first)) {
+          simd::store(o + k0, worst);
+          continue;
         }
+        b8 acc(std::uint8_t{0});
+        for (int j = 0; j < Window::planes; ++j)
+          acc = acc + simd::popcount8<A>(code[j] ^ simd::load<std::uint8_t, A>(
+                                                       prow[j] + (y + min_disparity + k0)));
+        if (check && k0 + n - 1 > last)
+          acc = simd::select(iota > b8(static_cast<std::uint8_t>(last - k0)), worst, acc);
+        if (check && k0 < first)
+          acc = simd::select(iota < b8(static_cast<std::uint8_t>(first - k0)), worst, acc);
         simd::store(o + k0, acc);
       }
-    }
+    };
+    for (int r = 0; r < ra; ++r) run(r, std::true_type{});
+    for (int r = ra; r < rb; ++r) run(r, std::false_type{});
+    for (int r = rb; r < rows; ++r) run(r, std::true_type{});
   }
 }
 
