@@ -107,9 +107,10 @@ class matcher_core {
   bool layout(workspace& ws) noexcept {
     const std::size_t sum_row = static_cast<std::size_t>(width_) * sgm_.sum_stride();
     forward_ = ws.take<std::uint8_t>(sgm_.forward_row_bytes() * height_);
-    // the left-right check with several strips selects whole rows from a ring of totals;
-    // without it each strip selects its own pixels from a row of its own (the strips' borders
-    // move from row to row, so that pixels of a row shared by two strips a row apart could mix)
+    // the left-right check and the right view with several strips select whole rows from a
+    // ring of totals; without them each strip selects its own pixels from a row of its own (the
+    // strips' borders move from row to row, so that pixels of a row shared by two strips a row
+    // apart could mix)
     ring_ = whole_rows() && sgm_.strips() > 1 ? 2 * sgm_.strips() + 2 : sgm_.strips();
     total_ = ws.take<std::uint16_t>(sum_row * ring_);
     bool ok = forward_ && total_;
@@ -152,8 +153,9 @@ class matcher_core {
   // SGM aggregation, the backward sweep, with selection and the left-right check: the other
   // half of the paths plus S_f give S a row at a time, and each row of S goes straight to
   // select_row, into out. Each strip selects its own pixels (the totals of a row never reach
-  // memory); the left-right check needs whole rows: with more than one strip the backward
-  // sweep leaves them in a ring, and the strip that completes a row selects it.
+  // memory); the left-right check and the right view need whole rows: with more than one
+  // strip the backward sweep leaves them in a ring, and the strip that completes a row
+  // selects it.
   // more: the optional outputs (confidence, the right view: see parameters.hpp).
   template <class CostRows, class T, class Executor>
   void aggregate_backward_and_select(CostRows& cost_rows, image_view<const std::uint8_t> guide,
