@@ -726,7 +726,7 @@ bool eval_scene(const eval_options& o, const std::string& folder, eval_rows& row
   if (o.opencv) {
     opencv_result r;
     opencv_sgbm(s.left.view(), s.right.view(), c.parameters.disparities, disparity.view(), r,
-                sgbm_mode::sgbm, c.threads);
+                sgbm_mode::sgbm, c.threads, c.parameters.min_disparity);
     rows.theirs.push_back(score(s, c, disparity, r.milliseconds));
     rows.theirs.back().method = "opencv-sgbm";
     std::fprintf(stderr, "tristereo eval: %s  OpenCV SGBM bad-2 %.2f %%  %.1f ms\n", s.name.c_str(),

@@ -17,9 +17,10 @@ struct opencv_result {
 };
 
 // Disparity of left into out (+inf where OpenCV marks invalid); out must be allocated.
+// min_disparity: StereoSGBM's minDisparity (the range searched starts there).
 bool opencv_sgbm(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
                  int disparities, image_view<float> out, opencv_result& result,
-                 sgbm_mode mode = sgbm_mode::sgbm, int threads = 1);
+                 sgbm_mode mode = sgbm_mode::sgbm, int threads = 1, int min_disparity = 0);
 bool opencv_available();
 std::string opencv_version();
 
