@@ -22,21 +22,40 @@
 
 namespace {
 
+// A textured random image and a shifted, re-noised copy, so that matching has a real answer:
+// shifts min_disparity + 3 (left half) and min_disparity + far (right half), inside the range
+// searched.
+struct textured_pair {
+  std::vector<std::uint8_t> ls, rs;
+  image_view<std::uint8_t> left, right;
+  textured_pair(int w, int h, std::ptrdiff_t stride, int min_disparity, int far, std::uint64_t seed)
+      : left(reference::random_image(ls, w, h, stride, seed, 200)),
+        right(reference::random_image(rs, w, h, stride, seed + 1, 200)) {
+    reference::rng r(seed + 2);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const int shift = min_disparity + (x < w / 2 ? 3 : far);
+        if (x + shift >= 0 && x + shift < w && r.uniform(0, 9) != 0)
+          right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
+      }
+  }
+};
+
+// The aggregated costs S of the pair by the composed references (census, hierarchy, SGM).
+template <class Window, int Paths, int Levels>
+std::vector<long> reference_sums(const textured_pair& t, const matcher_parameters& p) {
+  const auto cost = reference::pair_costs(reference::to_grey(t.left), reference::to_grey(t.right),
+                                          false, Window::width, Window::height, Window::bits,
+                                          p.disparities, Levels, p, p.min_disparity);
+  return reference::sgm(cost.c, t.left.width, t.left.height, p.disparities, Paths, p.penalties.p1,
+                        p.penalties.p2, p.penalties.adaptive_scale, t.left, !p.exact_sums);
+}
+
 template <class Window, int Paths, int Levels>
 void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameters& p,
                     std::uint64_t seed) {
-  // a textured random image and a shifted, re-noised copy, so that matching has a real answer
-  std::vector<std::uint8_t> ls, rs;
-  const auto left = reference::random_image(ls, w, h, stride, seed, 200);
-  const auto right = reference::random_image(rs, w, h, stride, seed + 1, 200);
-  reference::rng r(seed + 2);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      // shifts inside the range searched (they move with min_disparity)
-      const int shift = p.min_disparity + (x < w / 2 ? 3 : 7);
-      if (x + shift >= 0 && x + shift < w && r.uniform(0, 9) != 0)
-        right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
-    }
+  const textured_pair t(w, h, stride, p.min_disparity, 7, seed);
+  const auto &left = t.left, &right = t.right;
   binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);
   REQUIRE(m.state().ok());
   image<float> out(w, h);
@@ -44,11 +63,7 @@ void check_pipeline(int w, int h, std::ptrdiff_t stride, const matcher_parameter
   image<std::int16_t> fixed(w, h);
   REQUIRE(m.compute(left, right, fixed.view()).ok());
 
-  const auto cost = reference::pair_costs(reference::to_grey(left), reference::to_grey(right),
-                                          false, Window::width, Window::height, Window::bits,
-                                          p.disparities, Levels, p, p.min_disparity);
-  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
-                                  p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
+  const auto sum = reference_sums<Window, Paths, Levels>(t, p);
   reference::disparity_grid<float> expected{
       w, h,
       reference::select(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance, p.subpixel,
@@ -217,21 +232,9 @@ namespace {
 // thread and in three (whose strips select whole rows from the ring).
 template <class Window, int Paths, int Levels>
 void check_outputs(int w, int h, const matcher_parameters& p, std::uint64_t seed) {
-  std::vector<std::uint8_t> ls, rs;
-  const auto left = reference::random_image(ls, w, h, w, seed, 200);
-  const auto right = reference::random_image(rs, w, h, w, seed + 1, 200);
-  reference::rng r(seed + 2);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int shift = p.min_disparity + (x < w / 2 ? 3 : 6);
-      if (x + shift >= 0 && x + shift < w && r.uniform(0, 9) != 0)
-        right(x, y) = static_cast<std::uint8_t>(left(x + shift, y) + r.uniform(0, 3));
-    }
-  const auto cost = reference::pair_costs(reference::to_grey(left), reference::to_grey(right),
-                                          false, Window::width, Window::height, Window::bits,
-                                          p.disparities, Levels, p, p.min_disparity);
-  const auto sum = reference::sgm(cost.c, w, h, p.disparities, Paths, p.penalties.p1,
-                                  p.penalties.p2, p.penalties.adaptive_scale, left, !p.exact_sums);
+  const textured_pair t(w, h, w, p.min_disparity, 6, seed);
+  const auto &left = t.left, &right = t.right;
+  const auto sum = reference_sums<Window, Paths, Levels>(t, p);
   const auto want = reference::select_views(sum, w, h, p.disparities, p.uniqueness, p.lr_tolerance,
                                             p.subpixel, p.min_disparity);
   binocular<Window, sgm<Paths>, levels<Levels>, A> m(w, h, p);

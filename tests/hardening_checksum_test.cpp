@@ -126,6 +126,17 @@ double right_share(image_view<const float> out) {
   return 100.0 * right / total;
 }
 
+// The selected disparities of a matching cost by the references: SGM over `paths`, then
+// winner-takes-all, uniqueness, sub-pixel fit and the left-right check.
+std::vector<float> reference_selection(const reference::volume& cost, int paths,
+                                       image_view<const std::uint8_t> guide,
+                                       const matcher_parameters& p) {
+  const auto sum = reference::sgm(cost.c, cost.w, cost.h, p.disparities, paths, p.penalties.p1,
+                                  p.penalties.p2, p.penalties.adaptive_scale, guide, !p.exact_sums);
+  return reference::select(sum, cost.w, cost.h, p.disparities, p.uniqueness, p.lr_tolerance,
+                           p.subpixel);
+}
+
 long float_mismatches(const std::vector<float>& expected, image_view<const float> out) {
   long m = 0;
   for (int y = 0; y < height; ++y)
@@ -152,11 +163,7 @@ checked_run binocular_run(const scene_images& s, const matcher_parameters& p) {
   const auto cost = reference::pair_costs(reference::to_grey(s.base.view()),
                                           reference::to_grey(s.right.view()), false, Window::width,
                                           Window::height, Window::bits, p.disparities, Levels, p);
-  const auto sum =
-      reference::sgm(cost.c, width, height, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
-                     p.penalties.adaptive_scale, s.base.view(), !p.exact_sums);
-  const auto expected = reference::select(sum, width, height, p.disparities, p.uniqueness,
-                                          p.lr_tolerance, p.subpixel);
+  const auto expected = reference_selection(cost, Paths, s.base.view(), p);
   r.mismatches = float_mismatches(expected, out.view());
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
@@ -195,11 +202,7 @@ checked_run trinocular_run(const scene_images& s, const matcher_parameters& p) {
           ? std::vector<int>(static_cast<std::size_t>(width) * height, 32)
           : reference::weights(gb, Window::width, Window::height, p.weight_regularization);
   const auto cost = reference::combine(ch, cv, wh, ratio64);
-  const auto sum =
-      reference::sgm(cost.c, width, height, p.disparities, Paths, p.penalties.p1, p.penalties.p2,
-                     p.penalties.adaptive_scale, s.base.view(), !p.exact_sums);
-  const auto expected = reference::select(sum, width, height, p.disparities, p.uniqueness,
-                                          p.lr_tolerance, p.subpixel);
+  const auto expected = reference_selection(cost, Paths, s.base.view(), p);
   r.mismatches = float_mismatches(expected, out.view());
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
@@ -301,11 +304,7 @@ struct polarized_oracle {
     const auto cost =
         reference::pair_costs(reference::to_grey(intensity.view()), reference::to_grey(right),
                               false, 9, 7, 62, q.disparities, 1, q);
-    const auto sum =
-        reference::sgm(cost.c, width, height, q.disparities, 8, q.penalties.p1, q.penalties.p2,
-                       q.penalties.adaptive_scale, intensity.view(), !q.exact_sums);
-    disparity = reference::select(sum, width, height, q.disparities, q.uniqueness, q.lr_tolerance,
-                                  q.subpixel);
+    disparity = reference_selection(cost, 8, intensity.view(), q);
     labels = reference::specular_labels(
         dolp_image.view(), p.specular.dolp_threshold, p.specular.cleanup_radius,
         p.specular.min_area, p.specular.neighbours == connectivity::eight,
