@@ -14,6 +14,7 @@ option(TRISTEREO_INSTALL "Generate the install target" ${TRISTEREO_IS_TOP_LEVEL}
 option(TRISTEREO_NATIVE "Compile the tool, tests and benchmarks for this machine (-march=native)" ON)
 option(TRISTEREO_WITH_RENDER "Build the synthetic scene renderer into the tool (tristereo scene)" ON)
 option(TRISTEREO_WITH_OPENCV "Compare against OpenCV's StereoSGBM where OpenCV is found" ON)
+option(TRISTEREO_WITH_PYTHON "Build the Python module (python/) where pybind11 and Python are found" ON)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -57,6 +58,9 @@ if(TRISTEREO_BUILD_TESTS OR TRISTEREO_BUILD_EXAMPLES OR TRISTEREO_BUILD_BENCHMAR
     find_package(OpenCV QUIET COMPONENTS core calib3d)
   endif()
   add_subdirectory(examples)
+  if(TRISTEREO_WITH_PYTHON AND TRISTEREO_BUILD_EXAMPLES AND NOT CMAKE_CROSSCOMPILING)
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(TRISTEREO_BUILD_TESTS)

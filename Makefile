@@ -3,6 +3,7 @@
 #                built-in data (Middlebury cones); its outputs go to $(BUILD)/demo (DEMO_OUT=DIR)
 #   make test    build the tests, the tool and the examples, and run the whole test suite
 #   make bench   the benchmarks, with OpenCV's StereoSGBM in the same run
+#   make python  the Python module, into $(BUILD)/python (PYTHONPATH=$(BUILD)/python python3)
 #   make format  clang-format every C++ file (make test fails on an unformatted one)
 # Each installs the Debian packages it needs when they are missing (apt-get when root,
 # otherwise it prints the one apt line to run), then configures and builds in Release.
@@ -13,12 +14,16 @@ CMAKE_FLAGS ?=
 
 BASE_PACKAGES  := cmake g++ make pkg-config libxsimd-dev libeigen3-dev libstb-dev catch2 libbenchmark-dev \
                   libcli11-dev nlohmann-json3-dev clang-format
+# The Python module (python/, pybind11) and its tests (pytest) and example (matplotlib, cv2).
+PYTHON_PACKAGES := pybind11-dev python3-dev python3-numpy
 # OpenCV: the adapter's test and example (include/tristereo/opencv.hpp), and the benchmarks'
 # StereoSGBM; the library itself never needs it
-TEST_PACKAGES  := $(BASE_PACKAGES) libopencv-dev
-BENCH_PACKAGES := $(TEST_PACKAGES)
+TEST_PACKAGES  := $(BASE_PACKAGES) libopencv-dev $(PYTHON_PACKAGES) python3-pytest python3-matplotlib python3-opencv
+BENCH_PACKAGES := $(BASE_PACKAGES) libopencv-dev
+# The interpreter the module is built for: Debian's, whose packages the lines above install.
+PYTHON ?= $(firstword $(wildcard /usr/bin/python3) python3)
 
-.PHONY: all build demo test bench deps deps-test deps-bench configure clean format
+.PHONY: all build demo test bench python deps deps-test deps-bench deps-python configure clean format
 .PHONY: check-sanitize fuzz check-aarch64 check-threads deps-fuzz deps-aarch64
 
 all: build
@@ -45,11 +50,15 @@ deps-test:
 deps-bench:
 	$(call ensure_packages,$(BENCH_PACKAGES))
 
+deps-python:
+	$(call ensure_packages,$(BASE_PACKAGES) $(PYTHON_PACKAGES))
+
 # The tool's pipeline families (examples/CMakeLists.txt): all, except for the demo's build.
 TOOL_FAMILIES ?= all
 
 configure: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DTRISTEREO_TOOL_FAMILIES="$(TOOL_FAMILIES)" $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DTRISTEREO_TOOL_FAMILIES="$(TOOL_FAMILIES)" \
+	  -DPython_EXECUTABLE=$(PYTHON) $(CMAKE_FLAGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -71,6 +80,11 @@ test: deps-test configure
 bench: deps-bench configure
 	cmake --build $(BUILD) -j $(JOBS) --target tristereo_benchmarks
 	$(BUILD)/benchmarks/tristereo_benchmarks --benchmark_min_time=0.5
+
+# the module and the tool's pipelines it runs (all families: a few minutes on 2 cores)
+python: deps-python configure
+	cmake --build $(BUILD) -j $(JOBS) --target tristereo_python
+	@PYTHONPATH=$(BUILD)/python $(PYTHON) -c "import tristereo; print('tristereo', tristereo.__version__, 'for Python: PYTHONPATH=$(BUILD)/python $(PYTHON)')"
 
 clean:
 	rm -rf $(BUILD)
@@ -123,7 +137,7 @@ SANITIZE_ARCHS ?= $(if $(filter x86_64,$(shell uname -m)),sse2;avx2;avx512_icela
 check-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS) -Wno-maybe-uninitialized" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
-	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF -DTRISTEREO_CONSUMER_TESTS=OFF \
+	  -DTRISTEREO_BUILD_BENCHMARKS=OFF -DTRISTEREO_WITH_OPENCV=OFF -DTRISTEREO_CONSUMER_TESTS=OFF -DTRISTEREO_WITH_PYTHON=OFF \
 	  -DTRISTEREO_TEST_ONLY_RUNNABLE_ARCHS=ON -DTRISTEREO_FUZZ_REPLAYS=OFF -DTRISTEREO_TOOL_PIPELINE_OPTIONS=-fno-sanitize=all \
 	  -DTRISTEREO_TOOL_FAMILIES="9x7_2;9x7_3" \
 	  $(if $(SANITIZE_ARCHS),-DTRISTEREO_TEST_ARCHS="$(SANITIZE_ARCHS)") $(CMAKE_FLAGS)

@@ -261,10 +261,40 @@ endif()
 # The speckle filter (scalar code, once) against its reference.
 tristereo_add_test(speckle_filter_test SOURCES speckle_filter_test.cpp)
 
+# The Python module (python/) under pytest: against the tool, bit for bit, and its example.
+# Where the module is not built, or its interpreter lacks numpy or pytest (make test installs
+# them), a ctest entry says that it is skipped.
+set(tristereo_python_skip "")
+get_property(tristereo_python GLOBAL PROPERTY TRISTEREO_PYTHON_EXECUTABLE)
+if(NOT TARGET tristereo_python)
+  set(tristereo_python_skip "the Python module is not built (pybind11-dev, python3-dev; TRISTEREO_WITH_PYTHON)")
+else()
+  execute_process(COMMAND "${tristereo_python}" -c "import numpy, pytest" RESULT_VARIABLE tristereo_python_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(tristereo_python_missing)
+    set(tristereo_python_skip "${tristereo_python} lacks numpy or pytest (Debian: python3-numpy python3-pytest)")
+  endif()
+endif()
+if(tristereo_python_skip STREQUAL "")
+  add_test(NAME python_test COMMAND "${tristereo_python}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python")
+  file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/python_work")
+  set_tests_properties(python_test PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRISTEREO_TOOL=$<TARGET_FILE:tristereo_cli>;TRISTEREO_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;TRISTEREO_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work")
+  # the example writes its figure (with OpenCV's panel where python3-opencv is there)
+  add_test(NAME python_example COMMAND "${tristereo_python}" "${PROJECT_SOURCE_DIR}/examples/python/compare_opencv.py"
+           "${CMAKE_CURRENT_SOURCE_DIR}/data/middlebury/cones" --out "${CMAKE_CURRENT_BINARY_DIR}/python_work/compare_cones.png")
+  set_tests_properties(python_example PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
+                       PASS_REGULAR_EXPRESSION "tristereo: .* ms, bad-2 [0-9.]+ %")
+else()
+  message(STATUS "tristereo: ${tristereo_python_skip}; python_test is skipped")
+  add_test(NAME python_test COMMAND sh -c "echo 'skipped: ${tristereo_python_skip}'; exit 77")
+  set_tests_properties(python_test PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Everything the suite runs (make test builds this, not the benchmarks).
 get_property(tristereo_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 add_custom_target(tristereo_tests DEPENDS ${tristereo_test_targets} tristereo_cli)
-foreach(example dispatch_example opencv_switch)
+foreach(example dispatch_example opencv_switch tristereo_python)
   if(TARGET ${example})
     add_dependencies(tristereo_tests ${example})
   endif()

@@ -4,7 +4,7 @@
 set -eu
 clang_format=$1 src=$2
 cd "$src"
-files=$(git ls-files '*.hpp' '*.cpp' 2>/dev/null || find include tests examples benchmarks -name '*.[ch]pp')
+files=$(git ls-files '*.hpp' '*.cpp' 2>/dev/null || find include tests examples benchmarks python -name '*.[ch]pp')
 # one run over every file (clang-format's start-up dominates one run per file); its warnings
 # name each file and line that differs
 if ! printf '%s\n' $files | xargs "$clang_format" --dry-run -Werror 2>"${TMPDIR:-/tmp}/tristereo_format_check.log"; then

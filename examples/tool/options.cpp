@@ -61,7 +61,10 @@ arguments::arguments(const std::string& command, const std::string& description)
 
 arguments::~arguments() = default;
 
-void arguments::add(spec s, const std::string& value) {
+void arguments::add(spec s, const std::string& value, const std::string& text,
+                    const std::string& fallback) {
+  s.help = {s.name, text, s.type == kind::choice ? value : "", fallback, s.type == kind::flag};
+  s.option->description(with_default(text, "", fallback));
   if (!value.empty()) s.option->option_text(value);
   s.option->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);  // parse() reports a repeat
   s.option->group(group_);
@@ -70,22 +73,15 @@ void arguments::add(spec s, const std::string& value) {
 
 void arguments::add_text(const std::string& name, const std::string& value,
                          const std::string& description, const std::string& fallback) {
-  add({name,
-       kind::text,
-       {},
-       0,
-       0,
-       app_->add_option(name)->description(with_default(description, "", fallback))},
-      value);
+  add({name, kind::text, {}, 0, 0, app_->add_option(name), {}}, value, description, fallback);
 }
 
 void arguments::add_choice(const std::string& name, const std::vector<std::string>& choices,
                            const std::string& description, const std::string& fallback) {
   std::string value;
   for (const auto& c : choices) value += (value.empty() ? "" : "|") + c;
-  add({name, kind::choice, choices, 0, 0,
-       app_->add_option(name)->description(with_default(description, "", fallback))},
-      value);
+  add({name, kind::choice, choices, 0, 0, app_->add_option(name), {}}, value, description,
+      fallback);
 }
 
 void arguments::add_int(const std::string& name, long lo, long hi, const std::string& description,
@@ -97,25 +93,26 @@ void arguments::add_int(const std::string& name, long lo, long hi, const std::st
        {},
        static_cast<double>(lo),
        static_cast<double>(hi),
-       app_->add_option(name)->description(
-           with_default(description, "integer in " + range, fallback))},
-      "N");
+       app_->add_option(name),
+       {}},
+      "N", with_default(description, "integer in " + range, ""), fallback);
 }
 
 void arguments::add_number(const std::string& name, double lo, double hi,
                            const std::string& description, const std::string& fallback) {
   const std::string range = "in [" + number_text(lo) + ", " + number_text(hi) + "]";
-  add({name,
-       kind::number,
-       {},
-       lo,
-       hi,
-       app_->add_option(name)->description(with_default(description, range, fallback))},
-      "X");
+  add({name, kind::number, {}, lo, hi, app_->add_option(name), {}}, "X",
+      with_default(description, range, ""), fallback);
 }
 
 void arguments::add_flag(const std::string& name, const std::string& description) {
-  add({name, kind::flag, {}, 0, 0, app_->add_flag(name, description)}, "");
+  add({name, kind::flag, {}, 0, 0, app_->add_flag(name), {}}, "", description, "");
+}
+
+std::vector<arguments::option_help> arguments::help() const {
+  std::vector<option_help> out;
+  for (const auto& s : specs_) out.push_back(s.help);
+  return out;
 }
 
 void arguments::set_footer(const std::string& text) {

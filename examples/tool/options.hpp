@@ -50,6 +50,16 @@ class arguments {
   long get_int(const std::string& name, long fallback) const;
   double get_double(const std::string& name, double fallback) const;
 
+  // What --help says of each option, in declaration order (the Python module's docstrings).
+  struct option_help {
+    std::string name;     // "--p1"
+    std::string text;     // description and range, without the default
+    std::string choices;  // "5x5|7x7|9x7" for a choice, else empty
+    std::string fallback;
+    bool flag = false;
+  };
+  std::vector<option_help> help() const;
+
  private:
   enum class kind { text, choice, integer, number, flag };
   struct spec {
@@ -58,12 +68,14 @@ class arguments {
     std::vector<std::string> choices;
     double lo = 0, hi = 0;
     CLI::Option* option = nullptr;  // owned by app_
+    option_help help;
   };
   const spec* find(const std::string& name) const;
   bool check(const spec& s, const std::string& value, std::string& error) const;
   std::string suggestion(const std::string& unknown) const;
 
-  void add(spec s, const std::string& value);
+  // value: the help's name for the value; text: the description with the range
+  void add(spec s, const std::string& value, const std::string& text, const std::string& fallback);
 
   std::unique_ptr<CLI::App> app_;
   std::vector<spec> specs_;
