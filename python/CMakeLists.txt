@@ -24,7 +24,7 @@ pybind11_add_module(tristereo_python MODULE NO_EXTRAS tristereo_python.cpp)
 set_target_properties(tristereo_python PROPERTIES OUTPUT_NAME tristereo
                       LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/python")
 target_link_libraries(tristereo_python PRIVATE tristereo_tool_support)
-# only the bindings compile here, and their speed is not the pipelines' (-O1 halves the build)
+# only the bindings compile here (the pipelines are the tool's, compiled already): -O1 does for them
 target_compile_options(tristereo_python PRIVATE ${TRISTEREO_WARNINGS} "$<$<CONFIG:Release>:-O1>")
 target_compile_definitions(tristereo_python PRIVATE TRISTEREO_VERSION="${PROJECT_VERSION}")
 if(TRISTEREO_INSTALL)

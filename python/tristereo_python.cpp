@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -32,48 +33,63 @@ namespace {
 
 using tool::match_config;
 
+bool is_bool(const py::handle& value) {
+  return py::isinstance<py::bool_>(value) ||
+         py::isinstance(value, py::module_::import("numpy").attr("bool_"));
+}
+
+void check_size(int width, int height) {
+  if (width < 1 || height < 1)
+    throw py::value_error("width and height must be positive, got " + std::to_string(width) + "x" +
+                          std::to_string(height));
+}
+
 // ---------------------------------------------------------------- options
 
 // The pipelines an option applies to: every one (dense), those with a top camera, the polarized.
 enum class scope { dense, top, polar };
 enum class pipeline { binocular, trinocular, polarized, polarized_top };
 
+// How a keyword's value becomes the tool's arguments: "--p1 24"; a flag given for True
+// (exact_sums=True: --exact-sums); a flag given for False (subpixel=False: --no-subpixel).
+enum class form { value, flag, inverted_flag };
+
 struct option {
   const char* name;  // the keyword
   const char* cli;   // the tool's option
   scope applies;
-  bool inverted;  // a flag that turns something off: --no-subpixel is subpixel=False
+  form given = form::value;
 };
 
 constexpr option options[] = {
-    {"disparities", "-d", scope::dense, false},
-    {"min_disparity", "--min-disparity", scope::dense, false},
-    {"census", "--census", scope::dense, false},
-    {"paths", "--paths", scope::dense, false},
-    {"scales", "--scales", scope::dense, false},
-    {"p1", "--p1", scope::dense, false},
-    {"p2", "--p2", scope::dense, false},
-    {"adaptive_p2", "--adaptive-p2", scope::dense, false},
-    {"uniqueness", "--uniqueness", scope::dense, false},
-    {"lr_check", "--lr-check", scope::dense, false},
-    {"speckle_size", "--speckle-size", scope::dense, false},
-    {"speckle_range", "--speckle-range", scope::dense, false},
-    {"threads", "--threads", scope::dense, false},
-    {"upsample", "--upsample", scope::dense, false},
-    {"spatial", "--spatial", scope::dense, false},
-    {"level_weights", "--level-weights", scope::dense, false},
-    {"subpixel", "--no-subpixel", scope::dense, true},
-    {"exact_sums", "--exact-sums", scope::dense, false},
-    {"weighting", "--weighting", scope::top, false},
-    {"weight_regularization", "--weight-regularization", scope::top, false},
-    {"vertical_ratio", "--vertical-ratio", scope::top, false},
-    {"polar_pattern", "--polar-pattern", scope::polar, false},
-    {"polar_bits", "--polar-bits", scope::polar, false},
-    {"dolp_threshold", "--dolp-threshold", scope::polar, false},
-    {"specular_cleanup", "--specular-cleanup", scope::polar, false},
-    {"span_gap", "--span-gap", scope::polar, false},
-    {"reflection_reach", "--reflection-reach", scope::polar, false},
-    {"plane_fill", "--no-plane-fill", scope::polar, true},
+    {"disparities", "-d", scope::dense},
+    {"min_disparity", "--min-disparity", scope::dense},
+    {"census", "--census", scope::dense},
+    {"paths", "--paths", scope::dense},
+    {"scales", "--scales", scope::dense},
+    {"p1", "--p1", scope::dense},
+    {"p2", "--p2", scope::dense},
+    {"adaptive_p2", "--adaptive-p2", scope::dense},
+    {"uniqueness", "--uniqueness", scope::dense},
+    {"lr_check", "--lr-check", scope::dense},
+    {"speckle_size", "--speckle-size", scope::dense},
+    {"speckle_range", "--speckle-range", scope::dense},
+    {"threads", "--threads", scope::dense},
+    {"upsample", "--upsample", scope::dense},
+    {"spatial", "--spatial", scope::dense},
+    {"level_weights", "--level-weights", scope::dense},
+    {"subpixel", "--no-subpixel", scope::dense, form::inverted_flag},
+    {"exact_sums", "--exact-sums", scope::dense, form::flag},
+    {"weighting", "--weighting", scope::top},
+    {"weight_regularization", "--weight-regularization", scope::top},
+    {"vertical_ratio", "--vertical-ratio", scope::top},
+    {"polar_pattern", "--polar-pattern", scope::polar},
+    {"polar_bits", "--polar-bits", scope::polar},
+    {"dolp_threshold", "--dolp-threshold", scope::polar},
+    {"specular_cleanup", "--specular-cleanup", scope::polar},
+    {"span_gap", "--span-gap", scope::polar},
+    {"reflection_reach", "--reflection-reach", scope::polar},
+    {"plane_fill", "--no-plane-fill", scope::polar, form::inverted_flag},
 };
 
 bool applies(const option& o, pipeline p) {
@@ -113,9 +129,9 @@ bool is_word_at(const std::string& s, std::size_t at, std::size_t length) {
 std::string pythonic(std::string message) {
   for (const option& o : options) {
     const std::string cli = o.cli;
-    const bool flag = cli == "--no-subpixel" || cli == "--exact-sums" || cli == "--no-plane-fill";
-    const std::string name =
-        flag ? std::string(o.name) + (o.inverted ? "=False" : "=True") : o.name;
+    const std::string name = o.given == form::flag            ? std::string(o.name) + "=True"
+                             : o.given == form::inverted_flag ? std::string(o.name) + "=False"
+                                                              : std::string(o.name);
     for (std::size_t at = message.find(cli); at != std::string::npos; at = message.find(cli, at)) {
       if (is_word_at(message, at, cli.size())) {
         message.replace(at, cli.size(), name);
@@ -197,13 +213,11 @@ match_config configure(const py::kwargs& keywords, pipeline p, int width) {
     }
     const py::handle value = item.second;
     const std::string cli = o->cli;
-    const bool flag = cli == "--no-subpixel" || cli == "--exact-sums" || cli == "--no-plane-fill";
-    if (flag) {
-      if (!py::isinstance<py::bool_>(value) &&
-          !py::isinstance(value, py::module_::import("numpy").attr("bool_")))
+    if (o->given != form::value) {
+      if (!is_bool(value))
         throw py::type_error(std::string(o->name) + " takes True or False, got " +
                              std::string(py::repr(value)));
-      if (value.cast<bool>() != o->inverted) args.push_back(cli);
+      if (value.cast<bool>() == (o->given == form::flag)) args.push_back(cli);
       continue;
     }
     if (py::isinstance<py::bool_>(value))
@@ -363,9 +377,13 @@ class dense_matcher {
  public:
   dense_matcher(int width, int height, bool trinocular, py::kwargs keywords)
       : width_(width), height_(height), trinocular_(trinocular) {
+    check_size(width, height);
     bool right_view = false;
     if (keywords.contains("right_view")) {
-      right_view = keywords["right_view"].cast<bool>();
+      const py::object value = keywords["right_view"];
+      if (!is_bool(value))
+        throw py::type_error("right_view takes True or False, got " + std::string(py::repr(value)));
+      right_view = value.cast<bool>();
       PyDict_DelItemString(keywords.ptr(), "right_view");
     }
     const pipeline p = trinocular ? pipeline::trinocular : pipeline::binocular;
@@ -451,6 +469,7 @@ class polarized_matcher {
  public:
   polarized_matcher(int width, int height, int cameras, py::kwargs keywords)
       : width_(width), height_(height), cameras_(cameras) {
+    check_size(width, height);
     if (cameras != 2 && cameras != 3)
       throw py::value_error("cameras must be 2 or 3, got " + std::to_string(cameras));
     config_ = configure(keywords, kind(), width);
@@ -553,7 +572,8 @@ std::string options_doc(pipeline p) {
     for (const auto& h : help) {
       if (h.name != o.cli) continue;
       std::string text = h.text;
-      if (h.flag) text = std::string(o.inverted ? "False: " : "True: ") + text;
+      if (o.given != form::value)
+        text = std::string(o.given == form::inverted_flag ? "False: " : "True: ") + text;
       if (!h.choices.empty()) {
         std::string choices = h.choices;
         for (std::size_t bar = choices.find('|'); bar != std::string::npos; bar = choices.find('|'))

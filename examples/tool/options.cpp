@@ -63,7 +63,7 @@ arguments::~arguments() = default;
 
 void arguments::add(spec s, const std::string& value, const std::string& text,
                     const std::string& fallback) {
-  s.help = {s.name, text, s.type == kind::choice ? value : "", fallback, s.type == kind::flag};
+  s.help = {s.name, text, s.type == kind::choice ? value : "", fallback};
   s.option->description(with_default(text, "", fallback));
   if (!value.empty()) s.option->option_text(value);
   s.option->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);  // parse() reports a repeat

@@ -56,7 +56,6 @@ class arguments {
     std::string text;     // description and range, without the default
     std::string choices;  // "5x5|7x7|9x7" for a choice, else empty
     std::string fallback;
-    bool flag = false;
   };
   std::vector<option_help> help() const;
 

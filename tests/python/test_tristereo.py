@@ -252,8 +252,10 @@ def test_bad_input():
         tristereo.Binocular(450, 375, scales=3, min_disparity=-6)
     with pytest.raises(TypeError, match="True or False"):
         tristereo.Binocular(450, 375, subpixel=0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="width and height must be positive, got 0x375"):
         tristereo.Binocular(0, 375)
+    with pytest.raises(TypeError, match="right_view takes True or False"):
+        tristereo.Binocular(450, 375, right_view="yes")
     with pytest.raises(OSError):
         tristereo.read_image(os.path.join(WORK, "no such file.png"))
 
