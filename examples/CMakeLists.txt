@@ -7,7 +7,8 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_library(tristereo_tool_support STATIC
-  tool/image_io.cpp tool/matcher.cpp tool/options.cpp tool/scene.cpp tool/opencv_baseline.cpp)
+  tool/image_io.cpp tool/matcher.cpp tool/options.cpp tool/rig_io.cpp tool/scene.cpp
+  tool/opencv_baseline.cpp)
 # The pipelines the tool chooses among at run time: tool/pipelines.cpp once per family (census
 # window and camera count), so that they compile in parallel (see tool/matcher_pipelines.hpp).
 # TRISTEREO_TOOL_PIPELINE_OPTIONS: more options for them alone (the sanitizer build compiles them

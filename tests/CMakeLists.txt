@@ -136,6 +136,9 @@ endif()
 tristereo_add_test(io_test SOURCES io_test.cpp)
 target_compile_definitions(io_test PRIVATE TRISTEREO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 
+# Rigs and reprojection (include/tristereo/geometry) against the pinhole model.
+tristereo_add_test(geometry_test SOURCES geometry_test.cpp OPTIMIZATION -O0)
+
 # Accuracy on the Middlebury scenes of tests/data.
 tristereo_add_test(middlebury_test SOURCES middlebury_test.cpp LIBS tristereo_tool_support OPTIMIZATION -Og)
 
@@ -225,7 +228,7 @@ tristereo_add_arch_programs()
 
 # The tests that need nothing x86-only carry the label `portable` (make check-aarch64 builds
 # their programs, the target tristereo_portable_tests, and runs them under qemu).
-set(tristereo_portable_tests pipeline_test io_test hardening_firmware hardening_allocations hardening_regressions
+set(tristereo_portable_tests pipeline_test io_test geometry_test hardening_firmware hardening_allocations hardening_regressions
                              arch_coverage)
 set(tristereo_portable_programs ${tristereo_portable_tests})
 foreach(harness IN LISTS tristereo_fuzz_harnesses)

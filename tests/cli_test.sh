@@ -296,6 +296,80 @@ if "$tool" scene --list >/dev/null 2>&1; then
   fi
 fi
 
+# metres: a rig in Middlebury 2014's calib.txt format (cam1's principal point 12.5 px right of
+# cam0's: doffs 12.5; baseline 160 mm); depth and points against Z = baseline f / (d + doffs)
+printf 'cam0=[400 0 224.5; 0 400 187; 0 0 1]\ncam1=[400 0 237; 0 400 187; 0 0 1]\ndoffs=12.5\nbaseline=160\nwidth=450\nheight=375\nndisp=64\nisint=0\nvmin=0\nvmax=63\ndyavg=0\ndymax=0\n' >"$work/calib.txt"
+if "$tool" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/metres.pfm" --rig "$work/calib.txt" \
+    --depth "$work/depth.pfm" --ply "$work/points.ply" --quiet 2>"$work/stderr" &&
+   "$tool" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/metres.pfm" --rig "$work/calib.txt" \
+    --depth "$work/depth.png" --quiet 2>>"$work/stderr"; then
+  python3 - "$work" <<'PY' && echo "ok: --rig calib.txt: depth (PFM, PNG mm) and PLY follow Z = baseline f / (d + doffs)" || fail "--rig: depth or points wrong"
+import struct, sys, zlib
+work = sys.argv[1]
+def pfm(path):
+    data = open(path, "rb").read()
+    head = data.split(b"\n", 3)
+    w, h = map(int, head[1].split()); scale = float(head[2])
+    v = struct.unpack(("<" if scale < 0 else ">") + "%df" % (w * h), head[3][:4 * w * h])
+    return w, h, [v[(h - 1 - y) * w:(h - y) * w] for y in range(h)]  # top row first
+def png16(path):
+    data = open(path, "rb").read(); pos = 8; idat = b""
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        if kind == b"IHDR": w, h, bits, colour = struct.unpack(">IIBB", data[pos + 8:pos + 18])
+        if kind == b"IDAT": idat += data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+    assert bits == 16 and colour == 0
+    raw = zlib.decompress(idat); stride = 2 * w; rows = []; prev = bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - 2] if i >= 2 else 0; b = prev[i]; c = prev[i - 2] if i >= 2 else 0
+            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            line[i] = (line[i] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else b if pb <= pc else c][f]) & 255
+        rows.append(struct.unpack(">%dH" % w, bytes(line))); prev = line
+    return rows
+f, cx, cy, baseline, doffs = 400.0, 224.5, 187.0, 0.160, 12.5
+w, h, d = pfm(work + "/metres.pfm")
+_, _, z = pfm(work + "/depth.pfm")
+mm = png16(work + "/depth.png")
+points = []
+for y in range(h):
+    for x in range(w):
+        if d[y][x] != float("inf") and d[y][x] + doffs > 0:
+            want = 1000 * baseline * f / (d[y][x] + doffs)  # millimetres, the dataset's formula
+            assert abs(1000 * z[y][x] - want) <= 1e-6 * want, (x, y, z[y][x], want)
+            assert mm[y][x] == (round(want) if 1 <= round(want) <= 65535 else 0), (x, y, mm[y][x], want)
+            points.append(((x - cx) * want / 1000 / f, (y - cy) * want / 1000 / f, want / 1000))
+        else:
+            assert z[y][x] == float("inf") and mm[y][x] == 0
+ply = open(work + "/points.ply", "rb").read()
+header, body = ply.split(b"end_header\n", 1)
+assert b"format binary_little_endian 1.0" in header and b"property uchar intensity" in header
+count = int(header.split(b"element vertex ")[1].split()[0])
+assert count == len(points) and len(body) == 13 * count, (count, len(points), len(body))
+for i in range(0, count, 997):
+    got = struct.unpack("<fff", body[13 * i:13 * i + 12])
+    assert all(abs(g - e) <= 1e-5 * max(1.0, abs(e)) for g, e in zip(got, points[i])), (i, got, points[i])
+PY
+else
+  fail "--rig calib.txt: $(cat "$work/stderr")"
+fi
+expect_error "--depth without --rig" "--depth and --ply need --rig" "${match[@]}" --depth "$work/out.depth.pfm"
+expect_error "--depth not PFM or PNG" "--depth must name a .pfm or .png" "${match[@]}" --rig "$work/calib.txt" --depth "$work/out.tif"
+expect_error "--rig and --vertical-ratio" "drop --vertical-ratio" "${match[@]}" --rig "$work/calib.txt" --vertical-ratio 2
+sed 's/width=450/width=640/' "$work/calib.txt" >"$work/calib_640.txt"
+expect_error "--rig for other images" "--rig is for 640x375 images but the images are 450x375" "${match[@]}" --rig "$work/calib_640.txt" --depth "$work/out.depth.pfm"
+sed 's/doffs=12.5/doffs=3/' "$work/calib.txt" >"$work/calib_doffs.txt"
+expect_error "calib.txt whose doffs disagrees" "doffs disagrees" "${match[@]}" --rig "$work/calib_doffs.txt"
+sed 's/cam1=\[400 0 237; 0 400 187/cam1=[400 0 237; 0 400 189/' "$work/calib.txt" >"$work/calib_rows.txt"
+expect_error "calib.txt not rectified" "not rectified: base and right differ" "${match[@]}" --rig "$work/calib_rows.txt"
+expect_error "a rig that is not a rig" "not a JSON object\|a line without" "${match[@]}" --rig "$cones/left.png"
+printf '{"format": "tristereo-rig", "cameras": {"base": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187}, "right": {"width": 450, "height": 375, "fx": 0, "fy": 400, "cx": 224.5, "cy": 187, "t": [-0.1, 0, 0]}}}' >"$work/rig_zero_focal.json"
+expect_error "rig JSON with a zero focal length" "the right camera's focal lengths must be positive" "${match[@]}" --rig "$work/rig_zero_focal.json"
+printf '{"format": "tristereo-rig", "cameras": {"base": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187}, "right": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187, "R": [[1, 0, 0], [0, 1, 0.1], [0, 0, 1]], "t": [-0.1, 0, 0]}}}' >"$work/rig_skew.json"
+expect_error "rig JSON with a non-orthonormal rotation" "rotation is not orthonormal" "${match[@]}" --rig "$work/rig_skew.json"
+
 # demo: writes into --out (created), never into the scene folder; refuses --out = the scene
 demo_scene=$work/demo_data/cones  # laid out as installed: scenes.tsv one folder up gives N
 mkdir -p "$demo_scene" && cp "$cones"/* "$demo_scene"/ && cp "$data/middlebury/scenes.tsv" "$work/demo_data/"

@@ -28,6 +28,7 @@
 #include "metrics.hpp"
 #include "opencv_baseline.hpp"
 #include "options.hpp"
+#include "rig_io.hpp"
 #include "scene.hpp"
 #if TRISTEREO_WITH_RENDER
 #include "scene_command.hpp"
@@ -246,6 +247,16 @@ void declare_match_options(arguments& a) {
   add_polar_options(a);
   a.add_text("--dolp", "FILE.png",
              "with --polar-raw: the degree of linear polarization as 8-bit grey");
+  a.set_group("Metres (rectified rigs)");
+  a.add_text("--rig", "FILE",
+             "the rig's calibration: tristereo rig JSON, a scene folder's scene.json or "
+             "Middlebury 2014's calib.txt (DESIGN.md); gives the top camera's --vertical-ratio");
+  a.add_text("--depth", "FILE.pfm|FILE.png",
+             "with --rig: depth Z = f B / (d + doffs), metres as float PFM (+inf where none) or "
+             "millimetres as 16-bit PNG (0 where none or beyond 65.535 m)");
+  a.add_text("--ply", "FILE.ply",
+             "with --rig: the valid pixels as points in the base camera's frame (metres, binary "
+             "PLY with the base image's intensity)");
   a.set_group("Wires");
   a.add_flag("--wires", "merge semantic wire triangulation into the result");
   a.add_text("--wire-prob-left", "FILE",
@@ -297,6 +308,15 @@ bool check_match_options(const arguments& a, match_config& c, std::string& error
   if (polar && (a.has("--confidence") || a.has("--right-output")))
     return refuse(error, "--confidence and --right-output are not offered with --polar-raw");
   c.parameters.right_view = a.has("--right-output");
+  const std::string depth = a.get("--depth"), ply = a.get("--ply");
+  if ((a.has("--depth") || a.has("--ply")) && !a.has("--rig"))
+    return refuse(error, "--depth and --ply need --rig FILE (the rig's calibration)");
+  if (a.has("--depth") && !ends_with(depth, ".pfm") && !ends_with(depth, ".png"))
+    return refuse(error, "--depth must name a .pfm or .png file, got '" + depth + "'");
+  if (a.has("--ply") && !ends_with(ply, ".ply"))
+    return refuse(error, "--ply must name a .ply file, got '" + ply + "'");
+  if (a.has("--rig") && a.has("--vertical-ratio"))
+    return refuse(error, "--rig gives the vertical ratio: drop --vertical-ratio");
   return true;
 }
 
@@ -358,6 +378,25 @@ bool load_match_images(const arguments& a, match_config& c, match_images& in, st
   return true;
 }
 
+// --rig: the rectified rig's geometry, which must fit the images; it gives the trinocular
+// pipeline its vertical ratio.
+bool load_match_rig(const arguments& a, match_config& c, const match_images& in, stereo_geometry& g,
+                    std::string& error) {
+  camera_rig rig;
+  if (!load_rig(a.get("--rig"), rig, error))
+    return refuse(error, "cannot read '" + a.get("--rig") + "': " + error);
+  if (status s = rectified_geometry(rig, g); !s)
+    return refuse(error, "--rig '" + a.get("--rig") + "': " + s.message());
+  if (rig.base.width != in.width || rig.base.height != in.height)
+    return refuse(error, "--rig is for " + size_text(rig.base.width, rig.base.height) +
+                             " images but the images are " + size_text(in.width, in.height));
+  if (c.cameras == 3 && !rig.has_top)
+    return refuse(error,
+                  "--top needs a rig with a top camera, and '" + a.get("--rig") + "' has none");
+  if (c.cameras == 3) c.parameters.vertical_ratio = static_cast<float>(g.vertical_ratio());
+  return true;
+}
+
 // What the matcher leaves for the wires and the output files.
 struct match_result {
   image<float> disparity;
@@ -365,6 +404,7 @@ struct match_result {
   double ms = 0;                        // the last run's
   image<std::uint8_t> polar_intensity;  // with --polar-raw: the base image the wires see
   std::string dolp_png;                 // with --dolp
+  stereo_geometry geometry;             // with --rig
 };
 
 // Values in [0, 1] as an 8-bit grey PNG (255 = 1).
@@ -488,12 +528,26 @@ bool write_match_outputs(const arguments& a, const match_config& c, const match_
     out.add(confidence, ends_with(confidence, ".pfm") ? io::encode_pfm(r.confidence.view())
                                                       : unit_png(r.confidence));
   if (a.has("--right-output")) out.add(right_output, io::encode_pfm(r.right.view()));
+  const std::string depth = a.get("--depth"), ply = a.get("--ply");
+  if (a.has("--depth") && ends_with(depth, ".pfm")) {
+    image<float> z(in.width, in.height);
+    if (status s = depth_from_disparity(r.disparity.view(), r.geometry, z.view()); !s)
+      return refuse(error, std::string("--depth: ") + s.message());
+    out.add(depth, io::encode_pfm(z.view()));
+  } else if (a.has("--depth")) {
+    out.add(depth, depth_png_mm(r.disparity.view(), r.geometry));
+  }
+  if (a.has("--ply"))
+    out.add(ply, point_cloud_ply(r.disparity.view(),
+                                 in.polar ? r.polar_intensity.view() : in.left.view(), r.geometry));
   if (!out.commit(error)) return false;
   if (!a.has("--timing") && !a.has("--quiet")) {
     const std::string wrote = output + (a.has("--color") ? " and " + colour : "") +
                               (a.has("--dolp") ? " and " + a.get("--dolp") : "") +
                               (a.has("--confidence") ? " and " + confidence : "") +
-                              (a.has("--right-output") ? " and " + right_output : "");
+                              (a.has("--right-output") ? " and " + right_output : "") +
+                              (a.has("--depth") ? " and " + depth : "") +
+                              (a.has("--ply") ? " and " + ply : "");
     std::printf("tristereo match: %dx%d, N=%d, density %.1f %%, %.1f ms, wrote %s\n", in.width,
                 in.height, c.parameters.disparities, density(r.disparity.view()), r.ms,
                 wrote.c_str());
@@ -513,8 +567,9 @@ int cmd_match(const std::vector<std::string>& args) {
   if (!check_match_options(a, c, error)) return fail(error);
   match_images in;
   if (!load_match_images(a, c, in, error)) return fail(error);
-  if (!check_match_config(c, in.width, error)) return fail(error);
   match_result r;
+  if (a.has("--rig") && !load_match_rig(a, c, in, r.geometry, error)) return fail(error);
+  if (!check_match_config(c, in.width, error)) return fail(error);
   r.disparity = image<float>(in.width, in.height);
   if (!(in.polar ? run_polarized(a, c, in, r, error) : run_dense(a, c, in, r, error)))
     return fail(error);

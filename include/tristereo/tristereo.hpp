@@ -38,6 +38,8 @@
 #include "polarization/plane_fit.hpp"
 #include "polarization/specular_regions.hpp"
 #include "polarization/stokes.hpp"
+#include "geometry/reprojection.hpp"
+#include "geometry/rig.hpp"
 #include "pipelines/parameters.hpp"
 #include "pipelines/binocular.hpp"
 #include "pipelines/trinocular.hpp"

@@ -1,0 +1,32 @@
+// Rig files for the tool (`match --rig`) and what it writes in metres: depth images and point
+// clouds. DESIGN.md ("Rig files") documents the formats.
+#pragma once
+
+#include <string>
+
+#include <tristereo/core/image.hpp>
+#include <tristereo/geometry/rig.hpp>
+
+namespace tristereo {
+namespace tool {
+
+// Reads a rig by content: tristereo's rig JSON ({"format": "tristereo-rig", ...}), a scene
+// folder's scene.json (the renderer's focal_px, principal_point, baseline_m,
+// baseline_vertical_m) or Middlebury 2014's calib.txt (cam0, cam1, doffs, baseline in mm, width,
+// height). On failure returns false with error (the path not included).
+bool load_rig(const std::string& path, camera_rig& rig, std::string& error);
+
+// The rig as tristereo's rig JSON.
+std::string rig_json(const camera_rig& rig);
+
+// The depth of disparity as a 16-bit PNG in millimetres (rounded from double precision): 0
+// where there is none and beyond 65.535 m.
+std::string depth_png_mm(image_view<const float> disparity, const stereo_geometry& g);
+
+// The valid pixels of disparity as points in the base camera's frame (metres), a binary
+// little-endian PLY with x, y, z (float) and the base image's intensity (uchar).
+std::string point_cloud_ply(image_view<const float> disparity, image_view<const std::uint8_t> base,
+                            const stereo_geometry& g);
+
+}  // namespace tool
+}  // namespace tristereo
