@@ -8,8 +8,10 @@
 #include <limits>
 #include <string>
 
+#include <tristereo/geometry/rectification.hpp>
 #include <tristereo/geometry/reprojection.hpp>
 #include <tristereo/geometry/rig.hpp>
+#include <tristereo/stages/remap.hpp>
 
 using namespace tristereo;
 
@@ -160,4 +162,250 @@ TEST_CASE("depth_from_disparity refuses bad geometry and images", "[geometry]") 
   bad = g;
   bad.baseline = -0.1;
   CHECK(depth_from_disparity(disparity.view(), bad, depth.view()).code() == errc::bad_parameter);
+}
+
+// ---------------------------------------------------------------- rectification and remap
+
+namespace {
+
+// OpenCV's pinhole with distortion, written out: the raw pixel of point X (base frame).
+bool project_raw(const camera_model& c, const double (&X)[3], double& u, double& v) {
+  const double* r = c.rotation;
+  const double* t = c.translation;
+  const double x = r[0] * X[0] + r[1] * X[1] + r[2] * X[2] + t[0];
+  const double y = r[3] * X[0] + r[4] * X[1] + r[5] * X[2] + t[1];
+  const double z = r[6] * X[0] + r[7] * X[1] + r[8] * X[2] + t[2];
+  if (z <= 0) return false;
+  const double a = x / z, b = y / z, r2 = a * a + b * b;
+  const double* k = c.distortion;
+  const double radial = 1 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
+  u = c.fx * (a * radial + 2 * k[2] * a * b + k[3] * (r2 + 2 * a * a)) + c.cx;
+  v = c.fy * (b * radial + k[2] * (r2 + 2 * b * b) + 2 * k[3] * a * b) + c.cy;
+  return true;
+}
+
+// R = Rz(c) Ry(b) Rx(a), degrees.
+void set_rotation(camera_model& cam, double a, double b, double c) {
+  const double k = 3.14159265358979323846 / 180;
+  const double ca = std::cos(a * k), sa = std::sin(a * k), cb = std::cos(b * k),
+               sb = std::sin(b * k), cc = std::cos(c * k), sc = std::sin(c * k);
+  const double r[9] = {cc * cb,
+                       cc * sb * sa - sc * ca,
+                       cc * sb * ca + sc * sa,
+                       sc * cb,
+                       sc * sb * sa + cc * ca,
+                       sc * sb * ca - cc * sa,
+                       -sb,
+                       cb * sa,
+                       cb * ca};
+  std::memcpy(cam.rotation, r, sizeof r);
+}
+
+// t = -R C for a camera centred at C (base frame).
+void set_centre(camera_model& cam, double x, double y, double z) {
+  const double* r = cam.rotation;
+  for (int i = 0; i < 3; ++i)
+    cam.translation[i] = -(r[3 * i] * x + r[3 * i + 1] * y + r[3 * i + 2] * z);
+}
+
+// An unrectified L rig: rotations up to 3 degrees, unequal focal lengths and principal points,
+// k1 = -0.25; camera centres 0.12 m right and 0.09 m up (plus top_x to the right).
+camera_rig raw_l_rig(double top_x = 0) {
+  camera_rig rig;
+  camera_model* cams[3] = {&rig.base, &rig.right, &rig.top};
+  const double f[3][2] = {{520, 522}, {505, 508}, {530, 527}};
+  const double c[3][2] = {{322, 241}, {316, 236.5}, {320.5, 244}};
+  const double angles[3][3] = {{1.0, 2.0, -0.5}, {-2.0, 3.0, 1.5}, {2.5, -1.0, -3.0}};
+  const double k[3][5] = {{-0.25, 0.06, 0.001, -0.0005, 0},
+                          {-0.25, 0.08, -0.0008, 0.0004, -0.01},
+                          {-0.25, 0.05, 0, 0.0006, 0}};
+  for (int i = 0; i < 3; ++i) {
+    camera_model& cam = *cams[i];
+    cam.width = 640;
+    cam.height = 480;
+    cam.fx = f[i][0];
+    cam.fy = f[i][1];
+    cam.cx = c[i][0];
+    cam.cy = c[i][1];
+    std::memcpy(cam.distortion, k[i], sizeof k[i]);
+    set_rotation(cam, angles[i][0], angles[i][1], angles[i][2]);
+  }
+  // the base camera's pose is the frame: rotations relative to it
+  set_rotation(rig.base, 0, 0, 0);
+  set_centre(rig.right, 0.12, 0, 0);
+  set_centre(rig.top, top_x, -0.09, 0);
+  rig.has_top = true;
+  return rig;
+}
+
+}  // namespace
+
+TEST_CASE("rectifying an L rig aligns rows and columns, and the maps find the raw pixels",
+          "[geometry][rectification]") {
+  const camera_rig raw = raw_l_rig();
+  REQUIRE(validate(raw).ok());
+  rectification r;
+  REQUIRE(rectify(raw, rectification_parameters{}, r).ok());
+  CHECK(r.residual_degrees < 1e-9);
+  stereo_geometry g;
+  REQUIRE(rectified_geometry(r.rectified, g).ok());
+  CHECK(g.baseline == Approx(0.12));
+  CHECK(g.vertical_ratio() == Approx(0.75));
+  CHECK(g.doffs == 0);
+  CHECK(std::fabs(g.top_residual) < 1e-9);
+  const camera_model* raw_cams[3] = {&raw.base, &raw.right, &raw.top};
+  const camera_model* rect_cams[3] = {&r.rectified.base, &r.rectified.right, &r.rectified.top};
+  // points 3 to 20 m away: their rectified pixels share rows (base, right) and columns (base,
+  // top), with the disparities f B / Z and ratio x that; the maps take each to its raw pixel
+  int seen = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double Z = 3 + 17 * ((i * 37) % 101) / 100.0;
+    const double X[3] = {Z * (((i * 13) % 61) / 60.0 - 0.5) * 0.9,
+                         Z * (((i * 7) % 53) / 52.0 - 0.5) * 0.7, Z};
+    double uv[3][2];
+    bool visible = true;
+    for (int k = 0; k < 3; ++k) {
+      // the rectified camera k: the rectified frame's point plus its translation, K
+      double p[3];
+      for (int a = 0; a < 3; ++a) {
+        const double* row = &r.rotation[0][3 * a];  // base camera frame -> rectified
+        p[a] = row[0] * X[0] + row[1] * X[1] + row[2] * X[2] + rect_cams[k]->translation[a];
+      }
+      uv[k][0] = g.focal * p[0] / p[2] + g.cx;
+      uv[k][1] = g.focal * p[1] / p[2] + g.cy;
+      double ru, rv;
+      visible = visible && project_raw(*raw_cams[k], X, ru, rv) && ru >= 0 && rv >= 0 &&
+                ru <= 639 && rv <= 479;
+      double mx, my;
+      REQUIRE(raw_position(*raw_cams[k], r.rotation[k], *rect_cams[k], uv[k][0], uv[k][1], mx, my));
+      if (visible) {
+        REQUIRE(mx == Approx(ru).margin(1e-6));
+        REQUIRE(my == Approx(rv).margin(1e-6));
+      }
+    }
+    if (!visible) continue;
+    ++seen;
+    CHECK(uv[1][1] == Approx(uv[0][1]).margin(1e-9));  // same row
+    CHECK(uv[2][0] == Approx(uv[0][0]).margin(1e-9));  // same column
+    const double depth = [&] {
+      double z = 0;
+      for (int a = 0; a < 3; ++a) z += r.rotation[0][6 + a] * X[a];
+      return z;
+    }();
+    CHECK(uv[0][0] - uv[1][0] == Approx(g.focal * g.baseline / depth).epsilon(1e-9));
+    CHECK(uv[2][1] - uv[0][1] == Approx(0.75 * g.focal * g.baseline / depth).epsilon(1e-9));
+  }
+  CHECK(seen > 100);
+
+  // the fixed-point map holds the same positions in 1/32 px
+  image<std::int16_t> xy(1280, 480);
+  image<std::uint16_t> fraction(640, 480);
+  REQUIRE(rectification_map(raw.right, r.rotation[1], r.rectified.right, xy.view(), fraction.view())
+              .ok());
+  for (int v = 0; v < 480; v += 37)
+    for (int u = 0; u < 640; u += 41) {
+      double mx, my;
+      REQUIRE(raw_position(raw.right, r.rotation[1], r.rectified.right, u, v, mx, my));
+      const long fx = std::lround(mx * 32), fy = std::lround(my * 32);
+      CHECK(xy(2 * u, v) * 32 + (fraction(u, v) & 31) == fx);
+      CHECK(xy(2 * u + 1, v) * 32 + (fraction(u, v) >> 5) == fy);
+    }
+}
+
+TEST_CASE("rectification: alpha 0 keeps only pixels that see the scene; bad rigs are refused",
+          "[geometry][rectification]") {
+  const camera_rig raw = raw_l_rig();
+  rectification tight, wide;
+  rectification_parameters p;
+  p.alpha = 0;
+  REQUIRE(rectify(raw, p, tight).ok());
+  p.alpha = 1;
+  REQUIRE(rectify(raw, p, wide).ok());
+  CHECK(wide.rectified.base.fx < tight.rectified.base.fx);
+  const camera_model* raw_cams[3] = {&raw.base, &raw.right, &raw.top};
+  const camera_model* cams[3] = {&tight.rectified.base, &tight.rectified.right,
+                                 &tight.rectified.top};
+  for (int k = 0; k < 3; ++k)
+    for (int s = 0; s <= 64; ++s)
+      for (int side = 0; side < 4; ++side) {  // the rectified border lies inside the raw image
+        const double u = side == 0 ? 0 : side == 1 ? 639 : s * 639.0 / 64;
+        const double v = side < 2 ? s * 479.0 / 64 : side == 2 ? 0 : 479;
+        double x, y;
+        REQUIRE(raw_position(*raw_cams[k], tight.rotation[k], *cams[k], u, v, x, y));
+        CHECK(x >= -1.0);
+        CHECK(y >= -1.0);
+        CHECK(x <= 640.0);
+        CHECK(y <= 480.0);
+      }
+  rectification r;
+  CHECK(std::string(rectify(raw_l_rig(0.0045), rectification_parameters{}, r).message()) ==
+        "the top camera's baseline is further from perpendicular to the right one's than "
+        "max_residual_degrees");                                            // 2.9 degrees
+  REQUIRE(rectify(raw_l_rig(0.0006), rectification_parameters{}, r).ok());  // 0.38 degrees
+  CHECK(r.residual_degrees == Approx(std::atan2(0.0006, 0.09) * 180 / 3.14159265358979323846));
+  stereo_geometry g;
+  REQUIRE(rectified_geometry(r.rectified, g).ok());
+  CHECK(g.top_residual == Approx(0.0006 / 0.09).epsilon(1e-6));
+  camera_rig below = raw_l_rig();
+  set_centre(below.top, 0, 0.09, 0);
+  CHECK(std::string(rectify(below, rectification_parameters{}, r).message()).find("above") !=
+        std::string::npos);
+  camera_rig bad = raw_l_rig();
+  bad.right.fx = -1;
+  CHECK(rectify(bad, rectification_parameters{}, r).code() == errc::bad_parameter);
+}
+
+TEST_CASE("remap: bilinear in 1/32 px with a constant 0 border, 8 and 16 bits",
+          "[geometry][remap]") {
+  const int w = 23, h = 17;
+  image<std::uint8_t> src8(w, h), dst8(w, h);
+  image<std::uint16_t> src16(w, h), dst16(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      src8(x, y) = static_cast<std::uint8_t>((x * 37 + y * 91 + x * y) % 256);
+      src16(x, y) = static_cast<std::uint16_t>((x * 3701 + y * 911 + x * y * 7) % 65536);
+    }
+  image<std::int16_t> xy(2 * w, h);
+  image<std::uint16_t> fraction(w, h);
+  // each pixel samples (u - 1 + (u + 8) / 32, v - 1.5 + 3 v / 32) px: every fraction, and the
+  // borders
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const int X = 32 * u + 8 + u - 40, Y = 32 * v - 48 + 3 * v;  // in 1/32 px
+      xy(2 * u, v) = static_cast<std::int16_t>(X >> 5);
+      xy(2 * u + 1, v) = static_cast<std::int16_t>(Y >> 5);
+      fraction(u, v) = static_cast<std::uint16_t>((Y & 31) * 32 + (X & 31));
+    }
+  REQUIRE(remap<std::uint8_t>(src8.view(), xy.view(), fraction.view(), dst8.view()).ok());
+  REQUIRE(remap<std::uint16_t>(src16.view(), xy.view(), fraction.view(), dst16.view()).ok());
+  int border = 0;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      // bilinear interpolation written out, in doubles, samples off the image 0
+      const double X = (32 * u + 8 + u - 40) / 32.0, Y = (32 * v - 48 + 3 * v) / 32.0;
+      const int x0 = static_cast<int>(std::floor(X)), y0 = static_cast<int>(std::floor(Y));
+      const double ax = X - x0, ay = Y - y0;
+      double e8 = 0, e16 = 0;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int sx = x0 + dx, sy = y0 + dy;
+          const double weight = (dx ? ax : 1 - ax) * (dy ? ay : 1 - ay);
+          if (sx < 0 || sy < 0 || sx >= w || sy >= h) {
+            ++border;
+            continue;
+          }
+          e8 += weight * src8(sx, sy);
+          e16 += weight * src16(sx, sy);
+        }
+      CHECK(dst8(u, v) == static_cast<int>(std::floor(e8 + 0.5)));
+      CHECK(dst16(u, v) == static_cast<long>(std::floor(e16 + 0.5)));
+    }
+  CHECK(border > 0);
+  // bad input
+  image<std::uint8_t> small(w - 1, h);
+  CHECK(remap<std::uint8_t>(src8.view(), xy.view(), fraction.view(), small.view()).code() ==
+        errc::size_mismatch);
+  CHECK(
+      remap<std::uint8_t>(image_view<const std::uint8_t>(), xy.view(), fraction.view(), dst8.view())
+          .code() == errc::empty_image);
 }

@@ -39,6 +39,9 @@ struct stereo_geometry {
   double baseline = 0;           // metres, base to right
   double doffs = 0;              // pixels: right cx - base cx
   double vertical_baseline = 0;  // metres, base to top (0 without a top camera)
+  // the top camera's offset along the rows over its vertical baseline (tan of its residual
+  // angle, rectification.hpp): its partner of d sits (residual x ratio x d) px off the column
+  double top_residual = 0;
   double vertical_ratio() const noexcept { return vertical_baseline / baseline; }
 };
 
@@ -116,9 +119,10 @@ inline status validate(const camera_rig& rig) noexcept {
 
 // The geometry of a rig whose images are rectified: every camera unrotated and undistorted, one
 // focal length and principal row, the right camera on the base's x axis and the top one on its
-// y axis (above it), to a millionth of a pixel or metre. Other rigs are refused, with the reason:
-// their images must be rectified first.
-inline status rectified_geometry(const camera_rig& rig, stereo_geometry& g) noexcept {
+// y axis (above it, within max_residual_degrees), to a millionth of a pixel or metre. Other rigs
+// are refused, with the reason: their images must be rectified first (rectification.hpp).
+inline status rectified_geometry(const camera_rig& rig, stereo_geometry& g,
+                                 double max_residual_degrees = 0.5) noexcept {
   if (status s = validate(rig); !s) return s;
   const auto unrotated = [](const camera_model& c) {
     for (int i = 0; i < 9; ++i)
@@ -153,18 +157,21 @@ inline status rectified_geometry(const camera_rig& rig, stereo_geometry& g) noex
   g.baseline = -r.translation[0];
   g.doffs = r.cx - b.cx;
   g.vertical_baseline = 0;
+  g.top_residual = 0;
   if (rig.has_top) {
     const camera_model& t = rig.top;
     if (std::fabs(t.fx - b.fx) > tol || std::fabs(t.fy - b.fy) > tol ||
         std::fabs(t.cx - b.cx) > tol || std::fabs(t.cy - b.cy) > tol)
       return {errc::bad_parameter,
               "the rig is not rectified: base and top differ in focal length or principal point"};
-    if (!(t.translation[1] > 0) || std::fabs(t.translation[0]) > tol ||
+    const double slope = std::tan(max_residual_degrees * 3.14159265358979323846 / 180);
+    if (!(t.translation[1] > 0) || std::fabs(t.translation[0]) > slope * t.translation[1] + tol ||
         std::fabs(t.translation[2]) > tol)
       return {errc::bad_parameter,
               "the rig is not rectified: the top camera is not on the base camera's y axis, above "
               "it"};
     g.vertical_baseline = t.translation[1];
+    g.top_residual = -t.translation[0] / t.translation[1];
   }
   return {};
 }
