@@ -362,13 +362,59 @@ sed 's/width=450/width=640/' "$work/calib.txt" >"$work/calib_640.txt"
 expect_error "--rig for other images" "--rig is for 640x375 images but the images are 450x375" "${match[@]}" --rig "$work/calib_640.txt" --depth "$work/out.depth.pfm"
 sed 's/doffs=12.5/doffs=3/' "$work/calib.txt" >"$work/calib_doffs.txt"
 expect_error "calib.txt whose doffs disagrees" "doffs disagrees" "${match[@]}" --rig "$work/calib_doffs.txt"
-sed 's/cam1=\[400 0 237; 0 400 187/cam1=[400 0 237; 0 400 189/' "$work/calib.txt" >"$work/calib_rows.txt"
-expect_error "calib.txt not rectified" "not rectified: base and right differ" "${match[@]}" --rig "$work/calib_rows.txt"
 expect_error "a rig that is not a rig" "not a JSON object\|a line without" "${match[@]}" --rig "$cones/left.png"
 printf '{"format": "tristereo-rig", "cameras": {"base": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187}, "right": {"width": 450, "height": 375, "fx": 0, "fy": 400, "cx": 224.5, "cy": 187, "t": [-0.1, 0, 0]}}}' >"$work/rig_zero_focal.json"
 expect_error "rig JSON with a zero focal length" "the right camera's focal lengths must be positive" "${match[@]}" --rig "$work/rig_zero_focal.json"
 printf '{"format": "tristereo-rig", "cameras": {"base": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187}, "right": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187, "R": [[1, 0, 0], [0, 1, 0.1], [0, 0, 1]], "t": [-0.1, 0, 0]}}}' >"$work/rig_skew.json"
 expect_error "rig JSON with a non-orthonormal rotation" "rotation is not orthonormal" "${match[@]}" --rig "$work/rig_skew.json"
+
+# rectify: a rectified rig's images come back unchanged; an unrectified one's, matched through
+# `match --rig` on the raw images, give the disparities of matching `rectify`'s outputs
+sed 's/cam1=\[400 0 237;/cam1=[400 0 224.5;/; s/doffs=12.5/doffs=0/' "$work/calib.txt" >"$work/calib_zero.txt"
+if "$tool" rectify --rig "$work/calib_zero.txt" --base "$cones/left.png" --right "$cones/right.png" --out "$work/rectified" >"$work/stdout" 2>"$work/stderr"; then
+  python3 - "$work" "$cones" <<'PY' && echo "ok: rectify of a rectified rig returns its images" || fail "rectify of a rectified rig changed the images or its rig"
+import json, sys, zlib, struct
+work, cones = sys.argv[1], sys.argv[2]
+def pixels(path):  # the decoded rows of an 8-bit grey or RGB PNG, as bytes
+    data = open(path, "rb").read(); pos = 8; idat = b""
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        if kind == b"IHDR": w, h, bits, colour = struct.unpack(">IIBB", data[pos + 8:pos + 18])
+        if kind == b"IDAT": idat += data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+    bpp = {0: 1, 2: 3}[colour]; raw = zlib.decompress(idat); stride = bpp * w; rows = []; prev = bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0; b = prev[i]; c = prev[i - bpp] if i >= bpp else 0
+            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            line[i] = (line[i] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else b if pb <= pc else c][f]) & 255
+        rows.append(bytes(line)); prev = line
+    return colour, rows
+for name in ("left", "right"):
+    colour, original = pixels(f"{cones}/{name}.png")
+    _, rectified = pixels(f"{work}/rectified/{name}.png")
+    if colour == 2:  # the tool's grey: (77 R + 150 G + 29 B + 128) >> 8, as image_io reads colour
+        original = [bytes((77 * r[i] + 150 * r[i + 1] + 29 * r[i + 2] + 128) >> 8 for i in range(0, len(r), 3)) for r in original]
+    assert original == rectified, name
+rig = json.load(open(f"{work}/rectified/rig.json"))
+assert rig["format"] == "tristereo-rig" and rig["cameras"]["right"]["t"][0] == -0.16, rig
+PY
+else
+  fail "rectify: $(cat "$work/stderr")"
+fi
+printf '{"format": "tristereo-rig", "version": 1, "cameras": {"base": {"width": 450, "height": 375, "fx": 400, "fy": 402, "cx": 224.5, "cy": 187, "distortion": [-0.05, 0, 0, 0, 0]}, "right": {"width": 450, "height": 375, "fx": 398, "fy": 401, "cx": 226, "cy": 186, "distortion": [-0.04, 0.01, 0, 0, 0], "R": [[0.9999619231, 0, 0.0087265355], [0, 1, 0], [-0.0087265355, 0, 0.9999619231]], "t": [-0.16, 0.001, 0.0014]}}}\n' >"$work/raw_rig.json"
+if "$tool" rectify --rig "$work/raw_rig.json" --base "$cones/left.png" --right "$cones/right.png" --out "$work/raw_rectified" >"$work/stdout" 2>"$work/stderr" &&
+   "$tool" match --left "$work/raw_rectified/left.png" --right "$work/raw_rectified/right.png" -d 64 --output "$work/rectified_first.pfm" --quiet 2>>"$work/stderr" &&
+   "$tool" match --rig "$work/raw_rig.json" --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/rectified_inside.pfm" \
+     --ply "$work/raw.ply" --quiet 2>>"$work/stderr"; then
+  cmp -s "$work/rectified_first.pfm" "$work/rectified_inside.pfm" && grep -q "residual\|baseline 0.16" "$work/stdout" &&
+    echo "ok: match --rig on raw images equals matching rectify's outputs" || fail "match --rig on raw images differs from rectify + match: $(cat "$work/stdout")"
+else
+  fail "rectify / match --rig on an unrectified rig: $(cat "$work/stderr")"
+fi
+expect_error "rectify without --out" "missing --out" rectify --rig "$work/raw_rig.json" --base "$cones/left.png" --right "$cones/right.png"
+expect_error "rectify --top without a top camera" "has none" rectify --rig "$work/raw_rig.json" --base "$cones/left.png" --right "$cones/right.png" --top "$cones/left.png" --out "$work/out.dir"
 
 # demo: writes into --out (created), never into the scene folder; refuses --out = the scene
 demo_scene=$work/demo_data/cones  # laid out as installed: scenes.tsv one folder up gives N

@@ -121,6 +121,16 @@ std::string absolute(const std::string& path) {
   return ::realpath(path.c_str(), buffer) ? std::string(buffer) : path;
 }
 
+// mkdir -p; false (errno set) when a part cannot be made or is not a folder.
+bool make_folders(const std::string& path) {
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string part = path.substr(0, slash);
+    if (!part.empty() && !is_dir(part) && ::mkdir(part.c_str(), 0777) != 0 && errno != EEXIST)
+      return false;
+    if (slash == std::string::npos) return is_dir(path);
+  }
+}
+
 // The colour PNG: colourise over [M, M+N-1], then the legend's rows under it when asked.
 std::string colour_png(const image<float>& disparity, int disparities, bool legend,
                        int min_disparity = 0) {
@@ -174,6 +184,7 @@ int usage() {
       "PNG\n"
       "  eval    match every scene folder of a dataset, or one scene folder, and print bad-N "
       "metrics\n"
+      "  rectify rectify a calibrated rig's raw images (two cameras or the L rig)\n"
 #if TRISTEREO_WITH_RENDER
       "  scene   render a synthetic scene folder with exact ground truth\n"
 #endif
@@ -247,10 +258,12 @@ void declare_match_options(arguments& a) {
   add_polar_options(a);
   a.add_text("--dolp", "FILE.png",
              "with --polar-raw: the degree of linear polarization as 8-bit grey");
-  a.set_group("Metres (rectified rigs)");
+  a.set_group("Calibrated rigs");
   a.add_text("--rig", "FILE",
              "the rig's calibration: tristereo rig JSON, a scene folder's scene.json or "
-             "Middlebury 2014's calib.txt (DESIGN.md); gives the top camera's --vertical-ratio");
+             "Middlebury 2014's calib.txt (DESIGN.md); raw images of an unrectified rig are "
+             "rectified first (as tristereo rectify does; not with --polar-raw); gives the top "
+             "camera's --vertical-ratio");
   a.add_text("--depth", "FILE.pfm|FILE.png",
              "with --rig: depth Z = f B / (d + doffs), metres as float PFM (+inf where none) or "
              "millimetres as 16-bit PNG (0 where none or beyond 65.535 m)");
@@ -378,25 +391,6 @@ bool load_match_images(const arguments& a, match_config& c, match_images& in, st
   return true;
 }
 
-// --rig: the rectified rig's geometry, which must fit the images; it gives the trinocular
-// pipeline its vertical ratio.
-bool load_match_rig(const arguments& a, match_config& c, const match_images& in, stereo_geometry& g,
-                    std::string& error) {
-  camera_rig rig;
-  if (!load_rig(a.get("--rig"), rig, error))
-    return refuse(error, "cannot read '" + a.get("--rig") + "': " + error);
-  if (status s = rectified_geometry(rig, g); !s)
-    return refuse(error, "--rig '" + a.get("--rig") + "': " + s.message());
-  if (rig.base.width != in.width || rig.base.height != in.height)
-    return refuse(error, "--rig is for " + size_text(rig.base.width, rig.base.height) +
-                             " images but the images are " + size_text(in.width, in.height));
-  if (c.cameras == 3 && !rig.has_top)
-    return refuse(error,
-                  "--top needs a rig with a top camera, and '" + a.get("--rig") + "' has none");
-  if (c.cameras == 3) c.parameters.vertical_ratio = static_cast<float>(g.vertical_ratio());
-  return true;
-}
-
 // What the matcher leaves for the wires and the output files.
 struct match_result {
   image<float> disparity;
@@ -405,6 +399,8 @@ struct match_result {
   image<std::uint8_t> polar_intensity;  // with --polar-raw: the base image the wires see
   std::string dolp_png;                 // with --dolp
   stereo_geometry geometry;             // with --rig
+  bool rectified = false;               // --rig: the images were rectified here
+  double to_base[9] = {};               // then: rectified base frame -> raw base frame
 };
 
 // Values in [0, 1] as an 8-bit grey PNG (255 = 1).
@@ -429,6 +425,44 @@ std::string dolp_png(const any_polarized& matcher, int w, int h) {
       grey[static_cast<std::size_t>(y) * w + x] =
           static_cast<std::uint8_t>(std::lround(255.0f * d(x, y)));
   return encode_png(grey.data(), w, h, 1);
+}
+
+// --rig: the rig's geometry, which must fit the images; it gives the trinocular pipeline its
+// vertical ratio. A rig whose images need rectifying has them rectified here (r.to_base then
+// turns the rectified base frame's points back into the raw base camera's frame).
+bool load_match_rig(const arguments& a, match_config& c, match_images& in, match_result& r,
+                    std::string& error) {
+  const std::string path = a.get("--rig");
+  camera_rig rig;
+  if (!load_rig(path, rig, error)) return refuse(error, "cannot read '" + path + "': " + error);
+  if (rig.base.width != in.width || rig.base.height != in.height)
+    return refuse(error, "--rig is for " + size_text(rig.base.width, rig.base.height) +
+                             " images but the images are " + size_text(in.width, in.height));
+  if (c.cameras == 3 && !rig.has_top)
+    return refuse(error, "--top needs a rig with a top camera, and '" + path + "' has none");
+  if (c.cameras == 2) rig.has_top = false;  // the top camera is not matched
+  if (status s = rectified_geometry(rig, r.geometry); !s) {
+    if (in.polar)
+      return refuse(error, "--polar-raw needs a rectified rig, and '" + path + "' is not (" +
+                               s.message() + ")");
+    rectification rect;
+    if (status t = rectify(rig, rectification_parameters{}, rect); !t)
+      return refuse(error, "--rig '" + path + "': " + t.message());
+    image<std::uint8_t>* images[3] = {&in.left, &in.right, &in.top};
+    for (int k = 0; k < c.cameras; ++k) {
+      image<std::uint8_t> rectified;
+      if (status t = rectify_image(rig, rect, k, images[k]->view(), rectified); !t)
+        return refuse(error, "--rig '" + path + "': " + t.message());
+      *images[k] = std::move(rectified);
+    }
+    if (status t = rectified_geometry(rect.rectified, r.geometry); !t)
+      return refuse(error, "--rig '" + path + "': " + t.message());
+    r.rectified = true;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) r.to_base[3 * i + k] = rect.rotation[0][3 * k + i];
+  }
+  if (c.cameras == 3) c.parameters.vertical_ratio = static_cast<float>(r.geometry.vertical_ratio());
+  return true;
 }
 
 // --repeat runs of the polarized pipeline, each with a JSON line under --timing.
@@ -539,7 +573,8 @@ bool write_match_outputs(const arguments& a, const match_config& c, const match_
   }
   if (a.has("--ply"))
     out.add(ply, point_cloud_ply(r.disparity.view(),
-                                 in.polar ? r.polar_intensity.view() : in.left.view(), r.geometry));
+                                 in.polar ? r.polar_intensity.view() : in.left.view(), r.geometry,
+                                 r.rectified ? r.to_base : nullptr));
   if (!out.commit(error)) return false;
   if (!a.has("--timing") && !a.has("--quiet")) {
     const std::string wrote = output + (a.has("--color") ? " and " + colour : "") +
@@ -568,13 +603,106 @@ int cmd_match(const std::vector<std::string>& args) {
   match_images in;
   if (!load_match_images(a, c, in, error)) return fail(error);
   match_result r;
-  if (a.has("--rig") && !load_match_rig(a, c, in, r.geometry, error)) return fail(error);
+  if (a.has("--rig") && !load_match_rig(a, c, in, r, error)) return fail(error);
   if (!check_match_config(c, in.width, error)) return fail(error);
   r.disparity = image<float>(in.width, in.height);
   if (!(in.polar ? run_polarized(a, c, in, r, error) : run_dense(a, c, in, r, error)))
     return fail(error);
   if (a.has("--wires") && !match_wires(a, c, in, r, error)) return fail(error);
   if (!write_match_outputs(a, c, in, r, error)) return fail(error);
+  return 0;
+}
+
+// The rectified images and rig of a calibrated rig's raw images, into --out.
+int cmd_rectify(const std::vector<std::string>& args) {
+  arguments a(
+      "rectify",
+      "Rectify a calibrated rig's raw images (two cameras, or the L-shaped three) and write "
+      "them, with the\nrectified rig, into --out: left.png, right.png (top.png) and "
+      "rig.json.");
+  a.add_text("--rig", "FILE",
+             "the rig's calibration (tristereo rig JSON, scene.json or Middlebury's calib.txt); "
+             "required");
+  a.add_text("--base", "FILE",
+             "the base camera's raw image (8- or 16-bit PNG, PGM, PPM); required");
+  a.add_text("--right", "FILE", "the right camera's raw image; required");
+  a.add_text("--top", "FILE", "the top camera's raw image (an L rig)");
+  a.add_text("--out", "DIR", "folder for the outputs, created if missing; required");
+  a.add_number("--alpha", -1, 1,
+               "zoom: 0 keeps only pixels that see the scene, 1 every raw pixel (OpenCV's alpha); "
+               "-1: no zoom",
+               "-1");
+  a.add_number("--max-residual", 0, 10,
+               "largest angle in degrees of the top baseline from perpendicular to the right one",
+               "0.5");
+  a.set_footer(
+      "The images keep their sample depth; pixels that see nothing are 0. The summary line "
+      "gives the rectified\nfocal length, the baselines and the top camera's residual angle.");
+  std::string error;
+  int rc = 0;
+  if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
+  for (const char* required : {"--rig", "--base", "--right", "--out"})
+    if (!a.has(required)) return fail(std::string("missing ") + required);
+  camera_rig rig;
+  if (!load_rig(a.get("--rig"), rig, error))
+    return fail("cannot read '" + a.get("--rig") + "': " + error);
+  const bool top = a.has("--top");
+  if (top && !rig.has_top)
+    return fail("--top needs a rig with a top camera, and '" + a.get("--rig") + "' has none");
+  if (!top) rig.has_top = false;
+  rectification_parameters p;
+  p.alpha = a.get_double("--alpha", -1);
+  p.max_residual_degrees = a.get_double("--max-residual", 0.5);
+  rectification r;
+  if (status s = rectify(rig, p, r); !s)
+    return fail("--rig '" + a.get("--rig") + "': " + s.message());
+  const std::string out_dir = a.get("--out");
+  const char* options[3] = {"--base", "--right", "--top"};
+  const char* names[3] = {"left.png", "right.png", "top.png"};
+  outputs out;
+  std::string wrote;
+  for (int k = 0; k < (top ? 3 : 2); ++k) {
+    decoded raw;
+    if (status s = load_image(a.get(options[k]), raw); !s)
+      return fail("cannot read '" + a.get(options[k]) + "': " + s.message());
+    const std::string path = out_dir + "/" + names[k];
+    if (raw.bits == 16) {
+      image<std::uint16_t> rectified;
+      if (status s = rectify_image(rig, r, k, raw.grey.view(), rectified); !s)
+        return fail(std::string(options[k]) + ": " + s.message());
+      out.add(path, encode_png16(rectified.view()));
+    } else {
+      image<std::uint8_t> grey(raw.grey.width(), raw.grey.height()), rectified;
+      for (int y = 0; y < grey.height(); ++y)
+        for (int x = 0; x < grey.width(); ++x)
+          grey(x, y) = static_cast<std::uint8_t>(raw.grey(x, y));
+      if (status s = rectify_image(rig, r, k, grey.view(), rectified); !s)
+        return fail(std::string(options[k]) + ": " + s.message());
+      std::vector<std::uint8_t> rows;  // encode_png takes packed rows
+      for (int y = 0; y < rectified.height(); ++y)
+        rows.insert(rows.end(), rectified.view().row(y),
+                    rectified.view().row(y) + rectified.width());
+      out.add(path, encode_png(rows.data(), rectified.width(), rectified.height(), 1));
+    }
+    wrote += (k ? ", " : "") + path;
+  }
+  if (!top) r.rectified.has_top = false;
+  out.add(out_dir + "/rig.json", rig_json(r.rectified));
+  if (!make_folders(out_dir))
+    return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));
+  if (!out.commit(error)) return fail(error);
+  const camera_model& b = r.rectified.base;
+  char line[256];
+  std::snprintf(line, sizeof line, "f %.2f px, principal point (%.2f, %.2f), baseline %.4f m", b.fx,
+                b.cx, b.cy, -r.rectified.right.translation[0]);
+  std::string summary = line;
+  if (top) {
+    std::snprintf(line, sizeof line, ", vertical %.4f m (residual %.3f degrees)",
+                  r.rectified.top.translation[1], r.residual_degrees);
+    summary += line;
+  }
+  std::printf("tristereo rectify: %dx%d, %s; wrote %s and %s/rig.json\n", b.width, b.height,
+              summary.c_str(), wrote.c_str(), out_dir.c_str());
   return 0;
 }
 
@@ -848,16 +976,6 @@ std::string default_demo_scene() {
   return std::string();
 }
 
-// mkdir -p; false (errno set) when a part cannot be made or is not a folder.
-bool make_folders(const std::string& path) {
-  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
-    const std::string part = path.substr(0, slash);
-    if (!part.empty() && !is_dir(part) && ::mkdir(part.c_str(), 0777) != 0 && errno != EEXIST)
-      return false;
-    if (slash == std::string::npos) return is_dir(path);
-  }
-}
-
 // The scene folder and the output folder (no trailing slash), which must differ.
 bool demo_folders(const arguments& a, std::string& folder, std::string& out_dir,
                   std::string& error) {
@@ -976,6 +1094,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "match") return cmd_match(args);
   if (command == "eval") return cmd_eval(args);
+  if (command == "rectify") return cmd_rectify(args);
   if (command == "demo") return cmd_demo(args);
 #if TRISTEREO_WITH_RENDER
   if (command == "scene") return tristereo::tool::cmd_scene(args);
@@ -987,9 +1106,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::string near;
-  for (const char* known : {"match", "eval", "scene", "demo", "--help", "--version"})
+  for (const char* known : {"match", "eval", "rectify", "scene", "demo", "--help", "--version"})
     if (edit_distance(command, known) <= 2) near = known;
   return fail(
-      "unknown command '" + command + "': use match, eval, scene or demo" +
+      "unknown command '" + command + "': use match, eval, rectify, scene or demo" +
       (near.empty() ? std::string(" (try tristereo --help)") : " (did you mean " + near + "?)"));
 }

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 #include <tristereo/geometry/reprojection.hpp>
+#include <tristereo/stages/remap.hpp>
 
 #include "image_io.hpp"
 
@@ -249,13 +250,18 @@ std::string depth_png_mm(image_view<const float> disparity, const stereo_geometr
 }
 
 std::string point_cloud_ply(image_view<const float> disparity, image_view<const std::uint8_t> base,
-                            const stereo_geometry& g) {
+                            const stereo_geometry& g, const double* rotation) {
   std::string body;
   long count = 0;
   for (int y = 0; y < disparity.height; ++y)
     for (int x = 0; x < disparity.width; ++x) {
       double p[3];
       if (!reproject(g, x, y, disparity(x, y), p)) continue;
+      if (rotation != nullptr) {
+        const double q[3] = {p[0], p[1], p[2]};
+        for (int i = 0; i < 3; ++i)
+          p[i] = rotation[3 * i] * q[0] + rotation[3 * i + 1] * q[1] + rotation[3 * i + 2] * q[2];
+      }
       for (double v : p) {
         const float f = static_cast<float>(v);
         std::uint32_t bits;
@@ -271,6 +277,36 @@ std::string point_cloud_ply(image_view<const float> disparity, image_view<const 
          "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar intensity\n"
          "end_header\n" +
          body;
+}
+
+namespace {
+
+template <class T>
+status rectify_with_map(const camera_rig& raw, const rectification& r, int k,
+                        image_view<const T> src, image<T>& dst) {
+  const camera_model& cam = k == 0 ? raw.base : k == 1 ? raw.right : raw.top;
+  const camera_model& rect = k == 0   ? r.rectified.base
+                             : k == 1 ? r.rectified.right
+                                      : r.rectified.top;
+  if (src.width != cam.width || src.height != cam.height)
+    return {errc::size_mismatch, "an image differs in size from its camera in the rig"};
+  image<std::int16_t> xy(2 * rect.width, rect.height);
+  image<std::uint16_t> fraction(rect.width, rect.height);
+  if (status s = dst.resize(rect.width, rect.height); !s) return s;
+  if (status s = rectification_map(cam, r.rotation[k], rect, xy.view(), fraction.view()); !s)
+    return s;
+  return remap<T>(src, xy.view(), fraction.view(), dst.view());
+}
+
+}  // namespace
+
+status rectify_image(const camera_rig& raw, const rectification& r, int k,
+                     image_view<const std::uint8_t> src, image<std::uint8_t>& dst) {
+  return rectify_with_map(raw, r, k, src, dst);
+}
+status rectify_image(const camera_rig& raw, const rectification& r, int k,
+                     image_view<const std::uint16_t> src, image<std::uint16_t>& dst) {
+  return rectify_with_map(raw, r, k, src, dst);
 }
 
 }  // namespace tool

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <tristereo/core/image.hpp>
+#include <tristereo/geometry/rectification.hpp>
 #include <tristereo/geometry/rig.hpp>
 
 namespace tristereo {
@@ -23,10 +24,17 @@ std::string rig_json(const camera_rig& rig);
 // where there is none and beyond 65.535 m.
 std::string depth_png_mm(image_view<const float> disparity, const stereo_geometry& g);
 
-// The valid pixels of disparity as points in the base camera's frame (metres), a binary
-// little-endian PLY with x, y, z (float) and the base image's intensity (uchar).
+// The valid pixels of disparity as points (metres), a binary little-endian PLY with x, y, z
+// (float) and the base image's intensity (uchar): in the rectified base camera's frame, or
+// turned by rotation (row-major, rectified -> raw base frame) where it is given.
 std::string point_cloud_ply(image_view<const float> disparity, image_view<const std::uint8_t> base,
-                            const stereo_geometry& g);
+                            const stereo_geometry& g, const double* rotation = nullptr);
+
+// Camera k's image (k: 0 base, 1 right, 2 top) through its rectification map.
+status rectify_image(const camera_rig& raw, const rectification& r, int k,
+                     image_view<const std::uint8_t> src, image<std::uint8_t>& dst);
+status rectify_image(const camera_rig& raw, const rectification& r, int k,
+                     image_view<const std::uint16_t> src, image<std::uint16_t>& dst);
 
 }  // namespace tool
 }  // namespace tristereo

@@ -16,7 +16,6 @@
 
 #include "../core/config.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,19 +44,84 @@ struct rectification {
 
 namespace detail {
 
-using mat3 = Eigen::Matrix3d;
-using vec3 = Eigen::Vector3d;
+// 3-vectors and 3x3 matrices, the few operations rectification needs (plain doubles: Eigen's
+// fixed-size code trips GCC 12's -Wuninitialized at -Og with AVX-512).
+struct vec3 {
+  double v[3] = {0, 0, 0};
+  vec3() = default;
+  vec3(double a, double b, double c) : v{a, b, c} {}
+  double x() const { return v[0]; }
+  double y() const { return v[1]; }
+  double z() const { return v[2]; }
+  double operator[](int i) const { return v[i]; }
+  vec3 operator+(const vec3& o) const { return {v[0] + o.v[0], v[1] + o.v[1], v[2] + o.v[2]}; }
+  vec3 operator-(const vec3& o) const { return {v[0] - o.v[0], v[1] - o.v[1], v[2] - o.v[2]}; }
+  vec3 operator-() const { return {-v[0], -v[1], -v[2]}; }
+  vec3 operator*(double s) const { return {v[0] * s, v[1] * s, v[2] * s}; }
+  vec3& operator+=(const vec3& o) { return *this = *this + o; }
+  double dot(const vec3& o) const { return v[0] * o.v[0] + v[1] * o.v[1] + v[2] * o.v[2]; }
+  vec3 cross(const vec3& o) const {
+    return {v[1] * o.v[2] - v[2] * o.v[1], v[2] * o.v[0] - v[0] * o.v[2],
+            v[0] * o.v[1] - v[1] * o.v[0]};
+  }
+  double norm() const { return std::sqrt(dot(*this)); }
+  vec3 normalized() const { return *this * (1 / norm()); }
+};
+
+struct mat3 {
+  double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  double operator()(int i, int j) const { return m[i][j]; }
+  vec3 row(int i) const { return {m[i][0], m[i][1], m[i][2]}; }
+  vec3 col(int j) const { return {m[0][j], m[1][j], m[2][j]}; }
+  void set_row(int i, const vec3& r) {
+    for (int j = 0; j < 3; ++j) m[i][j] = r[j];
+  }
+  mat3 transpose() const {
+    mat3 t;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) t.m[i][j] = m[j][i];
+    return t;
+  }
+  vec3 operator*(const vec3& x) const { return {row(0).dot(x), row(1).dot(x), row(2).dot(x)}; }
+  mat3 operator*(const mat3& o) const {
+    mat3 p;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) p.m[i][j] = row(i).dot(o.col(j));
+    return p;
+  }
+};
+
+// The rotation by angle (radians) about the unit axis (Rodrigues' formula).
+inline mat3 rotation_about(const vec3& axis, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle), t = 1 - c;
+  const double x = axis.x(), y = axis.y(), z = axis.z();
+  mat3 r;
+  const double m[3][3] = {{t * x * x + c, t * x * y - s * z, t * x * z + s * y},
+                          {t * x * y + s * z, t * y * y + c, t * y * z - s * x},
+                          {t * x * z - s * y, t * y * z + s * x, t * z * z + c}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.m[i][j] = m[i][j];
+  return r;
+}
+
+// A rotation's angle (radians, below pi) and unit axis; any axis for no rotation.
+inline void angle_axis(const mat3& r, double& angle, vec3& axis) {
+  const double cosine = std::max(-1.0, std::min(1.0, 0.5 * (r(0, 0) + r(1, 1) + r(2, 2) - 1)));
+  angle = std::acos(cosine);
+  const vec3 w(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  axis = w.norm() > 0 ? w.normalized() : vec3(1, 0, 0);
+}
 
 inline mat3 rotation_of(const camera_model& c) {
   mat3 r;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = c.rotation[3 * i + j];
+    for (int j = 0; j < 3; ++j) r.m[i][j] = c.rotation[3 * i + j];
   return r;
 }
 
 // The camera's centre in the base camera's frame: R C + t = 0.
 inline vec3 centre_of(const camera_model& c) {
-  return -rotation_of(c).transpose() * vec3(c.translation[0], c.translation[1], c.translation[2]);
+  return -(rotation_of(c).transpose() * vec3(c.translation[0], c.translation[1], c.translation[2]));
 }
 
 // A normalized ray (x, y, 1) of the camera to its raw pixel, through OpenCV's distortion model.
@@ -113,32 +177,33 @@ inline status rectify(const camera_rig& raw, const rectification_parameters& p,
     return {errc::bad_parameter, "alpha must be at most 1 and max_residual_degrees non-negative"};
   const camera_model* cams[3] = {&raw.base, &raw.right, &raw.top};
   const int n = raw.has_top ? 3 : 2;
-  vec3 forward = vec3::Zero();  // the cameras' mean viewing direction, in the base frame
+  vec3 forward;  // the cameras' mean viewing direction, in the base frame
   for (int i = 0; i < n; ++i) forward += detail::rotation_of(*cams[i]).transpose().col(2);
   mat3 rect;  // base frame -> rectified frame
   out.residual_degrees = 0;
   if (!raw.has_top) {
     // Bouguet's (OpenCV's stereoRectify): each camera turns half the relative rotation, then
     // both the least rotation that puts the baseline on x
-    const Eigen::AngleAxisd relative(detail::rotation_of(raw.right));
-    const mat3 half =
-        Eigen::AngleAxisd(-0.5 * relative.angle(), relative.axis()).toRotationMatrix();
+    double angle = 0;
+    vec3 axis;
+    detail::angle_axis(detail::rotation_of(raw.right), angle, axis);
+    if (!(angle < 60 * 3.14159265358979323846 / 180))
+      return {errc::bad_parameter, "the cameras look more than 60 degrees apart"};
+    const mat3 half = detail::rotation_about(axis, -0.5 * angle);
     const vec3 t =
         half * vec3(raw.right.translation[0], raw.right.translation[1], raw.right.translation[2]);
-    const vec3 axis(t.x() > 0 ? 1 : -1, 0, 0);
-    vec3 turn = t.cross(axis);
-    const double turn_norm = turn.norm();
-    mat3 align = mat3::Identity();
-    if (turn_norm > 0)
-      align =
-          Eigen::AngleAxisd(std::acos(std::min(1.0, std::fabs(t.x()) / t.norm())), turn / turn_norm)
-              .toRotationMatrix();
+    const vec3 target(t.x() > 0 ? 1 : -1, 0, 0);
+    const vec3 turn = t.cross(target);
+    mat3 align;
+    if (turn.norm() > 0)
+      align = detail::rotation_about(turn.normalized(),
+                                     std::acos(std::min(1.0, std::fabs(t.x()) / t.norm())));
     rect = align * half.transpose();
   } else {
     // x along the base-right baseline, y the top baseline's part perpendicular to it
     const vec3 e1 = detail::centre_of(raw.right).normalized();
     const vec3 down = -detail::centre_of(raw.top);  // from the top camera to the base
-    const vec3 e2 = (down - down.dot(e1) * e1).normalized();
+    const vec3 e2 = (down - e1 * down.dot(e1)).normalized();
     const vec3 e3 = e1.cross(e2);
     if (!(e3.dot(forward) > 0))
       return {errc::bad_parameter,
@@ -149,9 +214,9 @@ inline status rectify(const camera_rig& raw, const rectification_parameters& p,
       return {errc::bad_parameter,
               "the top camera's baseline is further from perpendicular to the right one's than "
               "max_residual_degrees"};
-    rect.row(0) = e1.transpose();
-    rect.row(1) = e2.transpose();
-    rect.row(2) = e3.transpose();
+    rect.set_row(0, e1);
+    rect.set_row(1, e2);
+    rect.set_row(2, e3);
   }
   if (!(rect.row(2).dot(forward) > 0) || !((rect * detail::centre_of(raw.right)).x() > 0))
     return {errc::bad_parameter, "the right camera must sit to the base camera's right"};
