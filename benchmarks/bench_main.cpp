@@ -94,6 +94,102 @@ void opencv_e2e(benchmark::State& state, size2 s, int n, tool::sgbm_mode mode, i
 
 using bench::median;
 
+// Rectification maps of a raw pair at size s (rotations up to 3 degrees, unequal pinholes, k1 =
+// -0.25, as tests/middlebury_test.cpp's), made once per size.
+struct remap_case {
+  camera_rig rig;
+  rectification r;
+  image<std::int16_t> xy;
+  image<std::uint16_t> fraction;
+};
+
+const remap_case& remap_case_of(size2 s) {
+  static std::map<std::pair<int, int>, std::unique_ptr<remap_case>> cases;
+  auto& c = cases[{s.w, s.h}];
+  if (c) return *c;
+  c = std::make_unique<remap_case>();
+  camera_rig& rig = c->rig;
+  const double scale = s.w / 450.0;  // the test's pinholes, for 450 px wide images
+  camera_model* cams[2] = {&rig.base, &rig.right};
+  const double f[2][2] = {{430, 432}, {425, 428}}, cc[2][2] = {{227, 186}, {221, 190.5}};
+  const double k[2][5] = {{-0.25, 0.05, 0.0005, -0.0004, 0}, {-0.25, 0.07, -0.0006, 0.0003, 0}};
+  for (int i = 0; i < 2; ++i) {
+    cams[i]->width = s.w;
+    cams[i]->height = s.h;
+    cams[i]->fx = f[i][0] * scale;
+    cams[i]->fy = f[i][1] * scale;
+    cams[i]->cx = cc[i][0] * scale;
+    cams[i]->cy = cc[i][1] * s.h / 375.0;
+    for (int j = 0; j < 5; ++j) cams[i]->distortion[j] = k[i][j];
+  }
+  // Ry(3 degrees) Rx(-1.5 degrees), the right camera 0.1 m to the right
+  const double a = -1.5 * 3.14159265358979323846 / 180, b = 3 * 3.14159265358979323846 / 180;
+  const double r[9] = {std::cos(b),
+                       std::sin(b) * std::sin(a),
+                       std::sin(b) * std::cos(a),
+                       0,
+                       std::cos(a),
+                       -std::sin(a),
+                       -std::sin(b),
+                       std::cos(b) * std::sin(a),
+                       std::cos(b) * std::cos(a)};
+  for (int i = 0; i < 9; ++i) rig.right.rotation[i] = r[i];
+  for (int i = 0; i < 3; ++i) rig.right.translation[i] = -r[3 * i] * 0.1;
+  rectify(rig, rectification_parameters{}, c->r);
+  c->xy = image<std::int16_t>(2 * s.w, s.h);
+  c->fraction = image<std::uint16_t>(s.w, s.h);
+  rectification_map(rig.base, c->r.rotation[0], c->r.rectified.base, c->xy.view(),
+                    c->fraction.view());
+  return *c;
+}
+
+// The remap stage on the base camera's map. Counters, where OpenCV is built in: the largest
+// difference from cv::remap on the same maps (grey levels), and how far this rig's maps lie
+// from stereoRectify + initUndistortRectifyMap's (RMS in px over the pixels both see).
+void tristereo_remap(benchmark::State& state, size2 s) {
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  const remap_case& c = remap_case_of(s);
+  const image_view<const std::uint8_t> src(p.left.data, s.w, s.h, p.left.stride);
+  image<std::uint8_t> out(s.w, s.h);
+  for (auto _ : state) remap<std::uint8_t>(src, c.xy.view(), c.fraction.view(), out.view());
+  state.counters["Mpx/s"] =
+      benchmark::Counter(double(s.w) * s.h * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  image<std::uint8_t> theirs(s.w, s.h);
+  if (!tool::opencv_remap(src, c.xy.view(), c.fraction.view(), theirs.view())) return;
+  int largest = 0;
+  for (int y = 0; y < s.h; ++y)
+    for (int x = 0; x < s.w; ++x) largest = std::max(largest, std::abs(out(x, y) - theirs(x, y)));
+  state.counters["opencv_max_diff"] = largest;
+  image<float> mx[2] = {image<float>(s.w, s.h), image<float>(s.w, s.h)},
+               my[2] = {image<float>(s.w, s.h), image<float>(s.w, s.h)};
+  image_view<float> vx[2] = {mx[0].view(), mx[1].view()}, vy[2] = {my[0].view(), my[1].view()};
+  tool::opencv_rectification_maps(c.rig, vx, vy);
+  const camera_model* raw[2] = {&c.rig.base, &c.rig.right};
+  const camera_model* rect[2] = {&c.r.rectified.base, &c.r.rectified.right};
+  double sum = 0;
+  long count = 0;
+  for (int k = 0; k < 2; ++k)
+    for (int y = 0; y < s.h; ++y)
+      for (int x = 0; x < s.w; ++x) {
+        double u, v;
+        if (!raw_position(*raw[k], c.r.rotation[k], *rect[k], x, y, u, v)) continue;
+        if (u < 0 || v < 0 || u > s.w - 1 || v > s.h - 1) continue;
+        sum += (u - mx[k](x, y)) * (u - mx[k](x, y)) + (v - my[k](x, y)) * (v - my[k](x, y));
+        ++count;
+      }
+  state.counters["opencv_map_rms_px"] = std::sqrt(sum / std::max(1L, count));
+}
+
+void opencv_remap_bench(benchmark::State& state, size2 s) {
+  const auto& p = bench::pair_of_size(s.w, s.h);
+  const remap_case& c = remap_case_of(s);
+  const image_view<const std::uint8_t> src(p.left.data, s.w, s.h, p.left.stride);
+  image<std::uint8_t> out(s.w, s.h);
+  for (auto _ : state) tool::opencv_remap(src, c.xy.view(), c.fraction.view(), out.view());
+  state.counters["Mpx/s"] =
+      benchmark::Counter(double(s.w) * s.h * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 // The default pipeline (8 paths, one level) and MODE_SGBM frame by frame in turn, so that both
 // see the same moments of a shared, noisy host: the time of a benchmark run elsewhere drifts by
 // a fifth between minutes here, which a ratio of two separate benchmarks inherits. Counters:
@@ -456,6 +552,16 @@ int main(int argc, char** argv) {
               ->UseManualTime();
         }
       }
+  for (const auto& s : sizes) {
+    const std::string size = std::to_string(s.w) + "x" + std::to_string(s.h);
+    benchmark::RegisterBenchmark(("remap/tristereo/" + size).c_str(), tristereo_remap, s)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    if (tool::opencv_available())
+      benchmark::RegisterBenchmark(("remap/opencv/" + size).c_str(), opencv_remap_bench, s)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+  }
 #define TRISTEREO_BENCH_REGISTER(arch)                                   \
   if (tristereo::simd::cpu_supports<TRISTEREO_BENCH_ARCH_TYPE_##arch>()) \
     register_stage_benchmarks_##arch();

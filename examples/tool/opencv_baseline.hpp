@@ -6,6 +6,7 @@
 #include <string>
 
 #include <tristereo/core/image.hpp>
+#include <tristereo/geometry/rig.hpp>
 
 namespace tristereo {
 namespace tool {
@@ -21,6 +22,14 @@ struct opencv_result {
 bool opencv_sgbm(image_view<const std::uint8_t> left, image_view<const std::uint8_t> right,
                  int disparities, image_view<float> out, opencv_result& result,
                  sgbm_mode mode = sgbm_mode::sgbm, int threads = 1, int min_disparity = 0);
+// cv::remap (INTER_LINEAR, BORDER_CONSTANT 0) on the remap stage's fixed-point maps.
+bool opencv_remap(image_view<const std::uint8_t> src, image_view<const std::int16_t> xy,
+                  image_view<const std::uint16_t> fraction, image_view<std::uint8_t> dst);
+// OpenCV's stereoRectify (CALIB_ZERO_DISPARITY, alpha -1) and initUndistortRectifyMap (float)
+// for the rig's two cameras: the raw position of every rectified pixel, camera k's in
+// map_x[k], map_y[k] (the rig's size).
+bool opencv_rectification_maps(const camera_rig& rig, image_view<float> (&map_x)[2],
+                               image_view<float> (&map_y)[2]);
 bool opencv_available();
 std::string opencv_version();
 

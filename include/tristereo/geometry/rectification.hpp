@@ -9,9 +9,9 @@
 // the top camera down to the base; the top baseline's angle from y (its residual, zero for a
 // perpendicular rig) leaves the top partner of disparity d (residual slope x ratio x d) px off
 // the column, and rigs above max_residual_degrees are refused. The focal length is OpenCV's (the
-// smallest fy, less where k1 < 0), the principal point centres the mean of each camera's four
-// rectified corners (averaged over the cameras), and alpha (OpenCV's) then zooms between 0 (only
-// pixels that see the scene) and 1 (every raw pixel kept).
+// mean fy), the principal point centres the mean of each camera's four rectified corners
+// (averaged over the cameras), and alpha (OpenCV's) then zooms between 0 (only pixels that see
+// the scene) and 1 (every raw pixel kept).
 #pragma once
 
 #include "../core/config.hpp"
@@ -223,14 +223,11 @@ inline status rectify(const camera_rig& raw, const rectification_parameters& p,
   mat3 to_rect[3];
   for (int i = 0; i < n; ++i) to_rect[i] = rect * detail::rotation_of(*cams[i]).transpose();
 
-  // OpenCV's pinhole: the smallest fy (less where k1 < 0 bends the corners in), and the
-  // principal point that centres the mean of each camera's four corners, averaged
+  // OpenCV's pinhole (4.x): the mean fy, and the principal point that centres the mean of each
+  // camera's four rectified corners, averaged over the cameras
   const int w = raw.base.width, h = raw.base.height;
-  double f = 1e300;
-  for (int i = 0; i < n; ++i) {
-    const double k1 = cams[i]->distortion[0], fy = cams[i]->fy;
-    f = std::min(f, k1 < 0 ? fy * (1 + k1 * (double(w) * w + double(h) * h) / (4 * fy * fy)) : fy);
-  }
+  double f = 0;
+  for (int i = 0; i < n; ++i) f += cams[i]->fy / n;
   double cx = 0, cy = 0;
   for (int i = 0; i < n; ++i) {
     double mean_u = 0, mean_v = 0;
