@@ -36,6 +36,7 @@ status remap(image_view<const T> src, image_view<const std::int16_t> map_xy,
       map_fraction.stride < map_fraction.width)
     return {errc::bad_stride, "stride smaller than the width"};
   constexpr int one = 1 << remap_fraction_bits, mask = one - 1;
+  constexpr std::uint32_t half = 1u << (2 * remap_fraction_bits - 1);
   const int w = src.width, h = src.height;
   for (int v = 0; v < dst.height; ++v) {
     const std::int16_t* m = map_xy.row(v);
@@ -43,9 +44,11 @@ status remap(image_view<const T> src, image_view<const std::int16_t> map_xy,
     T* out = dst.row(v);
     for (int u = 0; u < dst.width; ++u) {
       const int x = m[2 * u], y = m[2 * u + 1];
-      const int fx = a[u] & mask, fy = (a[u] >> remap_fraction_bits) & mask;
+      const std::uint32_t fx = a[u] & mask, fy = (a[u] >> remap_fraction_bits) & mask;
       std::uint32_t p00, p01, p10, p11;
-      if (x >= 0 && y >= 0 && x + 1 < w && y + 1 < h) {  // the interior: four samples
+      // the interior, where all four samples exist (one unsigned compare per axis)
+      if (static_cast<unsigned>(x) < static_cast<unsigned>(w - 1) &&
+          static_cast<unsigned>(y) < static_cast<unsigned>(h - 1)) {
         const T* r0 = src.row(y) + x;
         const T* r1 = r0 + src.stride;
         p00 = r0[0];
@@ -61,10 +64,9 @@ status remap(image_view<const T> src, image_view<const std::int16_t> map_xy,
         p10 = at(x, y + 1);
         p11 = at(x + 1, y + 1);
       }
-      const std::uint32_t sum = (one - fx) * (one - fy) * p00 + fx * (one - fy) * p01 +
-                                (one - fx) * fy * p10 + fx * fy * p11;
-      out[u] = static_cast<T>((sum + (1u << (2 * remap_fraction_bits - 1))) >>
-                              (2 * remap_fraction_bits));
+      // interpolated along x in each row, then along y: the same sum as the four weights
+      const std::uint32_t top = (one - fx) * p00 + fx * p01, bottom = (one - fx) * p10 + fx * p11;
+      out[u] = static_cast<T>(((one - fy) * top + fy * bottom + half) >> (2 * remap_fraction_bits));
     }
   }
   return {};
