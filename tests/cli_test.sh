@@ -368,9 +368,54 @@ expect_error "rig JSON with a zero focal length" "the right camera's focal lengt
 printf '{"format": "tristereo-rig", "cameras": {"base": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187}, "right": {"width": 450, "height": 375, "fx": 400, "fy": 400, "cx": 224.5, "cy": 187, "R": [[1, 0, 0], [0, 1, 0.1], [0, 0, 1]], "t": [-0.1, 0, 0]}}}' >"$work/rig_skew.json"
 expect_error "rig JSON with a non-orthonormal rotation" "rotation is not orthonormal" "${match[@]}" --rig "$work/rig_skew.json"
 
+sed 's/cam1=\[400 0 237;/cam1=[400 0 224.5;/; s/doffs=12.5/doffs=0/' "$work/calib.txt" >"$work/calib_zero.txt"
+# the same rectified rig in KITTI's calib_cam_to_cam.txt (camera 02 beside the base, as KITTI's:
+# dropped without --top) and in OpenCV's YAML (two files, no image size): the same depth
+"$tool" match "${match[@]:1}" --rig "$work/calib_zero.txt" --depth "$work/depth_calib.pfm" --quiet 2>/dev/null
+cat >"$work/calib_cam_to_cam.txt" <<'KITTI'
+calib_time: 09-Jan-2012 13:57:47
+corner_dist: 9.950000e-02
+S_00: 4.500000e+02 3.750000e+02
+K_00: 4.000000e+02 0.000000e+00 2.245000e+02 0.000000e+00 4.000000e+02 1.870000e+02 0.000000e+00 0.000000e+00 1.000000e+00
+D_00: 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00
+R_00: 1.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00
+T_00: 0.000000e+00 0.000000e+00 0.000000e+00
+S_01: 4.500000e+02 3.750000e+02
+K_01: 4.000000e+02 0.000000e+00 2.245000e+02 0.000000e+00 4.000000e+02 1.870000e+02 0.000000e+00 0.000000e+00 1.000000e+00
+D_01: 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00
+R_01: 1.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00
+T_01: -1.600000e-01 0.000000e+00 0.000000e+00
+S_02: 4.500000e+02 3.750000e+02
+K_02: 4.000000e+02 0.000000e+00 2.245000e+02 0.000000e+00 4.000000e+02 1.870000e+02 0.000000e+00 0.000000e+00 1.000000e+00
+D_02: 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00
+R_02: 1.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00
+T_02: 6.000000e-02 0.000000e+00 0.000000e+00
+KITTI
+if "$tool" match "${match[@]:1}" --rig "$work/calib_cam_to_cam.txt" --depth "$work/depth_kitti.pfm" --quiet 2>"$work/stderr" &&
+   cmp -s "$work/depth_calib.pfm" "$work/depth_kitti.pfm"; then
+  echo "ok: KITTI's calib_cam_to_cam.txt gives calib.txt's depth"
+else
+  fail "KITTI calib_cam_to_cam.txt: $(cat "$work/stderr")"
+fi
+expect_error "KITTI camera 02 as a top camera beside the base" "within 30 degrees" "${match[@]}" --top "$cones/left.png" --rig "$work/calib_cam_to_cam.txt"
+opencv_matrix() {  # NAME ROWS COLS VALUES...
+  local name=$1 rows=$2 cols=$3; shift 3
+  printf '%s: !!opencv-matrix\n   rows: %s\n   cols: %s\n   dt: d\n   data: [ %s ]\n' "$name" "$rows" "$cols" "$(echo "$@" | sed 's/ /, /g')"
+}
+{ printf '%%YAML:1.0\n---\n'; opencv_matrix M1 3 3 400 0 224.5 0 400 187 0 0 1; opencv_matrix D1 1 5 0 0 0 0 0
+  opencv_matrix M2 3 3 400 0 224.5 0 400 187 0 0 1; opencv_matrix D2 1 5 0 0 0 0 0; } >"$work/intrinsics.yml"
+{ printf '%%YAML:1.0\n---\n'; opencv_matrix R 3 3 1 0 0 0 1 0 0 0 1; opencv_matrix T 3 1 -0.16 0 0; } >"$work/extrinsics.yml"
+if "$tool" match "${match[@]:1}" --rig "$work/intrinsics.yml,$work/extrinsics.yml" --depth "$work/depth_opencv.pfm" --quiet 2>"$work/stderr"; then
+  cmp -s "$work/depth_calib.pfm" "$work/depth_opencv.pfm" && echo "ok: OpenCV's intrinsics.yml,extrinsics.yml give calib.txt's depth" \
+    || fail "OpenCV YAML rig: another depth"
+elif grep -q "built without OpenCV" "$work/stderr"; then
+  echo "ok: without OpenCV, an OpenCV YAML rig is refused: $(cat "$work/stderr")"
+else
+  fail "OpenCV YAML rig: $(cat "$work/stderr")"
+fi
+
 # rectify: a rectified rig's images come back unchanged; an unrectified one's, matched through
 # `match --rig` on the raw images, give the disparities of matching `rectify`'s outputs
-sed 's/cam1=\[400 0 237;/cam1=[400 0 224.5;/; s/doffs=12.5/doffs=0/' "$work/calib.txt" >"$work/calib_zero.txt"
 if "$tool" rectify --rig "$work/calib_zero.txt" --base "$cones/left.png" --right "$cones/right.png" --out "$work/rectified" >"$work/stdout" 2>"$work/stderr"; then
   python3 - "$work" "$cones" <<'PY' && echo "ok: rectify of a rectified rig returns its images" || fail "rectify of a rectified rig changed the images or its rig"
 import json, sys, zlib, struct

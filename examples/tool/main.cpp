@@ -434,7 +434,8 @@ bool load_match_rig(const arguments& a, match_config& c, match_images& in, match
                     std::string& error) {
   const std::string path = a.get("--rig");
   camera_rig rig;
-  if (!load_rig(path, rig, error)) return refuse(error, "cannot read '" + path + "': " + error);
+  if (!load_rig(path, rig, error, c.cameras == 3, in.width, in.height))
+    return refuse(error, "cannot read '" + path + "': " + error);
   if (rig.base.width != in.width || rig.base.height != in.height)
     return refuse(error, "--rig is for " + size_text(rig.base.width, rig.base.height) +
                              " images but the images are " + size_text(in.width, in.height));
@@ -643,13 +644,17 @@ int cmd_rectify(const std::vector<std::string>& args) {
   if (!a.parse(args, rc, error)) return rc ? fail(error) : rc;
   for (const char* required : {"--rig", "--base", "--right", "--out"})
     if (!a.has(required)) return fail(std::string("missing ") + required);
-  camera_rig rig;
-  if (!load_rig(a.get("--rig"), rig, error))
-    return fail("cannot read '" + a.get("--rig") + "': " + error);
   const bool top = a.has("--top");
+  const char* options[3] = {"--base", "--right", "--top"};
+  decoded raw[3];
+  for (int k = 0; k < (top ? 3 : 2); ++k)
+    if (status s = load_image(a.get(options[k]), raw[k]); !s)
+      return fail("cannot read '" + a.get(options[k]) + "': " + s.message());
+  camera_rig rig;
+  if (!load_rig(a.get("--rig"), rig, error, top, raw[0].grey.width(), raw[0].grey.height()))
+    return fail("cannot read '" + a.get("--rig") + "': " + error);
   if (top && !rig.has_top)
     return fail("--top needs a rig with a top camera, and '" + a.get("--rig") + "' has none");
-  if (!top) rig.has_top = false;
   rectification_parameters p;
   p.alpha = a.get_double("--alpha", -1);
   p.max_residual_degrees = a.get_double("--max-residual", 0.5);
@@ -657,25 +662,21 @@ int cmd_rectify(const std::vector<std::string>& args) {
   if (status s = rectify(rig, p, r); !s)
     return fail("--rig '" + a.get("--rig") + "': " + s.message());
   const std::string out_dir = a.get("--out");
-  const char* options[3] = {"--base", "--right", "--top"};
   const char* names[3] = {"left.png", "right.png", "top.png"};
   outputs out;
   std::string wrote;
   for (int k = 0; k < (top ? 3 : 2); ++k) {
-    decoded raw;
-    if (status s = load_image(a.get(options[k]), raw); !s)
-      return fail("cannot read '" + a.get(options[k]) + "': " + s.message());
     const std::string path = out_dir + "/" + names[k];
-    if (raw.bits == 16) {
+    if (raw[k].bits == 16) {
       image<std::uint16_t> rectified;
-      if (status s = rectify_image(rig, r, k, raw.grey.view(), rectified); !s)
+      if (status s = rectify_image(rig, r, k, raw[k].grey.view(), rectified); !s)
         return fail(std::string(options[k]) + ": " + s.message());
       out.add(path, encode_png16(rectified.view()));
     } else {
-      image<std::uint8_t> grey(raw.grey.width(), raw.grey.height()), rectified;
+      image<std::uint8_t> grey(raw[k].grey.width(), raw[k].grey.height()), rectified;
       for (int y = 0; y < grey.height(); ++y)
         for (int x = 0; x < grey.width(); ++x)
-          grey(x, y) = static_cast<std::uint8_t>(raw.grey(x, y));
+          grey(x, y) = static_cast<std::uint8_t>(raw[k].grey(x, y));
       if (status s = rectify_image(rig, r, k, grey.view(), rectified); !s)
         return fail(std::string(options[k]) + ": " + s.message());
       std::vector<std::uint8_t> rows;  // encode_png takes packed rows
@@ -686,7 +687,6 @@ int cmd_rectify(const std::vector<std::string>& args) {
     }
     wrote += (k ? ", " : "") + path;
   }
-  if (!top) r.rectified.has_top = false;
   out.add(out_dir + "/rig.json", rig_json(r.rectified));
   if (!make_folders(out_dir))
     return fail("cannot create the folder '" + out_dir + "': " + std::strerror(errno));

@@ -1,5 +1,6 @@
 #include "opencv_baseline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 
@@ -86,7 +87,79 @@ bool opencv_rectification_maps(const camera_rig& rig, image_view<float> (&map_x)
   }
   return true;
 }
+bool opencv_read_rig(const std::vector<std::string>& paths, int width, int height, camera_rig& rig,
+                     std::string& error) {
+  std::vector<cv::FileStorage> files;
+  try {
+    for (const std::string& p : paths) {
+      files.emplace_back(p, cv::FileStorage::READ);
+      if (!files.back().isOpened()) {
+        error = "OpenCV cannot read '" + p + "'";
+        return false;
+      }
+    }
+    // the first of the names any file holds
+    auto node = [&](std::initializer_list<const char*> names) {
+      for (const char* name : names)
+        for (auto& f : files)
+          if (!f[name].empty()) return f[name];
+      return cv::FileNode();
+    };
+    // at least least and at most most numbers of the first matrix found under names
+    auto matrix = [&](std::initializer_list<const char*> names, int least, int most, double* out) {
+      cv::Mat m;
+      const cv::FileNode n = node(names);
+      if (!n.empty()) n >> m;
+      if (m.empty() || static_cast<int>(m.total()) < least) return false;
+      m.convertTo(m, CV_64F);
+      const double* v = m.ptr<double>();
+      for (int i = 0; i < std::min(most, static_cast<int>(m.total())); ++i) out[i] = v[i];
+      return true;
+    };
+    double k[2][9], d[2][5] = {{0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}};
+    if (!matrix({"M1", "K1", "cameraMatrix1"}, 9, 9, k[0]) ||
+        !matrix({"M2", "K2", "cameraMatrix2"}, 9, 9, k[1]) ||
+        !matrix({"R", "R_12"}, 9, 9, rig.right.rotation) ||
+        !matrix({"T", "T_12"}, 3, 3, rig.right.translation)) {
+      error = "the OpenCV calibration needs M1 (or K1), M2 (or K2), R and T";
+      return false;
+    }
+    matrix({"D1", "distCoeffs1"}, 4, 5, d[0]);  // k1 k2 p1 p2 (k3); more are not modelled
+    matrix({"D2", "distCoeffs2"}, 4, 5, d[1]);
+    int size[2] = {width, height};
+    if (!node({"image_width"}).empty()) {
+      size[0] = static_cast<int>(node({"image_width"}));
+      size[1] = static_cast<int>(node({"image_height"}));
+    } else if (!node({"imageSize"}).empty()) {
+      std::vector<int> v;
+      node({"imageSize"}) >> v;
+      if (v.size() == 2) {
+        size[0] = v[0];
+        size[1] = v[1];
+      }
+    }
+    camera_model* cams[2] = {&rig.base, &rig.right};
+    for (int i = 0; i < 2; ++i) {
+      cams[i]->width = size[0];
+      cams[i]->height = size[1];
+      cams[i]->fx = k[i][0];
+      cams[i]->cx = k[i][2];
+      cams[i]->fy = k[i][4];
+      cams[i]->cy = k[i][5];
+      for (int j = 0; j < 5; ++j) cams[i]->distortion[j] = d[i][j];
+    }
+    rig.has_top = false;
+    return true;
+  } catch (const cv::Exception& e) {
+    error = std::string("OpenCV: ") + e.what();
+    return false;
+  }
+}
 #else
+bool opencv_read_rig(const std::vector<std::string>&, int, int, camera_rig&, std::string& error) {
+  error = "this tristereo was built without OpenCV, which reads OpenCV's YAML and XML";
+  return false;
+}
 bool opencv_remap(image_view<const std::uint8_t>, image_view<const std::int16_t>,
                   image_view<const std::uint16_t>, image_view<std::uint8_t>) {
   return false;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <tristereo/core/image.hpp>
 #include <tristereo/geometry/rig.hpp>
@@ -30,6 +31,11 @@ bool opencv_remap(image_view<const std::uint8_t> src, image_view<const std::int1
 // map_x[k], map_y[k] (the rig's size).
 bool opencv_rectification_maps(const camera_rig& rig, image_view<float> (&map_x)[2],
                                image_view<float> (&map_y)[2]);
+// A rig from OpenCV FileStorage files (YAML or XML), the keys of stereoCalibrate's outputs:
+// M1 or K1 or cameraMatrix1, D1 or distCoeffs1, the same with 2, R and T (camera 2 against 1), and
+// image_width/image_height or imageSize (else width and height). Without OpenCV: an error.
+bool opencv_read_rig(const std::vector<std::string>& paths, int width, int height, camera_rig& rig,
+                     std::string& error);
 bool opencv_available();
 std::string opencv_version();
 

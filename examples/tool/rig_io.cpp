@@ -8,12 +8,14 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <tristereo/geometry/reprojection.hpp>
 #include <tristereo/stages/remap.hpp>
 
 #include "image_io.hpp"
+#include "opencv_baseline.hpp"
 
 namespace tristereo {
 namespace tool {
@@ -200,14 +202,56 @@ bool rig_from_middlebury(const std::string& text, camera_rig& rig, std::string& 
   return true;
 }
 
+// KITTI's calib_cam_to_cam.txt: "KEY: numbers" lines; camera xx's S_xx (size), K_xx, D_xx and
+// its pose against camera 00, R_xx and T_xx (OpenCV's convention). 00 is the base, 01 the right
+// camera, 02 (where the file has it) the top one.
+bool rig_from_kitti(const std::string& text, camera_rig& rig, std::string& error) {
+  std::map<std::string, std::vector<double>> values;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::istringstream in(line.substr(colon + 1));
+    std::vector<double> v;
+    for (double x; in >> x;) v.push_back(x);
+    values[line.substr(0, colon)] = v;
+  }
+  auto camera = [&](const char* id, camera_model& c) {
+    const std::string k = id;
+    const std::vector<double>&size = values["S_" + k], &K = values["K_" + k], &D = values["D_" + k],
+          &R = values["R_" + k], &T = values["T_" + k];
+    if (size.size() != 2 || K.size() != 9 || (D.size() != 5 && D.size() != 4) || R.size() != 9 ||
+        T.size() != 3)
+      return refuse(error, "calib_cam_to_cam.txt: camera " + k + " needs S_" + k + " (2), K_" + k +
+                               " (9), D_" + k + " (5), R_" + k + " (9) and T_" + k + " (3)");
+    c.width = static_cast<int>(size[0]);
+    c.height = static_cast<int>(size[1]);
+    c.fx = K[0];
+    c.cx = K[2];
+    c.fy = K[4];
+    c.cy = K[5];
+    for (std::size_t i = 0; i < 5; ++i) c.distortion[i] = i < D.size() ? D[i] : 0;
+    for (int i = 0; i < 9; ++i) c.rotation[i] = R[i];
+    for (int i = 0; i < 3; ++i) c.translation[i] = T[i];
+    return true;
+  };
+  if (!camera("00", rig.base) || !camera("01", rig.right)) return false;
+  rig.has_top = values.count("K_02") != 0;
+  return !rig.has_top || camera("02", rig.top);
+}
+
 void put_le32(std::string& out, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
 }
 
 }  // namespace
 
-bool load_rig(const std::string& path, camera_rig& rig, std::string& error) {
-  std::ifstream file(path, std::ios::binary);
+bool load_rig(const std::string& path, camera_rig& rig, std::string& error, bool top, int width,
+              int height) {
+  const std::size_t comma = path.find(',');
+  const std::string first_path = path.substr(0, comma);
+  std::ifstream file(first_path, std::ios::binary);
   if (!file) return refuse(error, "cannot open file");
   std::stringstream buffer;
   buffer << file.rdbuf();
@@ -216,7 +260,14 @@ bool load_rig(const std::string& path, camera_rig& rig, std::string& error) {
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return refuse(error, "empty rig file");
   bool ok = false;
-  if (text[first] == '{') {
+  if (text.compare(first, 5, "%YAML") == 0 || text.compare(first, 5, "<?xml") == 0) {
+    // OpenCV's FileStorage (stereoCalibrate's outputs), possibly two files: intrinsics,extrinsics
+    std::vector<std::string> paths{first_path};
+    if (comma != std::string::npos) paths.push_back(path.substr(comma + 1));
+    ok = opencv_read_rig(paths, width, height, rig, error);
+  } else if (comma != std::string::npos) {
+    return refuse(error, "only OpenCV's YAML or XML calibration comes in two files");
+  } else if (text[first] == '{') {
     const json j = json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return refuse(error, "not a JSON object");
     try {
@@ -224,10 +275,13 @@ bool load_rig(const std::string& path, camera_rig& rig, std::string& error) {
     } catch (const json::exception& e) {
       return refuse(error, e.what());
     }
+  } else if (text.find("K_00:") != std::string::npos) {
+    ok = rig_from_kitti(text, rig, error);
   } else {
     ok = rig_from_middlebury(text, rig, error);
   }
   if (!ok) return false;
+  if (!top) rig.has_top = false;  // the top camera is not used: not checked either
   if (status s = validate(rig); !s) return refuse(error, s.message());
   return true;
 }

@@ -13,9 +13,14 @@ namespace tool {
 
 // Reads a rig by content: tristereo's rig JSON ({"format": "tristereo-rig", ...}), a scene
 // folder's scene.json (the renderer's focal_px, principal_point, baseline_m,
-// baseline_vertical_m) or Middlebury 2014's calib.txt (cam0, cam1, doffs, baseline in mm, width,
-// height). On failure returns false with error (the path not included).
-bool load_rig(const std::string& path, camera_rig& rig, std::string& error);
+// baseline_vertical_m), Middlebury 2014's calib.txt (cam0, cam1, doffs, baseline in mm, width,
+// height), KITTI's calib_cam_to_cam.txt (cameras 00, 01 and 02 as base, right and top) or, where
+// the tool is built with OpenCV, OpenCV's YAML or XML (stereoCalibrate's M1/K1, D1, M2/K2, D2, R,
+// T; "intrinsics.yml,extrinsics.yml" for two files; width and height: the images' size where the
+// files give none). top: whether the top camera is used (else it is dropped, unchecked). On
+// failure returns false with error (the path not included).
+bool load_rig(const std::string& path, camera_rig& rig, std::string& error, bool top = true,
+              int width = 0, int height = 0);
 
 // The rig as tristereo's rig JSON.
 std::string rig_json(const camera_rig& rig);
