@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <tristereo/geometry/rectification.hpp>
 #include <tristereo/io/pfm.hpp>
 
 #include "image_io.hpp"
@@ -506,4 +507,55 @@ TEST_CASE("Fresnel reflection, diffuse polarisation and Stokes rotation", "[rend
   const stokes r = rotate_reference(s, dir, {std::cos(pi / 6), std::sin(pi / 6), 0});
   CHECK(std::hypot(r.s1, r.s2) == Approx(0.5));
   CHECK(0.5 * std::atan2(r.s2, r.s1) == Approx(-pi / 6));
+}
+
+TEST_CASE("an unrectified rig: the library's rectification undoes the renderer's lenses",
+          "[render][rectification]") {
+  // The renderer's raw cameras (its own distortion and rotations) and the rectified cameras of
+  // geometry/rectification.hpp: a point's rectified pixels share the row (base, right) and the
+  // column (base, top), and the rectification map takes them to where the renderer's raw
+  // camera sees the point.
+  render::scene_setup setup;
+  std::string error;
+  REQUIRE(render::make_preset("facade_shop", 5, 320, 240, setup, error));
+  render::make_unrectified(setup.cameras, 7, -0.25);
+  const render::rig& rg = setup.cameras;
+  const camera_rig raw = render::calibration(rg);
+  rectification r;
+  REQUIRE(rectify(raw, rectification_parameters{}, r).ok());
+  const render::view views[3] = {render::view::base, render::view::right, render::view::top};
+  const camera_model* raws[3] = {&raw.base, &raw.right, &raw.top};
+  const camera_model* rects[3] = {&r.rectified.base, &r.rectified.right, &r.rectified.top};
+  render::camera raw_cam[3], rect_cam[3];
+  for (int k = 0; k < 3; ++k) {
+    raw_cam[k] = render::make_camera(rg, views[k]);
+    rect_cam[k] = render::make_camera(rg, views[k], *rects[k], r.rotation[0]);
+  }
+  double map_error = 0, row_error = 0, column_error = 0;
+  int points = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double u = 20 + (i * 37) % 280, v = 20 + (i * 53) % 200, t = 3 + (i * 29) % 27;
+    const render::vec3 p = rect_cam[0].center + rect_cam[0].direction(u, v) * t;
+    double ru[3], rv[3];
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      double x, y, mx, my;
+      inside = inside && rect_cam[k].project(p, ru[k], rv[k]) && raw_cam[k].project(p, x, y);
+      if (!inside) break;
+      REQUIRE(raw_position(*raws[k], r.rotation[k], *rects[k], ru[k], rv[k], mx, my));
+      map_error += (mx - x) * (mx - x) + (my - y) * (my - y);
+    }
+    if (!inside) continue;
+    ++points;
+    row_error += (rv[1] - rv[0]) * (rv[1] - rv[0]);
+    column_error += (ru[2] - ru[0]) * (ru[2] - ru[0]);
+  }
+  REQUIRE(points > 300);
+  const double maps = std::sqrt(map_error / (3.0 * points)), rows = std::sqrt(row_error / points),
+               columns = std::sqrt(column_error / points);
+  INFO(points << " points: maps " << maps << " px RMS, rows " << rows << " px, columns " << columns
+              << " px");
+  CHECK(maps < 0.01);
+  CHECK(rows < 0.01);
+  CHECK(columns < 0.01);
 }

@@ -120,6 +120,8 @@ bool rig_from_json(const json& j, camera_rig& rig, std::string& error) {
     rig.has_top = cams.contains("top");
     return !rig.has_top || camera_from_json(cams["top"], "cameras.top", rig.top, error);
   }
+  if (j.contains("calibration") && j["calibration"].is_object())  // an unrectified scene's rig
+    return rig_from_json(j["calibration"], rig, error);
   if (j.contains("focal_px")) {  // a scene folder's scene.json (examples/tool/render)
     double f = 0, w = 0, h = 0, b = 0;
     double pp[2] = {0, 0};

@@ -12,6 +12,7 @@
 #include <tristereo/io/pfm.hpp>
 
 #include "image_io.hpp"
+#include "rig_io.hpp"
 
 namespace tristereo {
 namespace tool {
@@ -130,6 +131,35 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
     } catch (const nlohmann::json::exception& e) {
       error = "cannot read '" + folder + "/scene.json': " + e.what();
       return false;
+    }
+  }
+  // an unrectified scene (tristereo scene --unrectified): its raw images rectified with the rig
+  // its scene.json holds, into the grid of its ground truth
+  if (file && exists(folder + "/scene.json")) {
+    camera_rig rig;
+    std::string rig_error;
+    std::ifstream again(folder + "/scene.json");
+    const nlohmann::json j = nlohmann::json::parse(again, nullptr, false);
+    if (j.is_object() && j.contains("calibration")) {
+      if (!load_rig(folder + "/scene.json", rig, rig_error, !s.top.empty())) {
+        error = "cannot read the rig of '" + folder + "/scene.json': " + rig_error;
+        return false;
+      }
+      stereo_geometry g;
+      if (!rectified_geometry(rig, g)) {
+        rectification r;
+        if (status st = rectify(rig, rectification_parameters{}, r); !st)
+          return fail("scene.json", st);
+        image<std::uint8_t>* images[3] = {&s.left, &s.right, &s.top};
+        for (int k = 0; k < (s.top.empty() ? 2 : 3); ++k) {
+          image<std::uint8_t> rectified;
+          if (status st = rectify_image(rig, r, k, images[k]->view(), rectified); !st)
+            return fail("scene.json", st);
+          *images[k] = std::move(rectified);
+        }
+        s.polar_raw = image<std::uint16_t>();  // a mosaic is not resampled: no polarized run
+        s.rectified_here = true;
+      }
     }
   }
   if (s.disparities == 0) {

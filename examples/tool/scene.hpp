@@ -23,6 +23,9 @@ struct scene {
   int disparities =
       0;  // from scene.json ("num_disparities") or the dataset's scenes.tsv; 0 if unknown
   double baseline_ratio = 1.0;  // scene.json "baseline_ratio": vertical over horizontal baseline
+  // the raw images of an unrectified scene (scene.json "calibration") were rectified on loading
+  // (polar_raw is then left empty: a mosaic is not resampled)
+  bool rectified_here = false;
 };
 
 // Loads one scene folder; error names the file that failed.

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -42,6 +43,11 @@ int cmd_scene(const std::vector<std::string>& args) {
   a.add_int("--threads", 1, 256, "render threads", "1");
   a.add_number("--baseline-ratio", 0.1, 10.0, "vertical over horizontal baseline",
                "the preset's (1: equal baselines)");
+  a.add_flag("--unrectified",
+             "raw cameras: rotations up to 3 degrees, unequal pinholes, lens distortion (k1 in "
+             "[-0.3, 0.1]); scene.json's calibration gives the rig, gt.pfm and the masks are the "
+             "rectified base camera's");
+  a.add_number("--k1", -0.5, 0.5, "with --unrectified: every camera's k1", "drawn from the seed");
   std::string names;
   for (const auto& p : render::presets())
     names += (names.empty() ? "" : ", ") + std::string(p.name);
@@ -61,6 +67,7 @@ int cmd_scene(const std::vector<std::string>& args) {
   const bool all = a.has("--all");
   if (all && (a.has("--preset") || a.has("--seed")))
     return fail("--all renders the standard set; drop --preset and --seed");
+  if (a.has("--k1") && !a.has("--unrectified")) return fail("--k1 needs --unrectified");
   if (!all && !a.has("--preset"))
     return fail("missing --preset NAME (or --all; tristereo scene --list names the presets)");
 
@@ -83,8 +90,13 @@ int cmd_scene(const std::vector<std::string>& args) {
                              static_cast<int>(height), setup, error))
       return fail(error);
     if (ratio > 0) setup.cameras.ratio = ratio;
+    if (a.has("--unrectified"))
+      render::make_unrectified(setup.cameras, jobs[i].second ^ 0x9e3779b97f4a7c15ull,
+                               a.get_double("--k1", std::nan("")));
     render::render_output out;
     render::render_scene(setup, options, out);
+    if (!out.rectify_status)
+      return fail(std::string("--unrectified: ") + out.rectify_status.message());
     const std::string name = scene_name(jobs[i].first, jobs[i].second);
     std::fprintf(stderr,
                  "tristereo scene: %s  %dx%d  N=%d  max disparity %.1f  %d primitives  %.1f "

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "builder.hpp"
+#include "random.hpp"
 
 namespace tristereo {
 namespace render {
@@ -898,6 +899,43 @@ bool make_preset(const std::string& name, std::uint64_t seed, int width, int hei
   out.cameras.height = h;
   out.scene.build();
   return true;
+}
+
+void make_unrectified(rig& r, std::uint64_t seed, double k1) {
+  r.unrectified = true;
+  int draw = 0;
+  auto uniform = [&](double lo, double hi) {
+    return lo +
+           (hi - lo) * to_unit(hash(seed, 0x756e72656374ull, static_cast<std::uint64_t>(draw++)));
+  };
+  for (int i = 0; i < 3; ++i) {
+    camera_model& c = r.raw[i];
+    c = camera_model{};
+    c.fx = r.focal * uniform(0.97, 1.03);
+    c.fy = c.fx * uniform(0.995, 1.005);
+    c.cx = 0.5 * (r.width - 1) + uniform(-0.015, 0.015) * r.width;
+    c.cy = 0.5 * (r.height - 1) + uniform(-0.015, 0.015) * r.width;
+    c.distortion[0] = std::isfinite(k1) ? k1 : uniform(-0.3, 0.1);
+    c.distortion[1] = uniform(-0.05, 0.05);
+    c.distortion[2] = uniform(-0.001, 0.001);
+    c.distortion[3] = uniform(-0.001, 0.001);
+    if (i == 0) continue;  // the base camera is the rig's frame
+    // R = Rz(c) Ry(b) Rx(a)
+    const double a = uniform(-3, 3) * pi / 180, b = uniform(-3, 3) * pi / 180,
+                 g = uniform(-3, 3) * pi / 180;
+    const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b),
+                 cg = std::cos(g), sg = std::sin(g);
+    const double m[9] = {cg * cb,
+                         cg * sb * sa - sg * ca,
+                         cg * sb * ca + sg * sa,
+                         sg * cb,
+                         sg * sb * sa + cg * ca,
+                         sg * sb * ca - cg * sa,
+                         -sb,
+                         cb * sa,
+                         cb * ca};
+    for (int k = 0; k < 9; ++k) c.rotation[k] = m[k];
+  }
 }
 
 // Every preset once, and a second variant of the scenes the paper has most of (windows and

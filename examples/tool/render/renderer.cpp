@@ -8,28 +8,110 @@
 #include <thread>
 #include <vector>
 
+#include <tristereo/geometry/rectification.hpp>
+
 #include "random.hpp"
 #include "shading.hpp"
 
 namespace tristereo {
 namespace render {
 
-camera make_camera(const rig& r, view v) {
+namespace {
+
+// The rectified rig's base frame in the world and camera v's centre.
+void rig_frame(const rig& r, view v, vec3& right, vec3& down, vec3& forward, vec3& center) {
+  forward = {std::sin(r.yaw) * std::cos(r.pitch), std::sin(r.pitch),
+             std::cos(r.yaw) * std::cos(r.pitch)};
+  right = normalize(cross(world_up, forward));
+  const vec3 up = cross(forward, right);
+  down = -up;
+  center = r.position;
+  if (v == view::right) center = r.position + right * r.baseline;
+  if (v == view::top) center = r.position + up * (r.baseline * r.ratio);
+}
+
+}  // namespace
+
+vec3 camera::direction(double px, double py) const {
+  double x = (px - cx) / focal, y = (py - cy) / fy;
+  const double* k = distortion;
+  if (k[0] != 0 || k[1] != 0 || k[2] != 0 || k[3] != 0 || k[4] != 0) {
+    // the undistorted ray of the pixel, by fixed-point iteration (to 1e-12 here)
+    const double x0 = x, y0 = y;
+    for (int i = 0; i < 100; ++i) {
+      const double r2 = x * x + y * y;
+      const double radial = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+      const double nx = (x0 - 2 * k[2] * x * y - k[3] * (r2 + 2 * x * x)) / radial;
+      const double ny = (y0 - k[2] * (r2 + 2 * y * y) - 2 * k[3] * x * y) / radial;
+      const bool done = std::fabs(nx - x) + std::fabs(ny - y) < 1e-12;
+      x = nx;
+      y = ny;
+      if (done) break;
+    }
+  }
+  return normalize(forward + right * x + down * y);
+}
+
+bool camera::project(vec3 p, double& px, double& py) const {
+  const vec3 q = p - center;
+  const double z = dot(q, forward);
+  if (z <= 1e-6) return false;
+  const double x = dot(q, right) / z, y = dot(q, down) / z, r2 = x * x + y * y;
+  const double* k = distortion;
+  const double radial = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+  px = cx + focal * (x * radial + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x));
+  py = cy + fy * (y * radial + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y);
+  return true;
+}
+
+camera make_camera(const rig& r, view v, const camera_model& m, const double (&rotation)[9]) {
   camera c;
-  c.forward = {std::sin(r.yaw) * std::cos(r.pitch), std::sin(r.pitch),
-               std::cos(r.yaw) * std::cos(r.pitch)};
-  c.right = normalize(cross(world_up, c.forward));
-  const vec3 up = cross(c.forward, c.right);
-  c.down = -up;
-  c.focal = r.focal;
-  c.cx = 0.5 * (r.width - 1);
-  c.cy = 0.5 * (r.height - 1);
+  vec3 right, down, forward;
+  rig_frame(r, v, right, down, forward, c.center);
+  // the camera's axes are the rows of rotation in the base frame
+  const double* q = rotation;
+  c.right = right * q[0] + down * q[1] + forward * q[2];
+  c.down = right * q[3] + down * q[4] + forward * q[5];
+  c.forward = right * q[6] + down * q[7] + forward * q[8];
+  c.focal = m.fx;
+  c.fy = m.fy;
+  c.cx = m.cx;
+  c.cy = m.cy;
+  for (int i = 0; i < 5; ++i) c.distortion[i] = m.distortion[i];
   c.width = r.width;
   c.height = r.height;
-  c.center = r.position;
-  if (v == view::right) c.center = r.position + c.right * r.baseline;
-  if (v == view::top) c.center = r.position + up * (r.baseline * r.ratio);
   return c;
+}
+
+camera_rig calibration(const rig& r) {
+  camera_rig out;
+  out.has_top = true;
+  camera_model* cams[3] = {&out.base, &out.right, &out.top};
+  const double centres[3][3] = {{0, 0, 0}, {r.baseline, 0, 0}, {0, -r.baseline * r.ratio, 0}};
+  for (int i = 0; i < 3; ++i) {
+    camera_model& c = *cams[i];
+    if (r.unrectified)
+      c = r.raw[i];
+    else {
+      c.fx = c.fy = r.focal;
+      c.cx = 0.5 * (r.width - 1);
+      c.cy = 0.5 * (r.height - 1);
+    }
+    c.width = r.width;
+    c.height = r.height;
+    const double* q = c.rotation;
+    for (int k = 0; k < 3; ++k)
+      c.translation[k] =
+          -(q[3 * k] * centres[i][0] + q[3 * k + 1] * centres[i][1] + q[3 * k + 2] * centres[i][2]);
+  }
+  return out;
+}
+
+camera make_camera(const rig& r, view v) {
+  const camera_rig c = calibration(r);
+  const camera_model& m = v == view::base ? c.base : v == view::right ? c.right : c.top;
+  camera cam = make_camera(r, v, m, m.rotation);
+  return cam;
 }
 
 namespace {
@@ -236,13 +318,32 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   const int w = rg.width, h = rg.height;
   out.width = w;
   out.height = h;
-  const camera base = make_camera(rg, view::base), right = make_camera(rg, view::right),
-               top = make_camera(rg, view::top);
+  const camera raw_base = make_camera(rg, view::base), raw_right = make_camera(rg, view::right),
+               raw_top = make_camera(rg, view::top);
   view_result vb, vr, vt;
-  render_view(setup, base, view::base, options.threads, vb);
-  render_view(setup, right, view::right, options.threads, vr);
-  render_view(setup, top, view::top, options.threads, vt);
+  render_view(setup, raw_base, view::base, options.threads, vb);
+  render_view(setup, raw_right, view::right, options.threads, vr);
+  render_view(setup, raw_top, view::top, options.threads, vt);
   out.rays = vb.rays + vr.rays + vt.rays;
+  // The cameras of the ground truth: the rig's own, or for an unrectified rig the rectified ones
+  // (the base camera rendered again for its centre rays and wire samples).
+  camera base = raw_base, right = raw_right, top = raw_top;
+  view_result rectified_base;
+  const view_result* truth_view = &vb;
+  if (rg.unrectified) {
+    rectification r;
+    out.rectify_status = rectify(calibration(rg), rectification_parameters{}, r);
+    if (!out.rectify_status) return;
+    base = make_camera(rg, view::base, r.rectified.base, r.rotation[0]);
+    right = make_camera(rg, view::right, r.rectified.right, r.rotation[0]);
+    top = make_camera(rg, view::top, r.rectified.top, r.rotation[0]);
+    render_view(setup, base, view::base, options.threads, rectified_base);
+    out.rays += rectified_base.rays;
+    truth_view = &rectified_base;
+  }
+  out.truth_focal = base.focal;
+  out.truth_cx = base.cx;
+  out.truth_cy = base.cy;
   out.samples.resize(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -291,13 +392,13 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   out.specular.resize(w, h);
   out.occluded.resize(w, h);
   out.occluded_top.resize(w, h);
-  const double disparity_scale = rg.focal * rg.baseline;
+  const double disparity_scale = base.focal * rg.baseline;
   std::vector<double> max_per_row(static_cast<std::size_t>(h), 0.0);
   std::atomic<long> extra_rays{0};
   for_rows(h, options.threads, [&](int y) {
     long row_rays = 0;
     for (int x = 0; x < w; ++x) {
-      const pixel_sum& p = vb.pixels[static_cast<std::size_t>(y) * w + x];
+      const pixel_sum& p = truth_view->pixels[static_cast<std::size_t>(y) * w + x];
       float d = std::numeric_limits<float>::infinity();
       vec3 point;
       int object = 0;
@@ -312,7 +413,7 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
         object_tolerance = 4.0 * p.wire_radius + 1e-3;
       } else {
         // the centre ray of the render, unless it hit a wire: then again without wires
-        const trace_result& c = vb.centre[static_cast<std::size_t>(y) * w + x];
+        const trace_result& c = truth_view->centre[static_cast<std::size_t>(y) * w + x];
         int prim = c.prim;
         point = c.point;
         if (c.wire) {

@@ -7,13 +7,17 @@
 //
 // with d = f b / Z (Z = depth along the optical axis). Pixel centres are at integer coordinates,
 // the principal point at ((W - 1) / 2, (H - 1) / 2), all three cameras share intrinsics and
-// orientation (a rectified rig).
+// orientation (a rectified rig). An unrectified rig (rig::unrectified) gives each camera its own
+// intrinsics, lens distortion and rotation (the camera centres stay put); its ground truth and
+// masks are then those of the rectified base camera (geometry/rectification.hpp's rectify of the
+// rig), the images and the mosaic the raw cameras'.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include <tristereo/core/image.hpp>
+#include <tristereo/geometry/rig.hpp>
 
 #include "world.hpp"
 
@@ -28,29 +32,33 @@ struct rig {
   double baseline = 0.3;     // metres, base to right
   double ratio = 1.0;        // vertical baseline / horizontal baseline
   int width = 640, height = 480;
+  // per camera (base, right, top): fx, fy, cx, cy, distortion and rotation against the base
+  // camera (geometry/rig.hpp's conventions; sizes and translations are the rig's)
+  bool unrectified = false;
+  camera_model raw[3];
 };
 
 enum class view : std::uint8_t { base, right, top };
 
 struct camera {
   vec3 center, right, down, forward;
-  double focal = 1, cx = 0, cy = 0;
+  double focal = 1, fy = 1, cx = 0, cy = 0;  // focal: fx
+  double distortion[5] = {0, 0, 0, 0, 0};    // OpenCV's k1, k2, p1, p2, k3
   int width = 0, height = 0;
-  vec3 direction(double px, double py) const {
-    return normalize(forward + right * ((px - cx) / focal) + down * ((py - cy) / focal));
-  }
+  // The ray through pixel (px, py), through the lens's distortion.
+  vec3 direction(double px, double py) const;
   double depth(vec3 p) const { return dot(p - center, forward); }
   // Pixel coordinates of p; false when p is behind the camera.
-  bool project(vec3 p, double& px, double& py) const {
-    const vec3 q = p - center;
-    const double z = dot(q, forward);
-    if (z <= 1e-6) return false;
-    px = cx + focal * dot(q, right) / z;
-    py = cy + focal * dot(q, down) / z;
-    return true;
-  }
+  bool project(vec3 p, double& px, double& py) const;
 };
+// The rig's camera v (raw where the rig is unrectified).
 camera make_camera(const rig& r, view v);
+// The rig as geometry/rig.hpp describes it: the raw cameras of an unrectified rig, else the
+// rectified pinholes.
+camera_rig calibration(const rig& r);
+// Camera v with the pinhole of m (no distortion) and the orientation rotation (base camera frame
+// -> camera frame, row-major): a rectified camera of rectification.hpp.
+camera make_camera(const rig& r, view v, const camera_model& m, const double (&rotation)[9]);
 
 // An ordinary camera's digital response: value = gain * v + offset + N(0, noise^2), v being the
 // ideal 8-bit grey level (gamma-encoded radiance times exposure), rounded and clipped to 0..255.
@@ -103,6 +111,8 @@ struct render_output {
   long rays = 0;
   int primitives = 0;
   double milliseconds = 0;
+  status rectify_status;  // an unrectified rig's rectification (render_scene stops if it fails)
+  double truth_focal = 0, truth_cx = 0, truth_cy = 0;  // the pinhole of the ground truth's camera
 };
 
 // Renders the three cameras, the mosaic, the ground truth and the masks.

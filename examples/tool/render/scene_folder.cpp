@@ -12,6 +12,7 @@
 #include <tristereo/io/pfm.hpp>
 
 #include "image_io.hpp"
+#include "rig_io.hpp"
 
 namespace tristereo {
 namespace render {
@@ -109,11 +110,21 @@ std::string scene_json(const scene_setup& s, const render_output& out) {
   j["height"] = out.height;
   j["num_disparities"] = out.num_disparities;
   j["max_disparity"] = num(out.max_disparity);
-  j["focal_px"] = num(r.focal);
-  j["principal_point"] = {num(0.5 * (r.width - 1)), num(0.5 * (r.height - 1))};
+  j["focal_px"] = num(out.truth_focal);
+  j["principal_point"] = {num(out.truth_cx), num(out.truth_cy)};
   j["baseline_m"] = num(r.baseline);
   j["baseline_vertical_m"] = num(r.baseline * r.ratio);
   j["baseline_ratio"] = num(r.ratio);
+  if (r.unrectified) {
+    // the raw rig (tristereo rig JSON); focal_px, principal_point and the ground truth belong to
+    // its rectified base camera (tristereo rectify --rig scene.json)
+    j["calibration"] = json::parse(tool::rig_json(calibration(r)));
+    j["rectified"] = false;
+    j["rectified_note"] =
+        "left/right/top.png and polar_raw.png are the raw cameras'; gt.pfm and the masks the "
+        "rectified base camera's: rectify the images with the calibration (tristereo rectify, "
+        "match --rig scene.json, eval) to compare";
+  }
   j["disparity"] =
       "d = focal_px * baseline_m / Z; base(x, y) matches right(x - d, y) and top(x, y + "
       "baseline_ratio * d); gt.pfm: "
