@@ -710,6 +710,9 @@ struct scene_row {
   std::string name;
   std::string method = "tristereo";
   int disparities = 0;
+  // where the scene gives its geometry: the median of |Z - Z_truth| / Z_truth (%) and of
+  // |Z - Z_truth| (m) over the pixels with a disparity and a true one, Z = f B / (d + doffs)
+  double depth_relative = NAN, depth_absolute = NAN;
   accuracy all;
   std::vector<std::pair<std::string, accuracy>> masks;
   double density = 0;
@@ -778,6 +781,9 @@ std::string json_rows(const std::vector<scene_row>& rows) {
                 {"disparities", r.disparities},
                 {"all", acc(r.all)}};
     for (const auto& m : r.masks) row[m.first] = acc(m.second);
+    if (!std::isnan(r.depth_relative))
+      row["depth"] = {{"median_relative_percent", json_number(r.depth_relative, 4)},
+                      {"median_absolute_m", json_number(r.depth_absolute, 5)}};
     row["density"] = json_number(r.density, 4);
     row["ms"] = json_number(r.ms, 3);
     all.push_back(row);
@@ -885,6 +891,25 @@ scene_row score(const scene& s, const match_config& c, const image<float>& d, do
     row.masks.emplace_back(m.first, evaluate(d.view(), s.truth.view(), m.second.view()));
   row.density = density(d.view());
   row.ms = ms;
+  if (s.has_geometry) {
+    std::vector<double> relative, absolute;
+    const stereo_geometry& g = s.geometry;
+    for (int y = 0; y < d.height(); ++y)
+      for (int x = 0; x < d.width(); ++x) {
+        const double t = s.truth(x, y) + g.doffs, e = d(x, y) + g.doffs;
+        if (!std::isfinite(t) || !std::isfinite(e) || t <= 0 || e <= 0) continue;
+        const double z_true = g.focal * g.baseline / t, z = g.focal * g.baseline / e;
+        relative.push_back(100.0 * std::fabs(z - z_true) / z_true);
+        absolute.push_back(std::fabs(z - z_true));
+      }
+    auto median = [](std::vector<double>& v) {
+      if (v.empty()) return static_cast<double>(NAN);
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    row.depth_relative = median(relative);
+    row.depth_absolute = median(absolute);
+  }
   return row;
 }
 
@@ -920,8 +945,24 @@ bool eval_scene(const eval_options& o, const std::string& folder, eval_rows& row
 
 // The table (then OpenCV's under it); returns the rows for --json, each of ours followed by
 // OpenCV's on the same scene.
+// Depth errors, for the scenes that give their geometry (scene.json's rig).
+void print_depth_table(const std::vector<scene_row>& rows) {
+  bool any = false;
+  for (const auto& r : rows) any = any || !std::isnan(r.depth_relative);
+  if (!any) return;
+  std::printf(
+      "\nDepth Z = f B / (d + doffs) against the truth's, medians over the pixels with both "
+      "(dZ / Z = dd / (d + doffs) to first order):\n\n| scene | |dZ| / Z %% | |dZ| m |\n"
+      "|---|---:|---:|\n");
+  for (const auto& r : rows)
+    if (!std::isnan(r.depth_relative))
+      std::printf("| %s | %s | %s |\n", r.name.c_str(), fmt(r.depth_relative, 2).c_str(),
+                  fmt(r.depth_absolute, 3).c_str());
+}
+
 std::vector<scene_row> print_eval_tables(const eval_rows& rows, bool opencv) {
   print_table(rows.ours, rows.labels);
+  print_depth_table(rows.ours);
   if (!opencv) return rows.ours;
   std::printf("\nOpenCV %s StereoSGBM (MODE_SGBM, blockSize 7, P1 8*49, P2 32*49):\n\n",
               opencv_version().c_str());

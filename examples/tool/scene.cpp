@@ -140,13 +140,13 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
     std::string rig_error;
     std::ifstream again(folder + "/scene.json");
     const nlohmann::json j = nlohmann::json::parse(again, nullptr, false);
-    if (j.is_object() && j.contains("calibration")) {
+    if (j.is_object() && (j.contains("calibration") || j.contains("focal_px"))) {
       if (!load_rig(folder + "/scene.json", rig, rig_error, !s.top.empty())) {
         error = "cannot read the rig of '" + folder + "/scene.json': " + rig_error;
         return false;
       }
-      stereo_geometry g;
-      if (!rectified_geometry(rig, g)) {
+      s.has_geometry = static_cast<bool>(rectified_geometry(rig, s.geometry));
+      if (!s.has_geometry) {
         rectification r;
         if (status st = rectify(rig, rectification_parameters{}, r); !st)
           return fail("scene.json", st);
@@ -159,6 +159,7 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
         }
         s.polar_raw = image<std::uint16_t>();  // a mosaic is not resampled: no polarized run
         s.rectified_here = true;
+        s.has_geometry = static_cast<bool>(rectified_geometry(r.rectified, s.geometry));
       }
     }
   }

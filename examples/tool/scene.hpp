@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <tristereo/core/image.hpp>
+#include <tristereo/geometry/rig.hpp>
 
 namespace tristereo {
 namespace tool {
@@ -26,6 +27,9 @@ struct scene {
   // the raw images of an unrectified scene (scene.json "calibration") were rectified on loading
   // (polar_raw is then left empty: a mosaic is not resampled)
   bool rectified_here = false;
+  // the rectified geometry where scene.json gives the rig (eval's depth errors)
+  bool has_geometry = false;
+  stereo_geometry geometry;
 };
 
 // Loads one scene folder; error names the file that failed.

@@ -330,6 +330,14 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
   camera base = raw_base, right = raw_right, top = raw_top;
   view_result rectified_base;
   const view_result* truth_view = &vb;
+  // unrectified: whether a point lies inside raw camera k's frame (the rectified frames reach
+  // past the raw ones, where the rectified images are black: no truth, no partner there)
+  const camera* raw_cams[3] = {&raw_base, &raw_right, &raw_top};
+  auto in_raw = [&](int k, vec3 p) {
+    double px, py;
+    return !rg.unrectified ||
+           (raw_cams[k]->project(p, px, py) && px >= 0 && py >= 0 && px <= w - 1 && py <= h - 1);
+  };
   if (rg.unrectified) {
     rectification r;
     out.rectify_status = rectify(calibration(rg), rectification_parameters{}, r);
@@ -436,6 +444,7 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
           glass = setup.scene.materials[q.material].type == surface::glass;
         }
       }
+      if (std::isfinite(d) && !in_raw(0, point)) d = std::numeric_limits<float>::infinity();
       out.truth(x, y) = d;
       out.wire(x, y) = wire ? 255 : 0;
       out.specular(x, y) = glass ? 255 : 0;
@@ -443,8 +452,10 @@ void render_scene(const scene_setup& setup, const render_options& options, rende
       if (std::isfinite(d)) {
         max_per_row[static_cast<std::size_t>(y)] =
             std::fmax(max_per_row[static_cast<std::size_t>(y)], d);
-        seen_right = visible_from(setup.scene, right, point, object, object_tolerance);
-        seen_top = visible_from(setup.scene, top, point, object, object_tolerance);
+        seen_right =
+            visible_from(setup.scene, right, point, object, object_tolerance) && in_raw(1, point);
+        seen_top =
+            visible_from(setup.scene, top, point, object, object_tolerance) && in_raw(2, point);
         row_rays += 2;
       }
       out.occluded(x, y) = std::isfinite(d) && !seen_right ? 255 : 0;
