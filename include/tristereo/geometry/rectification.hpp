@@ -153,8 +153,9 @@ inline void undistort(const camera_model& c, double u, double v, double& x, doub
 
 }  // namespace detail
 
-// The raw pixel (x, y) that rectified pixel (u, v) of camera index (0 base, 1 right, 2 top) sees;
-// false where the ray points behind the raw camera.
+// The raw pixel (x, y) that a camera's rectified pixel (u, v) sees: raw is the camera's raw
+// model, rotation its raw -> rectified rotation (rectification::rotation[k]), rectified its
+// rectified pinhole; false where the ray points behind the raw camera.
 inline bool raw_position(const camera_model& raw, const double (&rotation)[9],
                          const camera_model& rectified, double u, double v, double& x,
                          double& y) noexcept {
@@ -307,9 +308,7 @@ inline status rectify(const camera_rig& raw, const rectification_parameters& p,
                                      kmat[3 * r + 2] * c.translation[2];
     }
   }
-  // the top camera's residual offset along the row is not a translation that rectified_geometry
-  // takes: it sits in the rig, measured, and matching ignores it below the limit
-  stereo_geometry g;
+  stereo_geometry g;  // Q of the base-right pair (the top camera's residual stays in its t)
   g.focal = f;
   g.cx = cx;
   g.cy = cy;
