@@ -40,6 +40,9 @@ bool number(const json& o, const char* key, const std::string& where, double& ou
 
 bool numbers(const json& o, const char* key, const std::string& where, double* out, std::size_t lo,
              std::size_t hi, std::string& error) {
+  if (!o.contains(key))
+    return refuse(error, where + "." + key + " must be an array of " + std::to_string(lo) +
+                             (lo == hi ? "" : " to " + std::to_string(hi)) + " numbers");
   const json& a = o[key];
   if (!a.is_array() || a.size() < lo || a.size() > hi)
     return refuse(error, where + "." + key + " must be an array of " + std::to_string(lo) +
