@@ -97,6 +97,7 @@ using bench::median;
 // Rectification maps of a raw pair at size s (rotations up to 3 degrees, unequal pinholes, k1 =
 // -0.25, as tests/middlebury_test.cpp's), made once per size.
 struct remap_case {
+  status state;  // the rectification's
   camera_rig rig;
   rectification r;
   image<std::int16_t> xy;
@@ -123,19 +124,9 @@ const remap_case& remap_case_of(size2 s) {
     for (int j = 0; j < 5; ++j) cams[i]->distortion[j] = k[i][j];
   }
   // Ry(3 degrees) Rx(-1.5 degrees), the right camera 0.1 m to the right
-  const double a = -1.5 * 3.14159265358979323846 / 180, b = 3 * 3.14159265358979323846 / 180;
-  const double r[9] = {std::cos(b),
-                       std::sin(b) * std::sin(a),
-                       std::sin(b) * std::cos(a),
-                       0,
-                       std::cos(a),
-                       -std::sin(a),
-                       -std::sin(b),
-                       std::cos(b) * std::sin(a),
-                       std::cos(b) * std::cos(a)};
-  for (int i = 0; i < 9; ++i) rig.right.rotation[i] = r[i];
-  for (int i = 0; i < 3; ++i) rig.right.translation[i] = -r[3 * i] * 0.1;
-  rectify(rig, rectification_parameters{}, c->r);
+  rotation_from_angles(-1.5, 3, 0, rig.right.rotation);
+  set_centre(rig.right, 0.1, 0, 0);
+  c->state = rectify(rig, rectification_parameters{}, c->r);
   c->xy = image<std::int16_t>(2 * s.w, s.h);
   c->fraction = image<std::uint16_t>(s.w, s.h);
   rectification_map(rig.base, c->r.rotation[0], c->r.rectified.base, c->xy.view(),
@@ -149,6 +140,7 @@ const remap_case& remap_case_of(size2 s) {
 void tristereo_remap(benchmark::State& state, size2 s) {
   const auto& p = bench::pair_of_size(s.w, s.h);
   const remap_case& c = remap_case_of(s);
+  if (!c.state) return state.SkipWithError(c.state.message());
   const image_view<const std::uint8_t> src(p.left.data, s.w, s.h, p.left.stride);
   image<std::uint8_t> out(s.w, s.h);
   for (auto _ : state) remap<std::uint8_t>(src, c.xy.view(), c.fraction.view(), out.view());
@@ -183,6 +175,7 @@ void tristereo_remap(benchmark::State& state, size2 s) {
 void opencv_remap_bench(benchmark::State& state, size2 s) {
   const auto& p = bench::pair_of_size(s.w, s.h);
   const remap_case& c = remap_case_of(s);
+  if (!c.state) return state.SkipWithError(c.state.message());
   const image_view<const std::uint8_t> src(p.left.data, s.w, s.h, p.left.stride);
   image<std::uint8_t> out(s.w, s.h);
   for (auto _ : state) tool::opencv_remap(src, c.xy.view(), c.fraction.view(), out.view());

@@ -309,17 +309,8 @@ grey8 to_grey8(const py::handle& h, const char* name) {
   if (py::isinstance<py::array_t<std::uint8_t>>(g.array)) {
     g.view = view_of<std::uint8_t>(g.array, name);
   } else if (py::isinstance<py::array_t<std::uint16_t>>(g.array)) {
-    const image_view<std::uint16_t> v = view_of<std::uint16_t>(g.array, name);
-    std::uint16_t largest = 0;
-    for (int y = 0; y < v.height; ++y)
-      for (int x = 0; x < v.width; ++x) largest = std::max(largest, v(x, y));
-    int bits = 0;
-    while (bits < 16 && (largest >> bits) != 0) ++bits;
-    const int shift = bits <= 8 ? 0 : bits - 8;
-    if (status s = g.converted.resize(v.width, v.height); !s) raise(s, name);
-    for (int y = 0; y < v.height; ++y)
-      for (int x = 0; x < v.width; ++x)
-        g.converted(x, y) = static_cast<std::uint8_t>(v(x, y) >> shift);
+    const image_view<const std::uint16_t> v = view_of<std::uint16_t>(g.array, name);
+    if (status s = tool::grey8_of(v, tool::significant_bits(v), g.converted); !s) raise(s, name);
     g.view = g.converted.view();
   } else {
     throw py::value_error(std::string(name) + " must be uint8 or uint16 (grey), got " +
@@ -501,12 +492,9 @@ class polarized_matcher {
       throw py::value_error("raw must be uint8 or uint16 (the mosaic's samples), got " +
                             dtype_text(raw_array) + " with shape " + shape_text(raw_array));
     }
-    std::uint16_t largest = 0;
-    for (int y = 0; y < samples.height; ++y)
-      for (int x = 0; x < samples.width; ++x) largest = std::max(largest, samples(x, y));
-    if (bits < 16 && largest >> bits != 0)
-      throw py::value_error("raw has a sample of " + std::to_string(largest) +
-                            ", beyond polar_bits=" + std::to_string(bits));
+    if (const int significant = tool::significant_bits(samples); significant > bits)
+      throw py::value_error("raw has samples of " + std::to_string(significant) +
+                            " bits, beyond polar_bits=" + std::to_string(bits));
     grey8 r = to_grey8(right, "right"), t;
     if (cameras_ == 3) {
       if (top.is_none())
@@ -587,6 +575,23 @@ std::string options_doc(pipeline p) {
   return doc;
 }
 
+// The properties Binocular and Trinocular share.
+template <class Matcher>
+void dense_properties(py::class_<Matcher>& c) {
+  c.def_property_readonly("settings", &dense_matcher::settings_dict,
+                          "The options it was made with.")
+      .def_property_readonly("timing", &dense_matcher::timing,
+                             "Milliseconds per stage of the last compute().")
+      .def_property_readonly("memory_bytes", &dense_matcher::memory_bytes, "The bytes it keeps.")
+      .def_property_readonly("width", &dense_matcher::width)
+      .def_property_readonly("height", &dense_matcher::height);
+}
+
+// The keyword the dense matchers take beside the tool's options.
+constexpr const char* right_view_doc =
+    "    right_view: compute() may return the right image's disparity (more memory); default "
+    "False\n";
+
 }  // namespace
 }  // namespace python
 }  // namespace tristereo
@@ -610,11 +615,9 @@ PYBIND11_MODULE(tristereo, m) {
       "left image's disparity (float32, +inf where invalid; into out when given), or a tuple "
       "with the confidence in [0, 1] and/or the right image's disparity after it. "
       "right_disparity needs right_view=True at construction.\n\n";
-  const std::string dense_doc = dense_intro + options_doc(pipeline::binocular) +
-                                "    right_view: compute() may return the right image's disparity "
-                                "(more memory); default False\n";
-  py::class_<binocular_matcher>(m, "Binocular", dense_doc.c_str())
-      .def(py::init<int, int, py::kwargs>(), py::arg("width"), py::arg("height"))
+  const std::string dense_doc = dense_intro + options_doc(pipeline::binocular) + right_view_doc;
+  py::class_<binocular_matcher> binocular_class(m, "Binocular", dense_doc.c_str());
+  binocular_class.def(py::init<int, int, py::kwargs>(), py::arg("width"), py::arg("height"))
       .def(
           "compute",
           [](binocular_matcher& self, py::handle left, py::handle right, py::object out,
@@ -623,14 +626,8 @@ PYBIND11_MODULE(tristereo, m) {
           },
           py::arg("left"), py::arg("right"), py::kw_only(), py::arg("out") = py::none(),
           py::arg("confidence") = false, py::arg("right_disparity") = false,
-          "The left image's disparity (and the optional outputs, see the class).")
-      .def_property_readonly("settings", &dense_matcher::settings_dict,
-                             "The options it was made with.")
-      .def_property_readonly("timing", &dense_matcher::timing,
-                             "Milliseconds per stage of the last compute().")
-      .def_property_readonly("memory_bytes", &dense_matcher::memory_bytes, "The bytes it keeps.")
-      .def_property_readonly("width", &dense_matcher::width)
-      .def_property_readonly("height", &dense_matcher::height);
+          "The left image's disparity (and the optional outputs, see the class).");
+  dense_properties(binocular_class);
 
   const std::string tri_doc =
       "Trinocular(width, height, **options): census + SGM over a base, a right and a top camera "
@@ -638,21 +635,13 @@ PYBIND11_MODULE(tristereo, m) {
       "pairs' costs weighted per pixel.\n\n"
       "compute(base, right, top, *, out=None, confidence=False, right_disparity=False): as "
       "Binocular.compute.\n\n" +
-      options_doc(pipeline::trinocular) +
-      "    right_view: compute() may return the right image's disparity (more memory); default "
-      "False\n";
-  py::class_<trinocular_matcher>(m, "Trinocular", tri_doc.c_str())
-      .def(py::init<int, int, py::kwargs>(), py::arg("width"), py::arg("height"))
+      options_doc(pipeline::trinocular) + right_view_doc;
+  py::class_<trinocular_matcher> trinocular_class(m, "Trinocular", tri_doc.c_str());
+  trinocular_class.def(py::init<int, int, py::kwargs>(), py::arg("width"), py::arg("height"))
       .def("compute", &dense_matcher::compute, py::arg("base"), py::arg("right"), py::arg("top"),
            py::kw_only(), py::arg("out") = py::none(), py::arg("confidence") = false,
-           py::arg("right_disparity") = false, "The base image's disparity (see the class).")
-      .def_property_readonly("settings", &dense_matcher::settings_dict,
-                             "The options it was made with.")
-      .def_property_readonly("timing", &dense_matcher::timing,
-                             "Milliseconds per stage of the last compute().")
-      .def_property_readonly("memory_bytes", &dense_matcher::memory_bytes, "The bytes it keeps.")
-      .def_property_readonly("width", &dense_matcher::width)
-      .def_property_readonly("height", &dense_matcher::height);
+           py::arg("right_disparity") = false, "The base image's disparity (see the class).");
+  dense_properties(trinocular_class);
 
   const std::string polar_doc =
       "Polarized(width, height, cameras=2, **options): the micropolarizer camera's mosaic as the "

@@ -296,6 +296,29 @@ if "$tool" scene --list >/dev/null 2>&1; then
   fi
 fi
 
+# A PNG decoder for the checks below (grey or RGB, 8 or 16 bit, every filter), in plain Python.
+cat >"$work/png_rows.py" <<'PY'
+import struct, zlib
+def decode(path):
+    """(width, height, bit depth, colour type, the unfiltered rows as bytes)"""
+    data = open(path, "rb").read(); pos = 8; idat = b""
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        if kind == b"IHDR": w, h, bits, colour = struct.unpack(">IIBB", data[pos + 8:pos + 18])
+        if kind == b"IDAT": idat += data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+    bpp = {0: 1, 2: 3}[colour] * bits // 8; raw = zlib.decompress(idat); stride = bpp * w
+    rows = []; prev = bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0; b = prev[i]; c = prev[i - bpp] if i >= bpp else 0
+            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            line[i] = (line[i] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else b if pb <= pc else c][f]) & 255
+        rows.append(bytes(line)); prev = line
+    return w, h, bits, colour, rows
+PY
+
 # metres: a rig in Middlebury 2014's calib.txt format (cam1's principal point 12.5 px right of
 # cam0's: doffs 12.5; baseline 160 mm); depth and points against Z = baseline f / (d + doffs)
 printf 'cam0=[400 0 224.5; 0 400 187; 0 0 1]\ncam1=[400 0 237; 0 400 187; 0 0 1]\ndoffs=12.5\nbaseline=160\nwidth=450\nheight=375\nndisp=64\nisint=0\nvmin=0\nvmax=63\ndyavg=0\ndymax=0\n' >"$work/calib.txt"
@@ -304,35 +327,22 @@ if "$tool" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --out
    "$tool" match --left "$cones/left.png" --right "$cones/right.png" -d 64 --output "$work/metres.pfm" --rig "$work/calib.txt" \
     --depth "$work/depth.png" --quiet 2>>"$work/stderr"; then
   python3 - "$work" <<'PY' && echo "ok: --rig calib.txt: depth (PFM, PNG mm) and PLY follow Z = baseline f / (d + doffs)" || fail "--rig: depth or points wrong"
-import struct, sys, zlib
+import struct, sys
 work = sys.argv[1]
+sys.path.insert(0, work)
+from png_rows import decode
 def pfm(path):
     data = open(path, "rb").read()
     head = data.split(b"\n", 3)
     w, h = map(int, head[1].split()); scale = float(head[2])
     v = struct.unpack(("<" if scale < 0 else ">") + "%df" % (w * h), head[3][:4 * w * h])
     return w, h, [v[(h - 1 - y) * w:(h - y) * w] for y in range(h)]  # top row first
-def png16(path):
-    data = open(path, "rb").read(); pos = 8; idat = b""
-    while pos < len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        if kind == b"IHDR": w, h, bits, colour = struct.unpack(">IIBB", data[pos + 8:pos + 18])
-        if kind == b"IDAT": idat += data[pos + 8:pos + 8 + n]
-        pos += 12 + n
-    assert bits == 16 and colour == 0
-    raw = zlib.decompress(idat); stride = 2 * w; rows = []; prev = bytearray(stride)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - 2] if i >= 2 else 0; b = prev[i]; c = prev[i - 2] if i >= 2 else 0
-            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-            line[i] = (line[i] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else b if pb <= pc else c][f]) & 255
-        rows.append(struct.unpack(">%dH" % w, bytes(line))); prev = line
-    return rows
 f, cx, cy, baseline, doffs = 400.0, 224.5, 187.0, 0.160, 12.5
 w, h, d = pfm(work + "/metres.pfm")
 _, _, z = pfm(work + "/depth.pfm")
-mm = png16(work + "/depth.png")
+_, _, bits, colour, rows = decode(work + "/depth.png")
+assert bits == 16 and colour == 0
+mm = [struct.unpack(">%dH" % w, r) for r in rows]
 points = []
 for y in range(h):
     for x in range(w):
@@ -418,23 +428,13 @@ fi
 # `match --rig` on the raw images, give the disparities of matching `rectify`'s outputs
 if "$tool" rectify --rig "$work/calib_zero.txt" --base "$cones/left.png" --right "$cones/right.png" --out "$work/rectified" >"$work/stdout" 2>"$work/stderr"; then
   python3 - "$work" "$cones" <<'PY' && echo "ok: rectify of a rectified rig returns its images" || fail "rectify of a rectified rig changed the images or its rig"
-import json, sys, zlib, struct
+import json, sys
 work, cones = sys.argv[1], sys.argv[2]
-def pixels(path):  # the decoded rows of an 8-bit grey or RGB PNG, as bytes
-    data = open(path, "rb").read(); pos = 8; idat = b""
-    while pos < len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        if kind == b"IHDR": w, h, bits, colour = struct.unpack(">IIBB", data[pos + 8:pos + 18])
-        if kind == b"IDAT": idat += data[pos + 8:pos + 8 + n]
-        pos += 12 + n
-    bpp = {0: 1, 2: 3}[colour]; raw = zlib.decompress(idat); stride = bpp * w; rows = []; prev = bytearray(stride)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0; b = prev[i]; c = prev[i - bpp] if i >= bpp else 0
-            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-            line[i] = (line[i] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else b if pb <= pc else c][f]) & 255
-        rows.append(bytes(line)); prev = line
+sys.path.insert(0, work)
+from png_rows import decode
+def pixels(path):  # the rows of an 8-bit grey or RGB PNG, as bytes
+    _, _, bits, colour, rows = decode(path)
+    assert bits == 8 and colour in (0, 2)
     return colour, rows
 for name in ("left", "right"):
     colour, original = pixels(f"{cones}/{name}.png")

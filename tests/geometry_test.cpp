@@ -92,6 +92,34 @@ TEST_CASE("a rectified L rig: its geometry, depth and points of a plane", "[geom
     }
 }
 
+TEST_CASE("rotations from angles and cameras placed by their centres", "[geometry]") {
+  // about each axis alone, against the written-out rotations; then the composition's order
+  camera_model y;
+  rotate_y(y, 2.5);
+  double r[9];
+  rotation_from_angles(0, 2.5, 0, r);
+  for (int i = 0; i < 9; ++i) CHECK(r[i] == Approx(y.rotation[i]).margin(1e-15));
+  rotation_from_angles(90, 0, 0, r);  // Rx: y -> z
+  const double rx[9] = {1, 0, 0, 0, 0, -1, 0, 1, 0};
+  for (int i = 0; i < 9; ++i) CHECK(r[i] == Approx(rx[i]).margin(1e-15));
+  rotation_from_angles(0, 0, 90, r);  // Rz: x -> y
+  const double rz[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+  for (int i = 0; i < 9; ++i) CHECK(r[i] == Approx(rz[i]).margin(1e-15));
+  rotation_from_angles(90, 0, 90, r);  // Rz Rx: x -> y, then z -> x after y -> z
+  const double zx[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
+  for (int i = 0; i < 9; ++i) CHECK(r[i] == Approx(zx[i]).margin(1e-15));
+  // t = -R C: the camera's centre maps to its own origin
+  camera_model c;
+  rotation_from_angles(1, -2, 3, c.rotation);
+  set_centre(c, 0.3, -0.1, 0.05);
+  const double centre[3] = {0.3, -0.1, 0.05};
+  for (int i = 0; i < 3; ++i) {
+    const double* row = &c.rotation[3 * i];
+    CHECK(row[0] * centre[0] + row[1] * centre[1] + row[2] * centre[2] + c.translation[i] ==
+          Approx(0).margin(1e-15));
+  }
+}
+
 TEST_CASE("rigs that are wrong, or not rectified, are refused with the reason", "[geometry]") {
   CHECK(validate(l_rig()).ok());
   camera_rig rig = l_rig();
@@ -184,30 +212,6 @@ bool project_raw(const camera_model& c, const double (&X)[3], double& u, double&
   return true;
 }
 
-// R = Rz(c) Ry(b) Rx(a), degrees.
-void set_rotation(camera_model& cam, double a, double b, double c) {
-  const double k = 3.14159265358979323846 / 180;
-  const double ca = std::cos(a * k), sa = std::sin(a * k), cb = std::cos(b * k),
-               sb = std::sin(b * k), cc = std::cos(c * k), sc = std::sin(c * k);
-  const double r[9] = {cc * cb,
-                       cc * sb * sa - sc * ca,
-                       cc * sb * ca + sc * sa,
-                       sc * cb,
-                       sc * sb * sa + cc * ca,
-                       sc * sb * ca - cc * sa,
-                       -sb,
-                       cb * sa,
-                       cb * ca};
-  std::memcpy(cam.rotation, r, sizeof r);
-}
-
-// t = -R C for a camera centred at C (base frame).
-void set_centre(camera_model& cam, double x, double y, double z) {
-  const double* r = cam.rotation;
-  for (int i = 0; i < 3; ++i)
-    cam.translation[i] = -(r[3 * i] * x + r[3 * i + 1] * y + r[3 * i + 2] * z);
-}
-
 // An unrectified L rig: rotations up to 3 degrees, unequal focal lengths and principal points,
 // k1 = -0.25; camera centres 0.12 m right and 0.09 m up (plus top_x to the right).
 camera_rig raw_l_rig(double top_x = 0) {
@@ -228,10 +232,10 @@ camera_rig raw_l_rig(double top_x = 0) {
     cam.cx = c[i][0];
     cam.cy = c[i][1];
     std::memcpy(cam.distortion, k[i], sizeof k[i]);
-    set_rotation(cam, angles[i][0], angles[i][1], angles[i][2]);
+    rotation_from_angles(angles[i][0], angles[i][1], angles[i][2], cam.rotation);
   }
   // the base camera's pose is the frame: rotations relative to it
-  set_rotation(rig.base, 0, 0, 0);
+  rotation_from_angles(0, 0, 0, rig.base.rotation);
   set_centre(rig.right, 0.12, 0, 0);
   set_centre(rig.top, top_x, -0.09, 0);
   rig.has_top = true;

@@ -78,23 +78,6 @@ TEST_CASE("Middlebury bad-2 with three levels stays at or below the measured fig
 
 namespace {
 
-// R = Rz(c) Ry(b) Rx(a), degrees.
-void rotate(camera_model& cam, double a, double b, double c) {
-  const double k = 3.14159265358979323846 / 180;
-  const double ca = std::cos(a * k), sa = std::sin(a * k), cb = std::cos(b * k),
-               sb = std::sin(b * k), cc = std::cos(c * k), sc = std::sin(c * k);
-  const double r[9] = {cc * cb,
-                       cc * sb * sa - sc * ca,
-                       cc * sb * ca + sc * sa,
-                       sc * cb,
-                       sc * sb * sa + cc * ca,
-                       sc * sb * ca - cc * sa,
-                       -sb,
-                       cb * sa,
-                       cb * ca};
-  for (int i = 0; i < 9; ++i) cam.rotation[i] = r[i];
-}
-
 // Keys' cubic (a = -0.5) weight of a sample t px away.
 double cubic(double t) {
   t = std::fabs(t);
@@ -156,12 +139,8 @@ TEST_CASE("cones through an unrectified pair: rectified and matched, it scores a
     rig.base.distortion[i] = k_base[i];
     rig.right.distortion[i] = k_right[i];
   }
-  rotate(rig.right, -1.5, 3.0, 1.0);
-  const double centre[3] = {0.1, 0.002, -0.003};
-  for (int i = 0; i < 3; ++i)
-    rig.right.translation[i] =
-        -(rig.right.rotation[3 * i] * centre[0] + rig.right.rotation[3 * i + 1] * centre[1] +
-          rig.right.rotation[3 * i + 2] * centre[2]);
+  rotation_from_angles(-1.5, 3.0, 1.0, rig.right.rotation);
+  set_centre(rig.right, 0.1, 0.002, -0.003);
   rectification r;
   REQUIRE(rectify(rig, rectification_parameters{}, r).ok());
   REQUIRE(r.rectified.base.width == w);

@@ -121,7 +121,6 @@ status load_image(const std::string& path, decoded& out) {
   }
   if (status s = out.grey.resize(w, h); !s) return s;
   out.bits = sixteen ? 16 : 8;
-  unsigned largest = 0;
   const std::uint16_t* s = samples.data();
   for (int y = 0; y < h; ++y) {
     std::uint16_t* row = out.grey.row(y);
@@ -132,24 +131,34 @@ status load_image(const std::string& path, decoded& out) {
       else
         v = s[0];  // grey, or grey + alpha
       row[x] = static_cast<std::uint16_t>(v);
-      largest = v > largest ? v : largest;
     }
   }
-  int b = 0;
-  while ((largest >> b) != 0) ++b;
-  out.significant_bits = b;
+  out.significant_bits = significant_bits(out.grey.view());
   return {};
+}
+
+status grey8_of(image_view<const std::uint16_t> samples, int bits, image<std::uint8_t>& out) {
+  const int shift = bits <= 8 ? 0 : bits - 8;
+  if (status s = out.resize(samples.width, samples.height); !s) return s;
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x)
+      out(x, y) = static_cast<std::uint8_t>(samples(x, y) >> shift);
+  return {};
+}
+
+int significant_bits(image_view<const std::uint16_t> samples) {
+  unsigned largest = 0;
+  for (int y = 0; y < samples.height; ++y)
+    for (int x = 0; x < samples.width; ++x) largest = std::max<unsigned>(largest, samples(x, y));
+  int bits = 0;
+  while ((largest >> bits) != 0) ++bits;
+  return bits;
 }
 
 status load_grey8(const std::string& path, image<std::uint8_t>& out) {
   decoded d;
   if (status s = load_image(path, d); !s) return s;
-  const int shift = d.bits == 8 || d.significant_bits <= 8 ? 0 : d.significant_bits - 8;
-  if (status s = out.resize(d.grey.width(), d.grey.height()); !s) return s;
-  for (int y = 0; y < out.height(); ++y)
-    for (int x = 0; x < out.width(); ++x)
-      out(x, y) = static_cast<std::uint8_t>(d.grey(x, y) >> shift);
-  return {};
+  return grey8_of(d.grey.view(), d.significant_bits, out);
 }
 
 namespace {

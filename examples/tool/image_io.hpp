@@ -25,6 +25,11 @@ status load_image(const std::string& path, decoded& out);
 // Reads a file as 8-bit grey for matching. 16-bit samples are shifted down so that the largest
 // sample keeps its top 8 bits (census only needs the order of intensities).
 status load_grey8(const std::string& path, image<std::uint8_t>& out);
+// That rule for samples in memory (the Python module's uint16 arrays): bits, the bit length of
+// the largest sample.
+status grey8_of(image_view<const std::uint16_t> samples, int bits, image<std::uint8_t>& out);
+// The bit length of the largest sample.
+int significant_bits(image_view<const std::uint16_t> samples);
 
 // PNG files: 8-bit grey (channels = 1) or RGB (channels = 3), and 16-bit grey. The encoders
 // return the file's bytes (empty on failure); the save functions write them atomically.

@@ -260,10 +260,9 @@ void declare_match_options(arguments& a) {
              "with --polar-raw: the degree of linear polarization as 8-bit grey");
   a.set_group("Calibrated rigs");
   a.add_text("--rig", "FILE",
-             "the rig's calibration: tristereo rig JSON, a scene folder's scene.json or "
-             "Middlebury 2014's calib.txt (DESIGN.md); raw images of an unrectified rig are "
-             "rectified first (as tristereo rectify does; not with --polar-raw); gives the top "
-             "camera's --vertical-ratio");
+             std::string("the rig's calibration: ") + rig_formats +
+                 "; raw images of an unrectified rig are rectified first (as tristereo rectify "
+                 "does; not with --polar-raw); gives the top camera's --vertical-ratio");
   a.add_text("--depth", "FILE.pfm|FILE.png",
              "with --rig: depth Z = f B / (d + doffs), metres as float PFM (+inf where none) or "
              "millimetres as 16-bit PNG (0 where none or beyond 65.535 m)");
@@ -441,21 +440,13 @@ bool load_match_rig(const arguments& a, match_config& c, match_images& in, match
                              " images but the images are " + size_text(in.width, in.height));
   if (c.cameras == 3 && !rig.has_top)
     return refuse(error, "--top needs a rig with a top camera, and '" + path + "' has none");
-  if (c.cameras == 2) rig.has_top = false;  // the top camera is not matched
   if (status s = rectified_geometry(rig, r.geometry); !s) {
     if (in.polar)
       return refuse(error, "--polar-raw needs a rectified rig, and '" + path + "' is not (" +
                                s.message() + ")");
     rectification rect;
-    if (status t = rectify(rig, rectification_parameters{}, rect); !t)
+    if (status t = rectify_images(rig, c.cameras, {&in.left, &in.right, &in.top}, rect); !t)
       return refuse(error, "--rig '" + path + "': " + t.message());
-    image<std::uint8_t>* images[3] = {&in.left, &in.right, &in.top};
-    for (int k = 0; k < c.cameras; ++k) {
-      image<std::uint8_t> rectified;
-      if (status t = rectify_image(rig, rect, k, images[k]->view(), rectified); !t)
-        return refuse(error, "--rig '" + path + "': " + t.message());
-      *images[k] = std::move(rectified);
-    }
     if (status t = rectified_geometry(rect.rectified, r.geometry); !t)
       return refuse(error, "--rig '" + path + "': " + t.message());
     r.rectified = true;
@@ -621,9 +612,7 @@ int cmd_rectify(const std::vector<std::string>& args) {
       "Rectify a calibrated rig's raw images (two cameras, or the L-shaped three) and write "
       "them, with the\nrectified rig, into --out: left.png, right.png (top.png) and "
       "rig.json.");
-  a.add_text("--rig", "FILE",
-             "the rig's calibration (tristereo rig JSON, scene.json or Middlebury's calib.txt); "
-             "required");
+  a.add_text("--rig", "FILE", std::string("the rig's calibration: ") + rig_formats + "; required");
   a.add_text("--base", "FILE",
              "the base camera's raw image (8- or 16-bit PNG, PGM, PPM); required");
   a.add_text("--right", "FILE", "the right camera's raw image; required");

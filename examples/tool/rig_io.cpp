@@ -359,6 +359,17 @@ status rectify_with_map(const camera_rig& raw, const rectification& r, int k,
 
 }  // namespace
 
+status rectify_images(const camera_rig& raw, int cameras, image<std::uint8_t>* const (&images)[3],
+                      rectification& r) {
+  if (status s = rectify(raw, rectification_parameters{}, r); !s) return s;
+  for (int k = 0; k < cameras; ++k) {
+    image<std::uint8_t> rectified;
+    if (status s = rectify_image(raw, r, k, images[k]->view(), rectified); !s) return s;
+    *images[k] = std::move(rectified);
+  }
+  return {};
+}
+
 status rectify_image(const camera_rig& raw, const rectification& r, int k,
                      image_view<const std::uint8_t> src, image<std::uint8_t>& dst) {
   return rectify_with_map(raw, r, k, src, dst);

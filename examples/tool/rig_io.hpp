@@ -35,6 +35,16 @@ std::string depth_png_mm(image_view<const float> disparity, const stereo_geometr
 std::string point_cloud_ply(image_view<const float> disparity, image_view<const std::uint8_t> base,
                             const stereo_geometry& g, const double* rotation = nullptr);
 
+// The rig formats load_rig reads, as the tool's help names them.
+constexpr const char* rig_formats =
+    "tristereo rig JSON, a scene folder's scene.json, Middlebury 2014's calib.txt, KITTI's "
+    "calib_cam_to_cam.txt or OpenCV's YAML/XML (intrinsics.yml,extrinsics.yml); DESIGN.md";
+
+// Rectifies raw rig's images in place: the first `cameras` of base, right, top (rig.has_top for
+// the third), through the maps of rectify(raw) with the default parameters, which r receives.
+status rectify_images(const camera_rig& raw, int cameras, image<std::uint8_t>* const (&images)[3],
+                      rectification& r);
+
 // Camera k's image (k: 0 base, 1 right, 2 top) through its rectification map.
 status rectify_image(const camera_rig& raw, const rectification& r, int k,
                      image_view<const std::uint8_t> src, image<std::uint8_t>& dst);

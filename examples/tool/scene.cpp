@@ -111,6 +111,7 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
     s.masks.emplace_back(label, std::move(m));
   }
   std::ifstream file(folder + "/scene.json");
+  bool has_rig = false;  // scene.json gives the rig (tristereo scene)
   if (file) {
     // the keys eval needs; a missing key keeps its default, a malformed file is an error
     const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
@@ -118,6 +119,7 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
       error = "cannot read '" + folder + "/scene.json': not a JSON object";
       return false;
     }
+    has_rig = j.contains("calibration") || j.contains("focal_px");
     try {
       s.disparities = j.value("num_disparities", 0);
       s.baseline_ratio = j.value("baseline_ratio", s.baseline_ratio);
@@ -133,34 +135,24 @@ bool load_scene(const std::string& folder, scene& s, std::string& error) {
       return false;
     }
   }
-  // an unrectified scene (tristereo scene --unrectified): its raw images rectified with the rig
-  // its scene.json holds, into the grid of its ground truth
-  if (file && exists(folder + "/scene.json")) {
+  // the rig's geometry, and an unrectified scene's (tristereo scene --unrectified) raw images
+  // rectified with it into the grid of the ground truth
+  if (has_rig) {
     camera_rig rig;
     std::string rig_error;
-    std::ifstream again(folder + "/scene.json");
-    const nlohmann::json j = nlohmann::json::parse(again, nullptr, false);
-    if (j.is_object() && (j.contains("calibration") || j.contains("focal_px"))) {
-      if (!load_rig(folder + "/scene.json", rig, rig_error, !s.top.empty())) {
-        error = "cannot read the rig of '" + folder + "/scene.json': " + rig_error;
-        return false;
-      }
-      s.has_geometry = static_cast<bool>(rectified_geometry(rig, s.geometry));
-      if (!s.has_geometry) {
-        rectification r;
-        if (status st = rectify(rig, rectification_parameters{}, r); !st)
-          return fail("scene.json", st);
-        image<std::uint8_t>* images[3] = {&s.left, &s.right, &s.top};
-        for (int k = 0; k < (s.top.empty() ? 2 : 3); ++k) {
-          image<std::uint8_t> rectified;
-          if (status st = rectify_image(rig, r, k, images[k]->view(), rectified); !st)
-            return fail("scene.json", st);
-          *images[k] = std::move(rectified);
-        }
-        s.polar_raw = image<std::uint16_t>();  // a mosaic is not resampled: no polarized run
-        s.rectified_here = true;
-        s.has_geometry = static_cast<bool>(rectified_geometry(r.rectified, s.geometry));
-      }
+    if (!load_rig(folder + "/scene.json", rig, rig_error, !s.top.empty())) {
+      error = "cannot read the rig of '" + folder + "/scene.json': " + rig_error;
+      return false;
+    }
+    s.has_geometry = static_cast<bool>(rectified_geometry(rig, s.geometry));
+    if (!s.has_geometry) {
+      rectification r;
+      if (status st = rectify_images(rig, s.top.empty() ? 2 : 3, {&s.left, &s.right, &s.top}, r);
+          !st)
+        return fail("scene.json", st);
+      s.polar_raw = image<std::uint16_t>();  // a mosaic is not resampled: no polarized run
+      s.rectified_here = true;
+      s.has_geometry = static_cast<bool>(rectified_geometry(r.rectified, s.geometry));
     }
   }
   if (s.disparities == 0) {

@@ -920,21 +920,8 @@ void make_unrectified(rig& r, std::uint64_t seed, double k1) {
     c.distortion[2] = uniform(-0.001, 0.001);
     c.distortion[3] = uniform(-0.001, 0.001);
     if (i == 0) continue;  // the base camera is the rig's frame
-    // R = Rz(c) Ry(b) Rx(a)
-    const double a = uniform(-3, 3) * pi / 180, b = uniform(-3, 3) * pi / 180,
-                 g = uniform(-3, 3) * pi / 180;
-    const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b),
-                 cg = std::cos(g), sg = std::sin(g);
-    const double m[9] = {cg * cb,
-                         cg * sb * sa - sg * ca,
-                         cg * sb * ca + sg * sa,
-                         sg * cb,
-                         sg * sb * sa + cg * ca,
-                         sg * sb * ca - cg * sa,
-                         -sb,
-                         cb * sa,
-                         cb * ca};
-    for (int k = 0; k < 9; ++k) c.rotation[k] = m[k];
+    const double a = uniform(-3, 3), b = uniform(-3, 3), g = uniform(-3, 3);  // degrees
+    rotation_from_angles(a, b, g, c.rotation);
   }
 }
 

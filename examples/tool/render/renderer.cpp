@@ -99,10 +99,7 @@ camera_rig calibration(const rig& r) {
     }
     c.width = r.width;
     c.height = r.height;
-    const double* q = c.rotation;
-    for (int k = 0; k < 3; ++k)
-      c.translation[k] =
-          -(q[3 * k] * centres[i][0] + q[3 * k + 1] * centres[i][1] + q[3 * k + 2] * centres[i][2]);
+    set_centre(c, centres[i][0], centres[i][1], centres[i][2]);
   }
   return out;
 }

@@ -47,12 +47,26 @@ struct stereo_geometry {
 
 namespace detail {
 
-inline status check_camera(const camera_model& c, const char* why_size, const char* why_focal,
-                           const char* why_rotation) noexcept {
-  if (c.width <= 0 || c.height <= 0) return {errc::bad_parameter, why_size};
+// The checks of one camera; k: 0 base, 1 right, 2 top (the messages name it).
+inline status check_camera(const camera_model& c, const camera_model& base, int k) noexcept {
+  static constexpr const char* size[3] = {"the base camera's image size must be positive",
+                                          "the right camera's image size must be positive",
+                                          "the top camera's image size must be positive"};
+  static constexpr const char* focal[3] = {"the base camera's focal lengths must be positive",
+                                           "the right camera's focal lengths must be positive",
+                                           "the top camera's focal lengths must be positive"};
+  static constexpr const char* rotation[3] = {"the base camera's rotation is not orthonormal",
+                                              "the right camera's rotation is not orthonormal",
+                                              "the top camera's rotation is not orthonormal"};
+  static constexpr const char* unequal[3] = {
+      "", "the right camera's image size differs from the base camera's",
+      "the top camera's image size differs from the base camera's"};
+  static constexpr const char* on_base[3] = {"", "the right camera sits on the base camera",
+                                             "the top camera sits on the base camera"};
+  if (c.width <= 0 || c.height <= 0) return {errc::bad_parameter, size[k]};
   if (!(c.fx > 0) || !(c.fy > 0) || !std::isfinite(c.fx) || !std::isfinite(c.fy) ||
       !std::isfinite(c.cx) || !std::isfinite(c.cy))
-    return {errc::bad_parameter, why_focal};
+    return {errc::bad_parameter, focal[k]};
   // orthonormal with determinant +1, to a millionth (calibration files carry 6-9 digits)
   const double* r = c.rotation;
   for (int i = 0; i < 3; ++i)
@@ -60,15 +74,19 @@ inline status check_camera(const camera_model& c, const char* why_size, const ch
       const double dot =
           r[3 * i] * r[3 * j] + r[3 * i + 1] * r[3 * j + 1] + r[3 * i + 2] * r[3 * j + 2];
       if (!(std::fabs(dot - (i == j ? 1.0 : 0.0)) < 1e-6))
-        return {errc::bad_parameter, why_rotation};
+        return {errc::bad_parameter, rotation[k]};
     }
   const double det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) +
                      r[2] * (r[3] * r[7] - r[4] * r[6]);
-  if (!(det > 0)) return {errc::bad_parameter, why_rotation};
+  if (!(det > 0)) return {errc::bad_parameter, rotation[k]};
   for (double v : c.translation)
     if (!std::isfinite(v)) return {errc::bad_parameter, "a camera's translation is not finite"};
   for (double v : c.distortion)
     if (!std::isfinite(v)) return {errc::bad_parameter, "a camera's distortion is not finite"};
+  if (k == 0) return {};
+  if (c.width != base.width || c.height != base.height) return {errc::size_mismatch, unequal[k]};
+  const double* t = c.translation;
+  if (!(t[0] * t[0] + t[1] * t[1] + t[2] * t[2] > 0)) return {errc::bad_parameter, on_base[k]};
   return {};
 }
 
@@ -78,33 +96,39 @@ inline double length(const double (&v)[3]) noexcept {
 
 }  // namespace detail
 
+// R = Rz(c) Ry(b) Rx(a), the angles in degrees about the camera's x, y and z axes.
+inline void rotation_from_angles(double a, double b, double c, double (&r)[9]) noexcept {
+  const double k = 3.14159265358979323846 / 180;
+  const double ca = std::cos(a * k), sa = std::sin(a * k), cb = std::cos(b * k),
+               sb = std::sin(b * k), cc = std::cos(c * k), sc = std::sin(c * k);
+  const double m[9] = {cc * cb,
+                       cc * sb * sa - sc * ca,
+                       cc * sb * ca + sc * sa,
+                       sc * cb,
+                       sc * sb * sa + cc * ca,
+                       sc * sb * ca - cc * sa,
+                       -sb,
+                       cb * sa,
+                       cb * ca};
+  for (int i = 0; i < 9; ++i) r[i] = m[i];
+}
+
+// Puts a camera (its rotation set) with its centre at (x, y, z) in the base camera's frame:
+// t = -R C.
+inline void set_centre(camera_model& cam, double x, double y, double z) noexcept {
+  const double* r = cam.rotation;
+  for (int i = 0; i < 3; ++i)
+    cam.translation[i] = -(r[3 * i] * x + r[3 * i + 1] * y + r[3 * i + 2] * z);
+}
+
 // The checks every rig passes before use: sizes, focal lengths, rotations, baselines.
 inline status validate(const camera_rig& rig) noexcept {
-  if (status s = detail::check_camera(rig.base, "the base camera's image size must be positive",
-                                      "the base camera's focal lengths must be positive",
-                                      "the base camera's rotation is not orthonormal");
-      !s)
-    return s;
-  if (status s = detail::check_camera(rig.right, "the right camera's image size must be positive",
-                                      "the right camera's focal lengths must be positive",
-                                      "the right camera's rotation is not orthonormal");
-      !s)
-    return s;
-  if (rig.right.width != rig.base.width || rig.right.height != rig.base.height)
-    return {errc::size_mismatch, "the right camera's image size differs from the base camera's"};
-  const double right_baseline = detail::length(rig.right.translation);
-  if (!(right_baseline > 0))
-    return {errc::bad_parameter, "the right camera sits on the base camera"};
+  const camera_model* cams[3] = {&rig.base, &rig.right, &rig.top};
+  for (int k = 0; k < (rig.has_top ? 3 : 2); ++k)
+    if (status s = detail::check_camera(*cams[k], rig.base, k); !s) return s;
   if (!rig.has_top) return {};
-  if (status s = detail::check_camera(rig.top, "the top camera's image size must be positive",
-                                      "the top camera's focal lengths must be positive",
-                                      "the top camera's rotation is not orthonormal");
-      !s)
-    return s;
-  if (rig.top.width != rig.base.width || rig.top.height != rig.base.height)
-    return {errc::size_mismatch, "the top camera's image size differs from the base camera's"};
-  const double top_baseline = detail::length(rig.top.translation);
-  if (!(top_baseline > 0)) return {errc::bad_parameter, "the top camera sits on the base camera"};
+  const double right_baseline = detail::length(rig.right.translation),
+               top_baseline = detail::length(rig.top.translation);
   // the two baselines must span a plane: at least 30 degrees apart (sin 30 = 0.5)
   const double* a = rig.right.translation;
   const double* b = rig.top.translation;
